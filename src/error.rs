@@ -1,0 +1,65 @@
+//! Errors: one type, [`UnjamError`], whose [`ErrorKind`] says what a user must act on.
+//!
+//! Reads nothing, writes nothing: every fallible operation of the crate returns this type.
+
+use std::fmt;
+
+/// What went wrong, so that a caller (the CLI, a script, a test) can react to it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// A parameter outside its physical range (negative radius, μ < 0, e ∉ (0, 1], …).
+    InvalidParameter,
+    /// The time step exceeds the explicit stability limit of the stiffest contact.
+    TimeStepTooLarge,
+    /// A position, velocity or angular velocity became NaN or infinite.
+    NonFinite,
+    /// An overlap grew beyond the allowed fraction of a radius (the run is blowing up).
+    ExcessiveOverlap,
+    /// The ECS layout is not the one the hot loops need (e.g. particles split over tables).
+    Layout,
+    /// Reading or writing a file failed.
+    Io,
+}
+
+/// The crate's error: a kind plus a message that names the particle, step, file or value at
+/// fault.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnjamError {
+    /// What went wrong.
+    pub kind: ErrorKind,
+    /// Human-readable context: what, where, and the values involved.
+    pub message: String,
+}
+
+impl UnjamError {
+    /// Builds an error of `kind` with `message`.
+    pub fn new(kind: ErrorKind, message: impl Into<String>) -> Self {
+        Self {
+            kind,
+            message: message.into(),
+        }
+    }
+
+    /// Shorthand for [`ErrorKind::InvalidParameter`].
+    pub fn invalid(message: impl Into<String>) -> Self {
+        Self::new(ErrorKind::InvalidParameter, message)
+    }
+}
+
+impl fmt::Display for UnjamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for UnjamError {}
+
+impl From<std::io::Error> for UnjamError {
+    fn from(e: std::io::Error) -> Self {
+        Self::new(ErrorKind::Io, e.to_string())
+    }
+}
+
+/// The crate's result type.
+pub type Result<T, E = UnjamError> = std::result::Result<T, E>;

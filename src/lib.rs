@@ -1,0 +1,61 @@
+//! # unjam — discrete-element simulations of frictional spheres on a bevy_ecs schedule
+//!
+//! Built to reproduce Salinas et al., *Unjamming in a 3D granular system* (MercuryDPM in the
+//! paper): 30 000 frictional spheres settle in a box, then are pulled out from the bottom half.
+//! Physics is SI inside; [`units`] converts to the paper's reduced units.
+//!
+//! ## Architecture map
+//!
+//! - [`world`] — data only. Particles are entities that all carry the same components
+//!   ([`ParticleBundle`](world::ParticleBundle): [`Position`](world::Position),
+//!   [`Velocity`](world::Velocity), [`AngularVelocity`](world::AngularVelocity),
+//!   [`Force`](world::Force), [`Torque`](world::Torque), [`Radius`](world::Radius),
+//!   [`Mass`](world::Mass), [`Inertia`](world::Inertia), [`ParticleId`](world::ParticleId),
+//!   [`MaterialId`](world::MaterialId)), so they live in one bevy table and every hot system
+//!   takes each component as one contiguous slice (`contiguous_iter_mut` +
+//!   `bypass_change_detection`). Walls are entities with a [`Wall`](world::Wall) (an infinite
+//!   plane). Contact constants are per material pair in [`Materials`](world::Materials).
+//! - [`schedule`] — the one place that orders a step:
+//!   `Protocol → KickDrift → Broadphase → Contacts → BodyForces → Kick → Check → Observe →
+//!   Write` ([`StepSystems`](schedule::StepSystems)), single-threaded executor, ambiguity
+//!   detection as an error. Parallelism is inside systems (rayon, fixed chunking).
+//! - [`physics`] — the systems: [`broadphase`](physics::broadphase) (cell list + Verlet skin),
+//!   [`contact`](physics::contact) (the contact law, one file per part, and the pair-keyed
+//!   stores), [`forces`](physics::forces), [`integrate`](physics::integrate) (velocity Verlet
+//!   and the finite-state guard).
+//! - [`protocol`] — actions that change the state (fill; extraction and stop criteria follow
+//!   with the scenario issue).
+//! - [`observe`] — read-only observables (SPEC §4).
+//! - [`Simulation`] — the checked API: build a system, step it, get errors instead of panics.
+//!
+//! ## Contacts: a pair-keyed resource, not entities (measured)
+//!
+//! The design card asked to measure contact entities against a pair-keyed contact resource.
+//! Both run the same contact law over the same settled 30 000-sphere packing
+//! (`cargo bench --bench contact_storage`, see `benches/README.md`):
+//!
+//! CONTACT_STORAGE_TABLE
+//!
+//! Contacts therefore live in [`ContactStore`](physics::contact::ContactStore): struct-of-arrays
+//! indexed by pair, keyed by the two particles' stable ids, with history carried across
+//! neighbour-list rebuilds by that key (so it survives removals of other particles).
+//!
+//! ## Determinism
+//!
+//! Every parallel loop works on fixed chunks (independent of the thread count) and writes only
+//! its own slots; per-particle force sums run over the pairs in a fixed order. The same initial
+//! state gives bit-identical trajectories for any number of threads.
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod error;
+pub mod observe;
+pub mod physics;
+pub mod protocol;
+pub mod schedule;
+pub mod simulation;
+pub mod units;
+pub mod world;
+
+pub use error::{ErrorKind, Result, UnjamError};
+pub use simulation::{ParticleState, Simulation, SimulationConfig, StabilityReport};

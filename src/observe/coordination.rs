@@ -1,0 +1,25 @@
+//! Coordination number Z (SPEC §4): reads the contact lists' per-pair normal forces.
+
+use crate::physics::contact::{ContactStore, WallContactStore};
+
+/// Mean coordination number.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coordination {
+    /// Z = 2 × (touching particle pairs) / N — the default of SPEC §4.
+    pub particles: f64,
+    /// Z including particle–wall contacts (each counted once, for the particle).
+    pub with_walls: f64,
+}
+
+/// Z from the contact lists for `n` particles (0 for none).
+pub fn coordination(pairs: &ContactStore, walls: &WallContactStore, n: usize) -> Coordination {
+    if n == 0 {
+        return Coordination { particles: 0.0, with_walls: 0.0 };
+    }
+    let pp = pairs.touching_count() as f64;
+    let pw = walls.normal_force.iter().filter(|f| **f != 0.0).count() as f64;
+    Coordination {
+        particles: 2.0 * pp / n as f64,
+        with_walls: (2.0 * pp + pw) / n as f64,
+    }
+}

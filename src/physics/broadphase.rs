@@ -1,0 +1,410 @@
+//! Neighbour search (broadphase): a cell list with a Verlet skin. Reads positions, radii, ids
+//! and walls; writes the candidate pairs of [`ContactStore`] and [`WallContactStore`] and moves
+//! each surviving pair's history into the new lists.
+//!
+//! The list is rebuilt only when the largest displacement since the last build exceeds half
+//! the skin (then no pair can have closed the gap R_i + R_j + skin without being listed), or
+//! when particles were added or removed.
+
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+use rayon::prelude::*;
+use rustc_hash::FxHashMap;
+
+use crate::error::{ErrorKind, UnjamError};
+use crate::physics::contact::{ContactStore, WallContactStore};
+use crate::world::{Fault, Particle, ParticleId, Position, Radius, Threads, Wall, WallIndex};
+
+/// Rows per parallel work item. Fixed, so the work split (and every result) is the same for
+/// any thread count.
+pub const ROW_CHUNK: usize = 1024;
+
+/// Verlet-list bookkeeping and the cell-list scratch buffers.
+#[derive(Resource, Debug, Clone)]
+pub struct NeighborList {
+    /// Verlet skin, m: pairs closer than R_i + R_j + skin are listed.
+    pub skin: f64,
+    /// Number of rebuilds so far.
+    pub rebuilds: u64,
+    /// Rebuild at the next broadphase regardless of displacements.
+    pub force_rebuild: bool,
+    reference: Vec<DVec3>,
+    rows: usize,
+    cell_of: Vec<u32>,
+    cell_start: Vec<u32>,
+    cell_rows: Vec<u32>,
+    grid: Grid,
+}
+
+impl NeighborList {
+    /// A list with Verlet skin `skin` (m), to be built at the first step.
+    pub fn new(skin: f64) -> Self {
+        Self {
+            skin,
+            rebuilds: 0,
+            force_rebuild: true,
+            reference: Vec::new(),
+            rows: 0,
+            cell_of: Vec::new(),
+            cell_start: Vec::new(),
+            cell_rows: Vec::new(),
+            grid: Grid::default(),
+        }
+    }
+
+    /// Largest displacement since the last build, m (0 before the first build).
+    pub fn max_displacement(&self, positions: &[Position], threads: &Threads) -> f64 {
+        if self.reference.len() != positions.len() {
+            return f64::INFINITY;
+        }
+        threads.0.install(|| {
+            positions
+                .par_chunks(ROW_CHUNK * 4)
+                .zip(self.reference.par_chunks(ROW_CHUNK * 4))
+                .map(|(p, r)| {
+                    p.iter()
+                        .zip(r)
+                        .map(|(p, r)| (p.0 - *r).length_squared())
+                        .fold(0.0f64, f64::max)
+                })
+                .reduce(|| 0.0, f64::max)
+                .sqrt()
+        })
+    }
+}
+
+/// Returns the only non-empty chunk of a contiguous query, `None` if there are no entities, or
+/// a layout error if the particles are spread over several tables.
+pub(crate) fn single_chunk<T>(
+    iter: impl Iterator<Item = T>,
+    len: impl Fn(&T) -> usize,
+) -> Result<Option<T>, UnjamError> {
+    let mut found = None;
+    for chunk in iter {
+        if len(&chunk) == 0 {
+            continue;
+        }
+        if found.is_some() {
+            return Err(UnjamError::new(
+                ErrorKind::Layout,
+                "particles are split over several ECS tables: every particle must carry exactly \
+                 the ParticleBundle components (do not insert or remove components on particles)",
+            ));
+        }
+        found = Some(chunk);
+    }
+    Ok(found)
+}
+
+/// System: rebuilds the neighbour lists when needed (see the module docs).
+#[allow(clippy::too_many_arguments)]
+pub fn update_neighbor_list(
+    mut list: ResMut<NeighborList>,
+    mut pairs: ResMut<ContactStore>,
+    mut wall_pairs: ResMut<WallContactStore>,
+    mut removed: RemovedComponents<Particle>,
+    particles: Query<(&Position, &Radius, &ParticleId), With<Particle>>,
+    walls: Query<(&Wall, &WallIndex)>,
+    threads: Res<Threads>,
+    mut fault: ResMut<Fault>,
+) {
+    let structural = removed.read().count() > 0;
+    let chunk = match particles.contiguous_iter() {
+        Ok(it) => single_chunk(it, |c| c.0.len()),
+        Err(e) => Err(UnjamError::new(ErrorKind::Layout, e.to_string())),
+    };
+    let (pos, rad, ids): (&[Position], &[Radius], &[ParticleId]) = match chunk {
+        Ok(Some(c)) => c,
+        Ok(None) => (&[], &[], &[]),
+        Err(e) => {
+            fault.0 = Some(e);
+            return;
+        }
+    };
+    let structural = structural || pos.len() != list.rows;
+    if !structural
+        && !list.force_rebuild
+        && list.max_displacement(pos, &threads) <= 0.5 * list.skin
+    {
+        return;
+    }
+    let mut wall_list: Vec<(u16, Wall)> = walls.iter().map(|(w, i)| (i.0, *w)).collect();
+    wall_list.sort_by_key(|w| w.0);
+    rebuild(&mut list, &mut pairs, &mut wall_pairs, pos, rad, ids, &wall_list, &threads, structural);
+}
+
+/// Builds the cell list and the candidate pairs, and carries history over from the old lists.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn rebuild(
+    list: &mut NeighborList,
+    pairs: &mut ContactStore,
+    wall_pairs: &mut WallContactStore,
+    pos: &[Position],
+    rad: &[Radius],
+    ids: &[ParticleId],
+    walls: &[(u16, Wall)],
+    threads: &Threads,
+    structural: bool,
+) {
+    let n = pos.len();
+    let skin = list.skin;
+    threads.0.install(|| {
+        list.build_cells(pos, rad);
+        let old = std::mem::take(pairs);
+        let old_walls = std::mem::take(wall_pairs);
+        // Rows of the old lists by particle id: identity unless particles came or went.
+        let old_row: Option<FxHashMap<u32, u32>> = structural
+            .then(|| old.ids.iter().enumerate().map(|(r, &id)| (id, r as u32)).collect());
+        let lookup = |id: u32, row: usize| -> Option<usize> {
+            match &old_row {
+                Some(m) => m.get(&id).map(|&r| r as usize),
+                None => (row < old.row_start.len().saturating_sub(1)).then_some(row),
+            }
+        };
+
+        // Candidate pairs, per fixed chunk of rows, concatenated in row order.
+        let cells = &*list;
+        let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(ROW_CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let rows = c * ROW_CHUNK..((c + 1) * ROW_CHUNK).min(n);
+                let mut js = Vec::with_capacity(rows.len() * 8);
+                let mut counts = Vec::with_capacity(rows.len());
+                for r in rows {
+                    let before = js.len();
+                    cells.for_each_neighbor(r, pos, |s| {
+                        if ids[s].0 > ids[r].0 {
+                            let cut = rad[r].0 + rad[s].0 + skin;
+                            if (pos[s].0 - pos[r].0).length_squared() < cut * cut {
+                                js.push(s as u32);
+                            }
+                        }
+                    });
+                    counts.push((js.len() - before) as u32);
+                }
+                (js, counts)
+            })
+            .collect();
+        let total: usize = chunks.iter().map(|c| c.0.len()).sum();
+        let mut new = ContactStore {
+            row_start: Vec::with_capacity(n + 1),
+            i: Vec::with_capacity(total),
+            j: Vec::with_capacity(total),
+            ids: ids.iter().map(|i| i.0).collect(),
+            ..Default::default()
+        };
+        new.row_start.push(0);
+        let mut r = 0u32;
+        for (js, counts) in &chunks {
+            let mut k = 0;
+            for &c in counts {
+                for _ in 0..c {
+                    new.i.push(r);
+                    new.j.push(js[k]);
+                    k += 1;
+                }
+                new.row_start.push(new.i.len() as u32);
+                r += 1;
+            }
+        }
+        drop(chunks);
+
+        // History transfer by (id_i, id_j).
+        let mut tangential = vec![DVec3::ZERO; total];
+        let mut rolling = vec![DVec3::ZERO; total];
+        if !old.is_empty() {
+            tangential
+                .par_chunks_mut(ROW_CHUNK * 8)
+                .zip(rolling.par_chunks_mut(ROW_CHUNK * 8))
+                .enumerate()
+                .for_each(|(c, (t, rl))| {
+                    let base = c * ROW_CHUNK * 8;
+                    for (o, (t, rl)) in t.iter_mut().zip(rl.iter_mut()).enumerate() {
+                        let k = base + o;
+                        let (ri, rj) = (new.i[k] as usize, new.j[k] as usize);
+                        let Some(oi) = lookup(ids[ri].0, ri) else { continue };
+                        let want = ids[rj].0;
+                        let range = old.row_start[oi] as usize..old.row_start[oi + 1] as usize;
+                        for ok in range {
+                            if old.ids[old.j[ok] as usize] == want {
+                                *t = old.tangential[ok];
+                                *rl = old.rolling[ok];
+                                break;
+                            }
+                        }
+                    }
+                });
+        }
+        new.tangential = tangential;
+        new.rolling = rolling;
+
+        // Reverse CSR: pairs grouped by the row of j, in pair order.
+        let mut partner_start = vec![0u32; n + 1];
+        for &j in &new.j {
+            partner_start[j as usize + 1] += 1;
+        }
+        for r in 0..n {
+            partner_start[r + 1] += partner_start[r];
+        }
+        let mut fill = partner_start.clone();
+        let mut partner_pairs = vec![0u32; total];
+        for (k, &j) in new.j.iter().enumerate() {
+            partner_pairs[fill[j as usize] as usize] = k as u32;
+            fill[j as usize] += 1;
+        }
+        new.partner_start = partner_start;
+        new.partner_pairs = partner_pairs;
+        new.force = vec![DVec3::ZERO; total];
+        new.torque_i = vec![DVec3::ZERO; total];
+        new.torque_j = vec![DVec3::ZERO; total];
+        new.normal_force = vec![0.0; total];
+        new.touching = vec![false; total];
+        *pairs = new;
+
+        // Wall candidates, per row in wall-index order, with history by (id, wall).
+        let mut w = WallContactStore {
+            row_start: Vec::with_capacity(n + 1),
+            ..Default::default()
+        };
+        w.row_start.push(0);
+        for r in 0..n {
+            let x = pos[r].0;
+            let cut = rad[r].0 + skin;
+            for (index, wall) in walls {
+                if wall.distance(x) < cut {
+                    let mut history = (DVec3::ZERO, DVec3::ZERO);
+                    if let Some(or) = lookup(ids[r].0, r) {
+                        let range = old_walls.row_start[or] as usize..old_walls.row_start[or + 1] as usize;
+                        if let Some(ok) = range.into_iter().find(|&k| old_walls.wall[k] == *index) {
+                            history = (old_walls.tangential[ok], old_walls.rolling[ok]);
+                        }
+                    }
+                    w.row.push(r as u32);
+                    w.wall.push(*index);
+                    w.tangential.push(history.0);
+                    w.rolling.push(history.1);
+                }
+            }
+            w.row_start.push(w.wall.len() as u32);
+        }
+        w.force = vec![DVec3::ZERO; w.wall.len()];
+        w.torque = vec![DVec3::ZERO; w.wall.len()];
+        w.normal_force = vec![0.0; w.wall.len()];
+        *wall_pairs = w;
+    });
+    list.reference.clear();
+    list.reference.extend(pos.iter().map(|p| p.0));
+    list.rows = n;
+    list.rebuilds += 1;
+    list.force_rebuild = false;
+}
+
+/// Cell grid geometry, recomputed at every build from the particles' bounding box.
+#[derive(Debug, Clone, Copy, Default)]
+struct Grid {
+    origin: DVec3,
+    inv_cell: f64,
+    dims: [usize; 3],
+}
+
+impl Grid {
+    #[inline]
+    fn coords(&self, x: DVec3) -> [usize; 3] {
+        let c = (x - self.origin) * self.inv_cell;
+        [
+            (c.x as usize).min(self.dims[0] - 1),
+            (c.y as usize).min(self.dims[1] - 1),
+            (c.z as usize).min(self.dims[2] - 1),
+        ]
+    }
+
+    #[inline]
+    fn index(&self, c: [usize; 3]) -> usize {
+        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+    }
+}
+
+/// Most cells per particle the grid may use before its cells are enlarged (keeps memory
+/// bounded when a few particles fly far from the packing).
+const MAX_CELLS_PER_PARTICLE: usize = 8;
+
+impl NeighborList {
+    /// Bins particles into cells of edge ≥ 2 R_max + skin (counting sort, stable in row order).
+    fn build_cells(&mut self, pos: &[Position], rad: &[Radius]) {
+        let n = pos.len();
+        if n == 0 {
+            self.grid = Grid { origin: DVec3::ZERO, inv_cell: 1.0, dims: [1, 1, 1] };
+            self.cell_start = vec![0, 0];
+            self.cell_rows.clear();
+            self.cell_of.clear();
+            return;
+        }
+        let (lo, hi, r_max) = pos.par_chunks(ROW_CHUNK * 4).zip(rad.par_chunks(ROW_CHUNK * 4))
+            .map(|(p, r)| {
+                let mut lo = DVec3::splat(f64::INFINITY);
+                let mut hi = DVec3::splat(f64::NEG_INFINITY);
+                let mut rm = 0.0f64;
+                for (p, r) in p.iter().zip(r) {
+                    lo = lo.min(p.0);
+                    hi = hi.max(p.0);
+                    rm = rm.max(r.0);
+                }
+                (lo, hi, rm)
+            })
+            .reduce(
+                || (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY), 0.0),
+                |a, b| (a.0.min(b.0), a.1.max(b.1), a.2.max(b.2)),
+            );
+        let mut cell = 2.0 * r_max + self.skin;
+        let extent = (hi - lo).max(DVec3::splat(cell));
+        let max_cells = (MAX_CELLS_PER_PARTICLE * n).max(64);
+        let dims = loop {
+            let d = (extent / cell).floor() + DVec3::ONE;
+            let total = d.x * d.y * d.z;
+            if total <= max_cells as f64 {
+                break [d.x as usize, d.y as usize, d.z as usize];
+            }
+            cell *= (total / max_cells as f64).cbrt().max(1.01);
+        };
+        self.grid = Grid { origin: lo, inv_cell: 1.0 / cell, dims };
+        let grid = self.grid;
+        let ncell = dims[0] * dims[1] * dims[2];
+        self.cell_of.clear();
+        self.cell_of.extend(pos.iter().map(|p| grid.index(grid.coords(p.0)) as u32));
+        self.cell_start.clear();
+        self.cell_start.resize(ncell + 1, 0);
+        for &c in &self.cell_of {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..ncell {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.cell_rows.clear();
+        self.cell_rows.resize(n, 0);
+        let mut fill: Vec<u32> = self.cell_start[..ncell].to_vec();
+        for (r, &c) in self.cell_of.iter().enumerate() {
+            self.cell_rows[fill[c as usize] as usize] = r as u32;
+            fill[c as usize] += 1;
+        }
+    }
+
+    /// Calls `f(s)` for every row s in the 27 cells around row r's cell (r included), in a
+    /// fixed order.
+    #[inline]
+    fn for_each_neighbor(&self, r: usize, pos: &[Position], mut f: impl FnMut(usize)) {
+        let g = &self.grid;
+        let c = g.coords(pos[r].0);
+        let lo = |a: usize| a.saturating_sub(1);
+        let hi = |a: usize, d: usize| (a + 1).min(d - 1);
+        for z in lo(c[2])..=hi(c[2], g.dims[2]) {
+            for y in lo(c[1])..=hi(c[1], g.dims[1]) {
+                let row = (z * g.dims[1] + y) * g.dims[0];
+                let a = self.cell_start[row + lo(c[0])] as usize;
+                let b = self.cell_start[row + hi(c[0], g.dims[0]) + 1] as usize;
+                for &s in &self.cell_rows[a..b] {
+                    f(s as usize);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,212 @@
+//! Contact stage: geometry of a touching pair, the contact law (normal + tangential + rolling
+//! parts, one file each), and the pair-keyed [`ContactStore`] that keeps each contact's history.
+//!
+//! Reads positions, velocities and angular velocities; writes per-contact forces and history.
+//! A wall is a partner of infinite mass and infinite radius, so particle–particle and
+//! particle–wall contacts go through the same [`evaluate`].
+
+pub mod linear_spring_dashpot;
+pub mod rolling_resistance;
+pub mod store;
+pub mod tangential_spring;
+
+use glam::DVec3;
+
+use crate::world::{ContactParams, Wall};
+
+pub use store::{ContactStore, WallContactStore};
+
+/// Geometry and kinematics of one touching pair (i, j), or of particle i and a wall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactGeometry {
+    /// Unit normal n from i's centre towards j (into the wall for a wall contact).
+    pub normal: DVec3,
+    /// Overlap δ > 0, m.
+    pub overlap: f64,
+    /// Distance from i's centre to the contact point, m: R_i − δ R_j/(R_i + R_j) (R_i − δ/2
+    /// for equal spheres, R_i − δ against a wall).
+    pub arm_i: f64,
+    /// Distance from j's centre to the contact point, m (0 for a wall: unused).
+    pub arm_j: f64,
+    /// R_eff = R_i R_j/(R_i + R_j) (R_i against a wall), m.
+    pub effective_radius: f64,
+    /// v_i − v_j, m/s.
+    pub relative_velocity: DVec3,
+    /// ω_i, rad/s.
+    pub angular_i: DVec3,
+    /// ω_j, rad/s (zero for a wall).
+    pub angular_j: DVec3,
+}
+
+/// What a contact does to its two partners in one step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactForces {
+    /// Force on i, N (j gets −force).
+    pub force: DVec3,
+    /// Torque on i about its centre, N m.
+    pub torque_i: DVec3,
+    /// Torque on j about its centre, N m.
+    pub torque_j: DVec3,
+    /// Signed normal force f_n, N (> 0 repulsive).
+    pub normal_force: f64,
+}
+
+impl ContactGeometry {
+    /// Geometry of spheres i and j, or `None` if they do not overlap.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn spheres(
+        xi: DVec3,
+        xj: DVec3,
+        ri: f64,
+        rj: f64,
+        vi: DVec3,
+        vj: DVec3,
+        wi: DVec3,
+        wj: DVec3,
+    ) -> Option<Self> {
+        let d = xj - xi;
+        let dist_sq = d.length_squared();
+        let sum = ri + rj;
+        if dist_sq >= sum * sum {
+            return None;
+        }
+        let dist = dist_sq.sqrt();
+        let normal = d / dist;
+        let overlap = sum - dist;
+        let inv_sum = 1.0 / sum;
+        Some(Self {
+            normal,
+            overlap,
+            arm_i: ri - overlap * rj * inv_sum,
+            arm_j: rj - overlap * ri * inv_sum,
+            effective_radius: ri * rj * inv_sum,
+            relative_velocity: vi - vj,
+            angular_i: wi,
+            angular_j: wj,
+        })
+    }
+
+    /// Geometry of sphere i (centre `x`, radius `r`) against `wall`, or `None` if apart. The
+    /// wall is the partner j with infinite radius and mass, at rest.
+    #[inline(always)]
+    pub fn sphere_wall(wall: &Wall, x: DVec3, r: f64, v: DVec3, w: DVec3) -> Option<Self> {
+        let dist = wall.distance(x);
+        if dist >= r {
+            return None;
+        }
+        let overlap = r - dist;
+        Some(Self {
+            normal: -wall.normal,
+            overlap,
+            arm_i: r - overlap,
+            arm_j: 0.0,
+            effective_radius: r,
+            relative_velocity: v,
+            angular_i: w,
+            angular_j: DVec3::ZERO,
+        })
+    }
+}
+
+/// The paper's contact law (SPEC §1, MercuryDPM conventions), one step:
+/// [`normal_force`](linear_spring_dashpot::normal_force) f_n = kδ + γ_n v_n along −n on i;
+/// [`tangential_force`](tangential_spring::tangential_force) from the history spring ξ_t with
+/// |F_t| ≤ μ_p |f_n| at the contact point; [`rolling_torque`](rolling_resistance::rolling_torque)
+/// from the rolling spring ξ_r with |F_r| ≤ μ_r |f_n|.
+///
+/// The contact point moves with velocity v_ij = v_i − v_j + (a_i ω_i + a_j ω_j) × n relative to
+/// j; v_n = v_ij·n, v_t = v_ij − v_n n. Torques: a_i n × F_t on i, a_j n × F_t on j, plus ±M_r.
+/// `tangential` and `rolling` are the contact's history springs, m; `dt` is Δt, s.
+#[inline(always)]
+pub fn evaluate(
+    g: &ContactGeometry,
+    p: &ContactParams,
+    tangential: &mut DVec3,
+    rolling: &mut DVec3,
+    dt: f64,
+) -> ContactForces {
+    let n = g.normal;
+    let v_contact = g.relative_velocity + (g.arm_i * g.angular_i + g.arm_j * g.angular_j).cross(n);
+    let v_n = v_contact.dot(n);
+    let f_n = linear_spring_dashpot::normal_force(
+        p.normal_stiffness,
+        p.normal_damping,
+        g.overlap,
+        v_n,
+        p.clip_normal_force,
+    );
+    let f_abs = f_n.abs();
+    let v_t = v_contact - v_n * n;
+    let f_t = tangential_spring::tangential_force(
+        tangential,
+        n,
+        v_t,
+        p.tangential_stiffness,
+        p.tangential_damping,
+        p.sliding_friction,
+        f_abs,
+        dt,
+    );
+    let m_r = rolling_resistance::rolling_torque(
+        rolling,
+        n,
+        g.angular_i - g.angular_j,
+        p.rolling_arm.arm(g.effective_radius),
+        p.rolling_stiffness,
+        p.rolling_damping,
+        p.rolling_friction,
+        f_abs,
+        dt,
+    );
+    let n_cross_ft = n.cross(f_t);
+    ContactForces {
+        force: f_t - f_n * n,
+        torque_i: g.arm_i * n_cross_ft + m_r,
+        torque_j: g.arm_j * n_cross_ft - m_r,
+        normal_force: f_n,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frictionless_pair_pushes_apart_along_the_normal() {
+        let g = ContactGeometry::spheres(
+            DVec3::ZERO,
+            DVec3::X * 0.999e-3,
+            0.5e-3,
+            0.5e-3,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            DVec3::ZERO,
+        )
+        .unwrap();
+        let p = ContactParams::linear(1000.0, 0.0);
+        let (mut t, mut r) = (DVec3::ZERO, DVec3::ZERO);
+        let f = evaluate(&g, &p, &mut t, &mut r, 1e-5);
+        assert!((f.force.x + 1000.0 * 1e-6).abs() < 1e-12, "{:?}", f.force);
+        assert_eq!(f.torque_i, DVec3::ZERO);
+    }
+
+    #[test]
+    fn swapping_partners_negates_force_and_swaps_torques() {
+        let (xi, xj) = (DVec3::new(0.1, 0.2, 0.3), DVec3::new(0.1 + 0.9e-3, 0.2 + 1e-4, 0.3));
+        let (vi, vj) = (DVec3::new(0.01, -0.02, 0.0), DVec3::new(-0.01, 0.0, 0.03));
+        let (wi, wj) = (DVec3::new(1.0, 2.0, 3.0), DVec3::new(-3.0, 0.5, 1.0));
+        let p = ContactParams::default();
+        let gij = ContactGeometry::spheres(xi, xj, 5e-4, 5e-4, vi, vj, wi, wj).unwrap();
+        let gji = ContactGeometry::spheres(xj, xi, 5e-4, 5e-4, vj, vi, wj, wi).unwrap();
+        let (mut t1, mut r1, mut t2, mut r2) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+        let a = evaluate(&gij, &p, &mut t1, &mut r1, 1e-5);
+        let b = evaluate(&gji, &p, &mut t2, &mut r2, 1e-5);
+        assert!((a.force + b.force).length() < 1e-12 * a.force.length());
+        assert!((a.torque_i - b.torque_j).length() < 1e-12 * a.torque_i.length());
+        // Tangential history flips with the pair's orientation; rolling history does not.
+        assert!((t1 + t2).length() < 1e-15);
+        assert!((r1 - r2).length() < 1e-15);
+    }
+}

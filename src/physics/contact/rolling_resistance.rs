@@ -1,0 +1,72 @@
+//! Rolling contact law `rolling_resistance`: reads the relative angular velocity and the
+//! normal force, updates the rolling spring (contact history), returns the rolling torque.
+
+use glam::DVec3;
+
+use super::tangential_spring::rotate_into_tangent_plane;
+
+/// Rolling resistance as a spring–dashpot on the relative rolling displacement with a Coulomb
+/// -type cap (SPEC §1; MercuryDPM `FrictionInteraction`, after Luding 2008):
+///
+/// v_r = a (ω_i − ω_j) × n,  ξ_r ← rot(ξ_r) + v_r Δt,  F_r = −k_r ξ_r − γ_r v_r,
+/// if |F_r| > μ_r |f_n|: F_r ← μ_r |f_n| F_r/|F_r|, ξ_r ← −(F_r + γ_r v_r)/k_r,
+/// torque on i: M_r = a n × F_r, on j: −M_r.
+///
+/// - a (`arm`, m): the lever arm, 2 R_eff with MercuryDPM's convention (the default) or R_eff
+///   with LAMMPS's `rolling sds`; see [`RollingArm`](crate::world::RollingArm). The largest
+///   torque is μ_r a |f_n| — the paper's "μ_r R_eff |f_n|" with the MercuryDPM arm is
+///   μ_r · 2R_eff · |f_n|;
+/// - ξ_r (`spring`, m), k_r (N/m), γ_r (N s/m), μ_r (–), |f_n| (N), Δt (s).
+///
+/// The same arm enters v_r and M_r so that the spring stores energy ½ k_r ξ_r² and the
+/// dashpot only dissipates (power M_r·(ω_i − ω_j) = F_r·v_r). Returns M_r (torque on i).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn rolling_torque(
+    spring: &mut DVec3,
+    n: DVec3,
+    relative_angular_velocity: DVec3,
+    arm: f64,
+    stiffness: f64,
+    damping: f64,
+    friction: f64,
+    normal_force_abs: f64,
+    dt: f64,
+) -> DVec3 {
+    if friction == 0.0 {
+        *spring = DVec3::ZERO;
+        return DVec3::ZERO;
+    }
+    let v_r = arm * relative_angular_velocity.cross(n);
+    let mut xi = rotate_into_tangent_plane(*spring, n) + v_r * dt;
+    let mut f = -stiffness * xi - damping * v_r;
+    let cap = friction * normal_force_abs;
+    let f_sq = f.length_squared();
+    if f_sq > cap * cap {
+        f *= cap / f_sq.sqrt();
+        xi = -(f + damping * v_r) / stiffness;
+    }
+    *spring = xi;
+    arm * n.cross(f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resists_relative_rolling() {
+        let mut xi = DVec3::ZERO;
+        let w = DVec3::new(0.0, 10.0, 0.0);
+        let m = rolling_torque(&mut xi, DVec3::Z, w, 1e-3, 100.0, 1e-3, 0.05, 1.0, 1e-5);
+        assert!(m.dot(w) < 0.0, "torque opposes the relative rotation");
+        assert!(m.z.abs() < 1e-20, "no twisting torque");
+    }
+
+    #[test]
+    fn torque_is_capped_at_mu_r_arm_fn() {
+        let mut xi = DVec3::new(1.0, 0.0, 0.0);
+        let m = rolling_torque(&mut xi, DVec3::Z, DVec3::ZERO, 1e-3, 100.0, 0.0, 0.05, 2.0, 1e-5);
+        assert!((m.length() - 0.05 * 1e-3 * 2.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,92 @@
+//! Tangential contact law `tangential_spring`: reads the relative tangential velocity and the
+//! normal force, updates the tangential spring (contact history), returns the tangential force.
+
+use glam::DVec3;
+
+/// Rotates a history spring into the current tangent plane (normal `n`), keeping its length,
+/// so that a pair that rolls or rotates as a whole carries its spring along (objectivity; the
+/// LAMMPS GRANULAR `linear_history` convention).
+#[inline(always)]
+pub fn rotate_into_tangent_plane(spring: DVec3, n: DVec3) -> DVec3 {
+    let len_sq = spring.length_squared();
+    if len_sq == 0.0 {
+        return spring;
+    }
+    let projected = spring - spring.dot(n) * n;
+    let p_sq = projected.length_squared();
+    if p_sq == 0.0 {
+        DVec3::ZERO
+    } else {
+        projected * (len_sq / p_sq).sqrt()
+    }
+}
+
+/// Tangential spring–dashpot with a Coulomb cap (SPEC §1; MercuryDPM
+/// `SlidingFrictionInteraction`, Cundall & Strack 1979):
+///
+/// ξ ← rot(ξ) + v_t Δt,  F_t = −k_t ξ − γ_t v_t,
+/// and if |F_t| > μ_p |f_n|: F_t ← μ_p |f_n| F_t/|F_t|, ξ ← −(F_t + γ_t v_t)/k_t.
+///
+/// - ξ (`spring`, m): accumulated tangential displacement, the contact's history;
+/// - v_t (`tangential_velocity`, m/s): velocity of i's contact point relative to j's, minus its
+///   normal part;
+/// - k_t (N/m), γ_t (N s/m), μ_p (–), |f_n| (`normal_force_abs`, N), Δt (`dt`, s).
+///
+/// Returns F_t, the force on i (the force on j is −F_t). With μ_p = 0 there is no tangential
+/// force and the spring stays at zero.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn tangential_force(
+    spring: &mut DVec3,
+    n: DVec3,
+    tangential_velocity: DVec3,
+    stiffness: f64,
+    damping: f64,
+    friction: f64,
+    normal_force_abs: f64,
+    dt: f64,
+) -> DVec3 {
+    if friction == 0.0 {
+        *spring = DVec3::ZERO;
+        return DVec3::ZERO;
+    }
+    let mut xi = rotate_into_tangent_plane(*spring, n) + tangential_velocity * dt;
+    let mut f = -stiffness * xi - damping * tangential_velocity;
+    let cap = friction * normal_force_abs;
+    let f_sq = f.length_squared();
+    if f_sq > cap * cap {
+        f *= cap / f_sq.sqrt();
+        xi = -(f + damping * tangential_velocity) / stiffness;
+    }
+    *spring = xi;
+    f
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sticking_contact_is_a_spring_plus_dashpot() {
+        let mut xi = DVec3::ZERO;
+        let f = tangential_force(&mut xi, DVec3::Z, DVec3::X * 1e-3, 100.0, 0.01, 0.5, 1.0, 1e-5);
+        assert_eq!(xi, DVec3::X * 1e-8);
+        assert!((f.x - (-100.0 * 1e-8 - 0.01 * 1e-3)).abs() < 1e-18);
+    }
+
+    #[test]
+    fn coulomb_cap_limits_force_and_resets_spring() {
+        let mut xi = DVec3::X * 1.0; // a huge spring: trial force 100 N
+        let f = tangential_force(&mut xi, DVec3::Z, DVec3::ZERO, 100.0, 0.0, 0.5, 2.0, 1e-5);
+        assert!((f.length() - 1.0).abs() < 1e-12, "|F_t| = μ|f_n| = 1 N");
+        assert!((xi.x - 0.01).abs() < 1e-12, "ξ = −F_t/k_t");
+    }
+
+    #[test]
+    fn spring_follows_the_rotating_tangent_plane_with_its_length() {
+        let xi = DVec3::new(1.0, 0.0, 0.2);
+        let r = rotate_into_tangent_plane(xi, DVec3::Z);
+        assert!(r.z.abs() < 1e-15);
+        assert!((r.length() - xi.length()).abs() < 1e-14);
+    }
+}

@@ -1,0 +1,150 @@
+//! Integration stages (velocity Verlet) and the finite-state guard. Reads forces, torques,
+//! masses and inertias; writes positions, velocities, angular velocities and the clock.
+//!
+//! Step n → n+1: v ← v + F/m Δt/2, ω ← ω + T/I Δt/2, x ← x + v Δt ([`kick_and_drift`]);
+//! forces at the new positions; v ← v + F/m Δt/2, ω ← ω + T/I Δt/2 ([`kick`]). Second order and
+//! symplectic for conservative forces; velocity-dependent contact forces see the half-step
+//! velocity, as in LAMMPS `fix nve/sphere`. Spheres: I = 2/5 m R², so ω needs no rotation
+//! matrix.
+
+use bevy_ecs::prelude::*;
+use rayon::prelude::*;
+
+use crate::error::{ErrorKind, UnjamError};
+use crate::physics::broadphase::ROW_CHUNK;
+use crate::world::{
+    AngularVelocity, Fault, Force, Guards, Inertia, Mass, Particle, ParticleId, Position,
+    SimClock, StepDiagnostics, Threads, Torque, Velocity,
+};
+
+const CHUNK: usize = ROW_CHUNK * 4;
+
+/// System: first half-kick and drift of velocity Verlet.
+#[allow(clippy::type_complexity)]
+pub fn kick_and_drift(
+    mut particles: Query<
+        (&mut Position, &mut Velocity, &mut AngularVelocity, &Force, &Torque, &Mass, &Inertia),
+        With<Particle>,
+    >,
+    clock: Res<SimClock>,
+    threads: Res<Threads>,
+) {
+    let dt = clock.dt;
+    let half = 0.5 * dt;
+    let Ok(iter) = particles.contiguous_iter_mut() else { return };
+    for (mut x, mut v, mut w, f, t, m, i) in iter {
+        let (x, v, w) = (
+            x.bypass_change_detection(),
+            v.bypass_change_detection(),
+            w.bypass_change_detection(),
+        );
+        threads.0.install(|| {
+            (
+                x.par_chunks_mut(CHUNK),
+                v.par_chunks_mut(CHUNK),
+                w.par_chunks_mut(CHUNK),
+                f.par_chunks(CHUNK),
+                t.par_chunks(CHUNK),
+                m.par_chunks(CHUNK),
+                i.par_chunks(CHUNK),
+            )
+                .into_par_iter()
+                .for_each(|(x, v, w, f, t, m, i)| {
+                    for k in 0..x.len() {
+                        v[k].0 += f[k].0 * (half / m[k].0);
+                        w[k].0 += t[k].0 * (half / i[k].0);
+                        x[k].0 += v[k].0 * dt;
+                    }
+                });
+        });
+    }
+}
+
+/// System: second half-kick of velocity Verlet.
+#[allow(clippy::type_complexity)]
+pub fn kick(
+    mut particles: Query<
+        (&mut Velocity, &mut AngularVelocity, &Force, &Torque, &Mass, &Inertia),
+        With<Particle>,
+    >,
+    clock: Res<SimClock>,
+    threads: Res<Threads>,
+) {
+    let half = 0.5 * clock.dt;
+    let Ok(iter) = particles.contiguous_iter_mut() else { return };
+    for (mut v, mut w, f, t, m, i) in iter {
+        let (v, w) = (v.bypass_change_detection(), w.bypass_change_detection());
+        threads.0.install(|| {
+            (
+                v.par_chunks_mut(CHUNK),
+                w.par_chunks_mut(CHUNK),
+                f.par_chunks(CHUNK),
+                t.par_chunks(CHUNK),
+                m.par_chunks(CHUNK),
+                i.par_chunks(CHUNK),
+            )
+                .into_par_iter()
+                .for_each(|(v, w, f, t, m, i)| {
+                    for k in 0..v.len() {
+                        v[k].0 += f[k].0 * (half / m[k].0);
+                        w[k].0 += t[k].0 * (half / i[k].0);
+                    }
+                });
+        });
+    }
+}
+
+/// System: advances the clock by one step.
+pub fn advance_clock(mut clock: ResMut<SimClock>) {
+    clock.step += 1;
+    clock.time = clock.step as f64 * clock.dt;
+}
+
+/// System: stops the run (through [`Fault`]) when a position, velocity or angular velocity is
+/// not finite, or when the deepest overlap of the step exceeds [`Guards::max_overlap_fraction`].
+/// The message names the particle id(s), the step and the values.
+#[allow(clippy::type_complexity)]
+pub fn check_finite_state(
+    particles: Query<(&Position, &Velocity, &AngularVelocity, &ParticleId), With<Particle>>,
+    diagnostics: Res<StepDiagnostics>,
+    guards: Res<Guards>,
+    clock: Res<SimClock>,
+    threads: Res<Threads>,
+    mut fault: ResMut<Fault>,
+) {
+    if fault.0.is_some() {
+        return;
+    }
+    let Ok(iter) = particles.contiguous_iter() else { return };
+    for (x, v, w, id) in iter {
+        let bad = threads.0.install(|| {
+            (0..x.len()).into_par_iter().find_first(|&k| {
+                !(x[k].0.is_finite() && v[k].0.is_finite() && w[k].0.is_finite())
+            })
+        });
+        if let Some(k) = bad {
+            fault.0 = Some(UnjamError::new(
+                ErrorKind::NonFinite,
+                format!(
+                    "non-finite state of particle {} at step {} (t = {:.6e} s): x = {:?} m, \
+                     v = {:?} m/s, ω = {:?} rad/s",
+                    id[k].0, clock.step, clock.time, x[k].0, v[k].0, w[k].0
+                ),
+            ));
+            return;
+        }
+    }
+    if diagnostics.max_overlap_fraction > guards.max_overlap_fraction {
+        let (a, b) = diagnostics.max_overlap_pair;
+        let partner = if b == u32::MAX { "a wall".to_string() } else { format!("particle {b}") };
+        fault.0 = Some(UnjamError::new(
+            ErrorKind::ExcessiveOverlap,
+            format!(
+                "runaway overlap at step {} (t = {:.6e} s): particle {a} and {partner} overlap by \
+                 {:.3} of the radius, above the limit {:.3} (time step too large, stiffness too \
+                 low, or particles placed inside each other)",
+                clock.step, clock.time, diagnostics.max_overlap_fraction, guards.max_overlap_fraction
+            ),
+        ));
+    }
+}

@@ -1,0 +1,119 @@
+//! Fill: random, non-overlapping sphere centres in a box region (SPEC §2 step 1). Reads
+//! nothing from the world; returns positions for
+//! [`Simulation::spawn_spheres`](crate::Simulation::spawn_spheres).
+
+use glam::DVec3;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::error::{Result, UnjamError};
+
+/// Random sequential addition of `n` spheres of radius `radius` (m) with centres in the box
+/// `[lo + R, hi − R]` (so spheres stay inside `[lo, hi]`), none overlapping another, from
+/// `seed` (ChaCha8: the same seed gives the same packing on every machine).
+///
+/// Each sphere gets up to `max_attempts` random tries; if one cannot be placed the region is
+/// too small for `n` spheres and an error says so, with the packing fraction asked for (random
+/// sequential addition jams near φ ≈ 0.38). Cost O(n · attempts) with a cell grid.
+pub fn random_positions(lo: DVec3, hi: DVec3, n: usize, radius: f64, seed: u64) -> Result<Vec<DVec3>> {
+    const MAX_ATTEMPTS: usize = 10_000;
+    if !(radius.is_finite() && radius > 0.0) {
+        return Err(UnjamError::invalid(format!("fill: radius {radius} m must be positive")));
+    }
+    let a = lo + DVec3::splat(radius);
+    let b = hi - DVec3::splat(radius);
+    if !(a.is_finite() && b.is_finite()) || a.cmpgt(b).any() {
+        return Err(UnjamError::invalid(format!(
+            "fill: region {lo:?}–{hi:?} m is smaller than one sphere of radius {radius} m"
+        )));
+    }
+    let volume = (hi - lo).element_product();
+    let phi = n as f64 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) / volume;
+    let cell = 2.0 * radius;
+    let dims = (((b - a) / cell).floor() + DVec3::ONE).as_uvec3();
+    let ncell = dims.x as usize * dims.y as usize * dims.z as usize;
+    if ncell > 64 * n.max(1) + 1_000_000 {
+        return Err(UnjamError::invalid(format!(
+            "fill: region {lo:?}–{hi:?} m is too large for {n} spheres (φ = {phi:.2e})"
+        )));
+    }
+    let index = |x: DVec3| -> [usize; 3] {
+        let c = ((x - a) / cell).floor().as_uvec3().min(dims - 1);
+        [c.x as usize, c.y as usize, c.z as usize]
+    };
+    let flat = |c: [usize; 3]| (c[2] * dims.y as usize + c[1]) * dims.x as usize + c[0];
+    let mut grid: Vec<Vec<u32>> = vec![Vec::new(); ncell];
+    let mut out: Vec<DVec3> = Vec::with_capacity(n);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let min_sq = (2.0 * radius) * (2.0 * radius);
+    for placed in 0..n {
+        let mut ok = None;
+        for _ in 0..MAX_ATTEMPTS {
+            let x = DVec3::new(
+                rng.random_range(a.x..=b.x),
+                rng.random_range(a.y..=b.y),
+                rng.random_range(a.z..=b.z),
+            );
+            let c = index(x);
+            let mut free = true;
+            'search: for z in c[2].saturating_sub(1)..=(c[2] + 1).min(dims.z as usize - 1) {
+                for y in c[1].saturating_sub(1)..=(c[1] + 1).min(dims.y as usize - 1) {
+                    for xx in c[0].saturating_sub(1)..=(c[0] + 1).min(dims.x as usize - 1) {
+                        for &k in &grid[flat([xx, y, z])] {
+                            if (out[k as usize] - x).length_squared() < min_sq {
+                                free = false;
+                                break 'search;
+                            }
+                        }
+                    }
+                }
+            }
+            if free {
+                ok = Some((x, c));
+                break;
+            }
+        }
+        let Some((x, c)) = ok else {
+            return Err(UnjamError::invalid(format!(
+                "fill: could not place sphere {} of {n} (radius {radius} m) in {lo:?}–{hi:?} m \
+                 after {MAX_ATTEMPTS} tries: the region is too small (φ = {phi:.3} asked; random \
+                 addition jams near 0.38)",
+                placed + 1
+            )));
+        };
+        grid[flat(c)].push(out.len() as u32);
+        out.push(x);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spheres_do_not_overlap_and_stay_inside() {
+        let (lo, hi) = (DVec3::ZERO, DVec3::new(0.01, 0.01, 0.02));
+        let x = random_positions(lo, hi, 500, 5e-4, 7).unwrap();
+        assert_eq!(x.len(), 500);
+        for (i, a) in x.iter().enumerate() {
+            assert!(a.cmpge(lo + 5e-4).all() && a.cmple(hi - 5e-4).all());
+            for b in &x[i + 1..] {
+                assert!((*a - *b).length() >= 1e-3);
+            }
+        }
+    }
+
+    #[test]
+    fn same_seed_same_packing_other_seed_other_packing() {
+        let f = |s| random_positions(DVec3::ZERO, DVec3::splat(0.01), 100, 5e-4, s).unwrap();
+        assert_eq!(f(1), f(1));
+        assert_ne!(f(1), f(2));
+    }
+
+    #[test]
+    fn too_many_spheres_is_a_clear_error() {
+        let e = random_positions(DVec3::ZERO, DVec3::splat(0.005), 1000, 5e-4, 1).unwrap_err();
+        assert!(e.message.contains("too small"), "{}", e.message);
+    }
+}

@@ -1,0 +1,438 @@
+//! [`Simulation`]: a bevy `World` with the step schedule, and the checked API through which
+//! examples, tests and (later) scenario scripts build and advance a system.
+//!
+//! Reads and writes the whole world; the physics itself lives in the scheduled systems.
+
+use bevy_ecs::prelude::*;
+use bevy_ecs::system::ScheduleSystem;
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{ErrorKind, Result, UnjamError};
+use crate::physics::broadphase::{NeighborList, single_chunk};
+use crate::physics::contact::{ContactStore, WallContactStore};
+use crate::schedule::{StepSystems, build_prime_schedule, build_step_schedule};
+use crate::world::{
+    AngularVelocity, Fault, Gravity, Guards, Inertia, Mass, MaterialId, Materials, Particle,
+    ParticleBundle, ParticleId, Position, Radius, SimClock, StepDiagnostics, Threads, Velocity,
+    Wall, WallIndex,
+};
+
+/// Everything needed to start a simulation.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SimulationConfig {
+    /// Time step Δt, s (the paper: 1e-5).
+    pub dt: f64,
+    /// Gravity, m/s² (the paper: (0, 0, −9.81)).
+    pub gravity: DVec3,
+    /// Verlet skin, m (default 0.1 mm = d/10 for the paper's spheres).
+    pub skin: f64,
+    /// Worker threads for the hot loops (results do not depend on it).
+    pub threads: usize,
+    /// Material table with per-pair contact parameters.
+    pub materials: Materials,
+    /// Guard thresholds.
+    pub guards: Guards,
+}
+
+impl Default for SimulationConfig {
+    /// The paper's step and gravity, its contact constants with μ_p = 0.5, all cores.
+    fn default() -> Self {
+        Self {
+            dt: 1e-5,
+            gravity: DVec3::new(0.0, 0.0, -crate::units::G),
+            skin: 1e-4,
+            threads: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+            materials: Materials::default(),
+            guards: Guards::default(),
+        }
+    }
+}
+
+/// The time-step check: Δt against the explicit limit of the stiffest contact present.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StabilityReport {
+    /// The limit, s.
+    pub limit: f64,
+    /// Which contact and mode sets it, e.g. `"glass–wall rolling"`.
+    pub stiffest: String,
+}
+
+/// A DEM system: the world (particles, walls, resources) and its step schedule.
+pub struct Simulation {
+    world: World,
+    schedule: Schedule,
+    prime: Schedule,
+    primed: bool,
+    limits_checked: bool,
+    next_id: u32,
+    next_wall: u16,
+}
+
+impl Simulation {
+    /// A simulation with no particles and no walls; validates `config`.
+    pub fn new(config: SimulationConfig) -> Result<Self> {
+        if !(config.dt.is_finite() && config.dt > 0.0) {
+            return Err(UnjamError::invalid(format!("time step Δt = {} s must be positive", config.dt)));
+        }
+        if !config.gravity.is_finite() {
+            return Err(UnjamError::invalid(format!("gravity {:?} m/s² must be finite", config.gravity)));
+        }
+        if !(config.skin.is_finite() && config.skin > 0.0) {
+            return Err(UnjamError::invalid(format!("Verlet skin {} m must be positive", config.skin)));
+        }
+        if !(config.guards.max_overlap_fraction > 0.0) {
+            return Err(UnjamError::invalid(format!(
+                "max_overlap_fraction {} must be positive",
+                config.guards.max_overlap_fraction
+            )));
+        }
+        if config.materials.is_empty() {
+            return Err(UnjamError::invalid("at least one material is needed"));
+        }
+        config.materials.validate()?;
+        let mut world = World::new();
+        world.insert_resource(SimClock::new(config.dt));
+        world.insert_resource(Gravity(config.gravity));
+        world.insert_resource(Threads::new(config.threads)?);
+        world.insert_resource(config.materials);
+        world.insert_resource(config.guards);
+        world.insert_resource(NeighborList::new(config.skin));
+        world.insert_resource(ContactStore::default());
+        world.insert_resource(WallContactStore::default());
+        world.insert_resource(StepDiagnostics::default());
+        world.insert_resource(Fault::default());
+        let mut sim = Self {
+            world,
+            schedule: build_step_schedule(),
+            prime: build_prime_schedule(),
+            primed: false,
+            limits_checked: false,
+            next_id: 0,
+            next_wall: 0,
+        };
+        sim.initialize_schedules()?;
+        Ok(sim)
+    }
+
+    fn initialize_schedules(&mut self) -> Result<()> {
+        for schedule in [&mut self.schedule, &mut self.prime] {
+            if let Err(e) = schedule.initialize(&mut self.world) {
+                return Err(UnjamError::new(
+                    ErrorKind::Layout,
+                    format!("step schedule: {}", e.to_string(schedule.graph(), &self.world)),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The world, read-only.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The world, for systems and tests that need direct access. Adding or removing
+    /// particles here is allowed (the broadphase notices); changing a particle's components
+    /// set is not.
+    pub fn world_mut(&mut self) -> &mut World {
+        self.limits_checked = false;
+        &mut self.world
+    }
+
+    /// Adds systems to one of the open slots (`Protocol`, `Observe`, `Write`) of the step.
+    pub fn add_systems<M>(
+        &mut self,
+        slot: StepSystems,
+        systems: impl IntoScheduleConfigs<ScheduleSystem, M>,
+    ) -> Result<()> {
+        if !matches!(slot, StepSystems::Protocol | StepSystems::Observe | StepSystems::Write) {
+            return Err(UnjamError::invalid(format!(
+                "{slot:?} is a core stage: systems may only be added to Protocol, Observe or Write"
+            )));
+        }
+        self.schedule.add_systems(systems.in_set(slot));
+        self.initialize_schedules()
+    }
+
+    /// Adds a wall; returns its entity.
+    pub fn add_wall(&mut self, wall: Wall) -> Result<Entity> {
+        if !(wall.point.is_finite() && wall.normal.is_finite()) || wall.normal.length() < 0.5 {
+            return Err(UnjamError::invalid(format!(
+                "wall through {:?} with normal {:?}: point and unit normal must be finite",
+                wall.point, wall.normal
+            )));
+        }
+        let n = self.world.resource::<Materials>().len();
+        if wall.material as usize >= n {
+            return Err(UnjamError::invalid(format!(
+                "wall material {} does not exist ({n} materials)",
+                wall.material
+            )));
+        }
+        let index = WallIndex(self.next_wall);
+        self.next_wall += 1;
+        self.world.resource_mut::<NeighborList>().force_rebuild = true;
+        self.limits_checked = false;
+        Ok(self.world.spawn((wall, index)).id())
+    }
+
+    /// Adds a solid sphere of `radius` (m) and `density` (kg/m³) of material `material` at
+    /// `position` with velocity `velocity`; returns its id.
+    pub fn add_sphere(
+        &mut self,
+        material: u16,
+        position: DVec3,
+        radius: f64,
+        density: f64,
+        velocity: DVec3,
+    ) -> Result<ParticleId> {
+        self.spawn_spheres(material, radius, density, [(position, velocity)])
+            .map(|ids| ids[0])
+    }
+
+    /// Adds many solid spheres of one kind at once; returns their ids in order.
+    pub fn spawn_spheres(
+        &mut self,
+        material: u16,
+        radius: f64,
+        density: f64,
+        states: impl IntoIterator<Item = (DVec3, DVec3)>,
+    ) -> Result<Vec<ParticleId>> {
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(UnjamError::invalid(format!("sphere radius {radius} m must be positive")));
+        }
+        if !(density.is_finite() && density > 0.0) {
+            return Err(UnjamError::invalid(format!("density {density} kg/m³ must be positive")));
+        }
+        let n = self.world.resource::<Materials>().len();
+        if material as usize >= n {
+            return Err(UnjamError::invalid(format!(
+                "material {material} does not exist ({n} materials)"
+            )));
+        }
+        let mut bundles = Vec::new();
+        for (x, v) in states {
+            if !(x.is_finite() && v.is_finite()) {
+                return Err(UnjamError::invalid(format!(
+                    "sphere at {x:?} m with velocity {v:?} m/s: state must be finite"
+                )));
+            }
+            let id = self.next_id;
+            self.next_id = self.next_id.checked_add(1).ok_or_else(|| {
+                UnjamError::invalid("more than 2³² particles were created in this run")
+            })?;
+            bundles.push(ParticleBundle::solid_sphere(id, material, x, radius, density).with_velocity(v));
+        }
+        let ids = bundles.iter().map(|b| b.id).collect();
+        self.world.spawn_batch(bundles);
+        self.limits_checked = false;
+        Ok(ids)
+    }
+
+    /// Removes the particles with the given ids (unknown ids are ignored); returns how many
+    /// were removed. Every other contact keeps its history.
+    pub fn remove_particles(&mut self, ids: &[ParticleId]) -> usize {
+        let wanted: rustc_hash::FxHashSet<u32> = ids.iter().map(|i| i.0).collect();
+        let mut q = self.world.query_filtered::<(Entity, &ParticleId), With<Particle>>();
+        let doomed: Vec<Entity> = q
+            .iter(&self.world)
+            .filter(|(_, id)| wanted.contains(&id.0))
+            .map(|(e, _)| e)
+            .collect();
+        for &e in &doomed {
+            self.world.despawn(e);
+        }
+        doomed.len()
+    }
+
+    /// Number of particles.
+    pub fn particle_count(&mut self) -> usize {
+        let mut q = self.world.query_filtered::<(), With<Particle>>();
+        q.iter(&self.world).count()
+    }
+
+    /// Physical time, s.
+    pub fn time(&self) -> f64 {
+        self.world.resource::<SimClock>().time
+    }
+
+    /// Steps completed.
+    pub fn steps(&self) -> u64 {
+        self.world.resource::<SimClock>().step
+    }
+
+    /// Time step, s.
+    pub fn dt(&self) -> f64 {
+        self.world.resource::<SimClock>().dt
+    }
+
+    /// Number of neighbour-list rebuilds so far.
+    pub fn rebuilds(&self) -> u64 {
+        self.world.resource::<NeighborList>().rebuilds
+    }
+
+    /// Checks Δt against the explicit stability limit of the stiffest contact between the
+    /// particles and walls present (see
+    /// [`ContactParams::stability_limit`](crate::world::ContactParams::stability_limit)).
+    pub fn stability(&mut self) -> StabilityReport {
+        let materials = self.world.resource::<Materials>().clone();
+        // Per material: the smallest mass, radius and inertia present (the stiffest case).
+        let mut least: Vec<Option<(f64, f64, f64)>> = vec![None; materials.len()];
+        let mut q = self.world.query::<(&MaterialId, &Mass, &Radius, &Inertia)>();
+        for (mat, m, r, i) in q.iter(&self.world) {
+            let e = least[mat.0 as usize].get_or_insert((m.0, r.0, i.0));
+            *e = (e.0.min(m.0), e.1.min(r.0), e.2.min(i.0));
+        }
+        let mut wq = self.world.query::<&Wall>();
+        let wall_materials: Vec<u16> = wq.iter(&self.world).map(|w| w.material).collect();
+        let mut best = StabilityReport { limit: f64::INFINITY, stiffest: "no contact".into() };
+        for (a, pa) in least.iter().enumerate() {
+            let Some((m, r, i)) = *pa else { continue };
+            for (b, pb) in least.iter().enumerate().skip(a) {
+                let Some(partner) = *pb else { continue };
+                let (limit, mode) = materials.pair(a as u16, b as u16).stability_limit(m, r, i, Some(partner));
+                if limit < best.limit {
+                    best = StabilityReport {
+                        limit,
+                        stiffest: format!("{}–{} {mode}", materials.name(a as u16), materials.name(b as u16)),
+                    };
+                }
+            }
+            for &w in &wall_materials {
+                let (limit, mode) = materials.pair(a as u16, w).stability_limit(m, r, i, None);
+                if limit < best.limit {
+                    best = StabilityReport {
+                        limit,
+                        stiffest: format!("{}–wall({}) {mode}", materials.name(a as u16), materials.name(w)),
+                    };
+                }
+            }
+        }
+        best
+    }
+
+    fn check_time_step(&mut self) -> Result<()> {
+        let report = self.stability();
+        let dt = self.dt();
+        if dt >= report.limit {
+            return Err(UnjamError::new(
+                ErrorKind::TimeStepTooLarge,
+                format!(
+                    "time step Δt = {dt:.4e} s is above the stability limit {:.4e} s of the \
+                     stiffest contact ({}); use Δt < {:.4e} s",
+                    report.limit, report.stiffest, report.limit
+                ),
+            ));
+        }
+        self.limits_checked = true;
+        Ok(())
+    }
+
+    fn take_fault(&mut self) -> Result<()> {
+        match self.world.resource_mut::<Fault>().0.take() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// Advances one step of Δt. Refuses to start with a time step above the stability limit;
+    /// stops with an error naming the particle on a non-finite state or a runaway overlap.
+    pub fn step(&mut self) -> Result<()> {
+        if !self.limits_checked {
+            self.check_time_step()?;
+        }
+        if !self.primed {
+            let mut clock = *self.world.resource::<SimClock>();
+            let dt = clock.history_dt;
+            clock.history_dt = 0.0;
+            self.world.insert_resource(clock);
+            self.prime.run(&mut self.world);
+            self.world.resource_mut::<SimClock>().history_dt = dt;
+            self.primed = true;
+            self.take_fault()?;
+        }
+        self.schedule.run(&mut self.world);
+        self.world.clear_trackers();
+        self.take_fault()
+    }
+
+    /// Advances `steps` steps, stopping at the first error.
+    pub fn run(&mut self, steps: u64) -> Result<()> {
+        for _ in 0..steps {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Copies of every particle's state, sorted by id.
+    pub fn particles(&mut self) -> Vec<ParticleState> {
+        let mut q = self.world.query_filtered::<
+            (&ParticleId, &Position, &Velocity, &AngularVelocity, &Radius, &Mass),
+            With<Particle>,
+        >();
+        let mut out: Vec<ParticleState> = q
+            .iter(&self.world)
+            .map(|(id, x, v, w, r, m)| ParticleState {
+                id: id.0,
+                position: x.0,
+                velocity: v.0,
+                angular_velocity: w.0,
+                radius: r.0,
+                mass: m.0,
+            })
+            .collect();
+        out.sort_by_key(|p| p.id);
+        out
+    }
+
+    /// A hash of the exact bits of every particle's position, velocity and angular velocity,
+    /// in id order: equal hashes mean bit-identical states.
+    pub fn state_hash(&mut self) -> u64 {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut eat = |x: u64| {
+            for b in x.to_le_bytes() {
+                h ^= b as u64;
+                h = h.wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        };
+        for p in self.particles() {
+            eat(p.id as u64);
+            for v in [p.position, p.velocity, p.angular_velocity] {
+                eat(v.x.to_bits());
+                eat(v.y.to_bits());
+                eat(v.z.to_bits());
+            }
+        }
+        h
+    }
+
+    /// Contiguous slices of positions and ids (one table), for read-only analysis.
+    pub fn positions(&mut self) -> Result<Vec<(u32, DVec3)>> {
+        let mut q = self.world.query_filtered::<(&ParticleId, &Position), With<Particle>>();
+        let chunk = match q.contiguous_iter(&self.world) {
+            Ok(it) => single_chunk(it, |c| c.0.len())?,
+            Err(e) => return Err(UnjamError::new(ErrorKind::Layout, e.to_string())),
+        };
+        Ok(chunk
+            .map(|(ids, x)| ids.iter().zip(x).map(|(i, x)| (i.0, x.0)).collect())
+            .unwrap_or_default())
+    }
+}
+
+/// One particle's state, copied out of the world.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ParticleState {
+    /// Stable id.
+    pub id: u32,
+    /// Centre, m.
+    pub position: DVec3,
+    /// Velocity, m/s.
+    pub velocity: DVec3,
+    /// Angular velocity, rad/s.
+    pub angular_velocity: DVec3,
+    /// Radius, m.
+    pub radius: f64,
+    /// Mass, kg.
+    pub mass: f64,
+}

@@ -1,0 +1,14 @@
+//! Data only: the components, bundles and resources a step reads and writes. No systems here.
+
+pub mod material;
+pub mod particle;
+pub mod resources;
+pub mod wall;
+
+pub use material::{CollisionReport, ContactParams, Materials, RollingArm};
+pub use particle::{
+    AngularVelocity, Force, Inertia, Mass, MaterialId, Particle, ParticleBundle, ParticleId,
+    Position, Radius, Torque, Velocity,
+};
+pub use resources::{Fault, Gravity, Guards, SimClock, StepDiagnostics, Threads};
+pub use wall::{Wall, WallIndex};
