@@ -267,6 +267,16 @@ impl Simulation {
         self.world.resource::<SimClock>().dt
     }
 
+    /// Rebuilds the neighbour lists now (carrying history over), without stepping.
+    pub fn rebuild_neighbor_list(&mut self) -> Result<()> {
+        use bevy_ecs::system::RunSystemOnce;
+        self.world.resource_mut::<NeighborList>().force_rebuild = true;
+        self.world
+            .run_system_once(crate::physics::broadphase::update_neighbor_list)
+            .map_err(|e| UnjamError::new(ErrorKind::Layout, e.to_string()))?;
+        self.take_fault()
+    }
+
     /// Number of neighbour-list rebuilds so far.
     pub fn rebuilds(&self) -> u64 {
         self.world.resource::<NeighborList>().rebuilds

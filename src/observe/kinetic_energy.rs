@@ -2,12 +2,11 @@
 
 use glam::DVec3;
 
-/// Total kinetic energy Σ ½ m v² + ½ I ω², J, summed in slice order (deterministic).
-pub fn kinetic_energy(v: &[DVec3], w: &[DVec3], m: &[f64], inertia: &[f64]) -> f64 {
-    v.iter()
-        .zip(w)
-        .zip(m.iter().zip(inertia))
-        .map(|((v, w), (m, i))| 0.5 * m * v.length_squared() + 0.5 * i * w.length_squared())
+/// Total kinetic energy Σ ½ m v² + ½ I ω², J, over (v, ω, m, I) tuples, summed in the
+/// order given (deterministic).
+pub fn kinetic_energy(particles: impl Iterator<Item = (DVec3, DVec3, f64, f64)>) -> f64 {
+    particles
+        .map(|(v, w, m, i)| 0.5 * m * v.length_squared() + 0.5 * i * w.length_squared())
         .sum()
 }
 
@@ -23,7 +22,7 @@ mod tests {
 
     #[test]
     fn sums_translation_and_rotation() {
-        let e = kinetic_energy(&[DVec3::X * 2.0], &[DVec3::Z * 3.0], &[1.0], &[0.5]);
+        let e = kinetic_energy([(DVec3::X * 2.0, DVec3::Z * 3.0, 1.0, 0.5)].into_iter());
         assert_eq!(e, 0.5 * 4.0 + 0.5 * 0.5 * 9.0);
     }
 

@@ -1,4 +1,6 @@
-//! Protocol actions: things that change the state on a trigger (fill, extract, stop). Systems
-//! here run in the `Protocol` slot of the step; set-up helpers run before a run starts.
+//! Protocol actions: things that change the state on a trigger (fill, settle, extract, stop).
+//! Set-up helpers run before a run starts; triggered actions run in the `Protocol` slot.
 
+pub mod column;
 pub mod fill;
+pub mod settle;

@@ -1,0 +1,93 @@
+//! The paper's column (SPEC §1–2): a 24 d × 24 d box with a floor, open top, filled with
+//! monodisperse spheres at random non-overlapping positions. Builds a ready [`Simulation`].
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Result, UnjamError};
+use crate::protocol::fill::random_positions;
+use crate::simulation::{Simulation, SimulationConfig};
+use crate::world::{ContactParams, Materials, Wall};
+
+/// A box of sphere diameter `diameter`, filled at random.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Column {
+    /// Number of spheres N0 (the paper: 30 000).
+    pub particles: usize,
+    /// Sphere diameter d, m (the paper: 1 mm).
+    pub diameter: f64,
+    /// Density ρ, kg/m³ (the paper: 2500).
+    pub density: f64,
+    /// Lateral box size in diameters (the paper: 24).
+    pub width_d: f64,
+    /// Packing fraction of the random fill (sets the fill height; 0.25 is loose enough for
+    /// random addition and gives the ~110 d tall region of the peer inputs for N = 30 000).
+    pub fill_fraction: f64,
+    /// Seed of the fill.
+    pub seed: u64,
+    /// Contact constants of sphere–sphere and sphere–wall contacts.
+    pub contact: ContactParams,
+    /// Time step, s.
+    pub dt: f64,
+    /// Worker threads.
+    pub threads: usize,
+}
+
+impl Default for Column {
+    /// The paper: 30 000 spheres of 1 mm, ρ = 2500 kg/m³, 24 d × 24 d, its contact constants
+    /// with μ_p = 0.5, Δt = 1e-5 s.
+    fn default() -> Self {
+        Self {
+            particles: 30_000,
+            diameter: 1e-3,
+            density: 2500.0,
+            width_d: 24.0,
+            fill_fraction: 0.25,
+            seed: 1,
+            contact: ContactParams::default(),
+            dt: 1e-5,
+            threads: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        }
+    }
+}
+
+impl Column {
+    /// Height of the fill region, m: N π d³/6 / (φ_fill L²).
+    pub fn fill_height(&self) -> f64 {
+        let l = self.width_d * self.diameter;
+        self.particles as f64 * std::f64::consts::PI * self.diameter.powi(3) / 6.0
+            / (self.fill_fraction * l * l)
+    }
+
+    /// Builds the box, fills it, and returns the simulation (nothing stepped yet).
+    pub fn build(&self) -> Result<Simulation> {
+        if !(self.fill_fraction > 0.0 && self.fill_fraction < 0.4) {
+            return Err(UnjamError::invalid(format!(
+                "fill_fraction {} must lie in (0, 0.4): random addition jams near 0.38",
+                self.fill_fraction
+            )));
+        }
+        let l = self.width_d * self.diameter;
+        let config = SimulationConfig {
+            dt: self.dt,
+            threads: self.threads,
+            skin: 0.1 * self.diameter,
+            materials: Materials::uniform("glass", self.contact),
+            ..Default::default()
+        };
+        let mut sim = Simulation::new(config)?;
+        for wall in Wall::open_box(l, l, 0) {
+            sim.add_wall(wall)?;
+        }
+        let r = 0.5 * self.diameter;
+        let x = random_positions(
+            DVec3::ZERO,
+            DVec3::new(l, l, self.fill_height()),
+            self.particles,
+            r,
+            self.seed,
+        )?;
+        sim.spawn_spheres(0, r, self.density, x.into_iter().map(|x| (x, DVec3::ZERO)))?;
+        Ok(sim)
+    }
+}

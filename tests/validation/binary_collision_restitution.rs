@@ -1,0 +1,101 @@
+//! Claim: a head-on collision under the linear spring–dashpot lasts t_col = π/ω and rebounds
+//! with e = exp(−η t_col) (η = γ/2m_eff, ω² = k/m_eff − η²), for a particle pair (m_eff = m/2)
+//! and a particle against a wall (m_eff = m): SPEC §1's table.
+
+use glam::DVec3;
+use unjam::world::{ContactParams, Wall};
+
+use super::common::*;
+
+/// Returns (measured t_col, measured e) of a collision at approach speed `v0`.
+fn collide(params: ContactParams, dt: f64, wall: bool) -> (f64, f64) {
+    let v0 = 0.1;
+    let mut s = sim(params, dt, DVec3::ZERO, 1);
+    if wall {
+        s.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0)).unwrap();
+        s.add_sphere(0, DVec3::new(0.0, 0.0, RADIUS + 1e-6), RADIUS, DENSITY, DVec3::new(0.0, 0.0, -v0))
+            .unwrap();
+    } else {
+        s.add_sphere(0, DVec3::new(-RADIUS - 1e-6, 0.0, 0.0), RADIUS, DENSITY, DVec3::X * 0.5 * v0)
+            .unwrap();
+        s.add_sphere(0, DVec3::new(RADIUS + 1e-6, 0.0, 0.0), RADIUS, DENSITY, -DVec3::X * 0.5 * v0)
+            .unwrap();
+    }
+    // Contact start and end are the zero crossings of the gap, interpolated linearly between
+    // steps, so t_col is resolved well below one step.
+    let (mut prev_gap, mut prev_t) = (f64::INFINITY, 0.0);
+    let mut start = None;
+    loop {
+        s.step().unwrap();
+        let p = s.particles();
+        let (gap, rel) = if wall {
+            (p[0].position.z - RADIUS, -p[0].velocity.z)
+        } else {
+            (p[1].position.x - p[0].position.x - 2.0 * RADIUS, p[0].velocity.x - p[1].velocity.x)
+        };
+        let t = s.time();
+        let crossing = || prev_t + (t - prev_t) * prev_gap / (prev_gap - gap);
+        if gap < 0.0 && prev_gap >= 0.0 {
+            start = Some(crossing());
+        } else if gap >= 0.0 && prev_gap < 0.0 {
+            return (crossing() - start.unwrap(), -rel / v0);
+        }
+        (prev_gap, prev_t) = (gap, t);
+        assert!(t < 0.01, "no rebound within 10 ms");
+    }
+}
+
+fn analytic(params: &ContactParams, wall: bool) -> (f64, f64) {
+    let m_eff = if wall { mass() } else { 0.5 * mass() };
+    let c = params.collision(m_eff).unwrap();
+    (c.collision_time, c.restitution)
+}
+
+#[test]
+fn pair_and_wall_collisions_match_the_linear_model_at_a_fine_step() {
+    let params = ContactParams::linear(2032.23, 0.0136);
+    for wall in [false, true] {
+        let (t_exact, e_exact) = analytic(&params, wall);
+        let dt = t_exact / 2000.0;
+        let (t, e) = collide(params, dt, wall);
+        // Velocity Verlet is second order: at Δt/t_col = 5e-4 both t_col (interpolated
+        // crossings) and e are exact to ~1e-6; 1e-3 relative is ample and still 50× tighter
+        // than the gap between the pair (0.551) and wall (0.658) values.
+        assert!((t - t_exact).abs() < 1e-3 * t_exact, "wall={wall}: t_col {t} vs {t_exact}");
+        assert!((e - e_exact).abs() < 1e-3 * e_exact, "wall={wall}: e {e} vs {e_exact}");
+    }
+    // And the analytic values are SPEC §1's table.
+    let (tp, ep) = analytic(&params, false);
+    let (tw, ew) = analytic(&params, true);
+    assert!((tp - 5.74e-5).abs() < 5e-8 && (ep - 0.551).abs() < 5e-4);
+    assert!((tw - 8.04e-5).abs() < 5e-8 && (ew - 0.658).abs() < 5e-4);
+}
+
+#[test]
+fn papers_time_step_resolves_a_collision_coarsely_but_boundedly() {
+    // Δt = 1e-5 s resolves the pair collision in only 5.7 steps (SPEC §1). Measured with this
+    // code: pair e = 0.6065 vs 0.5509 analytic (+10 %), t_col = 5.38e-5 s vs 5.74e-5 s (−6 %);
+    // wall e = 0.7211 vs 0.6585 (+10 %), t_col = 7.78e-5 s vs 8.04e-5 s (−3 %). The damping
+    // sees half-step velocities and the contact is entered and left between steps, so a coarse
+    // step makes collisions shorter and more elastic. Bound: e within 15 %, t_col within 10 %
+    // (a sign error or a missing half-kick changes e by far more).
+    let params = ContactParams::linear(2032.23, 0.0136);
+    for wall in [false, true] {
+        let (t_exact, e_exact) = analytic(&params, wall);
+        let (t, e) = collide(params, 1e-5, wall);
+        eprintln!("Δt = 1e-5 s, wall={wall}: e = {e:.4} (analytic {e_exact:.4}), t_col = {t:.2e} s (analytic {t_exact:.3e} s)");
+        assert!((e - e_exact).abs() < 0.15 * e_exact, "wall={wall}: e {e} vs {e_exact}");
+        assert!((t - t_exact).abs() < 0.10 * t_exact, "wall={wall}: t_col {t} vs {t_exact}");
+    }
+}
+
+#[test]
+fn clipping_the_normal_force_removes_attraction_and_raises_restitution() {
+    let mut params = ContactParams::linear(2032.23, 0.0136);
+    let (_, e_free) = collide(params, 1e-7, false);
+    params.clip_normal_force = true;
+    let (_, e_clip) = collide(params, 1e-7, false);
+    // Without the attractive tail the rebound loses less momentum; the difference for
+    // e ≈ 0.55 is a few percent, far above the 1e-3 resolution of the fine step.
+    assert!(e_clip > e_free * 1.01, "clipped e {e_clip} vs unclipped {e_free}");
+}

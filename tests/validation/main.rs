@@ -1,0 +1,13 @@
+//! Physics validation: one module per physical claim, each against an analytic result.
+
+mod binary_collision_restitution;
+mod common;
+mod determinism;
+mod energy_balance;
+mod guards;
+mod history_survives_removal;
+mod incline_friction;
+mod neighbor_list;
+mod oblique_impact;
+mod schedule_order;
+mod static_overlap;
