@@ -26,6 +26,7 @@
 //! - [`protocol`] — actions that change the state (fill; extraction and stop criteria follow
 //!   with the scenario issue).
 //! - [`observe`] — read-only observables (SPEC §4).
+//! - [`io`] — files: atomic writes, packing caches.
 //! - [`Simulation`] — the checked API: build a system, step it, get errors instead of panics.
 //!
 //! ## Contacts: a pair-keyed resource, not entities (measured)
@@ -49,6 +50,7 @@
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod io;
 pub mod observe;
 pub mod physics;
 pub mod protocol;

@@ -10,6 +10,8 @@
 //! Ambiguity detection is an error on this schedule: two systems in one slot that touch the
 //! same data must be ordered explicitly.
 
+use std::time::{Duration, Instant};
+
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings, ScheduleLabel, SingleThreadedExecutor};
 
@@ -51,6 +53,74 @@ pub enum StepSystems {
     Write,
 }
 
+impl StepSystems {
+    /// Every stage, in step order.
+    pub const ALL: [StepSystems; 9] = [
+        StepSystems::Protocol,
+        StepSystems::KickDrift,
+        StepSystems::Broadphase,
+        StepSystems::Contacts,
+        StepSystems::BodyForces,
+        StepSystems::Kick,
+        StepSystems::Check,
+        StepSystems::Observe,
+        StepSystems::Write,
+    ];
+
+    /// Lower-case name for reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            StepSystems::Protocol => "protocol",
+            StepSystems::KickDrift => "kick+drift",
+            StepSystems::Broadphase => "neighbour search",
+            StepSystems::Contacts => "contact forces",
+            StepSystems::BodyForces => "gravity",
+            StepSystems::Kick => "kick",
+            StepSystems::Check => "finite-state check",
+            StepSystems::Observe => "observables",
+            StepSystems::Write => "writers",
+        }
+    }
+}
+
+/// Marks the start of a step (`StageStamp(None)`) or the end of a stage: a one-line system that
+/// reads the clock into [`StageTimes`]. Stamps touch nothing else, so every step carries its
+/// own per-stage profile at ~25 ns per stamp.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct StageStamp(pub Option<StepSystems>);
+
+/// Wall time spent in each stage, summed over steps.
+#[derive(Resource, Debug, Clone, Default)]
+pub struct StageTimes {
+    last: Option<Instant>,
+    /// Per stage, in [`StepSystems::ALL`] order.
+    pub totals: [Duration; 9],
+    /// Steps measured.
+    pub steps: u64,
+}
+
+impl StageTimes {
+    /// Total over all stages.
+    pub fn total(&self) -> Duration {
+        self.totals.iter().sum()
+    }
+}
+
+fn stamp_step_start(mut times: ResMut<StageTimes>) {
+    times.last = Some(Instant::now());
+    times.steps += 1;
+}
+
+fn stamp_stage_end(index: usize) -> impl FnMut(ResMut<StageTimes>) {
+    move |mut times: ResMut<StageTimes>| {
+        let now = Instant::now();
+        if let Some(last) = times.last {
+            times.totals[index] += now - last;
+        }
+        times.last = Some(now);
+    }
+}
+
 fn strict(schedule: &mut Schedule) {
     schedule.set_executor(SingleThreadedExecutor::new());
     schedule.set_build_settings(ScheduleBuildSettings {
@@ -67,6 +137,17 @@ pub fn build_step_schedule() -> Schedule {
     schedule.configure_sets(
         (Protocol, KickDrift, Broadphase, Contacts, BodyForces, Kick, Check, Observe, Write).chain(),
     );
+    // Stamps between the stages: start → Protocol → end(Protocol) → KickDrift → …
+    schedule.configure_sets(StageStamp(None).before(Protocol));
+    schedule.add_systems(stamp_step_start.in_set(StageStamp(None)));
+    for (index, stage) in StepSystems::ALL.into_iter().enumerate() {
+        let end = StageStamp(Some(stage));
+        schedule.configure_sets(end.after(stage));
+        if let Some(next) = StepSystems::ALL.get(index + 1) {
+            schedule.configure_sets(end.before(*next));
+        }
+        schedule.add_systems(stamp_stage_end(index).in_set(end));
+    }
     schedule.add_systems((
         kick_and_drift.in_set(KickDrift),
         update_neighbor_list.in_set(Broadphase),

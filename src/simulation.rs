@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::physics::broadphase::{NeighborList, single_chunk};
 use crate::physics::contact::{ContactStore, WallContactStore};
-use crate::schedule::{StepSystems, build_prime_schedule, build_step_schedule};
+use crate::schedule::{StageTimes, StepSystems, build_prime_schedule, build_step_schedule};
 use crate::world::{
     AngularVelocity, Fault, Gravity, Guards, Inertia, Mass, MaterialId, Materials, Particle,
     ParticleBundle, ParticleId, Position, Radius, SimClock, StepDiagnostics, Threads, Velocity,
@@ -102,6 +102,7 @@ impl Simulation {
         world.insert_resource(WallContactStore::default());
         world.insert_resource(StepDiagnostics::default());
         world.insert_resource(Fault::default());
+        world.insert_resource(StageTimes::default());
         let mut sim = Self {
             world,
             schedule: build_step_schedule(),
@@ -275,6 +276,16 @@ impl Simulation {
             .run_system_once(crate::physics::broadphase::update_neighbor_list)
             .map_err(|e| UnjamError::new(ErrorKind::Layout, e.to_string()))?;
         self.take_fault()
+    }
+
+    /// Wall time per stage since the start (or the last [`Simulation::reset_profile`]).
+    pub fn profile(&self) -> &StageTimes {
+        self.world.resource::<StageTimes>()
+    }
+
+    /// Zeroes the per-stage wall-time totals.
+    pub fn reset_profile(&mut self) {
+        *self.world.resource_mut::<StageTimes>() = StageTimes::default();
     }
 
     /// Number of neighbour-list rebuilds so far.

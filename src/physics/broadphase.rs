@@ -9,11 +9,13 @@
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
-use rustc_hash::FxHashMap;
 
 use crate::error::{ErrorKind, UnjamError};
 use crate::physics::contact::{ContactStore, WallContactStore};
-use crate::world::{Fault, Particle, ParticleId, Position, Radius, Threads, Wall, WallIndex};
+use crate::world::{
+    AngularVelocity, Fault, Force, Inertia, Mass, MaterialId, Particle, ParticleId, Position,
+    Radius, Threads, Torque, Velocity, Wall, WallIndex,
+};
 
 /// Rows per parallel work item. Fixed, so the work split (and every result) is the same for
 /// any thread count.
@@ -28,6 +30,9 @@ pub struct NeighborList {
     pub rebuilds: u64,
     /// Rebuild at the next broadphase regardless of displacements.
     pub force_rebuild: bool,
+    /// Permute particles into cell order at each rebuild (default: on; off only to measure
+    /// what the ordering buys).
+    pub sort_particles: bool,
     reference: Vec<DVec3>,
     rows: usize,
     cell_of: Vec<u32>,
@@ -43,6 +48,7 @@ impl NeighborList {
             skin,
             rebuilds: 0,
             force_rebuild: true,
+            sort_particles: true,
             reference: Vec::new(),
             rows: 0,
             cell_of: Vec::new(),
@@ -96,44 +102,97 @@ pub(crate) fn single_chunk<T>(
     Ok(found)
 }
 
-/// System: rebuilds the neighbour lists when needed (see the module docs).
-#[allow(clippy::too_many_arguments)]
+/// System: rebuilds the neighbour lists when needed (see the module docs). At a rebuild the
+/// particles' component values are first permuted into cell order (z, y, x), so that
+/// neighbours sit in nearby rows and the contact loops stream through memory; entities keep
+/// their place, the [`ParticleId`] moves with the data. Identify particles by id, not by
+/// `Entity`.
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
 pub fn update_neighbor_list(
     mut list: ResMut<NeighborList>,
     mut pairs: ResMut<ContactStore>,
     mut wall_pairs: ResMut<WallContactStore>,
     mut removed: RemovedComponents<Particle>,
-    particles: Query<(&Position, &Radius, &ParticleId), With<Particle>>,
+    mut particles: Query<
+        (
+            &mut Position,
+            &mut Velocity,
+            &mut AngularVelocity,
+            &mut Force,
+            &mut Torque,
+            &mut Radius,
+            &mut Mass,
+            &mut Inertia,
+            &mut ParticleId,
+            &mut MaterialId,
+        ),
+        With<Particle>,
+    >,
     walls: Query<(&Wall, &WallIndex)>,
     threads: Res<Threads>,
     mut fault: ResMut<Fault>,
 ) {
     let structural = removed.read().count() > 0;
-    let chunk = match particles.contiguous_iter() {
+    let chunk = match particles.contiguous_iter_mut() {
         Ok(it) => single_chunk(it, |c| c.0.len()),
         Err(e) => Err(UnjamError::new(ErrorKind::Layout, e.to_string())),
     };
-    let (pos, rad, ids): (&[Position], &[Radius], &[ParticleId]) = match chunk {
+    let mut c = match chunk {
         Ok(Some(c)) => c,
-        Ok(None) => (&[], &[], &[]),
+        Ok(None) => {
+            if list.rows != 0 || list.force_rebuild {
+                let walls: Vec<(u16, Wall)> = Vec::new();
+                rebuild(&mut list, &mut pairs, &mut wall_pairs, &[], &[], &[], &walls, &threads);
+            }
+            return;
+        }
         Err(e) => {
             fault.0 = Some(e);
             return;
         }
     };
-    let structural = structural || pos.len() != list.rows;
+    let structural = structural || c.0.len() != list.rows;
     if !structural
         && !list.force_rebuild
-        && list.max_displacement(pos, &threads) <= 0.5 * list.skin
+        && list.max_displacement(c.0.bypass_change_detection(), &threads) <= 0.5 * list.skin
     {
         return;
     }
+    threads.0.install(|| {
+        list.build_cells(c.0.bypass_change_detection(), c.5.bypass_change_detection());
+    });
+    if list.sort_particles {
+        let order = std::mem::take(&mut list.cell_rows);
+        permute(c.0.bypass_change_detection(), &order);
+        permute(c.1.bypass_change_detection(), &order);
+        permute(c.2.bypass_change_detection(), &order);
+        permute(c.3.bypass_change_detection(), &order);
+        permute(c.4.bypass_change_detection(), &order);
+        permute(c.5.bypass_change_detection(), &order);
+        permute(c.6.bypass_change_detection(), &order);
+        permute(c.7.bypass_change_detection(), &order);
+        permute(c.8.bypass_change_detection(), &order);
+        permute(c.9.bypass_change_detection(), &order);
+        // Rows are now in cell order: cell k holds rows cell_start[k]..cell_start[k + 1].
+        list.cell_rows = (0..order.len() as u32).collect();
+    }
     let mut wall_list: Vec<(u16, Wall)> = walls.iter().map(|(w, i)| (i.0, *w)).collect();
     wall_list.sort_by_key(|w| w.0);
-    rebuild(&mut list, &mut pairs, &mut wall_pairs, pos, rad, ids, &wall_list, &threads, structural);
+    let (pos, rad, ids) =
+        (c.0.bypass_change_detection(), c.5.bypass_change_detection(), c.8.bypass_change_detection());
+    rebuild(&mut list, &mut pairs, &mut wall_pairs, pos, rad, ids, &wall_list, &threads);
 }
 
-/// Builds the cell list and the candidate pairs, and carries history over from the old lists.
+/// Reorders `data` so that new row k holds old row `order[k]`.
+fn permute<T: Copy>(data: &mut [T], order: &[u32]) {
+    let old: Vec<T> = data.to_vec();
+    for (d, &o) in data.iter_mut().zip(order) {
+        *d = old[o as usize];
+    }
+}
+
+/// Builds the candidate pairs from the current cell list and carries history over from the
+/// old lists by particle id.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn rebuild(
     list: &mut NeighborList,
@@ -144,22 +203,23 @@ pub(crate) fn rebuild(
     ids: &[ParticleId],
     walls: &[(u16, Wall)],
     threads: &Threads,
-    structural: bool,
 ) {
     let n = pos.len();
     let skin = list.skin;
     threads.0.install(|| {
-        list.build_cells(pos, rad);
+        if n == 0 {
+            list.build_cells(pos, rad);
+        }
         let old = std::mem::take(pairs);
         let old_walls = std::mem::take(wall_pairs);
-        // Rows of the old lists by particle id: identity unless particles came or went.
-        let old_row: Option<FxHashMap<u32, u32>> = structural
-            .then(|| old.ids.iter().enumerate().map(|(r, &id)| (id, r as u32)).collect());
-        let lookup = |id: u32, row: usize| -> Option<usize> {
-            match &old_row {
-                Some(m) => m.get(&id).map(|&r| r as usize),
-                None => (row < old.row_start.len().saturating_sub(1)).then_some(row),
-            }
+        // Rows of the old lists by particle id (ids are dense: assigned in spawn order).
+        let max_id = old.ids.iter().chain(ids.iter().map(|i| &i.0)).copied().max().unwrap_or(0);
+        let mut old_row = vec![u32::MAX; max_id as usize + 1];
+        for (r, &id) in old.ids.iter().enumerate() {
+            old_row[id as usize] = r as u32;
+        }
+        let lookup = |id: u32| -> Option<usize> {
+            old_row.get(id as usize).filter(|&&r| r != u32::MAX).map(|&r| r as usize)
         };
 
         // Candidate pairs, per fixed chunk of rows, concatenated in row order.
@@ -222,7 +282,7 @@ pub(crate) fn rebuild(
                     for (o, (t, rl)) in t.iter_mut().zip(rl.iter_mut()).enumerate() {
                         let k = base + o;
                         let (ri, rj) = (new.i[k] as usize, new.j[k] as usize);
-                        let Some(oi) = lookup(ids[ri].0, ri) else { continue };
+                        let Some(oi) = lookup(ids[ri].0) else { continue };
                         let want = ids[rj].0;
                         let range = old.row_start[oi] as usize..old.row_start[oi + 1] as usize;
                         for ok in range {
@@ -273,7 +333,7 @@ pub(crate) fn rebuild(
             for (index, wall) in walls {
                 if wall.distance(x) < cut {
                     let mut history = (DVec3::ZERO, DVec3::ZERO);
-                    if let Some(or) = lookup(ids[r].0, r) {
+                    if let Some(or) = lookup(ids[r].0) {
                         let range = old_walls.row_start[or] as usize..old_walls.row_start[or + 1] as usize;
                         if let Some(ok) = range.into_iter().find(|&k| old_walls.wall[k] == *index) {
                             history = (old_walls.tangential[ok], old_walls.rolling[ok]);

@@ -117,10 +117,18 @@ pub fn check_finite_state(
     }
     let Ok(iter) = particles.contiguous_iter() else { return };
     for (x, v, w, id) in iter {
+        // Chunked scan: a per-element parallel search would synchronise on every element.
         let bad = threads.0.install(|| {
-            (0..x.len()).into_par_iter().find_first(|&k| {
-                !(x[k].0.is_finite() && v[k].0.is_finite() && w[k].0.is_finite())
-            })
+            x.par_chunks(CHUNK)
+                .zip(v.par_chunks(CHUNK))
+                .zip(w.par_chunks(CHUNK))
+                .enumerate()
+                .filter_map(|(c, ((x, v), w))| {
+                    (0..x.len())
+                        .find(|&k| !(x[k].0.is_finite() && v[k].0.is_finite() && w[k].0.is_finite()))
+                        .map(|k| c * CHUNK + k)
+                })
+                .min()
         });
         if let Some(k) = bad {
             fault.0 = Some(UnjamError::new(

@@ -61,6 +61,22 @@ impl Column {
 
     /// Builds the box, fills it, and returns the simulation (nothing stepped yet).
     pub fn build(&self) -> Result<Simulation> {
+        let mut sim = self.build_empty()?;
+        let l = self.width_d * self.diameter;
+        let r = 0.5 * self.diameter;
+        let x = random_positions(
+            DVec3::ZERO,
+            DVec3::new(l, l, self.fill_height()),
+            self.particles,
+            r,
+            self.seed,
+        )?;
+        sim.spawn_spheres(0, r, self.density, x.into_iter().map(|x| (x, DVec3::ZERO)))?;
+        Ok(sim)
+    }
+
+    /// Builds the box with its walls and no particles.
+    pub fn build_empty(&self) -> Result<Simulation> {
         if !(self.fill_fraction > 0.0 && self.fill_fraction < 0.4) {
             return Err(UnjamError::invalid(format!(
                 "fill_fraction {} must lie in (0, 0.4): random addition jams near 0.38",
@@ -79,15 +95,45 @@ impl Column {
         for wall in Wall::open_box(l, l, 0) {
             sim.add_wall(wall)?;
         }
-        let r = 0.5 * self.diameter;
-        let x = random_positions(
-            DVec3::ZERO,
-            DVec3::new(l, l, self.fill_height()),
-            self.particles,
-            r,
-            self.seed,
-        )?;
-        sim.spawn_spheres(0, r, self.density, x.into_iter().map(|x| (x, DVec3::ZERO)))?;
         Ok(sim)
+    }
+}
+
+impl Column {
+    /// Places `packing`'s particles (states included) in this column's box; the contact
+    /// history starts from zero and re-forms within a few steps.
+    pub fn restore(&self, packing: &crate::io::packing::Packing) -> Result<Simulation> {
+        let mut sim = self.build_empty()?;
+        let r = 0.5 * self.diameter;
+        sim.spawn_spheres(0, r, self.density, packing.particles.iter().map(|p| (p.position, p.velocity)))?;
+        let by_id: Vec<DVec3> = packing.particles.iter().map(|p| p.angular_velocity).collect();
+        let w = sim.world_mut();
+        let mut q = w.query::<(&crate::world::ParticleId, &mut crate::world::AngularVelocity)>();
+        for (id, mut ang) in q.iter_mut(w) {
+            ang.0 = by_id[id.0 as usize];
+        }
+        Ok(sim)
+    }
+
+    /// Loads the settled packing cached at `path` if it was made with this column's geometry,
+    /// contact constants and seed; otherwise fills, settles with `criterion`, and caches it.
+    pub fn settled_cached(
+        &self,
+        path: &std::path::Path,
+        criterion: &crate::protocol::settle::SettleCriterion,
+    ) -> Result<Simulation> {
+        use crate::io::packing::{PACKING_VERSION, Packing};
+        if let Ok(p) = Packing::load(path) {
+            let same = Column { threads: self.threads, ..p.column.clone() };
+            if format!("{same:?}") == format!("{self:?}") {
+                return self.restore(&p);
+            }
+        }
+        let mut sim = self.build()?;
+        let m = self.density * std::f64::consts::PI * self.diameter.powi(3) / 6.0;
+        crate::protocol::settle::settle(&mut sim, criterion, m * crate::units::G * self.diameter)?;
+        let particles = sim.particles();
+        Packing { version: PACKING_VERSION, column: self.clone(), time: sim.time(), particles }.save(path)?;
+        self.restore(&Packing::load(path)?)
     }
 }

@@ -1,0 +1,4 @@
+//! Reading and writing files. Nothing here runs physics.
+
+pub mod atomic;
+pub mod packing;
