@@ -373,7 +373,11 @@ impl Simulation {
             self.primed = true;
             self.take_fault()?;
         }
-        self.schedule.run(&mut self.world);
+        // Run the whole step on the pool, so that the systems' own `install` calls are inline
+        // and no step pays a hand-over between the caller's thread and a pool thread.
+        let pool = self.world.resource::<Threads>().0.clone();
+        let (schedule, world) = (&mut self.schedule, &mut self.world);
+        pool.install(|| schedule.run(world));
         self.world.clear_trackers();
         self.take_fault()
     }

@@ -11,7 +11,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::error::{ErrorKind, UnjamError};
-use crate::physics::contact::{ContactStore, WallContactStore};
+use crate::physics::contact::{ContactStore, PAIR_CHUNK, WallContactStore};
 use crate::world::{
     AngularVelocity, Fault, Force, Inertia, Mass, MaterialId, Particle, ParticleId, Position,
     Radius, Threads, Torque, Velocity, Wall, WallIndex,
@@ -298,26 +298,39 @@ pub(crate) fn rebuild(
         new.tangential = tangential;
         new.rolling = rolling;
 
-        // Reverse CSR: pairs grouped by the row of j, in pair order.
-        let mut partner_start = vec![0u32; n + 1];
-        for &j in &new.j {
-            partner_start[j as usize + 1] += 1;
+        // Row windows of the pair chunks, and which chunks each row chunk must sum.
+        new.windows = new
+            .i
+            .chunks(PAIR_CHUNK)
+            .zip(new.j.chunks(PAIR_CHUNK))
+            .map(|(i, j)| {
+                let lo = i.iter().chain(j).copied().min().unwrap_or(0);
+                let hi = i.iter().chain(j).copied().max().unwrap_or(0);
+                (lo, hi)
+            })
+            .collect();
+        new.scratch = new.windows.iter().map(|&(lo, hi)| Vec::with_capacity((hi - lo + 1) as usize)).collect();
+        let row_chunks = n.div_ceil(ROW_CHUNK);
+        let mut per_row_chunk: Vec<Vec<u32>> = vec![Vec::new(); row_chunks];
+        for (c, &(lo, hi)) in new.windows.iter().enumerate() {
+            for rc in lo as usize / ROW_CHUNK..=hi as usize / ROW_CHUNK {
+                per_row_chunk[rc].push(c as u32);
+            }
         }
-        for r in 0..n {
-            partner_start[r + 1] += partner_start[r];
+        new.source_start = Vec::with_capacity(row_chunks + 1);
+        new.source_start.push(0);
+        for list in per_row_chunk {
+            new.sources.extend(list);
+            new.source_start.push(new.sources.len() as u32);
         }
-        let mut fill = partner_start.clone();
-        let mut partner_pairs = vec![0u32; total];
-        for (k, &j) in new.j.iter().enumerate() {
-            partner_pairs[fill[j as usize] as usize] = k as u32;
-            fill[j as usize] += 1;
-        }
-        new.partner_start = partner_start;
-        new.partner_pairs = partner_pairs;
-        new.force = vec![DVec3::ZERO; total];
-        new.torque_i = vec![DVec3::ZERO; total];
-        new.torque_j = vec![DVec3::ZERO; total];
         new.normal_force = vec![0.0; total];
+        new.tangential_force_sq = vec![0.0; total];
+        new.effective_radius = new
+            .i
+            .iter()
+            .zip(&new.j)
+            .map(|(&a, &b)| crate::physics::contact::effective_radius(rad[a as usize].0, rad[b as usize].0))
+            .collect();
         new.touching = vec![false; total];
         *pairs = new;
 
@@ -347,9 +360,9 @@ pub(crate) fn rebuild(
             }
             w.row_start.push(w.wall.len() as u32);
         }
-        w.force = vec![DVec3::ZERO; w.wall.len()];
-        w.torque = vec![DVec3::ZERO; w.wall.len()];
         w.normal_force = vec![0.0; w.wall.len()];
+        w.tangential_force_sq = vec![0.0; w.wall.len()];
+        w.touching = vec![false; w.wall.len()];
         *wall_pairs = w;
     });
     list.reference.clear();

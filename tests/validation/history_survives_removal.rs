@@ -45,7 +45,7 @@ fn removing_particles_keeps_every_other_contacts_history() {
     let mut wall_history = FxHashMap::default();
     for r in 0..ids.len() {
         for k in walls_before.row_start[r] as usize..walls_before.row_start[r + 1] as usize {
-            if walls_before.normal_force[k] != 0.0 {
+            if walls_before.touching[k] {
                 wall_history.insert((ids[r], walls_before.wall[k]), walls_before.tangential[k]);
             }
         }

@@ -14,7 +14,7 @@ use glam::DVec3;
 
 use crate::world::{ContactParams, Wall};
 
-pub use store::{ContactStore, WallContactStore};
+pub use store::{ContactStore, PAIR_CHUNK, WallContactStore};
 
 /// Geometry and kinematics of one touching pair (i, j), or of particle i and a wall.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,10 +23,10 @@ pub struct ContactGeometry {
     pub normal: DVec3,
     /// Overlap δ > 0, m.
     pub overlap: f64,
-    /// Distance from i's centre to the contact point, m: R_i − δ R_j/(R_i + R_j) (R_i − δ/2
-    /// for equal spheres, R_i − δ against a wall).
+    /// Distance from i's centre to the contact point, m: R_i − δ/2 (the middle of the overlap,
+    /// MercuryDPM's contact point), R_i − δ against a wall.
     pub arm_i: f64,
-    /// Distance from j's centre to the contact point, m (0 for a wall: unused).
+    /// Distance from j's centre to the contact point, m: R_j − δ/2 (0 for a wall: unused).
     pub arm_j: f64,
     /// R_eff = R_i R_j/(R_i + R_j) (R_i against a wall), m.
     pub effective_radius: f64,
@@ -49,10 +49,14 @@ pub struct ContactForces {
     pub torque_j: DVec3,
     /// Signed normal force f_n, N (> 0 repulsive).
     pub normal_force: f64,
+    /// |F_t|², N² (squared: the hot loop does not take the root; observables do).
+    pub tangential_force_sq: f64,
 }
 
 impl ContactGeometry {
-    /// Geometry of spheres i and j, or `None` if they do not overlap.
+    /// Geometry of spheres i and j, or `None` if they do not overlap. `r_eff` is
+    /// R_i R_j/(R_i + R_j) (see [`effective_radius`]; the neighbour list stores it per pair so
+    /// that the hot loop does not divide).
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub fn spheres(
@@ -60,6 +64,7 @@ impl ContactGeometry {
         xj: DVec3,
         ri: f64,
         rj: f64,
+        r_eff: f64,
         vi: DVec3,
         vj: DVec3,
         wi: DVec3,
@@ -72,15 +77,14 @@ impl ContactGeometry {
             return None;
         }
         let dist = dist_sq.sqrt();
-        let normal = d / dist;
+        let normal = d * (1.0 / dist);
         let overlap = sum - dist;
-        let inv_sum = 1.0 / sum;
         Some(Self {
             normal,
             overlap,
-            arm_i: ri - overlap * rj * inv_sum,
-            arm_j: rj - overlap * ri * inv_sum,
-            effective_radius: ri * rj * inv_sum,
+            arm_i: ri - 0.5 * overlap,
+            arm_j: rj - 0.5 * overlap,
+            effective_radius: r_eff,
             relative_velocity: vi - vj,
             angular_i: wi,
             angular_j: wj,
@@ -107,6 +111,12 @@ impl ContactGeometry {
             angular_j: DVec3::ZERO,
         })
     }
+}
+
+/// R_eff = R_i R_j/(R_i + R_j), m.
+#[inline]
+pub fn effective_radius(ri: f64, rj: f64) -> f64 {
+    ri * rj / (ri + rj)
 }
 
 /// The paper's contact law (SPEC §1, MercuryDPM conventions), one step:
@@ -165,6 +175,7 @@ pub fn evaluate(
         torque_i: g.arm_i * n_cross_ft + m_r,
         torque_j: g.arm_j * n_cross_ft - m_r,
         normal_force: f_n,
+        tangential_force_sq: f_t.length_squared(),
     }
 }
 
@@ -179,6 +190,7 @@ mod tests {
             DVec3::X * 0.999e-3,
             0.5e-3,
             0.5e-3,
+            0.25e-3,
             DVec3::ZERO,
             DVec3::ZERO,
             DVec3::ZERO,
@@ -198,8 +210,8 @@ mod tests {
         let (vi, vj) = (DVec3::new(0.01, -0.02, 0.0), DVec3::new(-0.01, 0.0, 0.03));
         let (wi, wj) = (DVec3::new(1.0, 2.0, 3.0), DVec3::new(-3.0, 0.5, 1.0));
         let p = ContactParams::default();
-        let gij = ContactGeometry::spheres(xi, xj, 5e-4, 5e-4, vi, vj, wi, wj).unwrap();
-        let gji = ContactGeometry::spheres(xj, xi, 5e-4, 5e-4, vj, vi, wj, wi).unwrap();
+        let gij = ContactGeometry::spheres(xi, xj, 5e-4, 5e-4, 2.5e-4, vi, vj, wi, wj).unwrap();
+        let gji = ContactGeometry::spheres(xj, xi, 5e-4, 5e-4, 2.5e-4, vj, vi, wj, wi).unwrap();
         let (mut t1, mut r1, mut t2, mut r2) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
         let a = evaluate(&gij, &p, &mut t1, &mut r1, 1e-5);
         let b = evaluate(&gji, &p, &mut t2, &mut r2, 1e-5);

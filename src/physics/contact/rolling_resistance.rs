@@ -44,7 +44,7 @@ pub fn rolling_torque(
     let f_sq = f.length_squared();
     if f_sq > cap * cap {
         f *= cap / f_sq.sqrt();
-        xi = -(f + damping * v_r) / stiffness;
+        xi = (f + damping * v_r) * (-1.0 / stiffness);
     }
     *spring = xi;
     arm * n.cross(f)

@@ -15,9 +15,10 @@ use glam::DVec3;
 /// Particle–particle candidate pairs within the cut-off R_i + R_j + skin, with history.
 ///
 /// Pairs are grouped by the row of i (`row_start` is the CSR offset per row), in an order that
-/// depends only on the state, never on the thread count. For each row, `partner_start` /
-/// `partner_pairs` list the pairs in which that row is j, so forces are summed per particle in
-/// a fixed order.
+/// depends only on the state, never on the thread count. The contact stage works on fixed
+/// chunks of [`PAIR_CHUNK`] pairs; each chunk adds its forces into its own small buffer that
+/// covers the rows its pairs touch (`windows`), and each particle then sums the buffers that
+/// cover it in chunk order — no atomics, no races, the same bits for any thread count.
 #[derive(Resource, Debug, Default, Clone)]
 pub struct ContactStore {
     /// Row of particle i (the smaller id) per pair.
@@ -26,27 +27,32 @@ pub struct ContactStore {
     pub j: Vec<u32>,
     /// CSR offsets: pairs `row_start[r]..row_start[r + 1]` have i = r. Length rows + 1.
     pub row_start: Vec<u32>,
-    /// CSR offsets into `partner_pairs` of the pairs whose j is a row. Length rows + 1.
-    pub partner_start: Vec<u32>,
-    /// Pair indices grouped by the row of j.
-    pub partner_pairs: Vec<u32>,
     /// Particle id of each row when the list was built.
     pub ids: Vec<u32>,
     /// Tangential history spring ξ_t per pair, m (zero when not touching).
     pub tangential: Vec<DVec3>,
     /// Rolling history spring ξ_r per pair, m.
     pub rolling: Vec<DVec3>,
-    /// Force on i this step, N (zero when not touching).
-    pub force: Vec<DVec3>,
-    /// Torque on i this step, N m.
-    pub torque_i: Vec<DVec3>,
-    /// Torque on j this step, N m.
-    pub torque_j: Vec<DVec3>,
-    /// Signed normal force f_n this step, N; exactly 0.0 when the pair does not touch.
+    /// Signed normal force f_n this step, N; 0.0 when the pair does not touch.
     pub normal_force: Vec<f64>,
+    /// Squared magnitude of the tangential force |F_t|² this step, N².
+    pub tangential_force_sq: Vec<f64>,
+    /// R_eff = R_i R_j/(R_i + R_j) per pair, m (radii never change: computed at the build).
+    pub effective_radius: Vec<f64>,
     /// Whether the pair overlapped this step.
     pub touching: Vec<bool>,
+    /// Per pair chunk: the lowest and highest row its pairs touch.
+    pub windows: Vec<(u32, u32)>,
+    /// Per pair chunk: force and torque added to each row of its window this step.
+    pub scratch: Vec<Vec<(DVec3, DVec3)>>,
+    /// CSR offsets into `sources` per chunk of `ROW_CHUNK` rows.
+    pub source_start: Vec<u32>,
+    /// Pair chunks whose window overlaps each row chunk, in chunk order.
+    pub sources: Vec<u32>,
 }
+
+/// Pairs per parallel work item (fixed: results do not depend on the thread count).
+pub const PAIR_CHUNK: usize = 2048;
 
 impl ContactStore {
     /// Number of candidate pairs.
@@ -84,12 +90,12 @@ pub struct WallContactStore {
     pub tangential: Vec<DVec3>,
     /// Rolling history spring per pair, m.
     pub rolling: Vec<DVec3>,
-    /// Force on the particle this step, N.
-    pub force: Vec<DVec3>,
-    /// Torque on the particle this step, N m.
-    pub torque: Vec<DVec3>,
     /// Signed normal force this step, N (0.0 when not touching).
     pub normal_force: Vec<f64>,
+    /// |F_t|² this step, N².
+    pub tangential_force_sq: Vec<f64>,
+    /// Whether the pair touched this step.
+    pub touching: Vec<bool>,
 }
 
 impl WallContactStore {

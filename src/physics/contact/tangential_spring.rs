@@ -3,22 +3,15 @@
 
 use glam::DVec3;
 
-/// Rotates a history spring into the current tangent plane (normal `n`), keeping its length,
-/// so that a pair that rolls or rotates as a whole carries its spring along (objectivity; the
-/// LAMMPS GRANULAR `linear_history` convention).
+/// Keeps a history spring in the current tangent plane (normal `n`) by removing its normal
+/// part, ξ ← ξ − (ξ·n) n, as MercuryDPM does, so that a pair that rolls or turns as a whole
+/// carries its spring along. The length is not restored: between two steps n turns by
+/// ~ω Δt, and the spring shortens by the factor 1 − (ω Δt)²/2 (1e-8 for ω Δt = 1e-4), which
+/// only matters for contacts that turn fast for many steps. (LAMMPS rescales to the old
+/// length; that costs a division per spring and step.)
 #[inline(always)]
 pub fn rotate_into_tangent_plane(spring: DVec3, n: DVec3) -> DVec3 {
-    let len_sq = spring.length_squared();
-    if len_sq == 0.0 {
-        return spring;
-    }
-    let projected = spring - spring.dot(n) * n;
-    let p_sq = projected.length_squared();
-    if p_sq == 0.0 {
-        DVec3::ZERO
-    } else {
-        projected * (len_sq / p_sq).sqrt()
-    }
+    spring - spring.dot(n) * n
 }
 
 /// Tangential spring–dashpot with a Coulomb cap (SPEC §1; MercuryDPM
@@ -56,7 +49,7 @@ pub fn tangential_force(
     let f_sq = f.length_squared();
     if f_sq > cap * cap {
         f *= cap / f_sq.sqrt();
-        xi = -(f + damping * tangential_velocity) / stiffness;
+        xi = (f + damping * tangential_velocity) * (-1.0 / stiffness);
     }
     *spring = xi;
     f
@@ -83,10 +76,12 @@ mod tests {
     }
 
     #[test]
-    fn spring_follows_the_rotating_tangent_plane_with_its_length() {
-        let xi = DVec3::new(1.0, 0.0, 0.2);
+    fn spring_follows_the_rotating_tangent_plane() {
+        // A per-step-sized turn of the normal (1e-4 rad) removes the normal part and shortens
+        // the spring only at second order.
+        let xi = DVec3::new(1.0, 0.0, 1e-4);
         let r = rotate_into_tangent_plane(xi, DVec3::Z);
-        assert!(r.z.abs() < 1e-15);
-        assert!((r.length() - xi.length()).abs() < 1e-14);
+        assert_eq!(r.z, 0.0);
+        assert!((xi.length() - r.length()) < 1e-8);
     }
 }
