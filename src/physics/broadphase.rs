@@ -11,7 +11,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::error::{ErrorKind, UnjamError};
-use crate::physics::contact::{ContactStore, PAIR_CHUNK, WallContactStore};
+use crate::physics::contact::{BLOCK_ROWS, ContactState, ContactStore, WallContactStore};
 use crate::world::{
     AngularVelocity, Fault, Force, Inertia, Mass, MaterialId, Particle, ParticleId, Position,
     Radius, Threads, Torque, Velocity, Wall, WallIndex,
@@ -228,110 +228,110 @@ pub(crate) fn rebuild(
             .into_par_iter()
             .map(|c| {
                 let rows = c * ROW_CHUNK..((c + 1) * ROW_CHUNK).min(n);
+                let mut is = Vec::with_capacity(rows.len() * 8);
                 let mut js = Vec::with_capacity(rows.len() * 8);
-                let mut counts = Vec::with_capacity(rows.len());
                 for r in rows {
-                    let before = js.len();
                     cells.for_each_neighbor(r, pos, |s| {
                         if ids[s].0 > ids[r].0 {
                             let cut = rad[r].0 + rad[s].0 + skin;
                             if (pos[s].0 - pos[r].0).length_squared() < cut * cut {
+                                is.push(r as u32);
                                 js.push(s as u32);
                             }
                         }
                     });
-                    counts.push((js.len() - before) as u32);
                 }
-                (js, counts)
+                (is, js)
             })
             .collect();
         let total: usize = chunks.iter().map(|c| c.0.len()).sum();
+        let mut pi = Vec::with_capacity(total);
+        let mut pj = Vec::with_capacity(total);
+        for (is, js) in &chunks {
+            pi.extend_from_slice(is);
+            pj.extend_from_slice(js);
+        }
+        drop(chunks);
+
+        // Blocks of rows, and each block's pairs ordered inner, to previous, to next, far.
+        let blocks: Vec<u32> = (0..n.div_ceil(BLOCK_ROWS).max(1))
+            .map(|b| (b * BLOCK_ROWS).min(n) as u32)
+            .chain(std::iter::once(n as u32))
+            .collect();
+        let block_of = |r: u32| r as usize / BLOCK_ROWS;
         let mut new = ContactStore {
-            row_start: Vec::with_capacity(n + 1),
             i: Vec::with_capacity(total),
             j: Vec::with_capacity(total),
             ids: ids.iter().map(|i| i.0).collect(),
             ..Default::default()
         };
-        new.row_start.push(0);
-        let mut r = 0u32;
-        for (js, counts) in &chunks {
-            let mut k = 0;
-            for &c in counts {
-                for _ in 0..c {
-                    new.i.push(r);
-                    new.j.push(js[k]);
-                    k += 1;
+        let mut start = 0;
+        for b in 0..blocks.len() - 1 {
+            let end = start + pi[start..].iter().take_while(|&&r| block_of(r) == b).count();
+            let mut offsets = [new.i.len() as u32; 5];
+            let groups: [&dyn Fn(usize) -> bool; 4] = [
+                &|bj| bj == b,
+                &|bj| bj + 1 == b,
+                &|bj| bj == b + 1,
+                &|bj| bj + 1 != b && bj != b && bj != b + 1,
+            ];
+            for (g, keep) in groups.iter().enumerate() {
+                offsets[g] = new.i.len() as u32;
+                for k in start..end {
+                    if keep(block_of(pj[k])) {
+                        new.i.push(pi[k]);
+                        new.j.push(pj[k]);
+                    }
                 }
-                new.row_start.push(new.i.len() as u32);
-                r += 1;
             }
+            offsets[4] = new.i.len() as u32;
+            new.block_pairs.push(offsets);
+            start = end;
         }
-        drop(chunks);
+        new.blocks = blocks;
+        let mut owner_start = vec![0u32; n + 1];
+        for &i in &new.i {
+            owner_start[i as usize + 1] += 1;
+        }
+        for r in 0..n {
+            owner_start[r + 1] += owner_start[r];
+        }
+        let mut fill = owner_start.clone();
+        let mut owner_pairs = vec![0u32; total];
+        for (k, &i) in new.i.iter().enumerate() {
+            owner_pairs[fill[i as usize] as usize] = k as u32;
+            fill[i as usize] += 1;
+        }
+        new.owner_start = owner_start;
+        new.owner_pairs = owner_pairs;
 
         // History transfer by (id_i, id_j).
-        let mut tangential = vec![DVec3::ZERO; total];
-        let mut rolling = vec![DVec3::ZERO; total];
+        let mut state = vec![ContactState::default(); total];
         if !old.is_empty() {
-            tangential
-                .par_chunks_mut(ROW_CHUNK * 8)
-                .zip(rolling.par_chunks_mut(ROW_CHUNK * 8))
-                .enumerate()
-                .for_each(|(c, (t, rl))| {
-                    let base = c * ROW_CHUNK * 8;
-                    for (o, (t, rl)) in t.iter_mut().zip(rl.iter_mut()).enumerate() {
-                        let k = base + o;
-                        let (ri, rj) = (new.i[k] as usize, new.j[k] as usize);
-                        let Some(oi) = lookup(ids[ri].0) else { continue };
-                        let want = ids[rj].0;
-                        let range = old.row_start[oi] as usize..old.row_start[oi + 1] as usize;
-                        for ok in range {
-                            if old.ids[old.j[ok] as usize] == want {
-                                *t = old.tangential[ok];
-                                *rl = old.rolling[ok];
-                                break;
-                            }
+            state.par_chunks_mut(ROW_CHUNK * 8).enumerate().for_each(|(c, st)| {
+                let base = c * ROW_CHUNK * 8;
+                for (o, st) in st.iter_mut().enumerate() {
+                    let k = base + o;
+                    let (ri, rj) = (new.i[k] as usize, new.j[k] as usize);
+                    let Some(oi) = lookup(ids[ri].0) else { continue };
+                    let want = ids[rj].0;
+                    let range = old.owner_start[oi] as usize..old.owner_start[oi + 1] as usize;
+                    for &ok in &old.owner_pairs[range] {
+                        if old.ids[old.j[ok as usize] as usize] == want {
+                            *st = old.state[ok as usize];
+                            break;
                         }
                     }
-                });
+                }
+            });
         }
-        new.tangential = tangential;
-        new.rolling = rolling;
-
-        // Row windows of the pair chunks, and which chunks each row chunk must sum.
-        new.windows = new
-            .i
-            .chunks(PAIR_CHUNK)
-            .zip(new.j.chunks(PAIR_CHUNK))
-            .map(|(i, j)| {
-                let lo = i.iter().chain(j).copied().min().unwrap_or(0);
-                let hi = i.iter().chain(j).copied().max().unwrap_or(0);
-                (lo, hi)
-            })
-            .collect();
-        new.scratch = new.windows.iter().map(|&(lo, hi)| Vec::with_capacity((hi - lo + 1) as usize)).collect();
-        let row_chunks = n.div_ceil(ROW_CHUNK);
-        let mut per_row_chunk: Vec<Vec<u32>> = vec![Vec::new(); row_chunks];
-        for (c, &(lo, hi)) in new.windows.iter().enumerate() {
-            for rc in lo as usize / ROW_CHUNK..=hi as usize / ROW_CHUNK {
-                per_row_chunk[rc].push(c as u32);
-            }
-        }
-        new.source_start = Vec::with_capacity(row_chunks + 1);
-        new.source_start.push(0);
-        for list in per_row_chunk {
-            new.sources.extend(list);
-            new.source_start.push(new.sources.len() as u32);
-        }
-        new.normal_force = vec![0.0; total];
-        new.tangential_force_sq = vec![0.0; total];
+        new.state = state;
         new.effective_radius = new
             .i
             .iter()
             .zip(&new.j)
             .map(|(&a, &b)| crate::physics::contact::effective_radius(rad[a as usize].0, rad[b as usize].0))
             .collect();
-        new.touching = vec![false; total];
         *pairs = new;
 
         // Wall candidates, per row in wall-index order, with history by (id, wall).
@@ -345,24 +345,20 @@ pub(crate) fn rebuild(
             let cut = rad[r].0 + skin;
             for (index, wall) in walls {
                 if wall.distance(x) < cut {
-                    let mut history = (DVec3::ZERO, DVec3::ZERO);
+                    let mut history = ContactState::default();
                     if let Some(or) = lookup(ids[r].0) {
                         let range = old_walls.row_start[or] as usize..old_walls.row_start[or + 1] as usize;
                         if let Some(ok) = range.into_iter().find(|&k| old_walls.wall[k] == *index) {
-                            history = (old_walls.tangential[ok], old_walls.rolling[ok]);
+                            history = old_walls.state[ok];
                         }
                     }
                     w.row.push(r as u32);
                     w.wall.push(*index);
-                    w.tangential.push(history.0);
-                    w.rolling.push(history.1);
+                    w.state.push(history);
                 }
             }
             w.row_start.push(w.wall.len() as u32);
         }
-        w.normal_force = vec![0.0; w.wall.len()];
-        w.tangential_force_sq = vec![0.0; w.wall.len()];
-        w.touching = vec![false; w.wall.len()];
         *wall_pairs = w;
     });
     list.reference.clear();

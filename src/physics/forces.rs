@@ -12,9 +12,9 @@ use rayon::prelude::*;
 
 use crate::error::{ErrorKind, UnjamError};
 use crate::physics::broadphase::{ROW_CHUNK, single_chunk};
-use crate::physics::contact::{ContactGeometry, ContactStore, PAIR_CHUNK, WallContactStore, evaluate};
+use crate::physics::contact::{ContactGeometry, ContactState, ContactStore, WallContactStore, evaluate};
 use crate::world::{
-    AngularVelocity, Fault, Force, Gravity, Mass, MaterialId, Materials, Particle, Position,
+    AngularVelocity, ContactParams, Fault, Force, Gravity, Mass, MaterialId, Materials, Particle, Position,
     Radius, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall, WallIndex,
 };
 
@@ -39,14 +39,64 @@ fn split_at_ends<'a, T>(mut data: &'a mut [T], ends: impl Iterator<Item = usize>
     out
 }
 
+/// Read-only inputs of the pair loop.
+struct PairInputs<'a> {
+    i: &'a [u32],
+    j: &'a [u32],
+    r_eff: &'a [f64],
+    pos: &'a [Position],
+    vel: &'a [Velocity],
+    ang: &'a [AngularVelocity],
+    rad: &'a [Radius],
+    mat: &'a [MaterialId],
+    table: &'a [ContactParams],
+    n_mat: usize,
+    dt: f64,
+}
+
+impl PairInputs<'_> {
+    /// Evaluates pairs `first..first + states.len()` and adds their forces and torques into
+    /// `force`/`torque`, which hold the rows from `base` on. Returns the deepest overlap.
+    #[inline]
+    fn run(&self, first: usize, states: &mut [ContactState], base: usize, force: &mut [Force], torque: &mut [Torque]) -> Deepest {
+        let mut deepest: Deepest = (0.0, usize::MAX);
+        for (o, st) in states.iter_mut().enumerate() {
+            let k = first + o;
+            let (a, b) = (self.i[k] as usize, self.j[k] as usize);
+            let (ra, rb) = (self.rad[a].0, self.rad[b].0);
+            let geometry = ContactGeometry::spheres(
+                self.pos[a].0, self.pos[b].0, ra, rb, self.r_eff[k],
+                self.vel[a].0, self.vel[b].0, self.ang[a].0, self.ang[b].0,
+            );
+            let Some(g) = geometry else {
+                if st.touching {
+                    *st = ContactState::default();
+                }
+                continue;
+            };
+            let p = &self.table[self.mat[a].0 as usize * self.n_mat + self.mat[b].0 as usize];
+            let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, self.dt);
+            force[a - base].0 += out.force;
+            torque[a - base].0 += out.torque_i;
+            force[b - base].0 -= out.force;
+            torque[b - base].0 += out.torque_j;
+            st.normal_force = out.normal_force;
+            st.tangential_force_sq = out.tangential_force_sq;
+            st.touching = true;
+            deepest = deeper(deepest, (g.overlap / ra.min(rb), k));
+        }
+        deepest
+    }
+}
+
 /// System: evaluates every contact and writes each particle's total contact force and torque.
 ///
-/// Two passes, both parallel over fixed chunks: (1) per chunk of particle pairs, geometry +
-/// [`evaluate`], the forces added into that chunk's own row-window buffer (see
-/// [`ContactStore`]); (2) per chunk of particles, the sum of the window buffers covering each
-/// particle in chunk order, plus its wall contacts (evaluated here, the particle owning its
-/// wall-contact history). Nothing is shared between tasks, so the result is bit-identical for
-/// any thread count.
+/// Forces go straight into the particles, in four phases over the blocks of
+/// [`ContactStore`]: (1) in parallel per block, its wall contacts (the particle owns their
+/// history) and its inner pairs; (2) the pairs across even block boundaries (b, b+1), in
+/// parallel; (3) across odd boundaries; (4) the few pairs between blocks farther apart,
+/// serially. Tasks of one phase touch disjoint particles, and the phases and the pairs within
+/// a task run in a fixed order, so the result is bit-identical for any thread count.
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 pub fn accumulate_contact_forces(
     mut pairs: ResMut<ContactStore>,
@@ -78,13 +128,13 @@ pub fn accumulate_contact_forces(
     let force = force.bypass_change_detection();
     let torque = torque.bypass_change_detection();
     let n = pos.len();
-    if pairs.row_start.len() != n + 1 || wall_pairs.row_start.len() != n + 1 {
+    if pairs.ids.len() != n || wall_pairs.row_start.len() != n + 1 {
         fault.0 = Some(UnjamError::new(
             ErrorKind::Layout,
             format!(
                 "contact lists were built for {} particles but {n} exist: the broadphase must \
                  run before the contact stage",
-                pairs.row_start.len().saturating_sub(1)
+                pairs.ids.len()
             ),
         ));
         return;
@@ -103,119 +153,106 @@ pub fn accumulate_contact_forces(
     let dt = clock.history_dt;
 
     let store = &mut *pairs;
-    let (ci, cj, windows, reff) = (&store.i, &store.j, &store.windows, &store.effective_radius);
+    let blocks = &store.blocks;
+    let bp = &store.block_pairs;
+    let nb = bp.len();
+    let inputs = PairInputs {
+        i: &store.i,
+        j: &store.j,
+        r_eff: &store.effective_radius,
+        pos,
+        vel,
+        ang,
+        rad,
+        mat,
+        table,
+        n_mat,
+        dt,
+    };
     let wstore = &mut *wall_pairs;
+    let (ws, wwall) = (&wstore.row_start, &wstore.wall);
     let (deep_pair, deep_wall) = threads.0.install(|| {
-        // Pass 1: particle pairs, one task per chunk, forces into the chunk's window buffer.
-        let deep_pair = (
-            store.tangential.par_chunks_mut(PAIR_CHUNK),
-            store.rolling.par_chunks_mut(PAIR_CHUNK),
-            store.normal_force.par_chunks_mut(PAIR_CHUNK),
-            store.tangential_force_sq.par_chunks_mut(PAIR_CHUNK),
-            store.touching.par_chunks_mut(PAIR_CHUNK),
-            store.scratch.par_iter_mut(),
-        )
-            .into_par_iter()
-            .enumerate()
-            .map(|(c, (t, rl, fnorm, ftan, touch, buf))| {
-                let base = c * PAIR_CHUNK;
-                let lo = windows[c].0 as usize;
-                buf.clear();
-                buf.resize(windows[c].1 as usize + 1 - lo, (DVec3::ZERO, DVec3::ZERO));
-                let mut deepest: Deepest = (0.0, usize::MAX);
-                for o in 0..t.len() {
-                    let k = base + o;
-                    let (a, b) = (ci[k] as usize, cj[k] as usize);
-                    let (ra, rb) = (rad[a].0, rad[b].0);
-                    let geometry = ContactGeometry::spheres(
-                        pos[a].0, pos[b].0, ra, rb, reff[k], vel[a].0, vel[b].0, ang[a].0, ang[b].0,
-                    );
-                    let Some(g) = geometry else {
-                        if touch[o] {
-                            t[o] = DVec3::ZERO;
-                            rl[o] = DVec3::ZERO;
-                            fnorm[o] = 0.0;
-                            ftan[o] = 0.0;
-                            touch[o] = false;
-                        }
-                        continue;
-                    };
-                    let p = &table[mat[a].0 as usize * n_mat + mat[b].0 as usize];
-                    let out = evaluate(&g, p, &mut t[o], &mut rl[o], dt);
-                    let (sa, sb) = (&mut buf[a - lo], (b - lo));
-                    sa.0 += out.force;
-                    sa.1 += out.torque_i;
-                    let sb = &mut buf[sb];
-                    sb.0 -= out.force;
-                    sb.1 += out.torque_j;
-                    fnorm[o] = out.normal_force;
-                    ftan[o] = out.tangential_force_sq;
-                    touch[o] = true;
-                    deepest = deeper(deepest, (g.overlap / ra.min(rb), k));
-                }
-                deepest
-            })
-            .reduce(|| (0.0, usize::MAX), deeper);
+        // The pair states of every block, cut into [inner, to previous, to next, far].
+        let cuts = bp.iter().flat_map(|o| o[1..].iter().map(|&x| x as usize));
+        let mut pieces: Vec<Option<&mut [ContactState]>> =
+            split_at_ends(&mut store.state, cuts).into_iter().map(Some).collect();
+        let mut take = |b: usize, g: usize| pieces[4 * b + g].take().unwrap_or_default();
 
-        // Pass 2: per particle, the window buffers that cover it (in chunk order), then its
-        // wall contacts.
-        let (sources, source_start, scratch) = (&store.sources, &store.source_start, &store.scratch);
-        let ws = &wstore.row_start;
-        let wall_ends = || (1..=n.div_ceil(ROW_CHUNK)).map(|c| ws[(c * ROW_CHUNK).min(n)] as usize);
-        let wt = split_at_ends(&mut wstore.tangential, wall_ends());
-        let wr = split_at_ends(&mut wstore.rolling, wall_ends());
-        let wn = split_at_ends(&mut wstore.normal_force, wall_ends());
-        let wf = split_at_ends(&mut wstore.tangential_force_sq, wall_ends());
-        let wtouch = split_at_ends(&mut wstore.touching, wall_ends());
-        let wwall = &wstore.wall;
-        let deep_wall = (force.par_chunks_mut(ROW_CHUNK), torque.par_chunks_mut(ROW_CHUNK), wt, wr, wn, wf, wtouch)
-            .into_par_iter()
+        // Phase 1: per block, wall contacts and inner pairs.
+        let block_ends = || blocks[1..].iter().map(|&e| e as usize);
+        let wall_ends = blocks[1..].iter().map(|&e| ws[e as usize] as usize);
+        let phase1: Vec<_> = split_at_ends(force, block_ends())
+            .into_iter()
+            .zip(split_at_ends(torque, block_ends()))
+            .zip(split_at_ends(&mut wstore.state, wall_ends))
             .enumerate()
-            .map(|(rc, (fc, tc, wt, wr, wn, wf, wtouch))| {
-                let chunk_sources = &sources[source_start[rc] as usize..source_start[rc + 1] as usize];
-                let wbase = ws[rc * ROW_CHUNK] as usize;
-                let mut deepest: Deepest = (0.0, usize::MAX);
-                for o in 0..fc.len() {
-                    let r = rc * ROW_CHUNK + o;
-                    let mut f = DVec3::ZERO;
-                    let mut t = DVec3::ZERO;
-                    for &c in chunk_sources {
-                        let (lo, hi) = windows[c as usize];
-                        if (lo as usize..=hi as usize).contains(&r) {
-                            let (bf, bt) = scratch[c as usize][r - lo as usize];
-                            f += bf;
-                            t += bt;
-                        }
-                    }
+            .map(|(b, ((f, t), w))| (b, f, t, w, take(b, 0)))
+            .collect();
+        let (deep_inner, deep_wall) = phase1
+            .into_par_iter()
+            .map(|(b, f, t, wstate, inner)| {
+                let base = blocks[b] as usize;
+                let mut deep_wall: Deepest = (0.0, usize::MAX);
+                let wbase = ws[base] as usize;
+                // This stage also clears the previous step's forces.
+                f.iter_mut().for_each(|x| x.0 = DVec3::ZERO);
+                t.iter_mut().for_each(|x| x.0 = DVec3::ZERO);
+                for o in 0..f.len() {
+                    let r = base + o;
                     for k in ws[r] as usize..ws[r + 1] as usize {
-                        let q = k - wbase;
+                        let st = &mut wstate[k - wbase];
                         let wall = &walls[wwall[k] as usize];
                         let geometry = ContactGeometry::sphere_wall(wall, pos[r].0, rad[r].0, vel[r].0, ang[r].0);
                         let Some(g) = geometry else {
-                            if wtouch[q] {
-                                wt[q] = DVec3::ZERO;
-                                wr[q] = DVec3::ZERO;
-                                wn[q] = 0.0;
-                                wf[q] = 0.0;
-                                wtouch[q] = false;
+                            if st.touching {
+                                *st = ContactState::default();
                             }
                             continue;
                         };
                         let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
-                        let out = evaluate(&g, p, &mut wt[q], &mut wr[q], dt);
-                        f += out.force;
-                        t += out.torque_i;
-                        wn[q] = out.normal_force;
-                        wf[q] = out.tangential_force_sq;
-                        wtouch[q] = true;
-                        deepest = deeper(deepest, (g.overlap / rad[r].0, r));
+                        let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, dt);
+                        f[o].0 += out.force;
+                        t[o].0 += out.torque_i;
+                        st.normal_force = out.normal_force;
+                        st.tangential_force_sq = out.tangential_force_sq;
+                        st.touching = true;
+                        deep_wall = deeper(deep_wall, (g.overlap / rad[r].0, r));
                     }
-                    fc[o] = Force(f);
-                    tc[o] = Torque(t);
                 }
-                deepest
+                let deep = inputs.run(bp[b][0] as usize, inner, base, f, t);
+                (deep, deep_wall)
             })
-            .reduce(|| (0.0, usize::MAX), deeper);
+            .reduce(|| ((0.0, usize::MAX), (0.0, usize::MAX)), |a, b| (deeper(a.0, b.0), deeper(a.1, b.1)));
+        let mut deep_pair = deep_inner;
+
+        // Phases 2 and 3: pairs across the boundary (b, b + 1), even b first, then odd b.
+        for parity in [0, 1] {
+            let lo = |b: usize| blocks[b] as usize;
+            let ends = (parity..nb).step_by(2).map(|b| lo((b + 2).min(nb)));
+            let first = lo(parity.min(nb));
+            let mut fpieces = split_at_ends(&mut force[first..], ends.clone().map(|e| e - first)).into_iter();
+            let mut tpieces = split_at_ends(&mut torque[first..], ends.map(|e| e - first)).into_iter();
+            let tasks: Vec<_> = (parity..nb.saturating_sub(1))
+                .step_by(2)
+                .map(|b| (b, fpieces.next().unwrap(), tpieces.next().unwrap(), take(b, 2), take(b + 1, 1)))
+                .collect();
+            let deep = tasks
+                .into_par_iter()
+                .map(|(b, f, t, next, prev)| {
+                    let base = lo(b);
+                    let d = inputs.run(bp[b][2] as usize, next, base, f, t);
+                    deeper(d, inputs.run(bp[b + 1][1] as usize, prev, base, f, t))
+                })
+                .reduce(|| (0.0, usize::MAX), deeper);
+            deep_pair = deeper(deep_pair, deep);
+        }
+
+        // Phase 4: pairs between blocks that are not neighbours (rare), serially.
+        for b in 0..nb {
+            let d = inputs.run(bp[b][3] as usize, take(b, 3), 0, force, torque);
+            deep_pair = deeper(deep_pair, d);
+        }
+        // Pairs of block 0 "to previous" and of the last block "to next" cannot exist.
         (deep_pair, deep_wall)
     });
     *diagnostics = StepDiagnostics::default();

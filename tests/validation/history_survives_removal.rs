@@ -15,8 +15,8 @@ fn removing_particles_keeps_every_other_contacts_history() {
     let walls_before = s.world().resource::<WallContactStore>().clone();
     let mut history: FxHashMap<(u32, u32), _> = FxHashMap::default();
     for k in 0..before.len() {
-        if before.touching[k] {
-            history.insert(before.key(k), (before.tangential[k], before.rolling[k]));
+        if before.state[k].touching {
+            history.insert(before.key(k), (before.state[k].tangential, before.state[k].rolling));
         }
     }
     assert!(history.len() > 2000, "expected a loaded packing, got {} contacts", history.len());
@@ -33,7 +33,7 @@ fn removing_particles_keeps_every_other_contacts_history() {
     for k in 0..after.len() {
         let key = after.key(k);
         if let Some(h) = history.get(&key) {
-            assert_eq!((after.tangential[k], after.rolling[k]), *h, "pair {key:?} lost its history");
+            assert_eq!((after.state[k].tangential, after.state[k].rolling), *h, "pair {key:?} lost its history");
             kept += 1;
         }
     }
@@ -45,8 +45,8 @@ fn removing_particles_keeps_every_other_contacts_history() {
     let mut wall_history = FxHashMap::default();
     for r in 0..ids.len() {
         for k in walls_before.row_start[r] as usize..walls_before.row_start[r + 1] as usize {
-            if walls_before.touching[k] {
-                wall_history.insert((ids[r], walls_before.wall[k]), walls_before.tangential[k]);
+            if walls_before.state[k].touching {
+                wall_history.insert((ids[r], walls_before.wall[k]), walls_before.state[k].tangential);
             }
         }
     }
@@ -55,7 +55,7 @@ fn removing_particles_keeps_every_other_contacts_history() {
     for r in 0..after.ids.len() {
         for k in walls_after.row_start[r] as usize..walls_after.row_start[r + 1] as usize {
             if let Some(h) = wall_history.get(&(after.ids[r], walls_after.wall[k])) {
-                assert_eq!(walls_after.tangential[k], *h);
+                assert_eq!(walls_after.state[k].tangential, *h);
                 wall_kept += 1;
             }
         }

@@ -14,7 +14,7 @@ use glam::DVec3;
 
 use crate::world::{ContactParams, Wall};
 
-pub use store::{ContactStore, PAIR_CHUNK, WallContactStore};
+pub use store::{BLOCK_ROWS, ContactState, ContactStore, WallContactStore};
 
 /// Geometry and kinematics of one touching pair (i, j), or of particle i and a wall.
 #[derive(Debug, Clone, Copy, PartialEq)]

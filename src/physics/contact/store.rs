@@ -12,47 +12,58 @@
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 
+/// The per-step state of one contact: its history springs and this step's forces.
+#[derive(Debug, Default, Clone, Copy, PartialEq)]
+pub struct ContactState {
+    /// Tangential history spring ξ_t, m (zero when not touching).
+    pub tangential: DVec3,
+    /// Rolling history spring ξ_r, m.
+    pub rolling: DVec3,
+    /// Signed normal force f_n this step, N; 0.0 when the pair does not touch.
+    pub normal_force: f64,
+    /// |F_t|² this step, N² (squared: the hot loop takes no root; observables do).
+    pub tangential_force_sq: f64,
+    /// Whether the pair overlapped this step.
+    pub touching: bool,
+}
+
+/// Rows per block of the contact stage (fixed: the work split, and so every sum, is the same
+/// for any thread count).
+pub const BLOCK_ROWS: usize = 2048;
+
 /// Particle–particle candidate pairs within the cut-off R_i + R_j + skin, with history.
 ///
-/// Pairs are grouped by the row of i (`row_start` is the CSR offset per row), in an order that
-/// depends only on the state, never on the thread count. The contact stage works on fixed
-/// chunks of [`PAIR_CHUNK`] pairs; each chunk adds its forces into its own small buffer that
-/// covers the rows its pairs touch (`windows`), and each particle then sums the buffers that
-/// cover it in chunk order — no atomics, no races, the same bits for any thread count.
+/// Particles are sorted in cell order and cut into blocks of [`BLOCK_ROWS`] rows. Within the
+/// pairs of each block (those whose i lies in it) come first the pairs whose j lies in the
+/// same block, then those reaching into the previous block, the next block, and anything
+/// farther (`block_pairs`). The contact stage adds forces straight into the particles: the
+/// blocks' inner pairs in parallel, then the pairs across even block boundaries, then odd
+/// ones, then the far pairs — no two tasks touch the same particle, and every particle sums
+/// its contacts in an order fixed by the state alone, so the bits do not depend on the thread
+/// count.
 #[derive(Resource, Debug, Default, Clone)]
 pub struct ContactStore {
     /// Row of particle i (the smaller id) per pair.
     pub i: Vec<u32>,
     /// Row of particle j per pair.
     pub j: Vec<u32>,
-    /// CSR offsets: pairs `row_start[r]..row_start[r + 1]` have i = r. Length rows + 1.
-    pub row_start: Vec<u32>,
-    /// Particle id of each row when the list was built.
-    pub ids: Vec<u32>,
-    /// Tangential history spring ξ_t per pair, m (zero when not touching).
-    pub tangential: Vec<DVec3>,
-    /// Rolling history spring ξ_r per pair, m.
-    pub rolling: Vec<DVec3>,
-    /// Signed normal force f_n this step, N; 0.0 when the pair does not touch.
-    pub normal_force: Vec<f64>,
-    /// Squared magnitude of the tangential force |F_t|² this step, N².
-    pub tangential_force_sq: Vec<f64>,
+    /// History and forces per pair.
+    pub state: Vec<ContactState>,
     /// R_eff = R_i R_j/(R_i + R_j) per pair, m (radii never change: computed at the build).
     pub effective_radius: Vec<f64>,
-    /// Whether the pair overlapped this step.
-    pub touching: Vec<bool>,
-    /// Per pair chunk: the lowest and highest row its pairs touch.
-    pub windows: Vec<(u32, u32)>,
-    /// Per pair chunk: force and torque added to each row of its window this step.
-    pub scratch: Vec<Vec<(DVec3, DVec3)>>,
-    /// CSR offsets into `sources` per chunk of `ROW_CHUNK` rows.
-    pub source_start: Vec<u32>,
-    /// Pair chunks whose window overlaps each row chunk, in chunk order.
-    pub sources: Vec<u32>,
+    /// Particle id of each row when the list was built.
+    pub ids: Vec<u32>,
+    /// First row of each block, then the row count. Length blocks + 1.
+    pub blocks: Vec<u32>,
+    /// Per block: offsets of its [inner, to previous block, to next block, far] pairs and
+    /// the end.
+    pub block_pairs: Vec<[u32; 5]>,
+    /// CSR by row of i: `owner_pairs[owner_start[r]..owner_start[r + 1]]` are the pairs with
+    /// i = r (used to carry history over at the next build).
+    pub owner_start: Vec<u32>,
+    /// See `owner_start`.
+    pub owner_pairs: Vec<u32>,
 }
-
-/// Pairs per parallel work item (fixed: results do not depend on the thread count).
-pub const PAIR_CHUNK: usize = 2048;
 
 impl ContactStore {
     /// Number of candidate pairs.
@@ -67,7 +78,7 @@ impl ContactStore {
 
     /// Number of pairs touching this step.
     pub fn touching_count(&self) -> usize {
-        self.touching.iter().filter(|&&t| t).count()
+        self.state.iter().filter(|s| s.touching).count()
     }
 
     /// The (smaller id, larger id) key of pair `k`.
@@ -86,16 +97,8 @@ pub struct WallContactStore {
     pub row: Vec<u32>,
     /// Wall index per pair.
     pub wall: Vec<u16>,
-    /// Tangential history spring per pair, m.
-    pub tangential: Vec<DVec3>,
-    /// Rolling history spring per pair, m.
-    pub rolling: Vec<DVec3>,
-    /// Signed normal force this step, N (0.0 when not touching).
-    pub normal_force: Vec<f64>,
-    /// |F_t|² this step, N².
-    pub tangential_force_sq: Vec<f64>,
-    /// Whether the pair touched this step.
-    pub touching: Vec<bool>,
+    /// History and forces per pair.
+    pub state: Vec<ContactState>,
 }
 
 impl WallContactStore {
