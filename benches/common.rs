@@ -15,8 +15,14 @@ pub fn settled(particles: usize, threads: usize) -> Simulation {
     };
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let path = root.join(format!("target/unjam-cache/packing-{particles}-mu0.5.bin"));
-    let criterion = SettleCriterion { max_time: 1.0, ..Default::default() };
-    let mut sim = column.settled_cached(&path, &criterion).expect("settled packing");
-    sim.run(200).expect("warm-up: contacts re-form their history");
+    let criterion = SettleCriterion {
+        max_time: 1.0,
+        ..Default::default()
+    };
+    let mut sim = column
+        .settled_cached(&path, &criterion)
+        .expect("settled packing");
+    sim.run(200)
+        .expect("warm-up: contacts re-form their history");
     sim
 }

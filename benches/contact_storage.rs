@@ -40,7 +40,8 @@ struct ContactMarker;
 type Kinematics = (Vec<DVec3>, Vec<DVec3>, Vec<DVec3>, Vec<f64>);
 
 fn kinematics(world: &mut World) -> Kinematics {
-    let mut q = world.query_filtered::<(&Position, &Velocity, &AngularVelocity, &Radius), With<Particle>>();
+    let mut q =
+        world.query_filtered::<(&Position, &Velocity, &AngularVelocity, &Radius), With<Particle>>();
     let (p, v, w, r) = q.contiguous_iter(world).unwrap().next().unwrap();
     (
         p.iter().map(|x| x.0).collect(),
@@ -65,8 +66,21 @@ fn respawn_contacts(world: &mut World, store: &ContactStore) {
     let batch: Vec<_> = (0..store.len())
         .map(|k| {
             let key = store.key(k);
-            let rows = PairRows { i: store.i[k], j: store.j[k], key, r_eff: store.effective_radius[k] };
-            (ContactMarker, rows, history.get(&key).copied().unwrap_or_default())
+            let rows = PairRows {
+                i: store.i[k],
+                j: store.j[k],
+                key,
+                r_eff: store.effective_radius[k],
+            };
+            let fresh = Springs {
+                tangential: store.state[k].tangential,
+                rolling: store.state[k].rolling,
+            };
+            (
+                ContactMarker,
+                rows,
+                history.get(&key).copied().unwrap_or(fresh),
+            )
         })
         .collect();
     world.spawn_batch(batch);
@@ -82,8 +96,8 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("contact_storage_n30000_t1");
     g.sample_size(20);
 
-    let mut tangential = store.tangential.clone();
-    let mut rolling = store.rolling.clone();
+    let mut tangential: Vec<DVec3> = store.state.iter().map(|s| s.tangential).collect();
+    let mut rolling: Vec<DVec3> = store.state.iter().map(|s| s.rolling).collect();
     let mut force = vec![DVec3::ZERO; n];
     g.bench_function("resource_force_loop", |b| {
         b.iter(|| {
@@ -91,7 +105,15 @@ fn bench(c: &mut Criterion) {
             for k in 0..store.len() {
                 let (a, bb) = (store.i[k] as usize, store.j[k] as usize);
                 if let Some(geo) = ContactGeometry::spheres(
-                    x[a], x[bb], r[a], r[bb], store.effective_radius[k], v[a], v[bb], w[a], w[bb],
+                    x[a],
+                    x[bb],
+                    r[a],
+                    r[bb],
+                    store.effective_radius[k],
+                    v[a],
+                    v[bb],
+                    w[a],
+                    w[bb],
                 ) {
                     let out = evaluate(&geo, &params, &mut tangential[k], &mut rolling[k], dt);
                     force[a] += out.force;
@@ -111,9 +133,9 @@ fn bench(c: &mut Criterion) {
                 let springs = springs.bypass_change_detection();
                 for (p, s) in rows.iter().zip(springs.iter_mut()) {
                     let (a, bb) = (p.i as usize, p.j as usize);
-                    if let Some(geo) =
-                        ContactGeometry::spheres(x[a], x[bb], r[a], r[bb], p.r_eff, v[a], v[bb], w[a], w[bb])
-                    {
+                    if let Some(geo) = ContactGeometry::spheres(
+                        x[a], x[bb], r[a], r[bb], p.r_eff, v[a], v[bb], w[a], w[bb],
+                    ) {
                         let out = evaluate(&geo, &params, &mut s.tangential, &mut s.rolling, dt);
                         force[a] += out.force;
                         force[bb] -= out.force;
@@ -122,8 +144,12 @@ fn bench(c: &mut Criterion) {
             }
         })
     });
-    g.bench_function("entities_rebuild", |b| b.iter(|| respawn_contacts(&mut world, &store)));
-    g.bench_function("resource_rebuild", |b| b.iter(|| sim.rebuild_neighbor_list().unwrap()));
+    g.bench_function("entities_rebuild", |b| {
+        b.iter(|| respawn_contacts(&mut world, &store))
+    });
+    g.bench_function("resource_rebuild", |b| {
+        b.iter(|| sim.rebuild_neighbor_list().unwrap())
+    });
     g.finish();
 }
 

@@ -13,6 +13,9 @@ mod common;
 
 fn stage<M>(system: impl IntoScheduleConfigs<bevy_ecs::system::ScheduleSystem, M>) -> Schedule {
     let mut s = Schedule::default();
+    // As in the step schedule: bevy's multi-threaded executor inside a rayon worker would
+    // block on bevy's own pool.
+    s.set_executor(bevy_ecs::schedule::SingleThreadedExecutor::new());
     s.add_systems(system);
     s
 }
@@ -36,9 +39,13 @@ fn benches(c: &mut Criterion) {
             })
         });
         let mut contacts = stage(forces::accumulate_contact_forces);
-        g.bench_function("contact_forces", |b| b.iter(|| pool.install(|| contacts.run(sim.world_mut()))));
+        g.bench_function("contact_forces", |b| {
+            b.iter(|| pool.install(|| contacts.run(sim.world_mut())))
+        });
         let mut integrate = stage((integrate::kick_and_drift, integrate::kick).chain());
-        g.bench_function("integrate", |b| b.iter(|| pool.install(|| integrate.run(sim.world_mut()))));
+        g.bench_function("integrate", |b| {
+            b.iter(|| pool.install(|| integrate.run(sim.world_mut())))
+        });
         g.finish();
     }
 }

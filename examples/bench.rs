@@ -11,10 +11,13 @@ use unjam::world::ContactParams;
 
 fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
     match args.iter().position(|a| a == name) {
-        Some(i) => args.get(i + 1).and_then(|v| v.parse().ok()).unwrap_or_else(|| {
-            eprintln!("error: {name} needs a value");
-            std::process::exit(2)
-        }),
+        Some(i) => args
+            .get(i + 1)
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| {
+                eprintln!("error: {name} needs a value");
+                std::process::exit(2)
+            }),
         None => default,
     }
 }
@@ -32,7 +35,10 @@ fn main() {
         ..Default::default()
     };
     let path = std::path::PathBuf::from(format!("target/unjam-cache/packing-{n}-mu{mu}.bin"));
-    let criterion = SettleCriterion { max_time: 1.0, ..Default::default() };
+    let criterion = SettleCriterion {
+        max_time: 1.0,
+        ..Default::default()
+    };
     let t = Instant::now();
     let mut sim = match column.settled_cached(&path, &criterion) {
         Ok(s) => s,
@@ -41,7 +47,11 @@ fn main() {
             std::process::exit(1)
         }
     };
-    eprintln!("packing ready in {:.1} s ({})", t.elapsed().as_secs_f64(), path.display());
+    eprintln!(
+        "packing ready in {:.1} s ({})",
+        t.elapsed().as_secs_f64(),
+        path.display()
+    );
     sim.run(200).expect("warm-up");
     sim.reset_profile();
     let rebuilds = sim.rebuilds();
@@ -58,14 +68,28 @@ fn main() {
         sim.rebuilds() - rebuilds
     );
     {
-        let c = sim.world().resource::<unjam::physics::contact::ContactStore>();
-        let w = sim.world().resource::<unjam::physics::contact::WallContactStore>();
-        println!("  {} candidate pairs ({} touching), {} wall candidates", c.len(), c.touching_count(), w.len());
+        let c = sim
+            .world()
+            .resource::<unjam::physics::contact::ContactStore>();
+        let w = sim
+            .world()
+            .resource::<unjam::physics::contact::WallContactStore>();
+        println!(
+            "  {} candidate pairs ({} touching), {} wall candidates",
+            c.len(),
+            c.touching_count(),
+            w.len()
+        );
     }
     let p = sim.profile();
     let total = p.total().as_secs_f64();
     for (i, stage) in StepSystems::ALL.iter().enumerate() {
         let s = p.totals[i].as_secs_f64();
-        println!("  {:<20} {:>9.3} ms/step {:>6.1} %", stage.name(), s / steps as f64 * 1e3, 100.0 * s / total);
+        println!(
+            "  {:<20} {:>9.3} ms/step {:>6.1} %",
+            stage.name(),
+            s / steps as f64 * 1e3,
+            100.0 * s / total
+        );
     }
 }

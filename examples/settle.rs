@@ -74,20 +74,37 @@ fn main() {
     let wall = started.elapsed().as_secs_f64();
     let n = sim.particle_count();
     let positions = sim.positions().expect("one particle table");
-    let top = positions.iter().map(|p| p.1.z).fold(f64::NEG_INFINITY, f64::max) + 0.5 * d;
+    let top = positions
+        .iter()
+        .map(|p| p.1.z)
+        .fold(f64::NEG_INFINITY, f64::max)
+        + 0.5 * d;
     let z_cm = positions.iter().map(|p| p.1.z).sum::<f64>() / n as f64;
     let inside = positions
         .iter()
         .filter(|(_, x)| {
-            x.x >= 2.0 * d && x.x <= 22.0 * d && x.y >= 2.0 * d && x.y <= 22.0 * d && x.z >= 2.0 * d && x.z <= 25.0 * d
+            x.x >= 2.0 * d
+                && x.x <= 22.0 * d
+                && x.y >= 2.0 * d
+                && x.y <= 22.0 * d
+                && x.z >= 2.0 * d
+                && x.z <= 25.0 * d
         })
         .count();
     let phi = inside as f64 * std::f64::consts::PI / 6.0 / (20.0 * 20.0 * 23.0);
     let world = sim.world();
-    let z = coordination(world.resource::<ContactStore>(), world.resource::<WallContactStore>(), n);
+    let z = coordination(
+        world.resource::<ContactStore>(),
+        world.resource::<WallContactStore>(),
+        n,
+    );
     println!(
         "settled: {} after {:.3} s ({} steps), kinetic energy {:.3e} J (threshold {:.3e} J)",
-        if report.converged { "converged" } else { "stopped at max time" },
+        if report.converged {
+            "converged"
+        } else {
+            "stopped at max time"
+        },
         report.time,
         report.steps,
         report.kinetic_energy,

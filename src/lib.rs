@@ -35,7 +35,15 @@
 //! Both run the same contact law over the same settled 30 000-sphere packing
 //! (`cargo bench --bench contact_storage`, see `benches/README.md`):
 //!
-//! CONTACT_STORAGE_TABLE
+//! //! | 30 000 spheres, 1 thread | pair-keyed resource | contact entities |
+//! |---|---|---|
+//! | force loop over all candidate pairs | 4.42 ms | 4.06 ms |
+//! | rebuild | 23.9 ms (the whole broadphase: binning, re-sorting, pair search, history) | 27.9 ms for despawning and respawning the contacts with their history alone, on top of the same binning and search |
+//!
+//! The loops run at the same speed (±10 % noise on this machine): both are struct-of-arrays
+//! slices. Entities cost more than the whole rebuild again at every neighbour-list rebuild
+//! (every ~15 steps while a column is poured), and the contact stage reorders pairs by block
+//! at each build, which entities would turn into more churn.
 //!
 //! Contacts therefore live in [`ContactStore`](physics::contact::ContactStore): struct-of-arrays
 //! indexed by pair, keyed by the two particles' stable ids, with history carried across

@@ -135,7 +135,10 @@ pub fn build_step_schedule() -> Schedule {
     let mut schedule = Schedule::new(StepSchedule);
     strict(&mut schedule);
     schedule.configure_sets(
-        (Protocol, KickDrift, Broadphase, Contacts, BodyForces, Kick, Check, Observe, Write).chain(),
+        (
+            Protocol, KickDrift, Broadphase, Contacts, BodyForces, Kick, Check, Observe, Write,
+        )
+            .chain(),
     );
     // Stamps between the stages: start → Protocol → end(Protocol) → KickDrift → …
     schedule.configure_sets(StageStamp(None).before(Protocol));

@@ -42,7 +42,9 @@ impl Default for SimulationConfig {
             dt: 1e-5,
             gravity: DVec3::new(0.0, 0.0, -crate::units::G),
             skin: 1e-4,
-            threads: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+            threads: std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1),
             materials: Materials::default(),
             guards: Guards::default(),
         }
@@ -73,15 +75,25 @@ impl Simulation {
     /// A simulation with no particles and no walls; validates `config`.
     pub fn new(config: SimulationConfig) -> Result<Self> {
         if !(config.dt.is_finite() && config.dt > 0.0) {
-            return Err(UnjamError::invalid(format!("time step Δt = {} s must be positive", config.dt)));
+            return Err(UnjamError::invalid(format!(
+                "time step Δt = {} s must be positive",
+                config.dt
+            )));
         }
         if !config.gravity.is_finite() {
-            return Err(UnjamError::invalid(format!("gravity {:?} m/s² must be finite", config.gravity)));
+            return Err(UnjamError::invalid(format!(
+                "gravity {:?} m/s² must be finite",
+                config.gravity
+            )));
         }
         if !(config.skin.is_finite() && config.skin > 0.0) {
-            return Err(UnjamError::invalid(format!("Verlet skin {} m must be positive", config.skin)));
+            return Err(UnjamError::invalid(format!(
+                "Verlet skin {} m must be positive",
+                config.skin
+            )));
         }
-        if !(config.guards.max_overlap_fraction > 0.0) {
+        if config.guards.max_overlap_fraction.is_nan() || config.guards.max_overlap_fraction <= 0.0
+        {
             return Err(UnjamError::invalid(format!(
                 "max_overlap_fraction {} must be positive",
                 config.guards.max_overlap_fraction
@@ -121,7 +133,10 @@ impl Simulation {
             if let Err(e) = schedule.initialize(&mut self.world) {
                 return Err(UnjamError::new(
                     ErrorKind::Layout,
-                    format!("step schedule: {}", e.to_string(schedule.graph(), &self.world)),
+                    format!(
+                        "step schedule: {}",
+                        e.to_string(schedule.graph(), &self.world)
+                    ),
                 ));
             }
         }
@@ -147,7 +162,10 @@ impl Simulation {
         slot: StepSystems,
         systems: impl IntoScheduleConfigs<ScheduleSystem, M>,
     ) -> Result<()> {
-        if !matches!(slot, StepSystems::Protocol | StepSystems::Observe | StepSystems::Write) {
+        if !matches!(
+            slot,
+            StepSystems::Protocol | StepSystems::Observe | StepSystems::Write
+        ) {
             return Err(UnjamError::invalid(format!(
                 "{slot:?} is a core stage: systems may only be added to Protocol, Observe or Write"
             )));
@@ -201,10 +219,14 @@ impl Simulation {
         states: impl IntoIterator<Item = (DVec3, DVec3)>,
     ) -> Result<Vec<ParticleId>> {
         if !(radius.is_finite() && radius > 0.0) {
-            return Err(UnjamError::invalid(format!("sphere radius {radius} m must be positive")));
+            return Err(UnjamError::invalid(format!(
+                "sphere radius {radius} m must be positive"
+            )));
         }
         if !(density.is_finite() && density > 0.0) {
-            return Err(UnjamError::invalid(format!("density {density} kg/m³ must be positive")));
+            return Err(UnjamError::invalid(format!(
+                "density {density} kg/m³ must be positive"
+            )));
         }
         let n = self.world.resource::<Materials>().len();
         if material as usize >= n {
@@ -223,7 +245,9 @@ impl Simulation {
             self.next_id = self.next_id.checked_add(1).ok_or_else(|| {
                 UnjamError::invalid("more than 2³² particles were created in this run")
             })?;
-            bundles.push(ParticleBundle::solid_sphere(id, material, x, radius, density).with_velocity(v));
+            bundles.push(
+                ParticleBundle::solid_sphere(id, material, x, radius, density).with_velocity(v),
+            );
         }
         let ids = bundles.iter().map(|b| b.id).collect();
         self.world.spawn_batch(bundles);
@@ -235,7 +259,9 @@ impl Simulation {
     /// were removed. Every other contact keeps its history.
     pub fn remove_particles(&mut self, ids: &[ParticleId]) -> usize {
         let wanted: rustc_hash::FxHashSet<u32> = ids.iter().map(|i| i.0).collect();
-        let mut q = self.world.query_filtered::<(Entity, &ParticleId), With<Particle>>();
+        let mut q = self
+            .world
+            .query_filtered::<(Entity, &ParticleId), With<Particle>>();
         let doomed: Vec<Entity> = q
             .iter(&self.world)
             .filter(|(_, id)| wanted.contains(&id.0))
@@ -300,23 +326,35 @@ impl Simulation {
         let materials = self.world.resource::<Materials>().clone();
         // Per material: the smallest mass, radius and inertia present (the stiffest case).
         let mut least: Vec<Option<(f64, f64, f64)>> = vec![None; materials.len()];
-        let mut q = self.world.query::<(&MaterialId, &Mass, &Radius, &Inertia)>();
+        let mut q = self
+            .world
+            .query::<(&MaterialId, &Mass, &Radius, &Inertia)>();
         for (mat, m, r, i) in q.iter(&self.world) {
             let e = least[mat.0 as usize].get_or_insert((m.0, r.0, i.0));
             *e = (e.0.min(m.0), e.1.min(r.0), e.2.min(i.0));
         }
         let mut wq = self.world.query::<&Wall>();
         let wall_materials: Vec<u16> = wq.iter(&self.world).map(|w| w.material).collect();
-        let mut best = StabilityReport { limit: f64::INFINITY, stiffest: "no contact".into() };
+        let mut best = StabilityReport {
+            limit: f64::INFINITY,
+            stiffest: "no contact".into(),
+        };
         for (a, pa) in least.iter().enumerate() {
             let Some((m, r, i)) = *pa else { continue };
             for (b, pb) in least.iter().enumerate().skip(a) {
                 let Some(partner) = *pb else { continue };
-                let (limit, mode) = materials.pair(a as u16, b as u16).stability_limit(m, r, i, Some(partner));
+                let (limit, mode) =
+                    materials
+                        .pair(a as u16, b as u16)
+                        .stability_limit(m, r, i, Some(partner));
                 if limit < best.limit {
                     best = StabilityReport {
                         limit,
-                        stiffest: format!("{}–{} {mode}", materials.name(a as u16), materials.name(b as u16)),
+                        stiffest: format!(
+                            "{}–{} {mode}",
+                            materials.name(a as u16),
+                            materials.name(b as u16)
+                        ),
                     };
                 }
             }
@@ -325,7 +363,11 @@ impl Simulation {
                 if limit < best.limit {
                     best = StabilityReport {
                         limit,
-                        stiffest: format!("{}–wall({}) {mode}", materials.name(a as u16), materials.name(w)),
+                        stiffest: format!(
+                            "{}–wall({}) {mode}",
+                            materials.name(a as u16),
+                            materials.name(w)
+                        ),
                     };
                 }
             }
@@ -392,10 +434,14 @@ impl Simulation {
 
     /// Copies of every particle's state, sorted by id.
     pub fn particles(&mut self) -> Vec<ParticleState> {
-        let mut q = self.world.query_filtered::<
-            (&ParticleId, &Position, &Velocity, &AngularVelocity, &Radius, &Mass),
-            With<Particle>,
-        >();
+        let mut q = self.world.query_filtered::<(
+            &ParticleId,
+            &Position,
+            &Velocity,
+            &AngularVelocity,
+            &Radius,
+            &Mass,
+        ), With<Particle>>();
         let mut out: Vec<ParticleState> = q
             .iter(&self.world)
             .map(|(id, x, v, w, r, m)| ParticleState {
@@ -434,7 +480,9 @@ impl Simulation {
 
     /// Contiguous slices of positions and ids (one table), for read-only analysis.
     pub fn positions(&mut self) -> Result<Vec<(u32, DVec3)>> {
-        let mut q = self.world.query_filtered::<(&ParticleId, &Position), With<Particle>>();
+        let mut q = self
+            .world
+            .query_filtered::<(&ParticleId, &Position), With<Particle>>();
         let chunk = match q.contiguous_iter(&self.world) {
             Ok(it) => single_chunk(it, |c| c.0.len())?,
             Err(e) => return Err(UnjamError::new(ErrorKind::Layout, e.to_string())),

@@ -30,7 +30,10 @@ impl Packing {
     /// Writes the packing atomically.
     pub fn save(&self, path: &Path) -> Result<()> {
         let bytes = postcard::to_stdvec(self).map_err(|e| {
-            UnjamError::new(ErrorKind::Io, format!("{}: cannot encode packing: {e}", path.display()))
+            UnjamError::new(
+                ErrorKind::Io,
+                format!("{}: cannot encode packing: {e}", path.display()),
+            )
         })?;
         write_atomic(path, &bytes)
     }
@@ -40,12 +43,19 @@ impl Packing {
         let bytes = std::fs::read(path)
             .map_err(|e| UnjamError::new(ErrorKind::Io, format!("{}: {e}", path.display())))?;
         let p: Packing = postcard::from_bytes(&bytes).map_err(|e| {
-            UnjamError::new(ErrorKind::Io, format!("{}: not a packing file: {e}", path.display()))
+            UnjamError::new(
+                ErrorKind::Io,
+                format!("{}: not a packing file: {e}", path.display()),
+            )
         })?;
         if p.version != PACKING_VERSION {
             return Err(UnjamError::new(
                 ErrorKind::Io,
-                format!("{}: packing version {} (expected {PACKING_VERSION})", path.display(), p.version),
+                format!(
+                    "{}: packing version {} (expected {PACKING_VERSION})",
+                    path.display(),
+                    p.version
+                ),
             ));
         }
         Ok(p)

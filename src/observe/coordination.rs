@@ -14,7 +14,10 @@ pub struct Coordination {
 /// Z from the contact lists for `n` particles (0 for none).
 pub fn coordination(pairs: &ContactStore, walls: &WallContactStore, n: usize) -> Coordination {
     if n == 0 {
-        return Coordination { particles: 0.0, with_walls: 0.0 };
+        return Coordination {
+            particles: 0.0,
+            with_walls: 0.0,
+        };
     }
     let pp = pairs.touching_count() as f64;
     let pw = walls.state.iter().filter(|s| s.touching).count() as f64;

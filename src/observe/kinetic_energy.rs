@@ -13,7 +13,10 @@ pub fn kinetic_energy(particles: impl Iterator<Item = (DVec3, DVec3, f64, f64)>)
 /// N_K: the number of particles whose translational kinetic energy ½ m v² exceeds
 /// `threshold` (J). The paper uses K_c = m g d / 5, the energy of a fall by d/5.
 pub fn count_above(v: &[DVec3], m: &[f64], threshold: f64) -> usize {
-    v.iter().zip(m).filter(|(v, m)| 0.5 * **m * v.length_squared() > threshold).count()
+    v.iter()
+        .zip(m)
+        .filter(|(v, m)| 0.5 * **m * v.length_squared() > threshold)
+        .count()
 }
 
 #[cfg(test)]
@@ -28,6 +31,9 @@ mod tests {
 
     #[test]
     fn counts_only_fast_particles() {
-        assert_eq!(count_above(&[DVec3::X, DVec3::X * 0.1], &[1.0, 1.0], 0.1), 1);
+        assert_eq!(
+            count_above(&[DVec3::X, DVec3::X * 0.1], &[1.0, 1.0], 0.1),
+            1
+        );
     }
 }

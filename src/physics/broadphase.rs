@@ -142,7 +142,16 @@ pub fn update_neighbor_list(
         Ok(None) => {
             if list.rows != 0 || list.force_rebuild {
                 let walls: Vec<(u16, Wall)> = Vec::new();
-                rebuild(&mut list, &mut pairs, &mut wall_pairs, &[], &[], &[], &walls, &threads);
+                rebuild(
+                    &mut list,
+                    &mut pairs,
+                    &mut wall_pairs,
+                    &[],
+                    &[],
+                    &[],
+                    &walls,
+                    &threads,
+                );
             }
             return;
         }
@@ -178,9 +187,21 @@ pub fn update_neighbor_list(
     }
     let mut wall_list: Vec<(u16, Wall)> = walls.iter().map(|(w, i)| (i.0, *w)).collect();
     wall_list.sort_by_key(|w| w.0);
-    let (pos, rad, ids) =
-        (c.0.bypass_change_detection(), c.5.bypass_change_detection(), c.8.bypass_change_detection());
-    rebuild(&mut list, &mut pairs, &mut wall_pairs, pos, rad, ids, &wall_list, &threads);
+    let (pos, rad, ids) = (
+        c.0.bypass_change_detection(),
+        c.5.bypass_change_detection(),
+        c.8.bypass_change_detection(),
+    );
+    rebuild(
+        &mut list,
+        &mut pairs,
+        &mut wall_pairs,
+        pos,
+        rad,
+        ids,
+        &wall_list,
+        &threads,
+    );
 }
 
 /// Reorders `data` so that new row k holds old row `order[k]`.
@@ -213,13 +234,22 @@ pub(crate) fn rebuild(
         let old = std::mem::take(pairs);
         let old_walls = std::mem::take(wall_pairs);
         // Rows of the old lists by particle id (ids are dense: assigned in spawn order).
-        let max_id = old.ids.iter().chain(ids.iter().map(|i| &i.0)).copied().max().unwrap_or(0);
+        let max_id = old
+            .ids
+            .iter()
+            .chain(ids.iter().map(|i| &i.0))
+            .copied()
+            .max()
+            .unwrap_or(0);
         let mut old_row = vec![u32::MAX; max_id as usize + 1];
         for (r, &id) in old.ids.iter().enumerate() {
             old_row[id as usize] = r as u32;
         }
         let lookup = |id: u32| -> Option<usize> {
-            old_row.get(id as usize).filter(|&&r| r != u32::MAX).map(|&r| r as usize)
+            old_row
+                .get(id as usize)
+                .filter(|&&r| r != u32::MAX)
+                .map(|&r| r as usize)
         };
 
         // Candidate pairs, per fixed chunk of rows, concatenated in row order.
@@ -267,14 +297,16 @@ pub(crate) fn rebuild(
         };
         let mut start = 0;
         for b in 0..blocks.len() - 1 {
-            let end = start + pi[start..].iter().take_while(|&&r| block_of(r) == b).count();
+            let end = start
+                + pi[start..]
+                    .iter()
+                    .take_while(|&&r| block_of(r) == b)
+                    .count();
             let mut offsets = [new.i.len() as u32; 5];
-            let groups: [&dyn Fn(usize) -> bool; 4] = [
-                &|bj| bj == b,
-                &|bj| bj + 1 == b,
-                &|bj| bj == b + 1,
-                &|bj| bj + 1 != b && bj != b && bj != b + 1,
-            ];
+            let groups: [&dyn Fn(usize) -> bool; 4] =
+                [&|bj| bj == b, &|bj| bj + 1 == b, &|bj| bj == b + 1, &|bj| {
+                    bj + 1 != b && bj != b && bj != b + 1
+                }];
             for (g, keep) in groups.iter().enumerate() {
                 offsets[g] = new.i.len() as u32;
                 for k in start..end {
@@ -308,29 +340,36 @@ pub(crate) fn rebuild(
         // History transfer by (id_i, id_j).
         let mut state = vec![ContactState::default(); total];
         if !old.is_empty() {
-            state.par_chunks_mut(ROW_CHUNK * 8).enumerate().for_each(|(c, st)| {
-                let base = c * ROW_CHUNK * 8;
-                for (o, st) in st.iter_mut().enumerate() {
-                    let k = base + o;
-                    let (ri, rj) = (new.i[k] as usize, new.j[k] as usize);
-                    let Some(oi) = lookup(ids[ri].0) else { continue };
-                    let want = ids[rj].0;
-                    let range = old.owner_start[oi] as usize..old.owner_start[oi + 1] as usize;
-                    for &ok in &old.owner_pairs[range] {
-                        if old.ids[old.j[ok as usize] as usize] == want {
-                            *st = old.state[ok as usize];
-                            break;
+            state
+                .par_chunks_mut(ROW_CHUNK * 8)
+                .enumerate()
+                .for_each(|(c, st)| {
+                    let base = c * ROW_CHUNK * 8;
+                    for (o, st) in st.iter_mut().enumerate() {
+                        let k = base + o;
+                        let (ri, rj) = (new.i[k] as usize, new.j[k] as usize);
+                        let Some(oi) = lookup(ids[ri].0) else {
+                            continue;
+                        };
+                        let want = ids[rj].0;
+                        let range = old.owner_start[oi] as usize..old.owner_start[oi + 1] as usize;
+                        for &ok in &old.owner_pairs[range] {
+                            if old.ids[old.j[ok as usize] as usize] == want {
+                                *st = old.state[ok as usize];
+                                break;
+                            }
                         }
                     }
-                }
-            });
+                });
         }
         new.state = state;
         new.effective_radius = new
             .i
             .iter()
             .zip(&new.j)
-            .map(|(&a, &b)| crate::physics::contact::effective_radius(rad[a as usize].0, rad[b as usize].0))
+            .map(|(&a, &b)| {
+                crate::physics::contact::effective_radius(rad[a as usize].0, rad[b as usize].0)
+            })
             .collect();
         *pairs = new;
 
@@ -347,7 +386,8 @@ pub(crate) fn rebuild(
                 if wall.distance(x) < cut {
                     let mut history = ContactState::default();
                     if let Some(or) = lookup(ids[r].0) {
-                        let range = old_walls.row_start[or] as usize..old_walls.row_start[or + 1] as usize;
+                        let range =
+                            old_walls.row_start[or] as usize..old_walls.row_start[or + 1] as usize;
                         if let Some(ok) = range.into_iter().find(|&k| old_walls.wall[k] == *index) {
                             history = old_walls.state[ok];
                         }
@@ -402,13 +442,19 @@ impl NeighborList {
     fn build_cells(&mut self, pos: &[Position], rad: &[Radius]) {
         let n = pos.len();
         if n == 0 {
-            self.grid = Grid { origin: DVec3::ZERO, inv_cell: 1.0, dims: [1, 1, 1] };
+            self.grid = Grid {
+                origin: DVec3::ZERO,
+                inv_cell: 1.0,
+                dims: [1, 1, 1],
+            };
             self.cell_start = vec![0, 0];
             self.cell_rows.clear();
             self.cell_of.clear();
             return;
         }
-        let (lo, hi, r_max) = pos.par_chunks(ROW_CHUNK * 4).zip(rad.par_chunks(ROW_CHUNK * 4))
+        let (lo, hi, r_max) = pos
+            .par_chunks(ROW_CHUNK * 4)
+            .zip(rad.par_chunks(ROW_CHUNK * 4))
             .map(|(p, r)| {
                 let mut lo = DVec3::splat(f64::INFINITY);
                 let mut hi = DVec3::splat(f64::NEG_INFINITY);
@@ -421,7 +467,13 @@ impl NeighborList {
                 (lo, hi, rm)
             })
             .reduce(
-                || (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY), 0.0),
+                || {
+                    (
+                        DVec3::splat(f64::INFINITY),
+                        DVec3::splat(f64::NEG_INFINITY),
+                        0.0,
+                    )
+                },
                 |a, b| (a.0.min(b.0), a.1.max(b.1), a.2.max(b.2)),
             );
         let mut cell = 2.0 * r_max + self.skin;
@@ -435,11 +487,16 @@ impl NeighborList {
             }
             cell *= (total / max_cells as f64).cbrt().max(1.01);
         };
-        self.grid = Grid { origin: lo, inv_cell: 1.0 / cell, dims };
+        self.grid = Grid {
+            origin: lo,
+            inv_cell: 1.0 / cell,
+            dims,
+        };
         let grid = self.grid;
         let ncell = dims[0] * dims[1] * dims[2];
         self.cell_of.clear();
-        self.cell_of.extend(pos.iter().map(|p| grid.index(grid.coords(p.0)) as u32));
+        self.cell_of
+            .extend(pos.iter().map(|p| grid.index(grid.coords(p.0)) as u32));
         self.cell_start.clear();
         self.cell_start.resize(ncell + 1, 0);
         for &c in &self.cell_of {

@@ -12,10 +12,12 @@ use rayon::prelude::*;
 
 use crate::error::{ErrorKind, UnjamError};
 use crate::physics::broadphase::{ROW_CHUNK, single_chunk};
-use crate::physics::contact::{ContactGeometry, ContactState, ContactStore, WallContactStore, evaluate};
+use crate::physics::contact::{
+    ContactGeometry, ContactState, ContactStore, WallContactStore, evaluate,
+};
 use crate::world::{
-    AngularVelocity, ContactParams, Fault, Force, Gravity, Mass, MaterialId, Materials, Particle, Position,
-    Radius, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall, WallIndex,
+    AngularVelocity, ContactParams, Fault, Force, Gravity, Mass, MaterialId, Materials, Particle,
+    Position, Radius, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall, WallIndex,
 };
 
 /// (overlap fraction, pair index) of the deepest contact; ties go to the lower index so the
@@ -23,11 +25,15 @@ use crate::world::{
 type Deepest = (f64, usize);
 
 fn deeper(a: Deepest, b: Deepest) -> Deepest {
-    if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) { b } else { a }
+    if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
+        b
+    } else {
+        a
+    }
 }
 
 /// Splits `data` into consecutive pieces at `ends` (each the end index of one piece).
-fn split_at_ends<'a, T>(mut data: &'a mut [T], ends: impl Iterator<Item = usize>) -> Vec<&'a mut [T]> {
+fn split_at_ends<T>(mut data: &mut [T], ends: impl Iterator<Item = usize>) -> Vec<&mut [T]> {
     let mut out = Vec::new();
     let mut start = 0;
     for end in ends {
@@ -58,15 +64,29 @@ impl PairInputs<'_> {
     /// Evaluates pairs `first..first + states.len()` and adds their forces and torques into
     /// `force`/`torque`, which hold the rows from `base` on. Returns the deepest overlap.
     #[inline]
-    fn run(&self, first: usize, states: &mut [ContactState], base: usize, force: &mut [Force], torque: &mut [Torque]) -> Deepest {
+    fn run(
+        &self,
+        first: usize,
+        states: &mut [ContactState],
+        base: usize,
+        force: &mut [Force],
+        torque: &mut [Torque],
+    ) -> Deepest {
         let mut deepest: Deepest = (0.0, usize::MAX);
         for (o, st) in states.iter_mut().enumerate() {
             let k = first + o;
             let (a, b) = (self.i[k] as usize, self.j[k] as usize);
             let (ra, rb) = (self.rad[a].0, self.rad[b].0);
             let geometry = ContactGeometry::spheres(
-                self.pos[a].0, self.pos[b].0, ra, rb, self.r_eff[k],
-                self.vel[a].0, self.vel[b].0, self.ang[a].0, self.ang[b].0,
+                self.pos[a].0,
+                self.pos[b].0,
+                ra,
+                rb,
+                self.r_eff[k],
+                self.vel[a].0,
+                self.vel[b].0,
+                self.ang[a].0,
+                self.ang[b].0,
             );
             let Some(g) = geometry else {
                 if st.touching {
@@ -102,7 +122,15 @@ pub fn accumulate_contact_forces(
     mut pairs: ResMut<ContactStore>,
     mut wall_pairs: ResMut<WallContactStore>,
     mut particles: Query<
-        (&Position, &Velocity, &AngularVelocity, &Radius, &MaterialId, &mut Force, &mut Torque),
+        (
+            &Position,
+            &Velocity,
+            &AngularVelocity,
+            &Radius,
+            &MaterialId,
+            &mut Force,
+            &mut Torque,
+        ),
         With<Particle>,
     >,
     walls: Query<(&Wall, &WallIndex)>,
@@ -174,8 +202,10 @@ pub fn accumulate_contact_forces(
     let (deep_pair, deep_wall) = threads.0.install(|| {
         // The pair states of every block, cut into [inner, to previous, to next, far].
         let cuts = bp.iter().flat_map(|o| o[1..].iter().map(|&x| x as usize));
-        let mut pieces: Vec<Option<&mut [ContactState]>> =
-            split_at_ends(&mut store.state, cuts).into_iter().map(Some).collect();
+        let mut pieces: Vec<Option<&mut [ContactState]>> = split_at_ends(&mut store.state, cuts)
+            .into_iter()
+            .map(Some)
+            .collect();
         let mut take = |b: usize, g: usize| pieces[4 * b + g].take().unwrap_or_default();
 
         // Phase 1: per block, wall contacts and inner pairs.
@@ -202,7 +232,9 @@ pub fn accumulate_contact_forces(
                     for k in ws[r] as usize..ws[r + 1] as usize {
                         let st = &mut wstate[k - wbase];
                         let wall = &walls[wwall[k] as usize];
-                        let geometry = ContactGeometry::sphere_wall(wall, pos[r].0, rad[r].0, vel[r].0, ang[r].0);
+                        let geometry = ContactGeometry::sphere_wall(
+                            wall, pos[r].0, rad[r].0, vel[r].0, ang[r].0,
+                        );
                         let Some(g) = geometry else {
                             if st.touching {
                                 *st = ContactState::default();
@@ -222,7 +254,10 @@ pub fn accumulate_contact_forces(
                 let deep = inputs.run(bp[b][0] as usize, inner, base, f, t);
                 (deep, deep_wall)
             })
-            .reduce(|| ((0.0, usize::MAX), (0.0, usize::MAX)), |a, b| (deeper(a.0, b.0), deeper(a.1, b.1)));
+            .reduce(
+                || ((0.0, usize::MAX), (0.0, usize::MAX)),
+                |a, b| (deeper(a.0, b.0), deeper(a.1, b.1)),
+            );
         let mut deep_pair = deep_inner;
 
         // Phases 2 and 3: pairs across the boundary (b, b + 1), even b first, then odd b.
@@ -230,11 +265,21 @@ pub fn accumulate_contact_forces(
             let lo = |b: usize| blocks[b] as usize;
             let ends = (parity..nb).step_by(2).map(|b| lo((b + 2).min(nb)));
             let first = lo(parity.min(nb));
-            let mut fpieces = split_at_ends(&mut force[first..], ends.clone().map(|e| e - first)).into_iter();
-            let mut tpieces = split_at_ends(&mut torque[first..], ends.map(|e| e - first)).into_iter();
+            let mut fpieces =
+                split_at_ends(&mut force[first..], ends.clone().map(|e| e - first)).into_iter();
+            let mut tpieces =
+                split_at_ends(&mut torque[first..], ends.map(|e| e - first)).into_iter();
             let tasks: Vec<_> = (parity..nb.saturating_sub(1))
                 .step_by(2)
-                .map(|b| (b, fpieces.next().unwrap(), tpieces.next().unwrap(), take(b, 2), take(b + 1, 1)))
+                .map(|b| {
+                    (
+                        b,
+                        fpieces.next().unwrap(),
+                        tpieces.next().unwrap(),
+                        take(b, 2),
+                        take(b + 1, 1),
+                    )
+                })
                 .collect();
             let deep = tasks
                 .into_par_iter()
@@ -248,8 +293,8 @@ pub fn accumulate_contact_forces(
         }
 
         // Phase 4: pairs between blocks that are not neighbours (rare), serially.
-        for b in 0..nb {
-            let d = inputs.run(bp[b][3] as usize, take(b, 3), 0, force, torque);
+        for (b, offsets) in bp.iter().enumerate() {
+            let d = inputs.run(offsets[3] as usize, take(b, 3), 0, force, torque);
             deep_pair = deeper(deep_pair, d);
         }
         // Pairs of block 0 "to previous" and of the last block "to next" cannot exist.
@@ -273,7 +318,9 @@ pub fn apply_gravity(
     threads: Res<Threads>,
 ) {
     let g = gravity.0;
-    let Ok(iter) = particles.contiguous_iter_mut() else { return };
+    let Ok(iter) = particles.contiguous_iter_mut() else {
+        return;
+    };
     for (mass, mut force) in iter {
         let force = force.bypass_change_detection();
         threads.0.install(|| {

@@ -13,8 +13,8 @@ use rayon::prelude::*;
 use crate::error::{ErrorKind, UnjamError};
 use crate::physics::broadphase::ROW_CHUNK;
 use crate::world::{
-    AngularVelocity, Fault, Force, Guards, Inertia, Mass, Particle, ParticleId, Position,
-    SimClock, StepDiagnostics, Threads, Torque, Velocity,
+    AngularVelocity, Fault, Force, Guards, Inertia, Mass, Particle, ParticleId, Position, SimClock,
+    StepDiagnostics, Threads, Torque, Velocity,
 };
 
 const CHUNK: usize = ROW_CHUNK * 4;
@@ -23,7 +23,15 @@ const CHUNK: usize = ROW_CHUNK * 4;
 #[allow(clippy::type_complexity)]
 pub fn kick_and_drift(
     mut particles: Query<
-        (&mut Position, &mut Velocity, &mut AngularVelocity, &Force, &Torque, &Mass, &Inertia),
+        (
+            &mut Position,
+            &mut Velocity,
+            &mut AngularVelocity,
+            &Force,
+            &Torque,
+            &Mass,
+            &Inertia,
+        ),
         With<Particle>,
     >,
     clock: Res<SimClock>,
@@ -31,7 +39,9 @@ pub fn kick_and_drift(
 ) {
     let dt = clock.dt;
     let half = 0.5 * dt;
-    let Ok(iter) = particles.contiguous_iter_mut() else { return };
+    let Ok(iter) = particles.contiguous_iter_mut() else {
+        return;
+    };
     for (mut x, mut v, mut w, f, t, m, i) in iter {
         let (x, v, w) = (
             x.bypass_change_detection(),
@@ -64,14 +74,23 @@ pub fn kick_and_drift(
 #[allow(clippy::type_complexity)]
 pub fn kick(
     mut particles: Query<
-        (&mut Velocity, &mut AngularVelocity, &Force, &Torque, &Mass, &Inertia),
+        (
+            &mut Velocity,
+            &mut AngularVelocity,
+            &Force,
+            &Torque,
+            &Mass,
+            &Inertia,
+        ),
         With<Particle>,
     >,
     clock: Res<SimClock>,
     threads: Res<Threads>,
 ) {
     let half = 0.5 * clock.dt;
-    let Ok(iter) = particles.contiguous_iter_mut() else { return };
+    let Ok(iter) = particles.contiguous_iter_mut() else {
+        return;
+    };
     for (mut v, mut w, f, t, m, i) in iter {
         let (v, w) = (v.bypass_change_detection(), w.bypass_change_detection());
         threads.0.install(|| {
@@ -115,7 +134,9 @@ pub fn check_finite_state(
     if fault.0.is_some() {
         return;
     }
-    let Ok(iter) = particles.contiguous_iter() else { return };
+    let Ok(iter) = particles.contiguous_iter() else {
+        return;
+    };
     for (x, v, w, id) in iter {
         // Chunked scan: a per-element parallel search would synchronise on every element.
         let bad = threads.0.install(|| {
@@ -125,7 +146,9 @@ pub fn check_finite_state(
                 .enumerate()
                 .filter_map(|(c, ((x, v), w))| {
                     (0..x.len())
-                        .find(|&k| !(x[k].0.is_finite() && v[k].0.is_finite() && w[k].0.is_finite()))
+                        .find(|&k| {
+                            !(x[k].0.is_finite() && v[k].0.is_finite() && w[k].0.is_finite())
+                        })
                         .map(|k| c * CHUNK + k)
                 })
                 .min()
@@ -144,14 +167,21 @@ pub fn check_finite_state(
     }
     if diagnostics.max_overlap_fraction > guards.max_overlap_fraction {
         let (a, b) = diagnostics.max_overlap_pair;
-        let partner = if b == u32::MAX { "a wall".to_string() } else { format!("particle {b}") };
+        let partner = if b == u32::MAX {
+            "a wall".to_string()
+        } else {
+            format!("particle {b}")
+        };
         fault.0 = Some(UnjamError::new(
             ErrorKind::ExcessiveOverlap,
             format!(
                 "runaway overlap at step {} (t = {:.6e} s): particle {a} and {partner} overlap by \
                  {:.3} of the radius, above the limit {:.3} (time step too large, stiffness too \
                  low, or particles placed inside each other)",
-                clock.step, clock.time, diagnostics.max_overlap_fraction, guards.max_overlap_fraction
+                clock.step,
+                clock.time,
+                diagnostics.max_overlap_fraction,
+                guards.max_overlap_fraction
             ),
         ));
     }

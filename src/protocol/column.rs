@@ -46,7 +46,9 @@ impl Default for Column {
             seed: 1,
             contact: ContactParams::default(),
             dt: 1e-5,
-            threads: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+            threads: std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1),
         }
     }
 }
@@ -55,7 +57,8 @@ impl Column {
     /// Height of the fill region, m: N π d³/6 / (φ_fill L²).
     pub fn fill_height(&self) -> f64 {
         let l = self.width_d * self.diameter;
-        self.particles as f64 * std::f64::consts::PI * self.diameter.powi(3) / 6.0
+        self.particles as f64 * std::f64::consts::PI * self.diameter.powi(3)
+            / 6.0
             / (self.fill_fraction * l * l)
     }
 
@@ -105,10 +108,22 @@ impl Column {
     pub fn restore(&self, packing: &crate::io::packing::Packing) -> Result<Simulation> {
         let mut sim = self.build_empty()?;
         let r = 0.5 * self.diameter;
-        sim.spawn_spheres(0, r, self.density, packing.particles.iter().map(|p| (p.position, p.velocity)))?;
-        let by_id: Vec<DVec3> = packing.particles.iter().map(|p| p.angular_velocity).collect();
+        sim.spawn_spheres(
+            0,
+            r,
+            self.density,
+            packing.particles.iter().map(|p| (p.position, p.velocity)),
+        )?;
+        let by_id: Vec<DVec3> = packing
+            .particles
+            .iter()
+            .map(|p| p.angular_velocity)
+            .collect();
         let w = sim.world_mut();
-        let mut q = w.query::<(&crate::world::ParticleId, &mut crate::world::AngularVelocity)>();
+        let mut q = w.query::<(
+            &crate::world::ParticleId,
+            &mut crate::world::AngularVelocity,
+        )>();
         for (id, mut ang) in q.iter_mut(w) {
             ang.0 = by_id[id.0 as usize];
         }
@@ -124,7 +139,10 @@ impl Column {
     ) -> Result<Simulation> {
         use crate::io::packing::{PACKING_VERSION, Packing};
         if let Ok(p) = Packing::load(path) {
-            let same = Column { threads: self.threads, ..p.column.clone() };
+            let same = Column {
+                threads: self.threads,
+                ..p.column.clone()
+            };
             if format!("{same:?}") == format!("{self:?}") {
                 return self.restore(&p);
             }
@@ -133,7 +151,13 @@ impl Column {
         let m = self.density * std::f64::consts::PI * self.diameter.powi(3) / 6.0;
         crate::protocol::settle::settle(&mut sim, criterion, m * crate::units::G * self.diameter)?;
         let particles = sim.particles();
-        Packing { version: PACKING_VERSION, column: self.clone(), time: sim.time(), particles }.save(path)?;
+        Packing {
+            version: PACKING_VERSION,
+            column: self.clone(),
+            time: sim.time(),
+            particles,
+        }
+        .save(path)?;
         self.restore(&Packing::load(path)?)
     }
 }

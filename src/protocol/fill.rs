@@ -15,10 +15,18 @@ use crate::error::{Result, UnjamError};
 /// Each sphere gets up to `max_attempts` random tries; if one cannot be placed the region is
 /// too small for `n` spheres and an error says so, with the packing fraction asked for (random
 /// sequential addition jams near φ ≈ 0.38). Cost O(n · attempts) with a cell grid.
-pub fn random_positions(lo: DVec3, hi: DVec3, n: usize, radius: f64, seed: u64) -> Result<Vec<DVec3>> {
+pub fn random_positions(
+    lo: DVec3,
+    hi: DVec3,
+    n: usize,
+    radius: f64,
+    seed: u64,
+) -> Result<Vec<DVec3>> {
     const MAX_ATTEMPTS: usize = 10_000;
     if !(radius.is_finite() && radius > 0.0) {
-        return Err(UnjamError::invalid(format!("fill: radius {radius} m must be positive")));
+        return Err(UnjamError::invalid(format!(
+            "fill: radius {radius} m must be positive"
+        )));
     }
     let a = lo + DVec3::splat(radius);
     let b = hi - DVec3::splat(radius);

@@ -51,8 +51,11 @@ pub struct SettleReport {
 /// Total kinetic energy of the simulation's particles, J (deterministic order).
 pub fn total_kinetic_energy(sim: &mut Simulation) -> f64 {
     let world = sim.world_mut();
-    let mut q = world.query_filtered::<(&Velocity, &AngularVelocity, &Mass, &Inertia), With<Particle>>();
-    let Ok(iter) = q.contiguous_iter(world) else { return f64::NAN };
+    let mut q =
+        world.query_filtered::<(&Velocity, &AngularVelocity, &Mass, &Inertia), With<Particle>>();
+    let Ok(iter) = q.contiguous_iter(world) else {
+        return f64::NAN;
+    };
     let mut e = 0.0;
     for (v, w, m, i) in iter {
         e += kinetic_energy((0..v.len()).map(|k| (v[k].0, w[k].0, m[k].0, i[k].0)));
@@ -61,7 +64,11 @@ pub fn total_kinetic_energy(sim: &mut Simulation) -> f64 {
 }
 
 /// Runs `sim` until `criterion` holds. `weight_scale` is m g d of one particle, J.
-pub fn settle(sim: &mut Simulation, criterion: &SettleCriterion, weight_scale: f64) -> Result<SettleReport> {
+pub fn settle(
+    sim: &mut Simulation,
+    criterion: &SettleCriterion,
+    weight_scale: f64,
+) -> Result<SettleReport> {
     let n = sim.particle_count() as f64;
     let threshold = criterion.energy_fraction * n * weight_scale;
     let t0 = sim.time();

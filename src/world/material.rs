@@ -126,7 +126,9 @@ impl ContactParams {
             )));
         }
         if !(mass.is_finite() && mass > 0.0) {
-            return Err(UnjamError::invalid(format!("mass m = {mass} kg must be positive")));
+            return Err(UnjamError::invalid(format!(
+                "mass m = {mass} kg must be positive"
+            )));
         }
         let m_eff = 0.5 * mass;
         let ln_e = restitution.ln();
@@ -168,7 +170,9 @@ impl ContactParams {
             }
         }
         if self.normal_stiffness <= 0.0 {
-            return Err(UnjamError::invalid("contact parameter normal_stiffness k must be > 0 N/m"));
+            return Err(UnjamError::invalid(
+                "contact parameter normal_stiffness k must be > 0 N/m",
+            ));
         }
         if self.sliding_friction > 0.0 && self.tangential_stiffness <= 0.0 {
             return Err(UnjamError::invalid(format!(
@@ -229,9 +233,24 @@ impl ContactParams {
         };
         let a = self.rolling_arm.arm(r_eff);
         let modes = [
-            ("normal", self.normal_stiffness, self.normal_damping, 1.0 / inv_m),
-            ("tangential", self.tangential_stiffness, self.tangential_damping, 1.0 / inv_t),
-            ("rolling", self.rolling_stiffness, self.rolling_damping, 1.0 / (a * a * inv_i)),
+            (
+                "normal",
+                self.normal_stiffness,
+                self.normal_damping,
+                1.0 / inv_m,
+            ),
+            (
+                "tangential",
+                self.tangential_stiffness,
+                self.tangential_damping,
+                1.0 / inv_t,
+            ),
+            (
+                "rolling",
+                self.rolling_stiffness,
+                self.rolling_damping,
+                1.0 / (a * a * inv_i),
+            ),
         ];
         let mut best = (f64::INFINITY, "none");
         for (name, k, gamma, mass) in modes {
@@ -280,7 +299,11 @@ impl Materials {
         let mut table = Vec::with_capacity((n + 1) * (n + 1));
         for a in 0..=n {
             for b in 0..=n {
-                table.push(if a < n && b < n { self.table[a * n + b] } else { params });
+                table.push(if a < n && b < n {
+                    self.table[a * n + b]
+                } else {
+                    params
+                });
             }
         }
         self.names.push(name.to_string());
@@ -357,8 +380,16 @@ mod tests {
         // from_collision_time takes the particle mass m and uses m_eff = m/2, which is SPEC's
         // k = ½ m (π² + ln² e)/t_c², γ = −m ln e / t_c.
         let p = ContactParams::from_collision_time(5e-5, 0.5, m).unwrap();
-        assert!((p.normal_stiffness - 2032.229).abs() < 1e-2, "{}", p.normal_stiffness);
-        assert!((p.normal_damping - 0.013610).abs() < 1e-6, "{}", p.normal_damping);
+        assert!(
+            (p.normal_stiffness - 2032.229).abs() < 1e-2,
+            "{}",
+            p.normal_stiffness
+        );
+        assert!(
+            (p.normal_damping - 0.013610).abs() < 1e-6,
+            "{}",
+            p.normal_damping
+        );
     }
 
     #[test]
@@ -406,8 +437,10 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_refused_with_their_value() {
-        let mut p = ContactParams::default();
-        p.sliding_friction = -0.1;
+        let p = ContactParams {
+            sliding_friction: -0.1,
+            ..Default::default()
+        };
         let e = p.validate().unwrap_err();
         assert!(e.message.contains("-0.1"), "{}", e.message);
         assert!(ContactParams::from_collision_time(5e-5, 1.5, 1e-6).is_err());

@@ -47,7 +47,18 @@ pub struct Inertia(pub f64);
 /// Stable particle id: survives removals and reordering, names the particle in messages and
 /// outputs, and keys contact history.
 #[derive(
-    Component, Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
+    Component,
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Serialize,
+    Deserialize,
 )]
 pub struct ParticleId(pub u32);
 
@@ -85,7 +96,13 @@ pub struct ParticleBundle {
 impl ParticleBundle {
     /// A solid sphere of `radius` (m) and `density` (kg/m³) at rest at `position`:
     /// m = 4/3 π R³ ρ, I = 2/5 m R².
-    pub fn solid_sphere(id: u32, material: u16, position: DVec3, radius: f64, density: f64) -> Self {
+    pub fn solid_sphere(
+        id: u32,
+        material: u16,
+        position: DVec3,
+        radius: f64,
+        density: f64,
+    ) -> Self {
         let mass = 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) * density;
         Self {
             particle: Particle,

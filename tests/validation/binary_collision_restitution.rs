@@ -13,13 +13,31 @@ fn collide(params: ContactParams, dt: f64, wall: bool) -> (f64, f64) {
     let mut s = sim(params, dt, DVec3::ZERO, 1);
     if wall {
         s.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0)).unwrap();
-        s.add_sphere(0, DVec3::new(0.0, 0.0, RADIUS + 1e-6), RADIUS, DENSITY, DVec3::new(0.0, 0.0, -v0))
-            .unwrap();
+        s.add_sphere(
+            0,
+            DVec3::new(0.0, 0.0, RADIUS + 1e-6),
+            RADIUS,
+            DENSITY,
+            DVec3::new(0.0, 0.0, -v0),
+        )
+        .unwrap();
     } else {
-        s.add_sphere(0, DVec3::new(-RADIUS - 1e-6, 0.0, 0.0), RADIUS, DENSITY, DVec3::X * 0.5 * v0)
-            .unwrap();
-        s.add_sphere(0, DVec3::new(RADIUS + 1e-6, 0.0, 0.0), RADIUS, DENSITY, -DVec3::X * 0.5 * v0)
-            .unwrap();
+        s.add_sphere(
+            0,
+            DVec3::new(-RADIUS - 1e-6, 0.0, 0.0),
+            RADIUS,
+            DENSITY,
+            DVec3::X * 0.5 * v0,
+        )
+        .unwrap();
+        s.add_sphere(
+            0,
+            DVec3::new(RADIUS + 1e-6, 0.0, 0.0),
+            RADIUS,
+            DENSITY,
+            -DVec3::X * 0.5 * v0,
+        )
+        .unwrap();
     }
     // Contact start and end are the zero crossings of the gap, interpolated linearly between
     // steps, so t_col is resolved well below one step.
@@ -31,7 +49,10 @@ fn collide(params: ContactParams, dt: f64, wall: bool) -> (f64, f64) {
         let (gap, rel) = if wall {
             (p[0].position.z - RADIUS, -p[0].velocity.z)
         } else {
-            (p[1].position.x - p[0].position.x - 2.0 * RADIUS, p[0].velocity.x - p[1].velocity.x)
+            (
+                p[1].position.x - p[0].position.x - 2.0 * RADIUS,
+                p[0].velocity.x - p[1].velocity.x,
+            )
         };
         let t = s.time();
         let crossing = || prev_t + (t - prev_t) * prev_gap / (prev_gap - gap);
@@ -61,8 +82,14 @@ fn pair_and_wall_collisions_match_the_linear_model_at_a_fine_step() {
         // Velocity Verlet is second order: at Δt/t_col = 5e-4 both t_col (interpolated
         // crossings) and e are exact to ~1e-6; 1e-3 relative is ample and still 50× tighter
         // than the gap between the pair (0.551) and wall (0.658) values.
-        assert!((t - t_exact).abs() < 1e-3 * t_exact, "wall={wall}: t_col {t} vs {t_exact}");
-        assert!((e - e_exact).abs() < 1e-3 * e_exact, "wall={wall}: e {e} vs {e_exact}");
+        assert!(
+            (t - t_exact).abs() < 1e-3 * t_exact,
+            "wall={wall}: t_col {t} vs {t_exact}"
+        );
+        assert!(
+            (e - e_exact).abs() < 1e-3 * e_exact,
+            "wall={wall}: e {e} vs {e_exact}"
+        );
     }
     // And the analytic values are SPEC §1's table.
     let (tp, ep) = analytic(&params, false);
@@ -83,9 +110,17 @@ fn papers_time_step_resolves_a_collision_coarsely_but_boundedly() {
     for wall in [false, true] {
         let (t_exact, e_exact) = analytic(&params, wall);
         let (t, e) = collide(params, 1e-5, wall);
-        eprintln!("Δt = 1e-5 s, wall={wall}: e = {e:.4} (analytic {e_exact:.4}), t_col = {t:.2e} s (analytic {t_exact:.3e} s)");
-        assert!((e - e_exact).abs() < 0.15 * e_exact, "wall={wall}: e {e} vs {e_exact}");
-        assert!((t - t_exact).abs() < 0.10 * t_exact, "wall={wall}: t_col {t} vs {t_exact}");
+        eprintln!(
+            "Δt = 1e-5 s, wall={wall}: e = {e:.4} (analytic {e_exact:.4}), t_col = {t:.2e} s (analytic {t_exact:.3e} s)"
+        );
+        assert!(
+            (e - e_exact).abs() < 0.15 * e_exact,
+            "wall={wall}: e {e} vs {e_exact}"
+        );
+        assert!(
+            (t - t_exact).abs() < 0.10 * t_exact,
+            "wall={wall}: t_col {t} vs {t_exact}"
+        );
     }
 }
 
@@ -97,5 +132,8 @@ fn clipping_the_normal_force_removes_attraction_and_raises_restitution() {
     let (_, e_clip) = collide(params, 1e-7, false);
     // Without the attractive tail the rebound loses less momentum; the difference for
     // e ≈ 0.55 is a few percent, far above the 1e-3 resolution of the fine step.
-    assert!(e_clip > e_free * 1.01, "clipped e {e_clip} vs unclipped {e_free}");
+    assert!(
+        e_clip > e_free * 1.01,
+        "clipped e {e_clip} vs unclipped {e_free}"
+    );
 }

@@ -21,8 +21,8 @@ fn drift(dt: f64) -> f64 {
     // Deterministic pseudo-random velocities of ~0.3 m/s.
     let states = x.into_iter().enumerate().map(|(i, x)| {
         let a = (i as f64 * 1.618).fract() - 0.5;
-        let b = (i as f64 * 2.718).fract() - 0.5;
-        let c = (i as f64 * 3.141).fract() - 0.5;
+        let b = (i as f64 * 2.4142).fract() - 0.5;
+        let c = (i as f64 * 3.3333).fract() - 0.5;
         (x, DVec3::new(a, b, c) * 0.6)
     });
     s.spawn_spheres(0, RADIUS, DENSITY, states).unwrap();
@@ -34,7 +34,13 @@ fn drift(dt: f64) -> f64 {
             e += 0.5 * a.mass * a.velocity.length_squared() + a.mass * g * a.position.z;
             e += 0.2 * a.mass * a.radius * a.radius * a.angular_velocity.length_squared();
             // Walls: floor z = 0, sides at 0 and l.
-            for d in [a.position.z, a.position.x, l - a.position.x, a.position.y, l - a.position.y] {
+            for d in [
+                a.position.z,
+                a.position.x,
+                l - a.position.x,
+                a.position.y,
+                l - a.position.y,
+            ] {
                 let delta = a.radius - d;
                 if delta > 0.0 {
                     e += 0.5 * k * delta * delta;
@@ -70,5 +76,8 @@ fn elastic_frictionless_gas_conserves_energy_better_at_smaller_steps() {
     // per collision, so require only 3×, and a bound at the paper's step that an energy leak
     // (a wrong sign, a missing half-kick, a force applied twice) would break.
     assert!(coarse < 2e-2, "drift at Δt = 1e-5 s: {coarse}");
-    assert!(fine < coarse / 3.0, "drift must shrink with Δt: {coarse} → {fine}");
+    assert!(
+        fine < coarse / 3.0,
+        "drift must shrink with Δt: {coarse} → {fine}"
+    );
 }

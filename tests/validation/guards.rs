@@ -11,11 +11,16 @@ use super::common::*;
 fn time_step_above_the_stability_limit_is_refused_with_both_numbers() {
     let mut s = sim(ContactParams::default(), 4e-5, DVec3::ZERO, 1);
     s.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0)).unwrap();
-    s.add_sphere(0, DVec3::new(0.0, 0.0, 1e-3), RADIUS, DENSITY, DVec3::ZERO).unwrap();
+    s.add_sphere(0, DVec3::new(0.0, 0.0, 1e-3), RADIUS, DENSITY, DVec3::ZERO)
+        .unwrap();
     let e = s.step().unwrap_err();
     assert_eq!(e.kind, ErrorKind::TimeStepTooLarge);
     assert!(e.message.contains("4.0000e-5"), "{}", e.message);
-    assert!(e.message.contains("1.9553e-5") || e.message.contains("limit"), "{}", e.message);
+    assert!(
+        e.message.contains("1.9553e-5") || e.message.contains("limit"),
+        "{}",
+        e.message
+    );
     let limit = s.stability().limit;
     assert!(e.message.contains(&format!("{limit:.4e}")), "{}", e.message);
 }
@@ -23,8 +28,11 @@ fn time_step_above_the_stability_limit_is_refused_with_both_numbers() {
 #[test]
 fn non_finite_state_names_the_particle_and_step() {
     let mut s = sim(ContactParams::default(), 1e-5, DVec3::ZERO, 1);
-    s.add_sphere(0, DVec3::ZERO, RADIUS, DENSITY, DVec3::ZERO).unwrap();
-    let id = s.add_sphere(0, DVec3::X * 0.01, RADIUS, DENSITY, DVec3::ZERO).unwrap();
+    s.add_sphere(0, DVec3::ZERO, RADIUS, DENSITY, DVec3::ZERO)
+        .unwrap();
+    let id = s
+        .add_sphere(0, DVec3::X * 0.01, RADIUS, DENSITY, DVec3::ZERO)
+        .unwrap();
     s.run(3).unwrap();
     {
         let w = s.world_mut();
@@ -43,26 +51,43 @@ fn non_finite_state_names_the_particle_and_step() {
 #[test]
 fn runaway_overlap_names_both_particles() {
     let mut s = sim(ContactParams::default(), 1e-5, DVec3::ZERO, 1);
-    s.add_sphere(0, DVec3::ZERO, RADIUS, DENSITY, DVec3::ZERO).unwrap();
-    s.add_sphere(0, DVec3::X * 0.5 * RADIUS, RADIUS, DENSITY, DVec3::ZERO).unwrap();
+    s.add_sphere(0, DVec3::ZERO, RADIUS, DENSITY, DVec3::ZERO)
+        .unwrap();
+    s.add_sphere(0, DVec3::X * 0.5 * RADIUS, RADIUS, DENSITY, DVec3::ZERO)
+        .unwrap();
     let e = s.step().unwrap_err();
     assert_eq!(e.kind, ErrorKind::ExcessiveOverlap);
-    assert!(e.message.contains("particle 0 and particle 1"), "{}", e.message);
+    assert!(
+        e.message.contains("particle 0 and particle 1"),
+        "{}",
+        e.message
+    );
 }
 
 #[test]
 fn bad_parameters_are_refused_before_anything_runs() {
     let mut s = sim(ContactParams::default(), 1e-5, DVec3::ZERO, 1);
-    let e = s.add_sphere(0, DVec3::ZERO, -1e-3, DENSITY, DVec3::ZERO).unwrap_err();
+    let e = s
+        .add_sphere(0, DVec3::ZERO, -1e-3, DENSITY, DVec3::ZERO)
+        .unwrap_err();
     assert!(e.message.contains("-0.001"), "{}", e.message);
-    assert!(s.add_sphere(3, DVec3::ZERO, RADIUS, DENSITY, DVec3::ZERO).is_err(), "unknown material");
-    let mut bad = ContactParams::default();
-    bad.rolling_friction = -0.05;
+    assert!(
+        s.add_sphere(3, DVec3::ZERO, RADIUS, DENSITY, DVec3::ZERO)
+            .is_err(),
+        "unknown material"
+    );
+    let bad = ContactParams {
+        rolling_friction: -0.05,
+        ..Default::default()
+    };
     let r = Simulation::new(SimulationConfig {
         materials: unjam::world::Materials::uniform("x", bad),
         ..Default::default()
     });
     assert!(r.err().unwrap().message.contains("μ_r = -0.05"));
-    let r = Simulation::new(SimulationConfig { dt: -1.0, ..Default::default() });
+    let r = Simulation::new(SimulationConfig {
+        dt: -1.0,
+        ..Default::default()
+    });
     assert_eq!(r.err().unwrap().kind, ErrorKind::InvalidParameter);
 }

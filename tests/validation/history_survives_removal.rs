@@ -8,7 +8,13 @@ use unjam::world::ParticleId;
 
 #[test]
 fn removing_particles_keeps_every_other_contacts_history() {
-    let column = Column { particles: 2000, width_d: 8.0, threads: 2, seed: 5, ..Default::default() };
+    let column = Column {
+        particles: 2000,
+        width_d: 8.0,
+        threads: 2,
+        seed: 5,
+        ..Default::default()
+    };
     let mut s = column.build().unwrap();
     s.run(15_000).unwrap(); // 0.15 s: the column has landed and is full of loaded contacts
     let before = s.world().resource::<ContactStore>().clone();
@@ -16,15 +22,31 @@ fn removing_particles_keeps_every_other_contacts_history() {
     let mut history: FxHashMap<(u32, u32), _> = FxHashMap::default();
     for k in 0..before.len() {
         if before.state[k].touching {
-            history.insert(before.key(k), (before.state[k].tangential, before.state[k].rolling));
+            history.insert(
+                before.key(k),
+                (before.state[k].tangential, before.state[k].rolling),
+            );
         }
     }
-    assert!(history.len() > 2000, "expected a loaded packing, got {} contacts", history.len());
-    let loaded = history.values().filter(|h| h.0.length() > 0.0 && h.1.length() > 0.0).count();
-    assert!(loaded > history.len() / 2, "most contacts should carry both springs");
+    assert!(
+        history.len() > 2000,
+        "expected a loaded packing, got {} contacts",
+        history.len()
+    );
+    let loaded = history
+        .values()
+        .filter(|h| h.0.length() > 0.0 && h.1.length() > 0.0)
+        .count();
+    assert!(
+        loaded > history.len() / 2,
+        "most contacts should carry both springs"
+    );
 
     let removed: Vec<u32> = (0..2000).filter(|i| i % 7 == 3).collect();
-    assert_eq!(s.remove_particles(&removed.iter().map(|&i| ParticleId(i)).collect::<Vec<_>>()), removed.len());
+    assert_eq!(
+        s.remove_particles(&removed.iter().map(|&i| ParticleId(i)).collect::<Vec<_>>()),
+        removed.len()
+    );
     s.rebuild_neighbor_list().unwrap();
 
     let after = s.world().resource::<ContactStore>();
@@ -33,20 +55,30 @@ fn removing_particles_keeps_every_other_contacts_history() {
     for k in 0..after.len() {
         let key = after.key(k);
         if let Some(h) = history.get(&key) {
-            assert_eq!((after.state[k].tangential, after.state[k].rolling), *h, "pair {key:?} lost its history");
+            assert_eq!(
+                (after.state[k].tangential, after.state[k].rolling),
+                *h,
+                "pair {key:?} lost its history"
+            );
             kept += 1;
         }
     }
-    let survivors = history.keys().filter(|(a, b)| !gone(*a) && !gone(*b)).count();
-    assert_eq!(kept, survivors, "every surviving contact is still listed with its history");
+    let survivors = history
+        .keys()
+        .filter(|(a, b)| !gone(*a) && !gone(*b))
+        .count();
+    assert_eq!(
+        kept, survivors,
+        "every surviving contact is still listed with its history"
+    );
 
     // Wall contacts likewise, keyed by (particle id, wall).
     let ids = &before.ids;
     let mut wall_history = FxHashMap::default();
-    for r in 0..ids.len() {
+    for (r, &id) in ids.iter().enumerate() {
         for k in walls_before.row_start[r] as usize..walls_before.row_start[r + 1] as usize {
             if walls_before.state[k].touching {
-                wall_history.insert((ids[r], walls_before.wall[k]), walls_before.state[k].tangential);
+                wall_history.insert((id, walls_before.wall[k]), walls_before.state[k].tangential);
             }
         }
     }
@@ -60,6 +92,9 @@ fn removing_particles_keeps_every_other_contacts_history() {
             }
         }
     }
-    assert_eq!(wall_kept, wall_history.keys().filter(|(a, _)| !gone(*a)).count());
+    assert_eq!(
+        wall_kept,
+        wall_history.keys().filter(|(a, _)| !gone(*a)).count()
+    );
     assert!(wall_kept > 50);
 }

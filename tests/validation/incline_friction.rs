@@ -21,7 +21,14 @@ fn on_incline(params: ContactParams, theta: f64) -> Simulation {
     let mut s = sim(params, 1e-5, g, 1);
     s.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0)).unwrap();
     let delta = mass() * G * theta.cos() / params.normal_stiffness;
-    s.add_sphere(0, DVec3::new(0.0, 0.0, RADIUS - delta), RADIUS, DENSITY, DVec3::ZERO).unwrap();
+    s.add_sphere(
+        0,
+        DVec3::new(0.0, 0.0, RADIUS - delta),
+        RADIUS,
+        DENSITY,
+        DVec3::ZERO,
+    )
+    .unwrap();
     s
 }
 
@@ -50,8 +57,14 @@ fn below_the_slip_angle_a_sphere_rolls_without_slipping_at_five_sevenths_g_sin_t
     let expected = 5.0 / 7.0 * G * theta.sin();
     // The arm is R − δ with δ/R ~ 1e-5 and the sticking spring stretches by |F_t|/k_t ~ 1e-9 m:
     // 1e-3 relative is well above both and far below the 40 % gap to free sliding.
-    assert!((a - expected).abs() < 1e-3 * expected, "a = {a}, 5/7 g sin θ = {expected}");
-    assert!(slip.abs() < 1e-4 * a * 0.05, "contact point slips at {slip} m/s");
+    assert!(
+        (a - expected).abs() < 1e-3 * expected,
+        "a = {a}, 5/7 g sin θ = {expected}"
+    );
+    assert!(
+        slip.abs() < 1e-4 * a * 0.05,
+        "contact point slips at {slip} m/s"
+    );
 }
 
 #[test]
@@ -64,8 +77,14 @@ fn above_the_slip_angle_a_sphere_slides_with_coulomb_friction() {
     let spin_expected = 5.0 * mu * G * theta.cos() / (2.0 * RADIUS);
     // Kinetic friction is exactly μ|f_n| once sliding; the damped normal force settles within
     // 1 ms, so 1e-3 relative holds over the 40 ms window.
-    assert!((a - expected).abs() < 1e-3 * expected, "a = {a}, g(sin θ − μ cos θ) = {expected}");
-    assert!((spin - spin_expected).abs() < 2e-3 * spin_expected, "ω̇ = {spin}, expected {spin_expected}");
+    assert!(
+        (a - expected).abs() < 1e-3 * expected,
+        "a = {a}, g(sin θ − μ cos θ) = {expected}"
+    );
+    assert!(
+        (spin - spin_expected).abs() < 2e-3 * spin_expected,
+        "ω̇ = {spin}, expected {spin_expected}"
+    );
     assert!(slip > 0.01, "the contact point must slip");
 }
 
@@ -84,7 +103,10 @@ fn rolling_resistance_holds_a_sphere_below_its_threshold_angle() {
     let mut s = on_incline(p, theta);
     let (a, _, _) = acceleration(&mut s);
     let expected = 5.0 / 7.0 * G * (theta.sin() - 0.05 * theta.cos());
-    assert!((a - expected).abs() < 2e-3 * expected, "LAMMPS arm: a = {a}, expected {expected}");
+    assert!(
+        (a - expected).abs() < 2e-3 * expected,
+        "LAMMPS arm: a = {a}, expected {expected}"
+    );
 }
 
 #[test]
@@ -93,7 +115,10 @@ fn above_its_threshold_rolling_resistance_slows_the_roll_by_its_cap() {
     let mut s = on_incline(frictional(0.9, 0.05), theta);
     let (a, _, _) = acceleration(&mut s);
     let expected = 5.0 / 7.0 * G * (theta.sin() - 2.0 * 0.05 * theta.cos());
-    assert!((a - expected).abs() < 2e-3 * expected, "a = {a}, expected {expected}");
+    assert!(
+        (a - expected).abs() < 2e-3 * expected,
+        "a = {a}, expected {expected}"
+    );
 }
 
 #[test]
@@ -104,7 +129,13 @@ fn rolling_resistance_decelerates_a_rolling_sphere_at_ten_sevenths_mu_r_g() {
     let v0 = 0.2;
     let delta = mass() * G / params.normal_stiffness;
     let id = s
-        .add_sphere(0, DVec3::new(0.0, 0.0, RADIUS - delta), RADIUS, DENSITY, DVec3::X * v0)
+        .add_sphere(
+            0,
+            DVec3::new(0.0, 0.0, RADIUS - delta),
+            RADIUS,
+            DENSITY,
+            DVec3::X * v0,
+        )
         .unwrap();
     {
         use unjam::world::{AngularVelocity, ParticleId};
@@ -118,5 +149,8 @@ fn rolling_resistance_decelerates_a_rolling_sphere_at_ten_sevenths_mu_r_g() {
     }
     let (a, _, _) = acceleration(&mut s);
     let expected = -10.0 / 7.0 * 0.05 * G;
-    assert!((a - expected).abs() < 2e-3 * expected.abs(), "a = {a}, −10/7 μ_r g = {expected}");
+    assert!(
+        (a - expected).abs() < 2e-3 * expected.abs(),
+        "a = {a}, −10/7 μ_r g = {expected}"
+    );
 }

@@ -30,7 +30,13 @@ fn listed(s: &unjam::Simulation) -> BTreeSet<(u32, u32)> {
 
 #[test]
 fn verlet_list_equals_brute_force_through_motion_removal_and_insertion() {
-    let column = Column { particles: 1500, width_d: 8.0, threads: 2, seed: 9, ..Default::default() };
+    let column = Column {
+        particles: 1500,
+        width_d: 8.0,
+        threads: 2,
+        seed: 9,
+        ..Default::default()
+    };
     let skin = 0.1 * column.diameter;
     let mut s = column.build().unwrap();
     s.rebuild_neighbor_list().unwrap();
@@ -42,10 +48,20 @@ fn verlet_list_equals_brute_force_through_motion_removal_and_insertion() {
 
     let removed: Vec<ParticleId> = (0..1500).step_by(5).map(ParticleId).collect();
     s.remove_particles(&removed);
-    s.spawn_spheres(0, 0.5e-3, 2500.0, [(DVec3::new(4e-3, 4e-3, 0.2), DVec3::ZERO)]).unwrap();
+    s.spawn_spheres(
+        0,
+        0.5e-3,
+        2500.0,
+        [(DVec3::new(4e-3, 4e-3, 0.2), DVec3::ZERO)],
+    )
+    .unwrap();
     s.step().unwrap(); // the broadphase must notice the structural change by itself
     let pairs = listed(&s);
-    assert!(pairs.iter().all(|(a, b)| a % 5 != 0 && b % 5 != 0 || *a >= 1500 || *b >= 1500));
+    assert!(
+        pairs
+            .iter()
+            .all(|(a, b)| a % 5 != 0 && b % 5 != 0 || *a >= 1500 || *b >= 1500)
+    );
     // Every pair within the cut-off at the last build is listed; pairs that approached since
     // are covered by the skin, so compare with the cut-off shrunk by the allowed displacement.
     let truth = brute_force(&mut s, 0.0);
@@ -54,13 +70,26 @@ fn verlet_list_equals_brute_force_through_motion_removal_and_insertion() {
 
 #[test]
 fn list_is_rebuilt_only_when_particles_moved_half_the_skin() {
-    let column = Column { particles: 500, width_d: 8.0, threads: 1, seed: 2, ..Default::default() };
+    let column = Column {
+        particles: 500,
+        width_d: 8.0,
+        threads: 1,
+        seed: 2,
+        ..Default::default()
+    };
     let mut s = column.build().unwrap();
     s.step().unwrap();
     let first = s.rebuilds();
     // Free fall from rest: displacement g t²/2 reaches skin/2 = 5e-5 m at t = 3.2 ms.
     s.run(200).unwrap(); // 2 ms
-    assert_eq!(s.rebuilds(), first, "no rebuild before any particle moved skin/2");
+    assert_eq!(
+        s.rebuilds(),
+        first,
+        "no rebuild before any particle moved skin/2"
+    );
     s.run(200).unwrap(); // 4 ms
-    assert!(s.rebuilds() > first, "a rebuild once particles moved more than skin/2");
+    assert!(
+        s.rebuilds() > first,
+        "a rebuild once particles moved more than skin/2"
+    );
 }

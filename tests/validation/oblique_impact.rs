@@ -17,8 +17,14 @@ fn sliding_oblique_impact_matches_the_linear_model() {
     let (vn, vt) = (0.1, 0.5);
     let mut s = sim(params, dt, DVec3::ZERO, 1);
     s.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0)).unwrap();
-    s.add_sphere(0, DVec3::new(0.0, 0.0, RADIUS + 1e-7), RADIUS, DENSITY, DVec3::new(vt, 0.0, -vn))
-        .unwrap();
+    s.add_sphere(
+        0,
+        DVec3::new(0.0, 0.0, RADIUS + 1e-7),
+        RADIUS,
+        DENSITY,
+        DVec3::new(vt, 0.0, -vn),
+    )
+    .unwrap();
     while s.time() < 3.0 * c.collision_time {
         s.step().unwrap();
     }
@@ -47,11 +53,21 @@ fn sliding_oblique_impact_matches_the_linear_model() {
     let dvt = p.velocity.x - vt;
     // Δt = t_col/4000 makes the integration error ~1e-6; the lever arm is R − δ with
     // δ_max/R = 5e-3, which lowers the spin by up to that fraction (torque uses the true arm).
-    assert!((dvt - dvt_expected).abs() < 1e-3 * dvt_expected.abs(), "Δv_t {dvt} vs {dvt_expected}");
+    assert!(
+        (dvt - dvt_expected).abs() < 1e-3 * dvt_expected.abs(),
+        "Δv_t {dvt} vs {dvt_expected}"
+    );
     let spin = p.angular_velocity.y;
-    assert!(spin < spin_expected && spin > (1.0 - 5e-3) * spin_expected, "ω {spin} vs {spin_expected}");
+    assert!(
+        spin < spin_expected && spin > (1.0 - 5e-3) * spin_expected,
+        "ω {spin} vs {spin_expected}"
+    );
     let e = p.velocity.z / vn;
-    assert!((e - c.restitution).abs() < 1e-3 * c.restitution, "e {e} vs {}", c.restitution);
+    assert!(
+        (e - c.restitution).abs() < 1e-3 * c.restitution,
+        "e {e} vs {}",
+        c.restitution
+    );
     // Sliding throughout: the contact point still moves forward.
     assert!(p.velocity.x - RADIUS * spin > 0.0);
 }

@@ -20,10 +20,15 @@ fn bump_b(mut t: ResMut<Tally>) {
 fn conflicting_unordered_observables_are_an_error_ordered_ones_are_fine() {
     let mut s = Simulation::new(Default::default()).unwrap();
     s.world_mut().init_resource::<Tally>();
-    assert!(s.add_systems(StepSystems::Observe, (bump_a, bump_b).chain()).is_ok());
+    assert!(
+        s.add_systems(StepSystems::Observe, (bump_a, bump_b).chain())
+            .is_ok()
+    );
     let mut s = Simulation::new(Default::default()).unwrap();
     s.world_mut().init_resource::<Tally>();
-    let e = s.add_systems(StepSystems::Observe, (bump_a, bump_b)).unwrap_err();
+    let e = s
+        .add_systems(StepSystems::Observe, (bump_a, bump_b))
+        .unwrap_err();
     assert!(e.message.to_lowercase().contains("ambigu"), "{}", e.message);
 }
 

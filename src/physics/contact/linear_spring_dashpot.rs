@@ -17,7 +17,13 @@
 /// Stable for Δt < 2/ω₀ (√(1 + ζ²) − ζ), see
 /// [`ContactParams::stability_limit`](crate::world::ContactParams::stability_limit).
 #[inline(always)]
-pub fn normal_force(stiffness: f64, damping: f64, overlap: f64, normal_speed: f64, clip: bool) -> f64 {
+pub fn normal_force(
+    stiffness: f64,
+    damping: f64,
+    overlap: f64,
+    normal_speed: f64,
+    clip: bool,
+) -> f64 {
     let f = stiffness * overlap + damping * normal_speed;
     if clip { f.max(0.0) } else { f }
 }
@@ -28,7 +34,10 @@ mod tests {
 
     #[test]
     fn spring_plus_dashpot() {
-        assert_eq!(normal_force(2000.0, 0.01, 1e-6, 0.1, false), 2000.0 * 1e-6 + 0.01 * 0.1);
+        assert_eq!(
+            normal_force(2000.0, 0.01, 1e-6, 0.1, false),
+            2000.0 * 1e-6 + 0.01 * 0.1
+        );
     }
 
     #[test]

@@ -206,7 +206,10 @@ mod tests {
 
     #[test]
     fn swapping_partners_negates_force_and_swaps_torques() {
-        let (xi, xj) = (DVec3::new(0.1, 0.2, 0.3), DVec3::new(0.1 + 0.9e-3, 0.2 + 1e-4, 0.3));
+        let (xi, xj) = (
+            DVec3::new(0.1, 0.2, 0.3),
+            DVec3::new(0.1 + 0.9e-3, 0.2 + 1e-4, 0.3),
+        );
         let (vi, vj) = (DVec3::new(0.01, -0.02, 0.0), DVec3::new(-0.01, 0.0, 0.03));
         let (wi, wj) = (DVec3::new(1.0, 2.0, 3.0), DVec3::new(-3.0, 0.5, 1.0));
         let p = ContactParams::default();

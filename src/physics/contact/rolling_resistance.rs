@@ -66,7 +66,17 @@ mod tests {
     #[test]
     fn torque_is_capped_at_mu_r_arm_fn() {
         let mut xi = DVec3::new(1.0, 0.0, 0.0);
-        let m = rolling_torque(&mut xi, DVec3::Z, DVec3::ZERO, 1e-3, 100.0, 0.0, 0.05, 2.0, 1e-5);
+        let m = rolling_torque(
+            &mut xi,
+            DVec3::Z,
+            DVec3::ZERO,
+            1e-3,
+            100.0,
+            0.0,
+            0.05,
+            2.0,
+            1e-5,
+        );
         assert!((m.length() - 0.05 * 1e-3 * 2.0).abs() < 1e-15);
     }
 }

@@ -62,7 +62,16 @@ mod tests {
     #[test]
     fn sticking_contact_is_a_spring_plus_dashpot() {
         let mut xi = DVec3::ZERO;
-        let f = tangential_force(&mut xi, DVec3::Z, DVec3::X * 1e-3, 100.0, 0.01, 0.5, 1.0, 1e-5);
+        let f = tangential_force(
+            &mut xi,
+            DVec3::Z,
+            DVec3::X * 1e-3,
+            100.0,
+            0.01,
+            0.5,
+            1.0,
+            1e-5,
+        );
         assert_eq!(xi, DVec3::X * 1e-8);
         assert!((f.x - (-100.0 * 1e-8 - 0.01 * 1e-3)).abs() < 1e-18);
     }
