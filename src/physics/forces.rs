@@ -111,10 +111,10 @@ impl PairInputs<'_> {
 
 /// System: evaluates every contact and writes each particle's total contact force and torque.
 ///
-/// Forces go straight into the particles, in four phases over the blocks of
-/// [`ContactStore`]: (1) in parallel per block, its wall contacts (the particle owns their
-/// history) and its inner pairs; (2) the pairs across even block boundaries (b, b+1), in
-/// parallel; (3) across odd boundaries; (4) the few pairs between blocks farther apart,
+/// Forces go straight into the particles, over the blocks of [`ContactStore`], in two
+/// parallel phases: in phase p the task of every block b ≡ p (mod 2) owns the rows of blocks b
+/// and b + 1 and evaluates b's wall contacts (the particle owns their history), b's inner
+/// pairs and the pairs between b and b + 1. Then the few pairs between blocks farther apart,
 /// serially. Tasks of one phase touch disjoint particles, and the phases and the pairs within
 /// a task run in a fixed order, so the result is bit-identical for any thread count.
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
@@ -207,97 +207,101 @@ pub fn accumulate_contact_forces(
             .map(Some)
             .collect();
         let mut take = |b: usize, g: usize| pieces[4 * b + g].take().unwrap_or_default();
+        let mut wall_pieces: Vec<Option<&mut [ContactState]>> = split_at_ends(
+            &mut wstore.state,
+            blocks[1..].iter().map(|&e| ws[e as usize] as usize),
+        )
+        .into_iter()
+        .map(Some)
+        .collect();
+        let lo = |b: usize| blocks[b.min(nb)] as usize;
 
-        // Phase 1: per block, wall contacts and inner pairs.
-        let block_ends = || blocks[1..].iter().map(|&e| e as usize);
-        let wall_ends = blocks[1..].iter().map(|&e| ws[e as usize] as usize);
-        let phase1: Vec<_> = split_at_ends(force, block_ends())
-            .into_iter()
-            .zip(split_at_ends(torque, block_ends()))
-            .zip(split_at_ends(&mut wstore.state, wall_ends))
-            .enumerate()
-            .map(|(b, ((f, t), w))| (b, f, t, w, take(b, 0)))
-            .collect();
-        let (deep_inner, deep_wall) = phase1
-            .into_par_iter()
-            .map(|(b, f, t, wstate, inner)| {
-                let base = blocks[b] as usize;
-                let mut deep_wall: Deepest = (0.0, usize::MAX);
-                let wbase = ws[base] as usize;
-                // This stage also clears the previous step's forces.
-                f.iter_mut().for_each(|x| x.0 = DVec3::ZERO);
-                t.iter_mut().for_each(|x| x.0 = DVec3::ZERO);
-                for o in 0..f.len() {
-                    let r = base + o;
-                    for k in ws[r] as usize..ws[r + 1] as usize {
-                        let st = &mut wstate[k - wbase];
-                        let wall = &walls[wwall[k] as usize];
-                        let geometry = ContactGeometry::sphere_wall(
-                            wall, pos[r].0, rad[r].0, vel[r].0, ang[r].0,
-                        );
-                        let Some(g) = geometry else {
-                            if st.touching {
-                                *st = ContactState::default();
-                            }
-                            continue;
-                        };
-                        let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
-                        let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, dt);
-                        f[o].0 += out.force;
-                        t[o].0 += out.torque_i;
-                        st.normal_force = out.normal_force;
-                        st.tangential_force_sq = out.tangential_force_sq;
-                        st.touching = true;
-                        deep_wall = deeper(deep_wall, (g.overlap / rad[r].0, r));
-                    }
-                }
-                let deep = inputs.run(bp[b][0] as usize, inner, base, f, t);
-                (deep, deep_wall)
-            })
-            .reduce(
-                || ((0.0, usize::MAX), (0.0, usize::MAX)),
-                |a, b| (deeper(a.0, b.0), deeper(a.1, b.1)),
-            );
-        let mut deep_pair = deep_inner;
-
-        // Phases 2 and 3: pairs across the boundary (b, b + 1), even b first, then odd b.
+        // Two phases. In phase p, the task of each block b with b % 2 == p owns the rows of
+        // blocks b and b + 1 and evaluates b's wall contacts, b's inner pairs, the pairs from b
+        // into b + 1 and those from b + 1 back into b. Tasks of one phase own disjoint rows;
+        // phase 0 covers every row once and clears it first.
+        let mut deep_pair: Deepest = (0.0, usize::MAX);
+        let mut deep_wall: Deepest = (0.0, usize::MAX);
         for parity in [0, 1] {
-            let lo = |b: usize| blocks[b] as usize;
-            let ends = (parity..nb).step_by(2).map(|b| lo((b + 2).min(nb)));
-            let first = lo(parity.min(nb));
-            let mut fpieces =
-                split_at_ends(&mut force[first..], ends.clone().map(|e| e - first)).into_iter();
-            let mut tpieces =
-                split_at_ends(&mut torque[first..], ends.map(|e| e - first)).into_iter();
-            let tasks: Vec<_> = (parity..nb.saturating_sub(1))
+            let first = lo(parity);
+            let ends = (parity..nb).step_by(2).map(|b| lo(b + 2) - first);
+            let fpieces = split_at_ends(&mut force[first..], ends.clone());
+            let tpieces = split_at_ends(&mut torque[first..], ends);
+            let tasks: Vec<_> = (parity..nb)
                 .step_by(2)
-                .map(|b| {
+                .zip(fpieces.into_iter().zip(tpieces))
+                .map(|(b, (f, t))| {
+                    let (next, prev) = if b + 1 < nb {
+                        (take(b, 2), take(b + 1, 1))
+                    } else {
+                        Default::default()
+                    };
                     (
                         b,
-                        fpieces.next().unwrap(),
-                        tpieces.next().unwrap(),
-                        take(b, 2),
-                        take(b + 1, 1),
+                        f,
+                        t,
+                        wall_pieces[b].take().unwrap_or_default(),
+                        take(b, 0),
+                        next,
+                        prev,
                     )
                 })
                 .collect();
             let deep = tasks
                 .into_par_iter()
-                .map(|(b, f, t, next, prev)| {
+                .map(|(b, f, t, wstate, inner, next, prev)| {
                     let base = lo(b);
-                    let d = inputs.run(bp[b][2] as usize, next, base, f, t);
-                    deeper(d, inputs.run(bp[b + 1][1] as usize, prev, base, f, t))
+                    if parity == 0 {
+                        // This stage also clears the previous step's forces.
+                        f.iter_mut().for_each(|x| x.0 = DVec3::ZERO);
+                        t.iter_mut().for_each(|x| x.0 = DVec3::ZERO);
+                    }
+                    let mut deep_wall: Deepest = (0.0, usize::MAX);
+                    let wbase = ws[base] as usize;
+                    for r in base..lo(b + 1) {
+                        let o = r - base;
+                        for k in ws[r] as usize..ws[r + 1] as usize {
+                            let st = &mut wstate[k - wbase];
+                            let wall = &walls[wwall[k] as usize];
+                            let geometry = ContactGeometry::sphere_wall(
+                                wall, pos[r].0, rad[r].0, vel[r].0, ang[r].0,
+                            );
+                            let Some(g) = geometry else {
+                                if st.touching {
+                                    *st = ContactState::default();
+                                }
+                                continue;
+                            };
+                            let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
+                            let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, dt);
+                            f[o].0 += out.force;
+                            t[o].0 += out.torque_i;
+                            st.normal_force = out.normal_force;
+                            st.tangential_force_sq = out.tangential_force_sq;
+                            st.touching = true;
+                            deep_wall = deeper(deep_wall, (g.overlap / rad[r].0, r));
+                        }
+                    }
+                    let mut d = inputs.run(bp[b][0] as usize, inner, base, f, t);
+                    if b + 1 < nb {
+                        d = deeper(d, inputs.run(bp[b][2] as usize, next, base, f, t));
+                        d = deeper(d, inputs.run(bp[b + 1][1] as usize, prev, base, f, t));
+                    }
+                    (d, deep_wall)
                 })
-                .reduce(|| (0.0, usize::MAX), deeper);
-            deep_pair = deeper(deep_pair, deep);
+                .reduce(
+                    || ((0.0, usize::MAX), (0.0, usize::MAX)),
+                    |a, b| (deeper(a.0, b.0), deeper(a.1, b.1)),
+                );
+            deep_pair = deeper(deep_pair, deep.0);
+            deep_wall = deeper(deep_wall, deep.1);
         }
 
-        // Phase 4: pairs between blocks that are not neighbours (rare), serially.
+        // Pairs between blocks that are not neighbours (rare), serially.
         for (b, offsets) in bp.iter().enumerate() {
             let d = inputs.run(offsets[3] as usize, take(b, 3), 0, force, torque);
             deep_pair = deeper(deep_pair, d);
         }
-        // Pairs of block 0 "to previous" and of the last block "to next" cannot exist.
         (deep_pair, deep_wall)
     });
     *diagnostics = StepDiagnostics::default();
