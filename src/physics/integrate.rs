@@ -19,6 +19,23 @@ use crate::world::{
 
 const CHUNK: usize = ROW_CHUNK * 4;
 
+/// v += F/m · h, ω += T/I · h for one chunk of particles (h = Δt/2).
+#[inline]
+fn half_kick(
+    v: &mut [Velocity],
+    w: &mut [AngularVelocity],
+    f: &[Force],
+    t: &[Torque],
+    m: &[Mass],
+    i: &[Inertia],
+    h: f64,
+) {
+    for k in 0..v.len() {
+        v[k].0 += f[k].0 * (h / m[k].0);
+        w[k].0 += t[k].0 * (h / i[k].0);
+    }
+}
+
 /// System: first half-kick and drift of velocity Verlet.
 #[allow(clippy::type_complexity)]
 pub fn kick_and_drift(
@@ -60,10 +77,9 @@ pub fn kick_and_drift(
             )
                 .into_par_iter()
                 .for_each(|(x, v, w, f, t, m, i)| {
-                    for k in 0..x.len() {
-                        v[k].0 += f[k].0 * (half / m[k].0);
-                        w[k].0 += t[k].0 * (half / i[k].0);
-                        x[k].0 += v[k].0 * dt;
+                    half_kick(v, w, f, t, m, i, half);
+                    for (x, v) in x.iter_mut().zip(v.iter()) {
+                        x.0 += v.0 * dt;
                     }
                 });
         });
@@ -103,12 +119,7 @@ pub fn kick(
                 i.par_chunks(CHUNK),
             )
                 .into_par_iter()
-                .for_each(|(v, w, f, t, m, i)| {
-                    for k in 0..v.len() {
-                        v[k].0 += f[k].0 * (half / m[k].0);
-                        w[k].0 += t[k].0 * (half / i[k].0);
-                    }
-                });
+                .for_each(|(v, w, f, t, m, i)| half_kick(v, w, f, t, m, i, half));
         });
     }
 }

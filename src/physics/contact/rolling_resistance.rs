@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::tangential_spring::rotate_into_tangent_plane;
+use super::tangential_spring::tangential_force;
 
 /// Rolling resistance as a spring–dashpot on the relative rolling displacement with a Coulomb
 /// -type cap (SPEC §1; MercuryDPM `FrictionInteraction`, after Luding 2008):
@@ -33,20 +33,18 @@ pub fn rolling_torque(
     normal_force_abs: f64,
     dt: f64,
 ) -> DVec3 {
-    if friction == 0.0 {
-        *spring = DVec3::ZERO;
-        return DVec3::ZERO;
-    }
+    // The same capped spring–dashpot as the sliding spring, on the rolling displacement.
     let v_r = arm * relative_angular_velocity.cross(n);
-    let mut xi = rotate_into_tangent_plane(*spring, n) + v_r * dt;
-    let mut f = -stiffness * xi - damping * v_r;
-    let cap = friction * normal_force_abs;
-    let f_sq = f.length_squared();
-    if f_sq > cap * cap {
-        f *= cap / f_sq.sqrt();
-        xi = (f + damping * v_r) * (-1.0 / stiffness);
-    }
-    *spring = xi;
+    let f = tangential_force(
+        spring,
+        n,
+        v_r,
+        stiffness,
+        damping,
+        friction,
+        normal_force_abs,
+        dt,
+    );
     arm * n.cross(f)
 }
 
