@@ -62,6 +62,7 @@ pub mod io;
 pub mod observe;
 pub mod physics;
 pub mod protocol;
+pub mod scenario;
 pub mod schedule;
 pub mod simulation;
 pub mod units;

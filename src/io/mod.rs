@@ -2,3 +2,5 @@
 
 pub mod atomic;
 pub mod packing;
+pub mod series;
+pub mod vtk;

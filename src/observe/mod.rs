@@ -5,3 +5,4 @@
 pub mod center_of_mass;
 pub mod coordination;
 pub mod kinetic_energy;
+pub mod sample;

@@ -2,5 +2,6 @@
 //! Set-up helpers run before a run starts; triggered actions run in the `Protocol` slot.
 
 pub mod column;
+pub mod extract;
 pub mod fill;
 pub mod settle;

@@ -11,9 +11,10 @@
 
 use bevy_ecs::prelude::*;
 use glam::DVec3;
+use serde::{Deserialize, Serialize};
 
 /// The per-step state of one contact: its history springs and this step's forces.
-#[derive(Debug, Default, Clone, Copy, PartialEq)]
+#[derive(Debug, Default, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ContactState {
     /// Tangential history spring ξ_t, m (zero when not touching).
     pub tangential: DVec3,
@@ -84,6 +85,35 @@ impl ContactStore {
     pub fn key(&self, k: usize) -> (u32, u32) {
         (self.ids[self.i[k] as usize], self.ids[self.j[k] as usize])
     }
+
+    /// A store that holds only history, to be carried into the lists by the next rebuild:
+    /// `row_ids[r]` is the id of particle row r, `pairs` the (row i, row j, state) triples.
+    /// Used to restore a checkpoint; the broadphase must rebuild before the next force pass.
+    pub fn from_history(row_ids: Vec<u32>, pairs: &[(u32, u32, ContactState)]) -> Self {
+        let n = row_ids.len();
+        let mut owner_start = vec![0u32; n + 1];
+        for p in pairs {
+            owner_start[p.0 as usize + 1] += 1;
+        }
+        for r in 0..n {
+            owner_start[r + 1] += owner_start[r];
+        }
+        let mut fill = owner_start.clone();
+        let mut owner_pairs = vec![0u32; pairs.len()];
+        for (k, p) in pairs.iter().enumerate() {
+            owner_pairs[fill[p.0 as usize] as usize] = k as u32;
+            fill[p.0 as usize] += 1;
+        }
+        Self {
+            i: pairs.iter().map(|p| p.0).collect(),
+            j: pairs.iter().map(|p| p.1).collect(),
+            state: pairs.iter().map(|p| p.2).collect(),
+            ids: row_ids,
+            owner_start,
+            owner_pairs,
+            ..Default::default()
+        }
+    }
 }
 
 /// Particle–wall candidate pairs (distance below R + skin), grouped by particle row, with
@@ -109,5 +139,23 @@ impl WallContactStore {
     /// True if there is none.
     pub fn is_empty(&self) -> bool {
         self.wall.is_empty()
+    }
+
+    /// The history-only counterpart of [`ContactStore::from_history`]: `pairs` are
+    /// (particle row, wall index, state), sorted by row; `rows` is the number of particle rows.
+    pub fn from_history(rows: usize, pairs: &[(u32, u16, ContactState)]) -> Self {
+        let mut row_start = vec![0u32; rows + 1];
+        for p in pairs {
+            row_start[p.0 as usize + 1] += 1;
+        }
+        for r in 0..rows {
+            row_start[r + 1] += row_start[r];
+        }
+        Self {
+            row_start,
+            row: pairs.iter().map(|p| p.0).collect(),
+            wall: pairs.iter().map(|p| p.1).collect(),
+            state: pairs.iter().map(|p| p.2).collect(),
+        }
     }
 }

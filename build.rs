@@ -1,0 +1,16 @@
+//! Records the git commit the binary is built from (for run manifests).
+fn main() {
+    println!("cargo:rerun-if-changed=.git/HEAD");
+    println!("cargo:rerun-if-changed=.git/refs");
+    let out = std::process::Command::new("git")
+        .args(["describe", "--always", "--dirty", "--abbrev=12"])
+        .output();
+    if let Ok(o) = out
+        && o.status.success()
+    {
+        let hash = String::from_utf8_lossy(&o.stdout).trim().to_string();
+        if !hash.is_empty() {
+            println!("cargo:rustc-env=UNJAM_GIT_HASH={hash}");
+        }
+    }
+}

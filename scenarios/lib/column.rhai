@@ -1,0 +1,125 @@
+// The paper's protocol (SPEC §1–2) for one (μ_p, seed), shared by paper.rhai, quick.rhai
+// and the sensitivity scenarios: fill a 24d × 24d box (or p.width_d), pour with the
+// preparation friction, switch to the study's friction and settle to rest, then extract
+// p.extract_count particles every 0.02 s from the bottom half for p.extract_time seconds.
+
+// Declares every entry of `defaults` as a parameter (so `--set NAME=VALUE` overrides it)
+// and returns the map with the values in force.
+fn parameters(defaults) {
+    let p = #{};
+    for key in defaults.keys() {
+        p[key] = param(key, defaults[key]);
+    }
+    p
+}
+
+// The settle criterion (SPEC §2): total kinetic energy below p.energy_fraction · N m g d
+// at a check, and lower than at the previous check (still falling, so not a momentary
+// minimum of a creeping column).
+fn at_rest(o, fraction) {
+    o.previous != () && o.kinetic_energy < fraction * o.particles * o.mgd
+        && o.kinetic_energy < o.previous.kinetic_energy
+}
+
+// Builds and executes one run; returns its summary map.
+fn run_column(p, mu, seed) {
+    let d = p.diameter;
+    let w = p.width_d * d;
+    let r = new_run(`mu${mu}-seed${seed}`, #{ dt: p.dt, seed: seed });
+
+    // Contact constants. The paper states t_col = 5e-4 s and e = 0.5 and that these give
+    // k = 2032.23 N/m, γ = 0.0136 N s/m; they do not (MercuryDPM's rule gives k = 27.1 N/m
+    // for t_col = 5e-4 s). The stated k and γ follow from t_col = 5e-5 s with m = ρπd³/8,
+    // so they are what the paper most likely ran with (SPEC §1). For the real mass they mean
+    // t_col = 5.74e-5 s, e = 0.551 (pair) and 8.04e-5 s, e = 0.658 (wall): printed at start.
+    // Set p.collision_time > 0 to use (t_col, e) instead (sensitivity-tcol.rhai).
+    let material = #{
+        density: p.density,
+        // MercuryDPM driver convention (SPEC §1): k_t = 2/7 k, γ_t = 2/7 γ_n,
+        // k_r = 2/5 k, γ_r = 2/5 γ_n; rolling arm 2 R_eff.
+        tangential_stiffness_ratio: 2.0 / 7.0,
+        tangential_damping_ratio: 2.0 / 7.0,
+        rolling_stiffness_ratio: 0.4,
+        rolling_damping_ratio: 0.4,
+        rolling_arm: p.rolling_arm,
+        // Preparation friction first; the study's values are set after the pour.
+        friction: p.prep_friction,
+        rolling_friction: p.prep_rolling_friction,
+    };
+    if p.collision_time > 0.0 {
+        material.collision_time = p.collision_time;
+        material.restitution = p.restitution;
+    } else {
+        material.stiffness = p.stiffness;
+        material.damping = p.damping;
+    }
+    r.material(material);
+    r.open_box(#{ width: w, depth: w });
+    r.fill(#{ count: p.particles, diameter: d, seed: seed, fill_fraction: p.fill_fraction });
+
+    // Outputs: every cheap observable each p.sample_every (N_K peaks every 0.1 ms, SPEC §4),
+    // φ in the paper's cuboid 2d from the walls and the floor, up to 25 d.
+    r.sample(#{
+        every: p.sample_every,
+        peak_every: 1e-4,
+        phi_region: #{ lo: [2.0 * d, 2.0 * d, 2.0 * d], hi: [w - 2.0 * d, w - 2.0 * d, 25.0 * d] },
+    });
+    r.snapshots(#{ every: p.snapshot_every, contacts: true });
+    r.checkpoints(#{ every: p.checkpoint_every });
+
+    // Preparation (SPEC §2: an explicit, scripted choice): pour with p.prep_friction and
+    // p.prep_rolling_friction until at rest; then the study's μ_p and μ_r, and rest again.
+    let fraction = p.energy_fraction;
+    r.run_until(#{ name: "pour", criterion: |o| at_rest(o, fraction), check_every: 0.01,
+                   max_time: p.pour_max_time });
+    r.set_contact(#{ name: "friction", friction: mu, rolling_friction: p.rolling_friction });
+    r.run_until(#{ name: "settle", criterion: |o| at_rest(o, fraction), check_every: 0.01,
+                   max_time: p.settle_max_time });
+
+    // Extraction (SPEC §2 step 3): every 0.02 s, p.extract_count particles chosen at random
+    // among those with centres below H0/2 (H0 measured now), for p.extract_time seconds.
+    r.extract(#{ every: 0.02, count: p.extract_count, below_fraction: 0.5,
+                 duration: p.extract_time });
+    r.execute()
+}
+
+// The paper's values; paper.rhai and quick.rhai change the scale only.
+fn paper_defaults() {
+    #{
+        particles: 30000,
+        width_d: 24.0,
+        diameter: 1e-3,
+        density: 2500.0,
+        dt: 1e-5,
+        stiffness: 2032.23,
+        damping: 0.0136,
+        collision_time: 0.0,
+        restitution: 0.5,
+        rolling_friction: 0.05,
+        rolling_arm: "mercury",
+        prep_friction: 0.0,
+        prep_rolling_friction: 0.0,
+        fill_fraction: 0.25,
+        energy_fraction: 1e-5,
+        pour_max_time: 2.0,
+        settle_max_time: 1.0,
+        extract_count: 30,
+        extract_time: 4.0,
+        sample_every: 1e-3,
+        snapshot_every: 0.5,
+        checkpoint_every: 0.1,
+        mu: [0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9],
+        seed: [1],
+    }
+}
+
+// Runs every (μ_p, seed) of p, one run folder each.
+fn sweep(p) {
+    let results = [];
+    for seed in p.seed {
+        for mu in p.mu {
+            results.push(run_column(p, mu, seed));
+        }
+    }
+    results
+}

@@ -1,0 +1,214 @@
+//! ParaView/VTK XML files: particles as an unstructured grid of vertices (`.vtu`), the contact
+//! network as polydata lines (`.vtp`), and `.pvd` collections that index snapshots by physical
+//! time. Reads nothing from the world; every file is written atomically.
+//!
+//! Written by hand (appended raw binary, little-endian, 64-bit headers — the format VTK's own
+//! `vtkXMLWriter` produces with `SetDataModeToAppended` and raw encoding): the subset we need
+//! is small, and the maintained Rust VTK crate (`vtkio` 0.6) last released in 2021 and brings
+//! an XML stack along for it.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::error::Result;
+use crate::io::atomic::write_atomic;
+
+/// One data array: a name, components per tuple, and its values.
+#[derive(Debug, Clone)]
+pub enum Array<'a> {
+    /// 64-bit floats.
+    F64(&'a str, usize, Vec<f64>),
+    /// 32-bit signed integers.
+    I32(&'a str, usize, Vec<i32>),
+}
+
+impl Array<'_> {
+    fn header(&self, offset: usize) -> String {
+        let (ty, name, nc) = match self {
+            Array::F64(n, c, _) => ("Float64", n, c),
+            Array::I32(n, c, _) => ("Int32", n, c),
+        };
+        format!(
+            "<DataArray type=\"{ty}\" Name=\"{name}\" NumberOfComponents=\"{nc}\" \
+             format=\"appended\" offset=\"{offset}\"/>\n"
+        )
+    }
+
+    fn bytes(&self) -> Vec<u8> {
+        match self {
+            Array::F64(_, _, v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            Array::I32(_, _, v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+        }
+    }
+}
+
+/// Collects arrays and lays them out in the appended block.
+struct Appended {
+    data: Vec<u8>,
+}
+
+impl Appended {
+    fn push(&mut self, bytes: &[u8]) -> usize {
+        let offset = self.data.len();
+        self.data
+            .extend_from_slice(&(bytes.len() as u64).to_le_bytes());
+        self.data.extend_from_slice(bytes);
+        offset
+    }
+}
+
+fn i64_bytes(v: impl Iterator<Item = i64>) -> Vec<u8> {
+    v.flat_map(|x| x.to_le_bytes()).collect()
+}
+
+fn finish(mut xml: String, appended: Appended) -> Vec<u8> {
+    xml.push_str("<AppendedData encoding=\"raw\">\n_");
+    let mut out = xml.into_bytes();
+    out.extend_from_slice(&appended.data);
+    out.extend_from_slice(b"\n</AppendedData>\n</VTKFile>\n");
+    out
+}
+
+/// Writes points (`points`, flattened xyz) as VTK_VERTEX cells with per-point arrays.
+pub fn write_points_vtu(path: &Path, points: &[f64], arrays: &[Array]) -> Result<()> {
+    let n = points.len() / 3;
+    let mut app = Appended { data: Vec::new() };
+    let mut xml = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" \
+         byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<UnstructuredGrid>\n",
+    );
+    let _ = writeln!(xml, "<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">");
+    xml.push_str("<PointData>\n");
+    for a in arrays {
+        let off = app.push(&a.bytes());
+        xml.push_str(&a.header(off));
+    }
+    xml.push_str("</PointData>\n<Points>\n");
+    let off = app.push(&Array::F64("", 3, points.to_vec()).bytes());
+    let _ = writeln!(
+        xml,
+        "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"appended\" offset=\"{off}\"/>"
+    );
+    xml.push_str("</Points>\n<Cells>\n");
+    let conn = app.push(&i64_bytes(0..n as i64));
+    let offs = app.push(&i64_bytes(1..=n as i64));
+    let types = app.push(&vec![1u8; n]);
+    let _ = write!(
+        xml,
+        "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" offset=\"{conn}\"/>\n\
+         <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"{offs}\"/>\n\
+         <DataArray type=\"UInt8\" Name=\"types\" format=\"appended\" offset=\"{types}\"/>\n"
+    );
+    xml.push_str("</Cells>\n</Piece>\n</UnstructuredGrid>\n");
+    write_atomic(path, &finish(xml, app))
+}
+
+/// Writes line segments between `points` (flattened xyz), `lines` as point-index pairs, with
+/// per-line arrays: a contact network for ParaView's Tube filter.
+pub fn write_lines_vtp(
+    path: &Path,
+    points: &[f64],
+    lines: &[[u32; 2]],
+    arrays: &[Array],
+) -> Result<()> {
+    let n = points.len() / 3;
+    let mut app = Appended { data: Vec::new() };
+    let mut xml = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" \
+         byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n",
+    );
+    let _ = writeln!(
+        xml,
+        "<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" \
+         NumberOfStrips=\"0\" NumberOfPolys=\"0\">",
+        lines.len()
+    );
+    xml.push_str("<CellData>\n");
+    for a in arrays {
+        let off = app.push(&a.bytes());
+        xml.push_str(&a.header(off));
+    }
+    xml.push_str("</CellData>\n<Points>\n");
+    let off = app.push(&Array::F64("", 3, points.to_vec()).bytes());
+    let _ = writeln!(
+        xml,
+        "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"appended\" offset=\"{off}\"/>"
+    );
+    xml.push_str("</Points>\n<Lines>\n");
+    let conn = app.push(&i64_bytes(
+        lines.iter().flat_map(|l| [l[0] as i64, l[1] as i64]),
+    ));
+    let offs = app.push(&i64_bytes((1..=lines.len() as i64).map(|k| 2 * k)));
+    let _ = write!(
+        xml,
+        "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" offset=\"{conn}\"/>\n\
+         <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"{offs}\"/>\n"
+    );
+    xml.push_str("</Lines>\n</Piece>\n</PolyData>\n");
+    write_atomic(path, &finish(xml, app))
+}
+
+/// Writes a `.pvd` collection of `(time s, file relative to the .pvd)` entries.
+pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> Result<()> {
+    let mut xml = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" \
+         byte_order=\"LittleEndian\">\n<Collection>\n",
+    );
+    for (t, file) in entries {
+        let _ = writeln!(
+            xml,
+            "<DataSet timestep=\"{t:e}\" group=\"\" part=\"0\" file=\"{file}\"/>"
+        );
+    }
+    xml.push_str("</Collection>\n</VTKFile>\n");
+    write_atomic(path, xml.as_bytes())
+}
+
+/// Reads back one appended array of a file written here: the bytes of the block at `offset`
+/// (for tests and tools).
+pub fn appended_block(file: &[u8], offset: usize) -> Option<&[u8]> {
+    let start = file.windows(2).position(|w| w == b"\n_")? + 2 + offset;
+    let len = u64::from_le_bytes(file.get(start..start + 8)?.try_into().ok()?) as usize;
+    file.get(start + 8..start + 8 + len)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn offset_of(xml: &str, name: &str) -> usize {
+        let at = xml.find(&format!("Name=\"{name}\"")).unwrap();
+        let rest = &xml[at..];
+        let o = rest.find("offset=\"").unwrap() + 8;
+        rest[o..o + rest[o..].find('"').unwrap()].parse().unwrap()
+    }
+
+    #[test]
+    fn vtu_blocks_round_trip() {
+        let dir = std::env::temp_dir().join(format!("unjam-vtk-{}", std::process::id()));
+        let p = dir.join("a.vtu");
+        let pts = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        write_points_vtu(
+            &p,
+            &pts,
+            &[
+                Array::F64("radius", 1, vec![0.5, 0.25]),
+                Array::I32("id", 1, vec![7, 9]),
+            ],
+        )
+        .unwrap();
+        let bytes = std::fs::read(&p).unwrap();
+        let head =
+            String::from_utf8_lossy(&bytes[..bytes.windows(2).position(|w| w == b"\n_").unwrap()])
+                .into_owned();
+        assert!(head.contains("NumberOfPoints=\"2\""));
+        let r = appended_block(&bytes, offset_of(&head, "radius")).unwrap();
+        assert_eq!(r, [0.5f64.to_le_bytes(), 0.25f64.to_le_bytes()].concat());
+        let id = appended_block(&bytes, offset_of(&head, "id")).unwrap();
+        assert_eq!(id, [7i32.to_le_bytes(), 9i32.to_le_bytes()].concat());
+        let off = appended_block(&bytes, offset_of(&head, "offsets")).unwrap();
+        assert_eq!(off, [1i64.to_le_bytes(), 2i64.to_le_bytes()].concat());
+        assert!(bytes.ends_with(b"</VTKFile>\n"));
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}

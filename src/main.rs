@@ -1,0 +1,141 @@
+//! `unjam`: runs a scenario script (`unjam scenarios/paper.rhai`), or continues one
+//! (`unjam --resume runs/paper`). See `scenarios/README.md` for the script API.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use unjam::scenario::{
+    RunEnv, Session, choose_out_root, open_out_root, run_script, start_out_root,
+};
+
+/// Discrete-element simulations of frictional spheres, driven by Rhai scenario scripts.
+#[derive(Parser, Debug)]
+#[command(name = "unjam", version, about, long_about = None)]
+struct Cli {
+    /// The scenario script (e.g. scenarios/paper.rhai).
+    #[arg(required_unless_present = "resume", conflicts_with = "resume")]
+    script: Option<PathBuf>,
+    /// Override a parameter the script declares with param("NAME", default); VALUE is a
+    /// Rhai expression (0.5, [0.2, 0.9], "quick") or a bare word. Repeatable.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Output folder (one sub-folder per run). Default: runs/<script name>, or the first
+    /// free runs/<script name>-2, -3, ….
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Shorthand for --set seed=N.
+    #[arg(long, value_name = "N")]
+    seed: Option<u64>,
+    /// Continue the runs in DIR (an output folder, or one run's folder): finished runs are
+    /// skipped, the others continue from their last checkpoint.
+    #[arg(long, value_name = "DIR")]
+    resume: Option<PathBuf>,
+    /// No progress bar and no summaries (errors are still printed).
+    #[arg(long, short)]
+    quiet: bool,
+    /// Print the wall time per schedule stage at the end of each run.
+    #[arg(long)]
+    profile: bool,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    let threads = match cli.threads {
+        Some(0) => return Err("--threads 0: need at least one thread".into()),
+        Some(n) => n,
+        None => std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
+    };
+    let abort_at_step = std::env::var("UNJAM_ABORT_AT_STEP")
+        .ok()
+        .and_then(|s| s.parse().ok());
+    let (root, script, text, overrides, resume) = if let Some(dir) = &cli.resume {
+        if !cli.set.is_empty() || cli.seed.is_some() || cli.out.is_some() {
+            return Err("--resume continues a run with the script and --set values it was started with; it takes no --set, --seed or --out".into());
+        }
+        let (root, rec, copy) = open_out_root(dir)?;
+        // Run the original script when it is still there (its imports resolve next to it);
+        // a changed script is caught by the checkpoints, which compare the plan they hold.
+        let original = PathBuf::from(&rec.script);
+        let (script, text) = match std::fs::read_to_string(&original) {
+            Ok(t) => {
+                if t != copy && !cli.quiet {
+                    eprintln!(
+                        "warning: {} changed since the run started (the copy is {})",
+                        original.display(),
+                        root.join("scenario.rhai").display()
+                    );
+                }
+                (original, t)
+            }
+            Err(_) => (root.join("scenario.rhai"), copy),
+        };
+        (root, script, text, rec.overrides, true)
+    } else {
+        let script = cli
+            .script
+            .clone()
+            .expect("clap requires a script without --resume");
+        let text =
+            std::fs::read_to_string(&script).map_err(|e| format!("{}: {e}", script.display()))?;
+        let mut overrides = cli.set.clone();
+        if let Some(seed) = cli.seed {
+            overrides.push(format!("seed={seed}"));
+        }
+        let root = choose_out_root(&script, cli.out.as_deref())?;
+        start_out_root(&root, &script, &text, &overrides)?;
+        (root, script, text, overrides, false)
+    };
+    if !cli.quiet {
+        eprintln!("unjam: {} → {}", script.display(), root.display());
+    }
+    let env = RunEnv {
+        out_root: root,
+        threads,
+        quiet: cli.quiet,
+        profile: cli.profile,
+        resume,
+        abort_at_step,
+        script: script.display().to_string(),
+        overrides: overrides.clone(),
+    };
+    let out_root = env.out_root.clone();
+    let session = Session::new(env)?;
+    let result = run_script(&script, &text, session)
+        .map(|_| ())
+        .map_err(|e| e.to_string());
+    if result.is_err() && !resume {
+        remove_if_no_runs(&out_root);
+    }
+    result
+}
+
+/// A fresh output folder that holds no run yet (the script failed before its first run) is
+/// removed again, so that a typo leaves nothing behind.
+fn remove_if_no_runs(root: &std::path::Path) {
+    let Ok(entries) = std::fs::read_dir(root) else {
+        return;
+    };
+    let only_session = entries.filter_map(|e| e.ok()).all(|e| {
+        let n = e.file_name();
+        n == "session.ron" || n == "scenario.rhai"
+    });
+    if only_session {
+        let _ = std::fs::remove_dir_all(root);
+    }
+}

@@ -1,0 +1,265 @@
+//! The time-series sample: every cheap observable of SPEC §4 at one instant, computed from
+//! plain slices (positions, velocities, masses, radii, the contact lists). Reads the particle
+//! table and the contact stores; the recording system [`record_samples`] pushes rows into
+//! [`SampleBuffer`] on its trigger, for the writers to drain.
+
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::observe::coordination::coordination;
+use crate::physics::contact::{ContactStore, WallContactStore};
+use crate::world::{
+    AngularVelocity, Gravity, Inertia, Mass, Particle, Position, Radius, SimClock, Velocity,
+};
+
+/// An axis-aligned box, m (the paper's control cuboid for φ: x, y ∈ [2d, 22d], z ∈ [2d, 25d]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Cuboid {
+    /// Lower corner, m.
+    pub lo: DVec3,
+    /// Upper corner, m.
+    pub hi: DVec3,
+}
+
+impl Cuboid {
+    /// Volume, m³.
+    pub fn volume(&self) -> f64 {
+        (self.hi - self.lo).max(DVec3::ZERO).element_product()
+    }
+
+    /// Whether `x` lies inside (closed box).
+    pub fn contains(&self, x: DVec3) -> bool {
+        x.cmpge(self.lo).all() && x.cmple(self.hi).all()
+    }
+}
+
+/// One row of the time series, SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Sample {
+    /// Physical time t, s.
+    pub time: f64,
+    /// Steps since the start of the run.
+    pub step: u64,
+    /// Number of particles N.
+    pub particles: usize,
+    /// Total kinetic energy Σ ½ m v² + ½ I ω², J.
+    pub kinetic_energy: f64,
+    /// N_K: particles with translational K = ½ m v² > K_c = m g d / 5 (each particle its own
+    /// m and d), now.
+    pub n_k: usize,
+    /// Largest N_K seen at the peak checks since the previous row (SPEC §4: N_K is a
+    /// transient shorter than an extraction interval; see `peak_every_steps`).
+    pub n_k_peak: usize,
+    /// Height of the centre of mass, m.
+    pub z_cm: f64,
+    /// Height of the highest sphere top max(z + R), m.
+    pub top: f64,
+    /// Z: 2 × touching particle pairs / N.
+    pub coordination: f64,
+    /// Z with particle–wall contacts.
+    pub coordination_walls: f64,
+    /// Touching particle pairs.
+    pub contacts: usize,
+    /// Mean normal force over touching particle pairs, N (0 with none).
+    pub mean_normal_force: f64,
+    /// Packing fraction in the control cuboid by centre count: Σ V_i of the spheres whose
+    /// centres lie inside / V (the paper's definition); NaN without a cuboid.
+    pub phi_centres: f64,
+    /// Largest particle speed |v|, m/s.
+    pub max_speed: f64,
+}
+
+/// N_K over slices: ½ m v² > m g d / 5 with d = 2R.
+pub fn count_fast(v: &[Velocity], m: &[Mass], r: &[Radius], g: f64) -> usize {
+    v.iter()
+        .zip(m)
+        .zip(r)
+        .filter(|((v, m), r)| 0.5 * m.0 * v.0.length_squared() > m.0 * g * 2.0 * r.0 / 5.0)
+        .count()
+}
+
+/// Everything of a [`Sample`] but the time stamp and the peak, from plain data.
+#[allow(clippy::too_many_arguments)]
+pub fn measure(
+    x: &[Position],
+    v: &[Velocity],
+    w: &[AngularVelocity],
+    m: &[Mass],
+    inertia: &[Inertia],
+    r: &[Radius],
+    pairs: &ContactStore,
+    walls: &WallContactStore,
+    g: f64,
+    cuboid: Option<&Cuboid>,
+) -> Sample {
+    let n = x.len();
+    let mut ke = 0.0;
+    let mut mz = 0.0;
+    let mut mass = 0.0;
+    let mut top = f64::NEG_INFINITY;
+    let mut vmax_sq = 0.0f64;
+    let mut inside = 0.0;
+    for k in 0..n {
+        ke += 0.5 * m[k].0 * v[k].0.length_squared() + 0.5 * inertia[k].0 * w[k].0.length_squared();
+        mz += m[k].0 * x[k].0.z;
+        mass += m[k].0;
+        top = top.max(x[k].0.z + r[k].0);
+        vmax_sq = vmax_sq.max(v[k].0.length_squared());
+        if let Some(c) = cuboid
+            && c.contains(x[k].0)
+        {
+            inside += 4.0 / 3.0 * std::f64::consts::PI * r[k].0.powi(3);
+        }
+    }
+    let z = coordination(pairs, walls, n);
+    let (mut fsum, mut touching) = (0.0, 0usize);
+    for s in pairs.state.iter().filter(|s| s.touching) {
+        fsum += s.normal_force;
+        touching += 1;
+    }
+    Sample {
+        time: 0.0,
+        step: 0,
+        particles: n,
+        kinetic_energy: ke,
+        n_k: count_fast(v, m, r, g),
+        n_k_peak: 0,
+        z_cm: if mass > 0.0 { mz / mass } else { f64::NAN },
+        top: if n > 0 { top } else { 0.0 },
+        coordination: z.particles,
+        coordination_walls: z.with_walls,
+        contacts: touching,
+        mean_normal_force: if touching > 0 {
+            fsum / touching as f64
+        } else {
+            0.0
+        },
+        phi_centres: cuboid.map_or(f64::NAN, |c| inside / c.volume()),
+        max_speed: vmax_sq.sqrt(),
+    }
+}
+
+/// The recorder's settings and its output rows.
+#[derive(Resource, Debug, Clone, Default, Serialize, Deserialize)]
+pub struct SampleBuffer {
+    /// Steps between rows (0: recording off).
+    pub every_steps: u64,
+    /// Steps between N_K peak checks (0: no peak tracking).
+    pub peak_every_steps: u64,
+    /// Control cuboid for φ.
+    pub cuboid: Option<Cuboid>,
+    /// Largest N_K since the last row.
+    pub peak: usize,
+    /// Rows not yet written.
+    pub rows: Vec<Sample>,
+}
+
+/// System (`Observe` slot): at every `every_steps`-th step, pushes a [`Sample`] of the state
+/// after the step; at every `peak_every_steps`-th step, tracks the peak of N_K.
+#[allow(clippy::type_complexity)]
+pub fn record_samples(
+    clock: Res<SimClock>,
+    gravity: Res<Gravity>,
+    pairs: Res<ContactStore>,
+    walls: Res<WallContactStore>,
+    mut buffer: ResMut<SampleBuffer>,
+    q: Query<
+        (
+            &Position,
+            &Velocity,
+            &AngularVelocity,
+            &Mass,
+            &Inertia,
+            &Radius,
+        ),
+        With<Particle>,
+    >,
+) {
+    let row = buffer.every_steps > 0 && clock.step.is_multiple_of(buffer.every_steps);
+    let peak = buffer.peak_every_steps > 0 && clock.step.is_multiple_of(buffer.peak_every_steps);
+    if !row && !peak {
+        return;
+    }
+    let g = gravity.0.length();
+    let Ok(mut it) = q.contiguous_iter() else {
+        return;
+    };
+    let chunk = it.find(|c| !c.0.is_empty());
+    if peak && let Some((_, v, _, m, _, r)) = chunk {
+        let nk = count_fast(v, m, r, g);
+        buffer.peak = buffer.peak.max(nk);
+    }
+    if row {
+        let mut s = match chunk {
+            Some((x, v, w, m, i, r)) => {
+                measure(x, v, w, m, i, r, &pairs, &walls, g, buffer.cuboid.as_ref())
+            }
+            None => measure(
+                &[],
+                &[],
+                &[],
+                &[],
+                &[],
+                &[],
+                &pairs,
+                &walls,
+                g,
+                buffer.cuboid.as_ref(),
+            ),
+        };
+        s.time = clock.time;
+        s.step = clock.step;
+        s.n_k_peak = buffer.peak.max(s.n_k);
+        buffer.peak = 0;
+        buffer.rows.push(s);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cuboid_counts_centres_inside_only() {
+        // Two unit-density spheres of R = 0.1, one inside a unit cube, one outside:
+        // φ = (4/3 π 0.1³) / 1.
+        let x = [Position(DVec3::splat(0.5)), Position(DVec3::splat(1.5))];
+        let v = [Velocity(DVec3::ZERO), Velocity(DVec3::X)];
+        let w = [AngularVelocity(DVec3::ZERO); 2];
+        let m = [Mass(1.0), Mass(3.0)];
+        let i = [Inertia(1.0); 2];
+        let r = [Radius(0.1); 2];
+        let c = Cuboid {
+            lo: DVec3::ZERO,
+            hi: DVec3::ONE,
+        };
+        let s = measure(
+            &x,
+            &v,
+            &w,
+            &m,
+            &i,
+            &r,
+            &ContactStore::default(),
+            &WallContactStore::default(),
+            9.81,
+            Some(&c),
+        );
+        assert!((s.phi_centres - 4.0 / 3.0 * std::f64::consts::PI * 1e-3).abs() < 1e-15);
+        // z_cm = (1·0.5 + 3·1.5)/4.
+        assert_eq!(s.z_cm, 1.25);
+        assert_eq!(s.kinetic_energy, 1.5);
+        assert_eq!(s.max_speed, 1.0);
+        assert_eq!(s.top, 1.6);
+    }
+
+    #[test]
+    fn n_k_uses_each_particles_fall_energy() {
+        // K_c = m g d / 5 ↔ v_c = √(2 g d / 5) = √(2·9.81·1e-3/5) = 0.0626 m/s (SPEC §4: 6.3 cm/s).
+        let v = [Velocity(DVec3::X * 0.060), Velocity(DVec3::X * 0.065)];
+        let m = [Mass(1.0); 2];
+        let r = [Radius(5e-4); 2];
+        assert_eq!(count_fast(&v, &m, &r, 9.81), 1);
+    }
+}

@@ -1,0 +1,132 @@
+//! Extraction (SPEC §2 step 3): every Δt_e, remove N_e particles chosen uniformly at random
+//! among those whose centres lie below a height (the paper: the bottom half, z < H0/2 with H0
+//! measured when extraction starts). Reads positions and ids; despawns particles.
+//!
+//! The choice is deterministic: the candidates are sorted by particle id and event k draws
+//! from its own ChaCha8 stream (seed, k), so a run resumed from a checkpoint removes the same
+//! particles as an uninterrupted one, for any thread count.
+
+use bevy_ecs::prelude::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::world::{Particle, ParticleId, Position, SimClock};
+
+/// The extraction schedule and what it has done. Inactive by default.
+#[derive(Resource, Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Extraction {
+    /// Whether events fire.
+    pub active: bool,
+    /// Step at which the next event fires (at the start of that step).
+    pub next_step: u64,
+    /// Steps between events, Δt_e / Δt.
+    pub every_steps: u64,
+    /// Particles removed per event, N_e.
+    pub count: usize,
+    /// Candidates have centres with z below this, m.
+    pub below: f64,
+    /// Seed of the choice.
+    pub seed: u64,
+    /// Events so far.
+    pub events: u64,
+    /// Particles removed so far.
+    pub removed: u64,
+    /// Events not yet logged: (time s, event, candidates, removed ids).
+    pub log: Vec<ExtractionEvent>,
+}
+
+/// One extraction event.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ExtractionEvent {
+    /// Physical time, s.
+    pub time: f64,
+    /// Event number (0, 1, …).
+    pub event: u64,
+    /// Particles eligible (centres below the height).
+    pub candidates: usize,
+    /// Ids removed.
+    pub ids: Vec<u32>,
+}
+
+/// Picks `count` of `candidates` (sorted ids) for event `event`: uniform without replacement.
+pub fn choose(candidates: &[u32], count: usize, seed: u64, event: u64) -> Vec<u32> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(event);
+    let k = count.min(candidates.len());
+    let mut picked: Vec<u32> = rand::seq::index::sample(&mut rng, candidates.len(), k)
+        .into_iter()
+        .map(|i| candidates[i])
+        .collect();
+    picked.sort_unstable();
+    picked
+}
+
+/// System (`Protocol` slot, exclusive): fires an extraction event when its step comes.
+pub fn extract_particles(world: &mut World) {
+    let step = world.resource::<SimClock>().step;
+    let time = world.resource::<SimClock>().time;
+    let Some(ex) = world.get_resource::<Extraction>() else {
+        return;
+    };
+    if !ex.active || step != ex.next_step {
+        return;
+    }
+    let (below, count, seed, event) = (ex.below, ex.count, ex.seed, ex.events);
+    let mut q = world.query_filtered::<(Entity, &ParticleId, &Position), With<Particle>>();
+    let mut candidates: Vec<(u32, Entity)> = q
+        .iter(world)
+        .filter(|(_, _, x)| x.0.z < below)
+        .map(|(e, id, _)| (id.0, e))
+        .collect();
+    candidates.sort_unstable_by_key(|c| c.0);
+    let ids: Vec<u32> = candidates.iter().map(|c| c.0).collect();
+    let picked = choose(&ids, count, seed, event);
+    for id in &picked {
+        let k = ids.binary_search(id).expect("picked from the candidates");
+        world.despawn(candidates[k].1);
+    }
+    let mut ex = world.resource_mut::<Extraction>();
+    ex.events += 1;
+    ex.removed += picked.len() as u64;
+    ex.next_step += ex.every_steps;
+    ex.log.push(ExtractionEvent {
+        time,
+        event,
+        candidates: ids.len(),
+        ids: picked,
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn choice_is_uniform_without_replacement_and_reproducible() {
+        let c: Vec<u32> = (0..100).map(|i| i * 3).collect();
+        let a = choose(&c, 30, 7, 4);
+        assert_eq!(a.len(), 30);
+        assert!(a.windows(2).all(|w| w[0] < w[1]), "distinct, sorted");
+        assert!(a.iter().all(|i| c.contains(i)));
+        assert_eq!(a, choose(&c, 30, 7, 4));
+        assert_ne!(a, choose(&c, 30, 7, 5), "each event draws its own stream");
+        assert_eq!(
+            choose(&c[..10], 30, 7, 4).len(),
+            10,
+            "takes all when too few"
+        );
+        // Uniformity: over 4000 events each of the 100 candidates is picked 1200 times on
+        // average (30 %), binomial σ = √(4000·0.3·0.7) ≈ 29; allow 6σ.
+        let mut hits = [0u32; 100];
+        for e in 0..4000 {
+            for i in choose(&c, 30, 1, e) {
+                hits[(i / 3) as usize] += 1;
+            }
+        }
+        assert!(
+            hits.iter().all(|&h| (h as f64 - 1200.0).abs() < 6.0 * 29.0),
+            "{hits:?}"
+        );
+    }
+}

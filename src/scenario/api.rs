@@ -1,0 +1,623 @@
+//! The functions a scenario script calls (documented with examples in
+//! `scenarios/README.md`). Each builder call checks its options at once, so a bad value is
+//! reported at its own line; `run.execute()` hands the plan to the [driver](super::driver).
+
+use std::sync::{Arc, Mutex};
+
+use glam::DVec3;
+use rhai::{Array, Dynamic, Engine, FnPtr, Map, NativeCallContext};
+
+use crate::observe::sample::Cuboid;
+use crate::scenario::Session;
+use crate::scenario::driver::{execute, sample_map};
+use crate::scenario::options::{Opts, ScriptResult, fail, from_vec3};
+use crate::scenario::spec::{
+    Below, ContactChange, FillSpec, MaterialSpec, NormalSpec, OnTimeout, RunSpec, SampleSpec,
+    SnapshotSpec, SphereSpec, StageSpec,
+};
+use crate::simulation::ParticleState;
+use crate::world::{RollingArm, Wall};
+
+/// What a script holds as `let run = new_run("name")`.
+#[derive(Clone)]
+pub struct RunHandle(Arc<Mutex<RunBuilder>>);
+
+/// The plan being built, and what execution left behind.
+pub struct RunBuilder {
+    spec: RunSpec,
+    criteria: Vec<FnPtr>,
+    executed: bool,
+    particles: Vec<ParticleState>,
+}
+
+impl RunHandle {
+    fn with<T>(&self, f: impl FnOnce(&mut RunBuilder) -> ScriptResult<T>) -> ScriptResult<T> {
+        let mut b = self
+            .0
+            .lock()
+            .map_err(|_| "run handle poisoned".to_string())?;
+        f(&mut b)
+    }
+
+    fn building<T>(
+        &self,
+        function: &str,
+        f: impl FnOnce(&mut RunBuilder) -> ScriptResult<T>,
+    ) -> ScriptResult<T> {
+        self.with(|b| {
+            if b.executed {
+                return fail(
+                    function,
+                    format!("run `{}` was executed already; make a new_run", b.spec.name),
+                );
+            }
+            f(b)
+        })
+    }
+}
+
+fn valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= 100
+        && name != "."
+        && name != ".."
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "._-".contains(c))
+}
+
+/// Registers the scenario API on `engine`.
+pub fn register(engine: &mut Engine, session: Arc<Session>) {
+    engine.register_type_with_name::<RunHandle>("Run");
+
+    let s = session.clone();
+    engine.register_fn(
+        "param",
+        move |name: &str, default: Dynamic| -> ScriptResult<Dynamic> { s.param(name, default) },
+    );
+
+    let new_run = {
+        let s = session.clone();
+        move |name: &str, options: Map| -> ScriptResult<RunHandle> {
+            if !valid_name(name) {
+                return fail(
+                    "new_run",
+                    format!(
+                        "run name `{name}` must be 1–100 letters, digits, `.`, `_` or `-` (it names a folder)"
+                    ),
+                );
+            }
+            s.claim_name(name)?;
+            let o = Opts::new(
+                "new_run",
+                options,
+                &["dt", "gravity", "skin", "seed", "max_overlap_fraction"],
+            )?;
+            let mut spec = RunSpec::new(name);
+            if let Some(dt) = o.positive("dt", "s")? {
+                spec.dt = dt;
+            }
+            if o.has("gravity") {
+                spec.gravity = match o.vec3("gravity") {
+                    Ok(Some(g)) => g,
+                    _ => DVec3::new(0.0, 0.0, -o.non_negative("gravity", "m/s²")?.unwrap_or(0.0)),
+                };
+            }
+            spec.skin = o.positive("skin", "m")?;
+            if let Some(seed) = o.count("seed")? {
+                spec.seed = seed;
+            }
+            if let Some(f) = o.positive("max_overlap_fraction", "")? {
+                spec.max_overlap_fraction = f;
+            }
+            Ok(RunHandle(Arc::new(Mutex::new(RunBuilder {
+                spec,
+                criteria: Vec::new(),
+                executed: false,
+                particles: Vec::new(),
+            }))))
+        }
+    };
+    let nr = new_run.clone();
+    engine.register_fn("new_run", move |name: &str| nr(name, Map::new()));
+    engine.register_fn("new_run", new_run);
+
+    engine.register_get("name", |r: &mut RunHandle| -> ScriptResult<String> {
+        r.with(|b| Ok(b.spec.name.clone()))
+    });
+    engine.register_get("dt", |r: &mut RunHandle| -> ScriptResult<f64> {
+        r.with(|b| Ok(b.spec.dt))
+    });
+
+    engine.register_fn("material", |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+        let o = Opts::new(
+            "material",
+            options,
+            &[
+                "density", "stiffness", "damping", "collision_time", "restitution",
+                "tangential_stiffness_ratio", "tangential_damping_ratio",
+                "rolling_stiffness_ratio", "rolling_damping_ratio", "friction",
+                "rolling_friction", "rolling_arm", "clip_normal_force",
+            ],
+        )?;
+        let density = o.positive("density", "kg/m³")?.map_or_else(|| fail("material", "missing `density` (kg/m³)"), Ok)?;
+        let normal = match (o.has("stiffness") || o.has("damping"), o.has("collision_time") || o.has("restitution")) {
+            (true, true) => return fail("material", "give `stiffness` and `damping`, or `collision_time` and `restitution`, not both"),
+            (true, false) => NormalSpec::Constants {
+                stiffness: o.positive("stiffness", "N/m")?.map_or_else(|| fail("material", "missing `stiffness` (N/m)"), Ok)?,
+                damping: o.non_negative("damping", "N s/m")?.map_or_else(|| fail("material", "missing `damping` (N s/m)"), Ok)?,
+            },
+            (false, true) => {
+                let e = o.req_f64("restitution", "")?;
+                if !(e > 0.0 && e <= 1.0) {
+                    return fail("material", format!("`restitution` = {e} must lie in (0, 1]"));
+                }
+                NormalSpec::Collision {
+                    collision_time: o.positive("collision_time", "s")?.map_or_else(|| fail("material", "missing `collision_time` (s)"), Ok)?,
+                    restitution: e,
+                }
+            }
+            (false, false) => return fail("material", "give `stiffness` (N/m) and `damping` (N s/m), or `collision_time` (s) and `restitution`"),
+        };
+        let ratio = |k: &str, d: f64| -> ScriptResult<f64> { Ok(o.non_negative(k, "")?.unwrap_or(d)) };
+        let friction = o.non_negative("friction", "")?.map_or_else(|| fail("material", "missing `friction` (μ_p, ≥ 0)"), Ok)?;
+        let arm = match o.string("rolling_arm")?.as_deref() {
+            None | Some("mercury") => RollingArm::MercuryDpm,
+            Some("lammps") => RollingArm::Lammps,
+            Some(other) => return fail("material", format!("`rolling_arm` = \"{other}\": expected \"mercury\" (2 R_eff) or \"lammps\" (R_eff)")),
+        };
+        let m = MaterialSpec {
+            density,
+            normal,
+            tangential_stiffness_ratio: ratio("tangential_stiffness_ratio", 2.0 / 7.0)?,
+            tangential_damping_ratio: ratio("tangential_damping_ratio", 2.0 / 7.0)?,
+            rolling_stiffness_ratio: ratio("rolling_stiffness_ratio", 0.4)?,
+            rolling_damping_ratio: ratio("rolling_damping_ratio", 0.4)?,
+            friction,
+            rolling_friction: o.non_negative("rolling_friction", "")?.unwrap_or(0.0),
+            rolling_arm: arm,
+            clip_normal_force: o.bool("clip_normal_force")?.unwrap_or(false),
+        };
+        if let NormalSpec::Constants { .. } = m.normal {
+            m.contact(1.0).map_err(|e| format!("material: {e}"))?;
+        }
+        r.building("material", |b| {
+            if b.spec.material.is_some() {
+                return fail("material", "a run has one material (it is also the walls')");
+            }
+            b.spec.material = Some(m);
+            Ok(())
+        })
+    });
+
+    engine.register_fn(
+        "open_box",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new("open_box", options, &["width", "depth"])?;
+            let w = o
+                .positive("width", "m")?
+                .map_or_else(|| fail("open_box", "missing `width` (m)"), Ok)?;
+            let d = o.positive("depth", "m")?.unwrap_or(w);
+            r.building("open_box", |b| {
+                b.spec.walls.extend(Wall::open_box(w, d, 0));
+                Ok(())
+            })
+        },
+    );
+
+    engine.register_fn(
+        "wall",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new("wall", options, &["point", "normal"])?;
+            let point = o
+                .vec3("point")?
+                .map_or_else(|| fail("wall", "missing `point` [x, y, z] (m)"), Ok)?;
+            let normal = o
+                .vec3("normal")?
+                .map_or_else(|| fail("wall", "missing `normal` [x, y, z]"), Ok)?;
+            if normal.length() < 1e-12 {
+                return fail("wall", "`normal` must not be zero");
+            }
+            r.building("wall", |b| {
+                b.spec.walls.push(Wall {
+                    point,
+                    normal: normal.normalize(),
+                    material: 0,
+                });
+                Ok(())
+            })
+        },
+    );
+
+    engine.register_fn("fill", |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+        let o = Opts::new("fill", options, &["count", "diameter", "lo", "hi", "seed", "fill_fraction"])?;
+        let count = o.count("count")?.map_or_else(|| fail("fill", "missing `count`"), Ok)? as usize;
+        let d = o.positive("diameter", "m")?.map_or_else(|| fail("fill", "missing `diameter` (m)"), Ok)?;
+        r.building("fill", |b| {
+            // Default region: the box footprint (from its walls), height from fill_fraction.
+            let lo = o.vec3("lo")?.unwrap_or(DVec3::ZERO);
+            let hi = match o.vec3("hi")? {
+                Some(h) => h,
+                None => {
+                    let (mut lx, mut ly) = (f64::NAN, f64::NAN);
+                    for w in &b.spec.walls {
+                        if w.normal.x < -0.5 { lx = w.point.x; }
+                        if w.normal.y < -0.5 { ly = w.point.y; }
+                    }
+                    if !(lx.is_finite() && ly.is_finite()) {
+                        return fail("fill", "give `lo` and `hi` (m), or call open_box first");
+                    }
+                    let phi = o.positive("fill_fraction", "")?.unwrap_or(0.25);
+                    if phi >= 0.38 {
+                        return fail("fill", format!("`fill_fraction` = {phi}: random addition jams near 0.38"));
+                    }
+                    let h = count as f64 * std::f64::consts::PI * d.powi(3) / 6.0 / (phi * lx * ly);
+                    DVec3::new(lx, ly, h)
+                }
+            };
+            if (hi - lo).cmple(DVec3::splat(d)).any() {
+                return fail("fill", format!("region {lo:?}–{hi:?} m is smaller than one sphere of diameter {d} m"));
+            }
+            let phi = count as f64 * std::f64::consts::PI * d.powi(3) / 6.0 / (hi - lo).element_product();
+            if phi > 0.38 {
+                return fail("fill", format!("{count} spheres of diameter {d} m fill {phi:.3} of the region {lo:?}–{hi:?} m; random addition jams near 0.38: enlarge the region"));
+            }
+            let seed = o.count("seed")?.unwrap_or(b.spec.seed);
+            b.spec.fills.push(FillSpec { count, diameter: d, lo, hi, seed });
+            Ok(())
+        })
+    });
+
+    engine.register_fn(
+        "sphere",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new(
+                "sphere",
+                options,
+                &["position", "velocity", "angular_velocity", "diameter"],
+            )?;
+            let s = SphereSpec {
+                position: o
+                    .vec3("position")?
+                    .map_or_else(|| fail("sphere", "missing `position` [x, y, z] (m)"), Ok)?,
+                velocity: o.vec3("velocity")?.unwrap_or(DVec3::ZERO),
+                angular_velocity: o.vec3("angular_velocity")?.unwrap_or(DVec3::ZERO),
+                diameter: o
+                    .positive("diameter", "m")?
+                    .map_or_else(|| fail("sphere", "missing `diameter` (m)"), Ok)?,
+            };
+            r.building("sphere", |b| {
+                b.spec.spheres.push(s);
+                Ok(())
+            })
+        },
+    );
+
+    engine.register_fn(
+        "sample",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new(
+                "sample",
+                options,
+                &[
+                    "every",
+                    "every_steps",
+                    "peak_every",
+                    "peak_every_steps",
+                    "phi_region",
+                ],
+            )?;
+            r.building("sample", |b| {
+                let dt = b.spec.dt;
+                let every = o
+                    .steps("every", "every_steps", dt)?
+                    .map_or_else(|| fail("sample", "give `every` (s) or `every_steps`"), Ok)?;
+                let peak = o.steps("peak_every", "peak_every_steps", dt)?.unwrap_or(0);
+                let cuboid = match o.map("phi_region")? {
+                    None => None,
+                    Some(m) => {
+                        let c = Opts::new("sample.phi_region", m, &["lo", "hi"])?;
+                        let lo = c.vec3("lo")?.map_or_else(
+                            || fail("sample", "phi_region needs `lo` [x, y, z] (m)"),
+                            Ok,
+                        )?;
+                        let hi = c.vec3("hi")?.map_or_else(
+                            || fail("sample", "phi_region needs `hi` [x, y, z] (m)"),
+                            Ok,
+                        )?;
+                        if hi.cmple(lo).any() {
+                            return fail(
+                                "sample",
+                                format!("phi_region: hi {hi:?} must exceed lo {lo:?}"),
+                            );
+                        }
+                        Some(Cuboid { lo, hi })
+                    }
+                };
+                b.spec.sample = Some(SampleSpec {
+                    every_steps: every,
+                    peak_every_steps: peak,
+                    cuboid,
+                });
+                Ok(())
+            })
+        },
+    );
+
+    engine.register_fn(
+        "snapshots",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new(
+                "snapshots",
+                options,
+                &["every", "every_steps", "at_stage_end", "contacts"],
+            )?;
+            r.building("snapshots", |b| {
+                let every = o.steps("every", "every_steps", b.spec.dt)?;
+                b.spec.snapshots = Some(SnapshotSpec {
+                    every_steps: every,
+                    at_stage_end: o.bool("at_stage_end")?.unwrap_or(true),
+                    contacts: o.bool("contacts")?.unwrap_or(true),
+                });
+                Ok(())
+            })
+        },
+    );
+
+    engine.register_fn(
+        "checkpoints",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new("checkpoints", options, &["every", "every_steps"])?;
+            r.building("checkpoints", |b| {
+                b.spec.checkpoint_every_steps =
+                    o.steps("every", "every_steps", b.spec.dt)?.map_or_else(
+                        || fail("checkpoints", "give `every` (s) or `every_steps`"),
+                        Ok,
+                    )?;
+                Ok(())
+            })
+        },
+    );
+
+    engine.register_fn(
+        "run_for",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new("run_for", options, &["name", "time", "steps"])?;
+            r.building("run_for", |b| {
+                let steps = o
+                    .steps("time", "steps", b.spec.dt)?
+                    .map_or_else(|| fail("run_for", "give `time` (s) or `steps`"), Ok)?;
+                let name = o
+                    .string("name")?
+                    .unwrap_or_else(|| format!("run{}", b.spec.stages.len()));
+                b.spec.stages.push(StageSpec::Run { name, steps });
+                Ok(())
+            })
+        },
+    );
+
+    engine.register_fn("run_until", |ctx: NativeCallContext, r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+        let o = Opts::new("run_until", options, &["name", "criterion", "check_every", "check_every_steps", "max_time", "on_timeout"])?;
+        let f = o.fn_ptr("criterion")?.map_or_else(|| fail("run_until", "missing `criterion`: a function of the observables, e.g. |o| o.kinetic_energy < 1e-9"), Ok)?;
+        let at = format!("{}", ctx.call_position());
+        r.building("run_until", |b| {
+            let dt = b.spec.dt;
+            let every = o.steps("check_every", "check_every_steps", dt)?.map_or_else(|| fail("run_until", "give `check_every` (s) or `check_every_steps`"), Ok)?;
+            let max = o.positive("max_time", "s")?.map_or_else(|| fail("run_until", "missing `max_time` (s): the longest the stage may run"), Ok)?;
+            let on_timeout = match o.string("on_timeout")?.as_deref() {
+                None | Some("continue") => OnTimeout::Continue,
+                Some("fail") => OnTimeout::Fail,
+                Some(x) => return fail("run_until", format!("`on_timeout` = \"{x}\": expected \"continue\" or \"fail\"")),
+            };
+            let name = o.string("name")?.unwrap_or_else(|| format!("until{}", b.spec.stages.len()));
+            b.criteria.push(f);
+            b.spec.stages.push(StageSpec::Until {
+                name,
+                every_steps: every,
+                max_steps: (max / dt).round().max(1.0) as u64,
+                criterion: b.criteria.len() - 1,
+                criterion_at: at,
+                on_timeout,
+            });
+            Ok(())
+        })
+    });
+
+    engine.register_fn(
+        "extract",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new(
+                "extract",
+                options,
+                &[
+                    "name",
+                    "every",
+                    "every_steps",
+                    "count",
+                    "below_fraction",
+                    "below",
+                    "duration",
+                ],
+            )?;
+            r.building("extract", |b| {
+                let dt = b.spec.dt;
+                let every = o
+                    .steps("every", "every_steps", dt)?
+                    .map_or_else(|| fail("extract", "give `every` (s) or `every_steps`"), Ok)?;
+                let count = o.count("count")?.map_or_else(
+                    || fail("extract", "missing `count` (particles per event)"),
+                    Ok,
+                )? as usize;
+                let below = match (o.f64("below_fraction")?, o.positive("below", "m")?) {
+                    (Some(_), Some(_)) => {
+                        return fail(
+                            "extract",
+                            "give `below_fraction` (of H0) or `below` (m), not both",
+                        );
+                    }
+                    (Some(f), None) if f > 0.0 && f <= 1.0 => Below::FractionOfHeight(f),
+                    (Some(f), None) => {
+                        return fail(
+                            "extract",
+                            format!("`below_fraction` = {f} must lie in (0, 1]"),
+                        );
+                    }
+                    (None, Some(h)) => Below::Height(h),
+                    (None, None) => Below::FractionOfHeight(0.5),
+                };
+                let duration = o
+                    .positive("duration", "s")?
+                    .map_or_else(|| fail("extract", "missing `duration` (s)"), Ok)?;
+                let name = o.string("name")?.unwrap_or_else(|| "extract".to_string());
+                b.spec.stages.push(StageSpec::Extract {
+                    name,
+                    every_steps: every,
+                    count,
+                    below,
+                    steps: (duration / dt).round() as u64,
+                });
+                Ok(())
+            })
+        },
+    );
+
+    engine.register_fn(
+        "set_contact",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new(
+                "set_contact",
+                options,
+                &["name", "friction", "rolling_friction"],
+            )?;
+            let change = ContactChange {
+                friction: o.non_negative("friction", "")?,
+                rolling_friction: o.non_negative("rolling_friction", "")?,
+            };
+            r.building("set_contact", |b| {
+                if b.spec.material.is_none() {
+                    return fail("set_contact", "call material first");
+                }
+                let name = o
+                    .string("name")?
+                    .unwrap_or_else(|| format!("set_contact{}", b.spec.stages.len()));
+                b.spec.stages.push(StageSpec::SetContact { name, change });
+                Ok(())
+            })
+        },
+    );
+
+    let s = session.clone();
+    engine.register_fn(
+        "execute",
+        move |ctx: NativeCallContext, r: &mut RunHandle| -> ScriptResult<Map> {
+            let (spec, criteria) =
+                r.building("execute", |b| Ok((b.spec.clone(), b.criteria.clone())))?;
+            if spec.stages.is_empty() {
+                return fail(
+                    "execute",
+                    format!(
+                        "run `{}` has no stages: add run_for, run_until or extract",
+                        spec.name
+                    ),
+                );
+            }
+            s.check_overrides_declared()
+                .map_err(|e| format!("execute: {e}"))?;
+            let params = s.declared();
+            let mgd = spec
+                .contact()
+                .map(|(_, _, m)| {
+                    m * spec.gravity.length().max(crate::units::G)
+                        * spec.first_diameter().unwrap_or(0.0)
+                })
+                .unwrap_or(0.0);
+            let mut call = |k: usize,
+                            now: &crate::observe::sample::Sample,
+                            prev: Option<&crate::observe::sample::Sample>|
+             -> Result<bool, String> {
+                let mut m = sample_map(now, mgd);
+                m.insert(
+                    "previous".into(),
+                    prev.map_or(Dynamic::UNIT, |p| Dynamic::from_map(sample_map(p, mgd))),
+                );
+                let v: Dynamic = criteria[k]
+                    .call_within_context(&ctx, (Dynamic::from_map(m),))
+                    .map_err(|e| e.to_string())?;
+                v.as_bool()
+                    .map_err(|t| format!("the criterion must return true or false, got {t}"))
+            };
+            let (manifest, particles) =
+                execute(&spec, s.env(), &params, &mut call).map_err(|e| e.message)?;
+            r.with(|b| {
+                b.executed = true;
+                b.particles = particles;
+                Ok(())
+            })?;
+            Ok(summary_map(&manifest))
+        },
+    );
+
+    engine.register_fn("particles", |r: &mut RunHandle| -> ScriptResult<Array> {
+        r.with(|b| {
+            if !b.executed {
+                return fail("particles", "call execute() first");
+            }
+            Ok(b.particles
+                .iter()
+                .map(|p| {
+                    let mut m = Map::new();
+                    m.insert("id".into(), (p.id as i64).into());
+                    m.insert("position".into(), from_vec3(p.position));
+                    m.insert("velocity".into(), from_vec3(p.velocity));
+                    m.insert("angular_velocity".into(), from_vec3(p.angular_velocity));
+                    m.insert("radius".into(), p.radius.into());
+                    m.insert("mass".into(), p.mass.into());
+                    Dynamic::from_map(m)
+                })
+                .collect())
+        })
+    });
+}
+
+fn summary_map(m: &crate::scenario::manifest::Manifest) -> Map {
+    let mut out = Map::new();
+    out.insert("name".into(), m.name.clone().into());
+    out.insert("status".into(), format!("{:?}", m.status).into());
+    out.insert("steps".into(), (m.steps as i64).into());
+    out.insert("time".into(), m.time.into());
+    out.insert("wall_time".into(), m.wall_time_s.into());
+    out.insert("particles".into(), (m.particles as i64).into());
+    out.insert("rebuilds".into(), (m.rebuilds as i64).into());
+    if let Some(p) = m.derived.pair {
+        out.insert("pair_collision_time".into(), p.collision_time.into());
+        out.insert("pair_restitution".into(), p.restitution.into());
+    }
+    if let Some(w) = m.derived.wall {
+        out.insert("wall_collision_time".into(), w.collision_time.into());
+        out.insert("wall_restitution".into(), w.restitution.into());
+    }
+    let stages: Array = m
+        .stages
+        .iter()
+        .map(|s| {
+            let mut x = Map::new();
+            x.insert("name".into(), s.name.clone().into());
+            x.insert("duration".into(), s.duration.into());
+            x.insert("steps".into(), (s.steps as i64).into());
+            x.insert(
+                "converged".into(),
+                s.converged.map_or(Dynamic::UNIT, Dynamic::from),
+            );
+            x.insert("particles".into(), (s.particles as i64).into());
+            x.insert("top".into(), s.top.into());
+            if let Some((h0, z, n)) = s.extraction {
+                x.insert("h0".into(), h0.into());
+                x.insert("below".into(), z.into());
+                x.insert("removed".into(), (n as i64).into());
+            }
+            Dynamic::from_map(x)
+        })
+        .collect();
+    out.insert("stages".into(), stages.into());
+    out
+}

@@ -1,0 +1,377 @@
+//! Scenarios: Rhai scripts that build runs (system, set-up, outputs, stages) and execute them,
+//! so that nothing is recompiled to change the box, the filling, the friction sweep or the
+//! stopping criteria. The API is documented in `scenarios/README.md`.
+//!
+//! - [`options`] reads the option maps scripts pass;
+//! - [`spec`] is the plan of a run as plain data;
+//! - [`api`] registers the script functions;
+//! - [`driver`] executes a plan and writes the run folder;
+//! - [`manifest`] is the run folder's `manifest.ron`.
+//!
+//! A [`Session`] is one invocation of `unjam SCRIPT`: the output root, the `--set`
+//! overrides, the parameters the script declared, and the run names already used.
+
+pub mod api;
+pub mod driver;
+pub mod manifest;
+pub mod options;
+pub mod spec;
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use rhai::{Dynamic, Engine, EvalAltResult, Position};
+use serde::{Deserialize, Serialize};
+
+pub use driver::RunEnv;
+
+use crate::io::atomic::write_atomic;
+
+/// A script error with its place: `file:line:column: message`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScriptError {
+    /// Script file.
+    pub file: String,
+    /// Line, if known.
+    pub line: Option<usize>,
+    /// Column, if known.
+    pub column: Option<usize>,
+    /// What and why.
+    pub message: String,
+}
+
+impl fmt::Display for ScriptError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.line, self.column) {
+            (Some(l), Some(c)) => write!(f, "{}:{l}:{c}: {}", self.file, self.message),
+            (Some(l), None) => write!(f, "{}:{l}: {}", self.file, self.message),
+            _ => write!(f, "{}: {}", self.file, self.message),
+        }
+    }
+}
+
+impl std::error::Error for ScriptError {}
+
+/// What `unjam` records in the output root, so that `--resume` re-runs the same script with
+/// the same overrides.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SessionRecord {
+    /// The script path as given.
+    pub script: String,
+    /// The `--set` overrides as given (`name=value`).
+    pub overrides: Vec<String>,
+    /// Start time (RFC 3339).
+    pub started: String,
+}
+
+/// One invocation of a script.
+pub struct Session {
+    env: RunEnv,
+    overrides: BTreeMap<String, Dynamic>,
+    declared: Mutex<BTreeMap<String, String>>,
+    names: Mutex<Vec<String>>,
+}
+
+impl Session {
+    /// A session with run environment `env`; `env.overrides` are `name=value` strings whose
+    /// values are Rhai expressions (`0.5`, `[0.2, 0.9]`, `"quick"`) or bare words (strings).
+    pub fn new(env: RunEnv) -> Result<Self, String> {
+        let engine = Engine::new();
+        let mut overrides = BTreeMap::new();
+        for o in &env.overrides {
+            let Some((k, v)) = o.split_once('=') else {
+                return Err(format!("--set {o}: expected NAME=VALUE"));
+            };
+            let k = k.trim();
+            if k.is_empty() {
+                return Err(format!("--set {o}: empty name"));
+            }
+            let value = engine
+                .eval_expression::<Dynamic>(v.trim())
+                .unwrap_or_else(|_| Dynamic::from(v.trim().to_string()));
+            overrides.insert(k.to_string(), value);
+        }
+        Ok(Self {
+            env,
+            overrides,
+            declared: Mutex::new(BTreeMap::new()),
+            names: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// The run environment.
+    pub fn env(&self) -> &RunEnv {
+        &self.env
+    }
+
+    /// `param(name, default)`: the `--set` value of `name` if given (converted to the
+    /// default's type: an integer becomes a float, a single value becomes a one-element array
+    /// for an array default), else `default`.
+    pub fn param(&self, name: &str, default: Dynamic) -> options::ScriptResult<Dynamic> {
+        let value = match self.overrides.get(name) {
+            None => default.clone(),
+            Some(v) => coerce(name, v.clone(), &default)?,
+        };
+        self.declared
+            .lock()
+            .map_err(|_| "poisoned".to_string())?
+            .insert(name.to_string(), value.to_string());
+        Ok(value)
+    }
+
+    /// Parameters declared so far, with their values.
+    pub fn declared(&self) -> BTreeMap<String, String> {
+        self.declared.lock().map(|d| d.clone()).unwrap_or_default()
+    }
+
+    /// Errors if a `--set` names a parameter the script has not declared (so far).
+    pub fn check_overrides_declared(&self) -> Result<(), String> {
+        let d = self.declared();
+        for k in self.overrides.keys() {
+            if !d.contains_key(k) {
+                let known: Vec<&str> = d.keys().map(|s| s.as_str()).collect();
+                return Err(format!(
+                    "--set {k}: the script declares no parameter `{k}` with param(\"{k}\", …) \
+                     (declared: {})",
+                    if known.is_empty() {
+                        "none".to_string()
+                    } else {
+                        known.join(", ")
+                    }
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn claim_name(&self, name: &str) -> options::ScriptResult<()> {
+        let mut names = self.names.lock().map_err(|_| "poisoned".to_string())?;
+        if names.iter().any(|n| n == name) {
+            return options::fail(
+                "new_run",
+                format!(
+                    "a run named `{name}` exists already in this script: each run needs its own name (its folder)"
+                ),
+            );
+        }
+        names.push(name.to_string());
+        Ok(())
+    }
+}
+
+fn coerce(name: &str, v: Dynamic, default: &Dynamic) -> options::ScriptResult<Dynamic> {
+    let bad = |v: &Dynamic| -> options::ScriptResult<Dynamic> {
+        options::fail(
+            "param",
+            format!(
+                "--set {name}={v}: expected {} like the default `{default}`, got {}",
+                default.type_name(),
+                v.type_name()
+            ),
+        )
+    };
+    if default.is_float() {
+        return options::as_f64(&v)
+            .map(Dynamic::from)
+            .map_or_else(|| bad(&v), Ok);
+    }
+    if default.is_int() {
+        return if v.is_int() { Ok(v) } else { bad(&v) };
+    }
+    if default.is_array() {
+        let arr = if v.is_array() {
+            v.cast::<rhai::Array>()
+        } else {
+            vec![v]
+        };
+        let first = default.clone().cast::<rhai::Array>().into_iter().next();
+        return Ok(match first {
+            Some(f) => arr
+                .into_iter()
+                .map(|x| coerce(name, x, &f))
+                .collect::<Result<rhai::Array, _>>()?
+                .into(),
+            None => arr.into(),
+        });
+    }
+    if default.is_string() {
+        return Ok(v.to_string().into());
+    }
+    if default.is_bool() {
+        return if v.is_bool() { Ok(v) } else { bad(&v) };
+    }
+    Ok(v)
+}
+
+/// Runs the script `path` (source `text`) in `session`; returns the script's value.
+pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, ScriptError> {
+    let session = Arc::new(session);
+    let file = path.display().to_string();
+    let mut engine = Engine::new();
+    engine.set_max_expr_depths(256, 256);
+    // `import "lib/column" as column;` resolves next to the script.
+    let base = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    engine.set_module_resolver(rhai::module_resolvers::FileModuleResolver::new_with_path(
+        base,
+    ));
+    let quiet = session.env().quiet;
+    let prefix = file.clone();
+    engine.on_print(move |s| {
+        if !quiet {
+            println!("{s}");
+        }
+    });
+    engine.on_debug(move |s, _, pos| eprintln!("{prefix}:{pos}: {s}"));
+    api::register(&mut engine, session.clone());
+    let ast = engine.compile(text).map_err(|e| {
+        let (line, column) = place(e.1);
+        ScriptError {
+            file: file.clone(),
+            line,
+            column,
+            message: e.0.to_string(),
+        }
+    })?;
+    let value = engine
+        .eval_ast::<Dynamic>(&ast)
+        .map_err(|e| describe(&file, &e))?;
+    session
+        .check_overrides_declared()
+        .map_err(|message| ScriptError {
+            file: file.clone(),
+            line: None,
+            column: None,
+            message,
+        })?;
+    Ok(value)
+}
+
+fn place(p: Position) -> (Option<usize>, Option<usize>) {
+    (p.line(), p.position())
+}
+
+/// The innermost error and its place (a runtime error inside a script function reports the
+/// line inside it, and names the function).
+fn describe(file: &str, e: &EvalAltResult) -> ScriptError {
+    match e {
+        EvalAltResult::ErrorInFunctionCall(name, _, inner, pos) => {
+            let mut d = describe(file, inner);
+            if d.line.is_none() {
+                (d.line, d.column) = place(*pos);
+            }
+            if !name.starts_with("anon$") {
+                d.message = format!("{} (in function `{name}`)", d.message);
+            }
+            d
+        }
+        EvalAltResult::ErrorRuntime(v, pos) => {
+            let (line, column) = place(*pos);
+            ScriptError {
+                file: file.to_string(),
+                line,
+                column,
+                message: v.to_string(),
+            }
+        }
+        other => {
+            let (line, column) = place(other.position());
+            let mut message = other.to_string();
+            if let Some(k) = message.rfind(" (line ") {
+                message.truncate(k);
+            }
+            ScriptError {
+                file: file.to_string(),
+                line,
+                column,
+                message,
+            }
+        }
+    }
+}
+
+/// Picks the output root for a fresh session: `out` if given (it must not hold runs yet),
+/// else `runs/<script stem>`, or the first free `runs/<stem>-2`, `-3`, ….
+pub fn choose_out_root(script: &Path, out: Option<&Path>) -> Result<PathBuf, String> {
+    let busy = |p: &Path| {
+        p.exists()
+            && std::fs::read_dir(p)
+                .map(|mut d| d.next().is_some())
+                .unwrap_or(true)
+    };
+    if let Some(o) = out {
+        if busy(o) {
+            return Err(format!(
+                "{}: the output folder exists and is not empty; use --resume {} to continue it, or another --out",
+                o.display(),
+                o.display()
+            ));
+        }
+        return Ok(o.to_path_buf());
+    }
+    let stem = script
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "run".into());
+    let base = PathBuf::from("runs").join(&stem);
+    if !busy(&base) {
+        return Ok(base);
+    }
+    for k in 2.. {
+        let p = PathBuf::from("runs").join(format!("{stem}-{k}"));
+        if !busy(&p) {
+            return Ok(p);
+        }
+    }
+    unreachable!()
+}
+
+/// Creates the output root and records the session in it (`session.ron`, and the script as
+/// `scenario.rhai`, which `--resume` runs).
+pub fn start_out_root(
+    root: &Path,
+    script: &Path,
+    text: &str,
+    overrides: &[String],
+) -> Result<(), String> {
+    std::fs::create_dir_all(root)
+        .map_err(|e| format!("{}: cannot create the output folder: {e}", root.display()))?;
+    let rec = SessionRecord {
+        script: script.display().to_string(),
+        overrides: overrides.to_vec(),
+        started: manifest::now(),
+    };
+    let ron = ron::ser::to_string_pretty(&rec, ron::ser::PrettyConfig::default())
+        .map_err(|e| e.to_string())?;
+    write_atomic(&root.join("session.ron"), ron.as_bytes()).map_err(|e| e.message)?;
+    write_atomic(&root.join("scenario.rhai"), text.as_bytes()).map_err(|e| e.message)?;
+    Ok(())
+}
+
+/// For `--resume DIR`: the output root (DIR, or its parent if DIR is one run's folder), the
+/// recorded session and the script text to run.
+pub fn open_out_root(dir: &Path) -> Result<(PathBuf, SessionRecord, String), String> {
+    let root = if dir.join("manifest.ron").exists() && !dir.join("session.ron").exists() {
+        dir.parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."))
+    } else {
+        dir.to_path_buf()
+    };
+    let p = root.join("session.ron");
+    let text = std::fs::read_to_string(&p).map_err(|e| {
+        format!(
+            "{}: {e} (is {} an unjam output folder?)",
+            p.display(),
+            dir.display()
+        )
+    })?;
+    let rec: SessionRecord = ron::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+    let s = root.join("scenario.rhai");
+    let script = std::fs::read_to_string(&s).map_err(|e| format!("{}: {e}", s.display()))?;
+    Ok((root, rec, script))
+}

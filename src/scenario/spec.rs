@@ -1,0 +1,312 @@
+//! The plan of one run, as a scenario script builds it: system, set-up, outputs and the list
+//! of stages. Plain data (serialised into the run's manifest and checkpoints); the driver
+//! executes it.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Result, UnjamError};
+use crate::observe::sample::Cuboid;
+use crate::world::{ContactParams, RollingArm, Wall};
+
+/// How the normal spring–dashpot is given.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum NormalSpec {
+    /// k (N/m) and γ_n (N s/m) directly.
+    Constants {
+        /// k, N/m.
+        stiffness: f64,
+        /// γ_n, N s/m.
+        damping: f64,
+    },
+    /// Collision time t_col (s) and restitution e of two particles of the run (MercuryDPM's
+    /// rule, m_eff = m/2, with m the mass of the run's first spheres).
+    Collision {
+        /// t_col, s.
+        collision_time: f64,
+        /// e.
+        restitution: f64,
+    },
+}
+
+/// The particle (and wall) material of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MaterialSpec {
+    /// Density ρ, kg/m³.
+    pub density: f64,
+    /// The normal law.
+    pub normal: NormalSpec,
+    /// k_t / k (MercuryDPM driver convention: 2/7).
+    pub tangential_stiffness_ratio: f64,
+    /// γ_t / γ_n (2/7).
+    pub tangential_damping_ratio: f64,
+    /// k_r / k (2/5).
+    pub rolling_stiffness_ratio: f64,
+    /// γ_r / γ_n (2/5).
+    pub rolling_damping_ratio: f64,
+    /// Sliding friction μ_p.
+    pub friction: f64,
+    /// Rolling friction μ_r.
+    pub rolling_friction: f64,
+    /// Lever arm of the rolling spring.
+    pub rolling_arm: RollingArm,
+    /// Clip attractive normal forces to zero.
+    pub clip_normal_force: bool,
+}
+
+impl MaterialSpec {
+    /// The contact constants for spheres of mass `mass` (kg; used by the collision form).
+    pub fn contact(&self, mass: f64) -> Result<ContactParams> {
+        let (k, g) = match self.normal {
+            NormalSpec::Constants { stiffness, damping } => (stiffness, damping),
+            NormalSpec::Collision {
+                collision_time,
+                restitution,
+            } => {
+                let p = ContactParams::from_collision_time(collision_time, restitution, mass)?;
+                (p.normal_stiffness, p.normal_damping)
+            }
+        };
+        let mut p = ContactParams::linear(k, g);
+        p.tangential_stiffness = self.tangential_stiffness_ratio * k;
+        p.tangential_damping = self.tangential_damping_ratio * g;
+        p.rolling_stiffness = self.rolling_stiffness_ratio * k;
+        p.rolling_damping = self.rolling_damping_ratio * g;
+        p.sliding_friction = self.friction;
+        p.rolling_friction = self.rolling_friction;
+        p.rolling_arm = self.rolling_arm;
+        p.clip_normal_force = self.clip_normal_force;
+        p.validate()?;
+        Ok(p)
+    }
+}
+
+/// Random non-overlapping spheres in a box region.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FillSpec {
+    /// Number of spheres.
+    pub count: usize,
+    /// Diameter, m.
+    pub diameter: f64,
+    /// Region lower corner, m.
+    pub lo: DVec3,
+    /// Region upper corner, m.
+    pub hi: DVec3,
+    /// Seed of the positions.
+    pub seed: u64,
+}
+
+/// One sphere placed by hand.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SphereSpec {
+    /// Centre, m.
+    pub position: DVec3,
+    /// Velocity, m/s.
+    pub velocity: DVec3,
+    /// Angular velocity, rad/s.
+    pub angular_velocity: DVec3,
+    /// Diameter, m.
+    pub diameter: f64,
+}
+
+/// Time-series recording.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SampleSpec {
+    /// Steps between rows.
+    pub every_steps: u64,
+    /// Steps between N_K peak checks (0: none).
+    pub peak_every_steps: u64,
+    /// Control cuboid for φ.
+    pub cuboid: Option<Cuboid>,
+}
+
+/// ParaView snapshots.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SnapshotSpec {
+    /// Steps between snapshots (None: only at stage ends).
+    pub every_steps: Option<u64>,
+    /// Also write one at the end of every stage.
+    pub at_stage_end: bool,
+    /// Also write the contact network.
+    pub contacts: bool,
+}
+
+/// Where extraction candidates lie.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Below {
+    /// Centres below this fraction of H0 (the column height at the start of extraction).
+    FractionOfHeight(f64),
+    /// Centres below this height, m.
+    Height(f64),
+}
+
+/// What to do when a `run_until` criterion is not met within its time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum OnTimeout {
+    /// Record it and go on with the next stage.
+    Continue,
+    /// Stop the run as failed.
+    Fail,
+}
+
+/// Friction changes between stages (None: unchanged).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ContactChange {
+    /// New μ_p.
+    pub friction: Option<f64>,
+    /// New μ_r.
+    pub rolling_friction: Option<f64>,
+}
+
+/// One stage of the protocol.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum StageSpec {
+    /// Run a fixed number of steps.
+    Run {
+        /// Stage name.
+        name: String,
+        /// Steps.
+        steps: u64,
+    },
+    /// Run until a script criterion holds, checked every `every_steps`.
+    Until {
+        /// Stage name.
+        name: String,
+        /// Steps between checks.
+        every_steps: u64,
+        /// Longest duration, steps.
+        max_steps: u64,
+        /// Index of the criterion closure.
+        criterion: usize,
+        /// Where the criterion was given (script line).
+        criterion_at: String,
+        /// What to do at `max_steps`.
+        on_timeout: OnTimeout,
+    },
+    /// Periodic extraction for a duration.
+    Extract {
+        /// Stage name.
+        name: String,
+        /// Steps between events.
+        every_steps: u64,
+        /// Particles per event.
+        count: usize,
+        /// Candidate region.
+        below: Below,
+        /// Duration, steps.
+        steps: u64,
+    },
+    /// Change friction, instantly.
+    SetContact {
+        /// Stage name.
+        name: String,
+        /// The change.
+        change: ContactChange,
+    },
+}
+
+impl StageSpec {
+    /// The stage's name.
+    pub fn name(&self) -> &str {
+        match self {
+            StageSpec::Run { name, .. }
+            | StageSpec::Until { name, .. }
+            | StageSpec::Extract { name, .. }
+            | StageSpec::SetContact { name, .. } => name,
+        }
+    }
+
+    /// Longest duration in steps.
+    pub fn max_steps(&self) -> u64 {
+        match self {
+            StageSpec::Run { steps, .. } | StageSpec::Extract { steps, .. } => *steps,
+            StageSpec::Until { max_steps, .. } => *max_steps,
+            StageSpec::SetContact { .. } => 0,
+        }
+    }
+}
+
+/// The whole plan of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSpec {
+    /// Run (and folder) name.
+    pub name: String,
+    /// Time step, s.
+    pub dt: f64,
+    /// Gravity, m/s².
+    pub gravity: DVec3,
+    /// Verlet skin, m (None: a tenth of the smallest diameter).
+    pub skin: Option<f64>,
+    /// Largest overlap / R before the run stops.
+    pub max_overlap_fraction: f64,
+    /// The material.
+    pub material: Option<MaterialSpec>,
+    /// Walls (planes), in index order.
+    pub walls: Vec<Wall>,
+    /// Random fills.
+    pub fills: Vec<FillSpec>,
+    /// Single spheres.
+    pub spheres: Vec<SphereSpec>,
+    /// Time series.
+    pub sample: Option<SampleSpec>,
+    /// Snapshots.
+    pub snapshots: Option<SnapshotSpec>,
+    /// Steps between checkpoints.
+    pub checkpoint_every_steps: u64,
+    /// Seed of the random choices of the protocol (extraction).
+    pub seed: u64,
+    /// The stages, in order.
+    pub stages: Vec<StageSpec>,
+}
+
+impl RunSpec {
+    /// An empty plan with the paper's Δt and gravity.
+    pub fn new(name: &str) -> Self {
+        Self {
+            name: name.to_string(),
+            dt: 1e-5,
+            gravity: DVec3::new(0.0, 0.0, -crate::units::G),
+            skin: None,
+            max_overlap_fraction: 0.25,
+            material: None,
+            walls: Vec::new(),
+            fills: Vec::new(),
+            spheres: Vec::new(),
+            sample: None,
+            snapshots: None,
+            checkpoint_every_steps: 10_000,
+            seed: 1,
+            stages: Vec::new(),
+        }
+    }
+
+    /// Diameter of the first spheres (fills first), m.
+    pub fn first_diameter(&self) -> Option<f64> {
+        self.fills
+            .first()
+            .map(|f| f.diameter)
+            .or(self.spheres.first().map(|s| s.diameter))
+    }
+
+    /// Smallest diameter, m.
+    pub fn min_diameter(&self) -> Option<f64> {
+        self.fills
+            .iter()
+            .map(|f| f.diameter)
+            .chain(self.spheres.iter().map(|s| s.diameter))
+            .reduce(f64::min)
+    }
+
+    /// The material and the reference mass of its spheres, or an error saying what is
+    /// missing.
+    pub fn contact(&self) -> Result<(MaterialSpec, ContactParams, f64)> {
+        let m = self
+            .material
+            .ok_or_else(|| UnjamError::invalid("no material: call run.material(#{ … }) first"))?;
+        let d = self
+            .first_diameter()
+            .ok_or_else(|| UnjamError::invalid("no spheres: call run.fill or run.sphere"))?;
+        let mass = m.density * std::f64::consts::PI * d.powi(3) / 6.0;
+        Ok((m, m.contact(mass)?, mass))
+    }
+}
