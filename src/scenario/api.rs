@@ -251,7 +251,8 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     if phi >= 0.38 {
                         return fail("fill", format!("`fill_fraction` = {phi}: random addition jams near 0.38"));
                     }
-                    let h = count as f64 * std::f64::consts::PI * d.powi(3) / 6.0 / (phi * lx * ly);
+                    // At least two diameters tall, so that a few spheres fit too.
+                    let h = (count as f64 * std::f64::consts::PI * d.powi(3) / 6.0 / (phi * lx * ly)).max(2.0 * d);
                     DVec3::new(lx, ly, h)
                 }
             };

@@ -586,6 +586,7 @@ pub fn execute(
         overrides: env.overrides.clone(),
         spec: spec.clone(),
         derived: derived.clone(),
+        contact_now: *sim.materials().pair(0, 0),
         threads: env.threads,
         code_version: code_version(),
         started: st.started.clone(),
@@ -659,6 +660,7 @@ pub fn execute(
     manifest.rebuilds = sim.rebuilds();
     manifest.updated = now();
     manifest.stages = st.reports.clone();
+    manifest.contact_now = *sim.materials().pair(0, 0);
     manifest.profile = sim
         .profile()
         .totals
@@ -1021,6 +1023,7 @@ impl Ctx<'_> {
         manifest.particles = sim.particle_count();
         manifest.rebuilds = sim.rebuilds();
         manifest.stages = st.reports.clone();
+        manifest.contact_now = *sim.materials().pair(0, 0);
         manifest.updated = now();
         manifest.save(&out.dir)
     }

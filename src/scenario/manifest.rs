@@ -89,6 +89,8 @@ pub struct Manifest {
     pub spec: RunSpec,
     /// Derived constants.
     pub derived: Derived,
+    /// The contact constants in force now (protocol stages may change friction).
+    pub contact_now: crate::world::ContactParams,
     /// Threads used.
     pub threads: usize,
     /// Code version: crate version and git commit.

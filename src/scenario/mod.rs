@@ -219,13 +219,9 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
     engine.set_module_resolver(rhai::module_resolvers::FileModuleResolver::new_with_path(
         base,
     ));
-    let quiet = session.env().quiet;
     let prefix = file.clone();
-    engine.on_print(move |s| {
-        if !quiet {
-            println!("{s}");
-        }
-    });
+    // The script's own output is printed even with --quiet.
+    engine.on_print(|s| println!("{s}"));
     engine.on_debug(move |s, _, pos| eprintln!("{prefix}:{pos}: {s}"));
     api::register(&mut engine, session.clone());
     let ast = engine.compile(text).map_err(|e| {

@@ -77,7 +77,7 @@ impl Opts {
         match self.f64(key)? {
             Some(x) if x <= 0.0 => fail(
                 self.function,
-                format!("`{key}` = {x} {unit} must be positive"),
+                format!("`{key}` = {x}{} must be positive", with_unit(unit)),
             ),
             x => Ok(x),
         }
@@ -86,7 +86,10 @@ impl Opts {
     /// An optional non-negative number (≥ 0).
     pub fn non_negative(&self, key: &str, unit: &str) -> ScriptResult<Option<f64>> {
         match self.f64(key)? {
-            Some(x) if x < 0.0 => fail(self.function, format!("`{key}` = {x} {unit} must be ≥ 0")),
+            Some(x) if x < 0.0 => fail(
+                self.function,
+                format!("`{key}` = {x}{} must be ≥ 0", with_unit(unit)),
+            ),
             x => Ok(x),
         }
     }
@@ -184,6 +187,14 @@ impl Opts {
             (None, Some(0)) => fail(self.function, format!("`{steps_key}` must be ≥ 1")),
             (None, n) => Ok(n),
         }
+    }
+}
+
+fn with_unit(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
     }
 }
 

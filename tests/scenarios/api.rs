@@ -1,0 +1,167 @@
+//! The script API: parameters and `--set`, criteria that stop a stage, clear errors.
+
+use crate::common::*;
+
+#[test]
+fn set_overrides_a_declared_parameter_with_type_coercion() {
+    let out = fresh_dir("param");
+    let script = r#"let x = param("x", 1.5); let v = param("v", [0.2, 0.9]); let s = param("s", "paper"); #{ x: x, n: v.len(), v0: v[0], s: s }"#;
+    let d = run_text(&out, script, &[]).unwrap();
+    assert_eq!(float(&d, "x"), 1.5);
+    assert_eq!(float(&d, "n"), 2.0);
+    // An integer where a float is expected is accepted; a scalar for an array default
+    // becomes a one-element array (one point of a sweep per process); a bare word is a string.
+    let d = run_text(&out, script, &["x=3", "v=0.5", "s=quick"]).unwrap();
+    assert_eq!(float(&d, "x"), 3.0);
+    assert_eq!(float(&d, "n"), 1.0);
+    assert_eq!(float(&d, "v0"), 0.5);
+    let m = d.cast::<rhai::Map>();
+    assert_eq!(m["s"].to_string(), "quick");
+}
+
+#[test]
+fn set_of_an_undeclared_or_mistyped_parameter_is_an_error() {
+    let out = fresh_dir("param-bad");
+    let e = run_text(&out, r#"let x = param("x", 1.5); x"#, &["y=2"]).unwrap_err();
+    assert!(
+        e.message.contains("--set y") && e.message.contains("declared: x"),
+        "{e}"
+    );
+    let e = run_text(&out, r#"let x = param("x", 1.5); x"#, &["x=\"a\""]).unwrap_err();
+    assert!(
+        e.message.contains("expected f64") || e.message.contains("expected"),
+        "{e}"
+    );
+    assert_eq!(e.line, Some(1), "{e}");
+}
+
+#[test]
+fn a_criterion_stops_its_stage_at_the_first_check_where_it_holds() {
+    let out = fresh_dir("criterion");
+    // Checked every 100 steps (1 ms); true from t ≥ 5 ms: the stage runs exactly 500 steps.
+    let script = format!(
+        "{TINY_BOX}
+        r.run_until(#{{ name: \"wait\", criterion: |o| o.time >= 0.005 - 1e-12, check_every_steps: 100, max_time: 1.0 }});
+        r.run_until(#{{ name: \"never\", criterion: |o| o.particles > 1000, check_every: 1e-3, max_time: 0.002 }});
+        let s = r.execute();
+        #{{ wait: s.stages[0].steps, wait_ok: s.stages[0].converged, never: s.stages[1].steps, never_ok: s.stages[1].converged }}"
+    );
+    let d = run_text(&out, &script, &[]).unwrap();
+    let m = d.cast::<rhai::Map>();
+    assert_eq!(m["wait"].as_int().unwrap(), 500);
+    assert!(m["wait_ok"].as_bool().unwrap());
+    // Not met: stops at max_time = 2 ms = 200 steps, and says so.
+    assert_eq!(m["never"].as_int().unwrap(), 200);
+    assert!(!m["never_ok"].as_bool().unwrap());
+}
+
+#[test]
+fn criteria_see_the_observables_and_the_previous_check() {
+    let out = fresh_dir("criterion-obs");
+    // The column falls from rest: kinetic energy rises between the first checks, so "still
+    // falling" cannot hold at the second check; previous is () at the first.
+    let script = format!(
+        "{TINY_BOX}
+        r.run_until(#{{ criterion: |o| if o.previous == () {{ false }} else {{ o.kinetic_energy > o.previous.kinetic_energy && o.z_cm > 0.0 && o.n_k >= 0 && o.coordination >= 0.0 && o.max_speed > 0.0 }}, check_every_steps: 100, max_time: 0.05 }});
+        r.execute().stages[0].steps"
+    );
+    let d = run_text(&out, &script, &[]).unwrap();
+    assert_eq!(
+        d.as_int().unwrap(),
+        200,
+        "second check, energy rising during the fall"
+    );
+}
+
+#[test]
+fn bad_values_name_the_line_and_the_value() {
+    let out = fresh_dir("bad-values");
+    let material =
+        "r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });";
+    // (line 3 of the script, what the error must say)
+    let cases = [
+        (
+            "r.fill(#{ count: 10, diameter: -1e-3 });",
+            "`diameter` = -0.001 m must be positive",
+        ),
+        (
+            "r.fill(#{ count: 100000, diameter: 1e-3, lo: [0,0,0], hi: [6e-3, 6e-3, 6e-3] });",
+            "random addition jams near 0.38",
+        ),
+        (
+            "r.fill(#{ count: 10, diametre: 1e-3 });",
+            "unknown option `diametre`",
+        ),
+        (
+            "r.fill(#{ count: \"ten\", diameter: 1e-3 });",
+            "`count` must be a non-negative integer",
+        ),
+        (
+            "r.extract(#{ every: 0.02, count: 3, below_fraction: 1.5, duration: 1.0 });",
+            "`below_fraction` = 1.5 must lie in (0, 1]",
+        ),
+        ("r.frobnicate(1);", "Function not found: frobnicate"),
+        (
+            "r.sphere(#{ position: [0, 0], diameter: 1e-3 });",
+            "`position` must be an array of three numbers",
+        ),
+    ];
+    for (line, want) in cases {
+        let script = format!("let r = new_run(\"x\");\n{material}\n{line}\n");
+        let e = run_text(&out, &script, &[]).unwrap_err();
+        assert!(e.message.contains(want), "{line}: got `{e}`");
+        assert_eq!(e.line, Some(3), "{e}");
+        assert!(e.column.is_some(), "{e}");
+    }
+    // μ < 0 and e outside (0, 1] at the material line itself.
+    for (bad, want) in [
+        ("friction: -0.1", "`friction` = -0.1 must be ≥ 0"),
+        (
+            "friction: 0.5, rolling_friction: -1",
+            "`rolling_friction` = -1 must be ≥ 0",
+        ),
+    ] {
+        let script = format!(
+            "let r = new_run(\"x\");\nr.material(#{{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, {bad} }});\n"
+        );
+        let e = run_text(&out, &script, &[]).unwrap_err();
+        assert!(e.message.contains(want), "{bad}: got `{e}`");
+        assert_eq!(e.line, Some(2), "{e}");
+    }
+    let e = run_text(&out, "let r = new_run(\"x\");\nr.material(#{ density: 2500.0, collision_time: 5e-4, restitution: 1.5, friction: 0.5 });\n", &[]).unwrap_err();
+    assert!(
+        e.message.contains("`restitution` = 1.5 must lie in (0, 1]"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_time_step_above_the_stability_limit_is_refused_before_anything_is_written() {
+    let out = fresh_dir("dt");
+    let script = format!(
+        "{}\nr.run_for(#{{ time: 0.01 }});\nr.execute();",
+        TINY_BOX.replace("dt: 1e-5", "dt: 3e-5")
+    );
+    let e = run_text(&out, &script, &[]).unwrap_err();
+    assert!(e.message.contains("above the stability limit 1.955"), "{e}");
+    assert!(
+        e.message.contains("rolling"),
+        "names the stiffest mode: {e}"
+    );
+    assert!(
+        !out.join("tiny").exists(),
+        "no run folder for a refused run"
+    );
+}
+
+#[test]
+fn a_syntax_error_has_its_place() {
+    let out = fresh_dir("syntax");
+    let e = run_text(&out, "let x = 1;\nlet y = (x + ;\n", &[]).unwrap_err();
+    assert_eq!(e.line, Some(2), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with(&format!("{}:2:", out.join("script.rhai").display())),
+        "{e}"
+    );
+}

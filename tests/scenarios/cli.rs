@@ -1,0 +1,104 @@
+//! The `unjam` command: one clear error line and a non-zero exit for bad input, nothing
+//! half-written; `--set` and `--resume` through the command line.
+
+use std::process::Command;
+
+use crate::common::*;
+
+fn unjam(args: &[&str], cwd: &std::path::Path) -> (i32, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn bad_input_gives_one_error_line_and_a_non_zero_exit() {
+    let dir = fresh_dir("cli-bad");
+    std::fs::write(dir.join("syntax.rhai"), "let a = 1;\nlet b = a +* 2;\n").unwrap();
+    std::fs::write(
+        dir.join("radius.rhai"),
+        "let r = new_run(\"x\");\nr.sphere(#{ position: [0, 0, 0], diameter: -1.0 });\n",
+    )
+    .unwrap();
+    for (script, want) in [
+        ("syntax.rhai", "syntax.rhai:2:"),
+        (
+            "radius.rhai",
+            "radius.rhai:2:3: sphere: `diameter` = -1 m must be positive",
+        ),
+        ("missing.rhai", "missing.rhai: No such file"),
+    ] {
+        let (code, _, err) = unjam(&[script, "-q"], &dir);
+        assert_eq!(code, 1, "{script}: {err}");
+        let line = err
+            .lines()
+            .find(|l| l.starts_with("error:"))
+            .unwrap_or_else(|| panic!("{err}"));
+        assert!(line.contains(want), "{script}: {line}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    // Nothing left behind by a script that failed before its first run.
+    assert!(
+        !dir.join("runs").exists() || std::fs::read_dir(dir.join("runs")).unwrap().count() == 0
+    );
+}
+
+#[test]
+fn an_unwritable_or_used_output_folder_is_refused() {
+    let dir = fresh_dir("cli-out");
+    let script = format!("{TINY_BOX}\nr.run_for(#{{ steps: 5 }});\nr.execute();");
+    std::fs::write(dir.join("s.rhai"), &script).unwrap();
+    std::fs::write(dir.join("a-file"), "x").unwrap();
+    let (code, _, err) = unjam(&["s.rhai", "--out", "a-file/sub", "-q"], &dir);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("a-file/sub") && err.contains("cannot create the output folder"),
+        "{err}"
+    );
+    let (code, _, err) = unjam(&["s.rhai", "--out", "o", "-q"], &dir);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = unjam(&["s.rhai", "--out", "o", "-q"], &dir);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("not empty") && err.contains("--resume o"),
+        "{err}"
+    );
+    // Without --out the default folder gets a fresh suffix instead.
+    assert_eq!(unjam(&["s.rhai", "-q"], &dir).0, 0);
+    assert_eq!(unjam(&["s.rhai", "-q"], &dir).0, 0);
+    assert!(
+        dir.join("runs/s/tiny/manifest.ron").exists()
+            && dir.join("runs/s-2/tiny/manifest.ron").exists()
+    );
+}
+
+#[test]
+fn set_and_resume_through_the_command_line() {
+    let dir = fresh_dir("cli-set");
+    let script = format!(
+        "let n = param(\"steps\", 5);\n{TINY_BOX}\nr.run_for(#{{ steps: n }});\nlet s = r.execute();\nprint(`steps=${{s.steps}}`);"
+    );
+    std::fs::write(dir.join("s.rhai"), &script).unwrap();
+    let (code, out, err) = unjam(&["s.rhai", "--set", "steps=7", "--out", "o", "-q"], &dir);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("steps=7"), "{out}");
+    let (code, _, err) = unjam(&["s.rhai", "--set", "stpes=7", "--out", "o2", "-q"], &dir);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("--set stpes") && err.contains("declared: steps"),
+        "{err}"
+    );
+    // --resume of a finished folder re-runs the recorded script and overrides and skips it.
+    let (code, out, err) = unjam(&["--resume", "o", "-q"], &dir);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("steps=7"), "{out}");
+    let (code, _, err) = unjam(&["--resume", "o", "--set", "steps=3"], &dir);
+    assert_eq!(code, 1, "{err}");
+}

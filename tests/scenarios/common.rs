@@ -1,0 +1,81 @@
+//! Helpers: run a script in-process into a fresh temporary output folder.
+
+use std::path::{Path, PathBuf};
+
+use rhai::Dynamic;
+use unjam::scenario::{RunEnv, ScriptError, Session, run_script};
+
+/// A fresh, empty folder under the system temp dir.
+pub fn fresh_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("unjam-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The environment for running into `out` on `threads` threads.
+pub fn env(out: &Path, threads: usize, overrides: &[&str]) -> RunEnv {
+    RunEnv {
+        out_root: out.to_path_buf(),
+        threads,
+        quiet: true,
+        profile: false,
+        resume: false,
+        abort_at_step: None,
+        script: "test".into(),
+        overrides: overrides.iter().map(|s| s.to_string()).collect(),
+    }
+}
+
+/// Runs the script file `path` with `env`.
+pub fn run_file(path: &Path, env: RunEnv) -> Result<Dynamic, ScriptError> {
+    let text = std::fs::read_to_string(path).unwrap();
+    run_script(path, &text, Session::new(env).unwrap())
+}
+
+/// Runs script `text` (written to `out/script.rhai`) into `out`.
+pub fn run_text(out: &Path, text: &str, overrides: &[&str]) -> Result<Dynamic, ScriptError> {
+    let p = out.join("script.rhai");
+    std::fs::write(&p, text).unwrap();
+    run_file(&p, env(out, 2, overrides))
+}
+
+/// Path of a shipped scenario.
+pub fn scenario(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(name)
+}
+
+/// A float field of a script map.
+pub fn float(v: &Dynamic, key: &str) -> f64 {
+    let m = v.clone().cast::<rhai::Map>();
+    let x = m.get(key).unwrap_or_else(|| panic!("no `{key}` in {v}"));
+    x.as_float()
+        .or_else(|_| x.as_int().map(|i| i as f64))
+        .unwrap()
+}
+
+/// The rows of a CSV file as maps column → value.
+pub fn read_csv(path: &Path) -> Vec<std::collections::HashMap<String, f64>> {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(|s| s.to_string()).collect();
+    r.records()
+        .map(|rec| {
+            let rec = rec.unwrap();
+            header
+                .iter()
+                .zip(rec.iter())
+                .filter_map(|(h, v)| v.parse::<f64>().ok().map(|x| (h.clone(), x)))
+                .collect()
+        })
+        .collect()
+}
+
+/// A tiny system script prefix: `n` spheres of 1 mm in a 6d × 6d box.
+pub const TINY_BOX: &str = r#"
+let r = new_run("tiny", #{ dt: 1e-5, seed: 3 });
+r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5, rolling_friction: 0.05 });
+r.open_box(#{ width: 6e-3 });
+r.fill(#{ count: 60, diameter: 1e-3, seed: 3 });
+"#;

@@ -1,0 +1,10 @@
+//! Tests of the scenario layer: the Rhai API, the shipped scenarios at a tiny scale, the
+//! extraction protocol, checkpoint/resume bit-identity, and the `unjam` command's handling
+//! of bad input.
+
+mod api;
+mod cli;
+mod common;
+mod extraction;
+mod resume;
+mod shipped;

@@ -1,0 +1,95 @@
+//! Every scenario in `scenarios/` parses and runs at a tiny scale; the validation scenarios
+//! reproduce their analytic results.
+
+use crate::common::*;
+use unjam::scenario::manifest::{Manifest, Status};
+
+/// Tiny-scale overrides of the column scenarios (paper, quick, sensitivity).
+const TINY: [&str; 6] = [
+    "particles=150",
+    "mu=0.9",
+    "pour_max_time=0.03",
+    "settle_max_time=0.01",
+    "extract_time=0.04",
+    "snapshot_every=0.02",
+];
+
+#[test]
+fn column_scenarios_run_at_a_tiny_scale_and_write_every_output() {
+    for name in ["paper.rhai", "quick.rhai", "sensitivity-tcol.rhai"] {
+        let out = fresh_dir(&format!("shipped-{name}"));
+        run_file(&scenario(name), env(&out, 2, &TINY)).unwrap_or_else(|e| panic!("{e}"));
+        let run = out.join("mu0.9-seed1");
+        let m = Manifest::load(&run).unwrap();
+        assert_eq!(m.status, Status::Finished, "{name}");
+        let names: Vec<&str> = m.stages.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(names, ["pour", "friction", "settle", "extract"], "{name}");
+        assert_eq!(
+            m.derived.contact.sliding_friction, 0.0,
+            "{name}: frictionless pour"
+        );
+        assert_eq!(
+            m.contact_now.sliding_friction, 0.9,
+            "{name}: the study's μ_p after the pour"
+        );
+        assert_eq!(m.contact_now.rolling_friction, 0.05, "{name}");
+        for f in [
+            "series.csv",
+            "removals.csv",
+            "particles.pvd",
+            "contacts.pvd",
+        ] {
+            assert!(run.join(f).exists(), "{name}: {f}");
+        }
+        let series = read_csv(&run.join("series.csv"));
+        // Rows every 1 ms from t = 0 to the end.
+        assert_eq!(series.len() as u64, m.steps / 100 + 1, "{name}");
+        let last = series.last().unwrap();
+        assert_eq!(last["particles"] as usize, m.particles);
+        assert_eq!(
+            last["time_star"],
+            last["time_s"] / (1e-3f64 / 9.81).sqrt(),
+            "{name}: t* = t/√(d/g)"
+        );
+        assert!(
+            std::fs::read_dir(run.join("snapshots")).unwrap().count() >= 4,
+            "{name}"
+        );
+        assert!(
+            !run.join("checkpoint.bin").exists(),
+            "{name}: a finished run drops its checkpoint"
+        );
+    }
+}
+
+#[test]
+fn collision_scenario_reproduces_the_analytic_restitution() {
+    let out = fresh_dir("shipped-collision");
+    let d = run_file(&scenario("validation/collision.rhai"), env(&out, 1, &[])).unwrap();
+    let (e, exact) = (float(&d, "measured"), float(&d, "analytic"));
+    // e = exp(−η π/ω) = 0.551 (SPEC §1). At Δt = 2.5e-7 s (230 steps per collision) the
+    // contact is entered and left between steps, a first-order error of about Δt/t_col = 0.4 %
+    // per crossing; measured here: −0.47 %. 1.5 % is well below the +10 % of Δt = 1e-5 s.
+    assert!(
+        (e - exact).abs() < 0.015 * exact,
+        "e = {e}, analytic {exact}"
+    );
+    assert!((exact - 0.551).abs() < 5e-4);
+    assert!((float(&d, "collision_time") - 5.74e-5).abs() < 5e-8);
+}
+
+#[test]
+fn incline_scenario_rolls_without_slipping() {
+    let out = fresh_dir("shipped-incline");
+    let d = run_file(&scenario("validation/incline.rhai"), env(&out, 1, &[])).unwrap();
+    let (a, exact) = (float(&d, "measured"), float(&d, "expected"));
+    // a = 5/7 g sin θ for μ_p = 0.5 > 2/7 tan 20° = 0.10. The tangential spring builds up in
+    // the first ~t_col = 8e-5 s of 0.05 s, so v/T is exact to ~1e-3; measured: 7e-6.
+    assert!(
+        (a - exact).abs() < 1e-3 * exact,
+        "a = {a}, expected {exact}"
+    );
+    // Rolling without slip: ω_y = v/R.
+    let v = a * 0.05;
+    assert!((float(&d, "spin") - v / 5e-4).abs() < 1e-3 * v / 5e-4);
+}
