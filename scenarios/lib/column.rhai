@@ -62,15 +62,19 @@ fn run_column(p, mu, seed) {
     r.sample(#{
         every: p.sample_every,
         peak_every: 1e-4,
-        phi_region: #{ lo: [2.0 * d, 2.0 * d, 2.0 * d], hi: [w - 2.0 * d, w - 2.0 * d, 25.0 * d] },
+        phi_region: #{ lo: [2.0 * d, 2.0 * d, 2.0 * d], hi: [w - 2.0 * d, w - 2.0 * d, p.phi_top_d * d] },
     });
     r.snapshots(#{ every: p.snapshot_every, contacts: true });
     r.checkpoints(#{ every: p.checkpoint_every });
 
     // Preparation (SPEC §2: an explicit, scripted choice): pour with p.prep_friction and
     // p.prep_rolling_friction until at rest; then the study's μ_p and μ_r, and rest again.
+    // A frictionless column never comes fully to rest (it keeps rearranging at
+    // KE ≈ 1e-4 N m g d), so the pour has its own, looser threshold; the strict one
+    // (SPEC §2) applies once the study's friction is on.
+    let pour_fraction = p.pour_energy_fraction;
     let fraction = p.energy_fraction;
-    r.run_until(#{ name: "pour", criterion: |o| at_rest(o, fraction), check_every: 0.01,
+    r.run_until(#{ name: "pour", criterion: |o| at_rest(o, pour_fraction), check_every: 0.01,
                    max_time: p.pour_max_time });
     r.set_contact(#{ name: "friction", friction: mu, rolling_friction: p.rolling_friction });
     r.run_until(#{ name: "settle", criterion: |o| at_rest(o, fraction), check_every: 0.01,
@@ -101,11 +105,13 @@ fn paper_defaults() {
         prep_rolling_friction: 0.0,
         fill_fraction: 0.25,
         energy_fraction: 1e-5,
-        pour_max_time: 2.0,
+        pour_energy_fraction: 2e-4,
+        pour_max_time: 1.0,
         settle_max_time: 1.0,
         extract_count: 30,
         extract_time: 4.0,
         sample_every: 1e-3,
+        phi_top_d: 25.0,
         snapshot_every: 0.5,
         checkpoint_every: 0.1,
         mu: [0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9],
