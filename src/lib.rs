@@ -23,10 +23,13 @@
 //!   [`contact`](physics::contact) (the contact law, one file per part, and the pair-keyed
 //!   stores), [`forces`](physics::forces), [`integrate`](physics::integrate) (velocity Verlet
 //!   and the finite-state guard).
-//! - [`protocol`] — actions that change the state (fill; extraction and stop criteria follow
-//!   with the scenario issue).
-//! - [`observe`] — read-only observables (SPEC §4).
-//! - [`io`] — files: atomic writes, packing caches.
+//! - [`protocol`] — actions that change the state: fill, settle, and the extraction system
+//!   ([`extract_particles`](protocol::extract::extract_particles), in the `Protocol` slot).
+//! - [`observe`] — read-only observables (SPEC §4) and the time-series recorder
+//!   ([`record_samples`](observe::sample::record_samples), in the `Observe` slot).
+//! - [`io`] — files: atomic writes, append-only CSV logs, VTU/VTP/PVD snapshots, packing caches.
+//! - [`scenario`] — Rhai scripts: the API, run plans, and the driver that executes a plan into
+//!   a run folder (manifest, series, snapshots, checkpoints) and resumes it bit-identically.
 //! - [`Simulation`] — the checked API: build a system, step it, get errors instead of panics.
 //!
 //! ## Contacts: a pair-keyed resource, not entities (measured)

@@ -1,6 +1,7 @@
 //! Observables: read-only measurements of the state (SPEC §4), one file each, each a pure
-//! function over plain data. (The recording systems and the full SPEC §4 list arrive with the
-//! observables issue.)
+//! function over plain data. [`sample`] gathers the cheap ones into one time-series row and
+//! holds the recording system; the force statistics and force chains of SPEC §4 arrive with
+//! the observables issue.
 
 pub mod center_of_mass;
 pub mod coordination;

@@ -17,6 +17,9 @@ use crate::world::{
     Radius, Threads, Torque, Velocity, Wall, WallIndex,
 };
 
+/// Fewest rows per block of the contact stage (see `NeighborList::block_rows`).
+pub const MIN_BLOCK_ROWS: usize = 256;
+
 /// Rows per parallel work item. Fixed, so the work split (and every result) is the same for
 /// any thread count.
 pub const ROW_CHUNK: usize = 1024;
@@ -284,11 +287,12 @@ pub(crate) fn rebuild(
         drop(chunks);
 
         // Blocks of rows, and each block's pairs ordered inner, to previous, to next, far.
-        let blocks: Vec<u32> = (0..n.div_ceil(BLOCK_ROWS).max(1))
-            .map(|b| (b * BLOCK_ROWS).min(n) as u32)
+        let rows_per_block = cells.block_rows();
+        let blocks: Vec<u32> = (0..n.div_ceil(rows_per_block).max(1))
+            .map(|b| (b * rows_per_block).min(n) as u32)
             .chain(std::iter::once(n as u32))
             .collect();
-        let block_of = |r: u32| r as usize / BLOCK_ROWS;
+        let block_of = |r: u32| r as usize / rows_per_block;
         let mut new = ContactStore {
             i: Vec::with_capacity(total),
             j: Vec::with_capacity(total),
@@ -512,6 +516,24 @@ impl NeighborList {
             self.cell_rows[fill[c as usize] as usize] = r as u32;
             fill[c as usize] += 1;
         }
+    }
+
+    /// Rows per block of the contact stage: four times the fullest layer of cells (in cell
+    /// order a neighbour lies at most about two layers of rows away, so nearly every pair stays
+    /// within its block or the next, and few go to the serial far phase), clamped to
+    /// [`MIN_BLOCK_ROWS`, `BLOCK_ROWS`]. Small systems thus still split into several blocks and
+    /// run on several threads. A function of the state only, never of the thread count.
+    fn block_rows(&self) -> usize {
+        let [nx, ny, nz] = self.grid.dims;
+        let layer = nx * ny;
+        let fullest = (0..nz)
+            .map(|z| {
+                let (a, b) = (z * layer, ((z + 1) * layer).min(self.cell_start.len() - 1));
+                (self.cell_start[b] - self.cell_start[a]) as usize
+            })
+            .max()
+            .unwrap_or(0);
+        (4 * fullest).clamp(MIN_BLOCK_ROWS, BLOCK_ROWS)
     }
 
     /// Calls `f(s)` for every row s in the 27 cells around row r's cell (r included), in a

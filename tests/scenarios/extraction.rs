@@ -50,13 +50,13 @@ fn extraction_removes_n_e_per_event_from_the_region_only() {
 
     // Same seed: the same particles; another seed: others.
     let again = fresh_dir("extract-again");
-    run_text(&again, script, &[]).unwrap();
+    let _ = run_text(&again, script, &[]).unwrap();
     assert_eq!(
         std::fs::read_to_string(again.join("lattice/removals.csv")).unwrap(),
         log
     );
     let other = fresh_dir("extract-other");
-    run_text(&other, &script.replace("seed: 11", "seed: 12"), &[]).unwrap();
+    let _ = run_text(&other, &script.replace("seed: 11", "seed: 12"), &[]).unwrap();
     assert_ne!(
         std::fs::read_to_string(other.join("lattice/removals.csv")).unwrap(),
         log

@@ -41,7 +41,7 @@ fn files(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
 fn killed_and_resumed_run_is_bit_identical() {
     let quick = scenario("quick.rhai");
     let whole = fresh_dir("resume-whole");
-    run_file(&quick, env(&whole, 2, &TINY)).unwrap();
+    let _ = run_file(&quick, env(&whole, 2, &TINY)).unwrap();
     let a = Manifest::load(&whole.join("mu0.5-seed1")).unwrap();
     assert_eq!(a.status, Status::Finished);
     // The kill comes during extraction (pour ≤ 5000 + settle ≤ 2000 steps), between two
@@ -64,7 +64,7 @@ fn killed_and_resumed_run_is_bit_identical() {
     );
     let mut e = env(&cut, 3, &TINY);
     e.resume = true;
-    run_file(&quick, e).unwrap();
+    let _ = run_file(&quick, e).unwrap();
     let b = Manifest::load(&cut.join("mu0.5-seed1")).unwrap();
     assert_eq!(b.status, Status::Finished);
     assert_eq!(b.resumed, 1);
@@ -85,7 +85,7 @@ fn killed_and_resumed_run_is_bit_identical() {
     // Resuming a finished run does nothing and keeps it.
     let mut e = env(&cut, 2, &TINY);
     e.resume = true;
-    run_file(&quick, e).unwrap();
+    let _ = run_file(&quick, e).unwrap();
     assert_eq!(Manifest::load(&cut.join("mu0.5-seed1")).unwrap(), b);
 }
 
@@ -93,7 +93,7 @@ fn killed_and_resumed_run_is_bit_identical() {
 fn a_second_run_into_the_same_folder_is_refused() {
     let out = fresh_dir("twice");
     let script = format!("{TINY_BOX}\nr.run_for(#{{ steps: 10 }});\nr.execute();");
-    run_text(&out, &script, &[]).unwrap();
+    let _ = run_text(&out, &script, &[]).unwrap();
     let before = std::fs::read(out.join("tiny/manifest.ron")).unwrap();
     let e = run_text(&out, &script, &[]).unwrap_err();
     assert!(

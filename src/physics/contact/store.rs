@@ -28,13 +28,14 @@ pub struct ContactState {
     pub touching: bool,
 }
 
-/// Rows per block of the contact stage (fixed: the work split, and so every sum, is the same
-/// for any thread count).
+/// Most rows per block of the contact stage. The broadphase picks the block size from the
+/// state alone (see `NeighborList::block_rows`): the work split, and so every sum, is the same
+/// for any thread count.
 pub const BLOCK_ROWS: usize = 2048;
 
 /// Particle–particle candidate pairs within the cut-off R_i + R_j + skin, with history.
 ///
-/// Particles are sorted in cell order and cut into blocks of [`BLOCK_ROWS`] rows. Within the
+/// Particles are sorted in cell order and cut into blocks of at most [`BLOCK_ROWS`] rows. Within the
 /// pairs of each block (those whose i lies in it) come first the pairs whose j lies in the
 /// same block, then those reaching into the previous block, the next block, and anything
 /// farther (`block_pairs`). The contact stage adds forces straight into the particles, in two
