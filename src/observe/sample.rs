@@ -140,6 +140,36 @@ pub fn measure(
     }
 }
 
+/// A [`Sample`] of `world` now (time and step from its clock; no peak), reading the particle
+/// table as contiguous slices: for use between steps.
+pub fn sample_world(world: &mut World, g: f64, cuboid: Option<&Cuboid>) -> Sample {
+    let clock = *world.resource::<SimClock>();
+    let mut q = world.query_filtered::<ParticleSlices, With<Particle>>();
+    let pairs = world.resource::<ContactStore>();
+    let walls = world.resource::<WallContactStore>();
+    let chunk = q
+        .contiguous_iter(world)
+        .ok()
+        .and_then(|mut it| it.find(|c| !c.0.is_empty()));
+    let mut s = match chunk {
+        Some((x, v, w, m, i, r)) => measure(x, v, w, m, i, r, pairs, walls, g, cuboid),
+        None => measure(&[], &[], &[], &[], &[], &[], pairs, walls, g, cuboid),
+    };
+    s.time = clock.time;
+    s.step = clock.step;
+    s
+}
+
+/// The components a sample reads.
+type ParticleSlices = (
+    &'static Position,
+    &'static Velocity,
+    &'static AngularVelocity,
+    &'static Mass,
+    &'static Inertia,
+    &'static Radius,
+);
+
 /// The recorder's settings and its output rows.
 #[derive(Resource, Debug, Clone, Default, Serialize, Deserialize)]
 pub struct SampleBuffer {

@@ -21,7 +21,7 @@ use crate::error::{ErrorKind, Result, UnjamError};
 use crate::io::atomic::write_atomic;
 use crate::io::series::CsvLog;
 use crate::io::vtk::{Array, write_lines_vtp, write_points_vtu, write_pvd};
-use crate::observe::sample::{Sample, SampleBuffer, measure, record_samples};
+use crate::observe::sample::{Sample, SampleBuffer, record_samples, sample_world};
 use crate::physics::contact::{ContactStore, WallContactStore};
 use crate::protocol::extract::{Extraction, extract_particles};
 use crate::protocol::fill::random_positions;
@@ -33,8 +33,7 @@ use crate::schedule::StepSystems;
 use crate::simulation::{ParticleState, Simulation, SimulationConfig, SimulationState};
 use crate::units::ReducedUnits;
 use crate::world::{
-    AngularVelocity, Force, Guards, Inertia, Mass, Materials, Particle, ParticleId, Position,
-    Radius, Velocity,
+    AngularVelocity, Force, Guards, Materials, Particle, ParticleId, Position, Radius, Velocity,
 };
 
 /// Version of the checkpoint layout.
@@ -302,31 +301,7 @@ fn install(sim: &mut Simulation) -> Result<()> {
 /// A sample of the state now (outside the schedule).
 fn sample_now(sim: &mut Simulation, cuboid: Option<&crate::observe::sample::Cuboid>) -> Sample {
     let g = sim.gravity().length();
-    let (time, step) = (sim.time(), sim.steps());
-    let w = sim.world_mut();
-    let mut q = w.query_filtered::<(
-        &Position,
-        &Velocity,
-        &AngularVelocity,
-        &Mass,
-        &Inertia,
-        &Radius,
-    ), With<Particle>>();
-    let parts: Vec<_> = q
-        .iter(w)
-        .map(|(x, v, a, m, i, r)| (*x, *v, *a, *m, *i, *r))
-        .collect();
-    let x: Vec<Position> = parts.iter().map(|p| p.0).collect();
-    let v: Vec<Velocity> = parts.iter().map(|p| p.1).collect();
-    let a: Vec<AngularVelocity> = parts.iter().map(|p| p.2).collect();
-    let m: Vec<Mass> = parts.iter().map(|p| p.3).collect();
-    let i: Vec<Inertia> = parts.iter().map(|p| p.4).collect();
-    let r: Vec<Radius> = parts.iter().map(|p| p.5).collect();
-    let pairs = w.resource::<ContactStore>();
-    let walls = w.resource::<WallContactStore>();
-    let mut s = measure(&x, &v, &a, &m, &i, &r, pairs, walls, g, cuboid);
-    s.time = time;
-    s.step = step;
+    let mut s = sample_world(sim.world_mut(), g, cuboid);
     s.n_k_peak = s.n_k;
     s
 }
