@@ -4,6 +4,9 @@
 //! the observables issue.
 
 pub mod center_of_mass;
+pub mod contact_forces;
 pub mod coordination;
+pub mod gini;
 pub mod kinetic_energy;
+pub mod packing_fraction;
 pub mod sample;

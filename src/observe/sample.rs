@@ -7,10 +7,13 @@ use bevy_ecs::prelude::*;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use crate::observe::contact_forces::{coordination_without_rattlers, force_stats};
 use crate::observe::coordination::coordination;
+use crate::observe::packing_fraction::{phi_centres, phi_volume};
 use crate::physics::contact::{ContactStore, WallContactStore};
 use crate::world::{
-    AngularVelocity, Gravity, Inertia, Mass, Particle, Position, Radius, SimClock, Velocity,
+    AngularVelocity, Gravity, Inertia, Mass, Materials, Particle, Position, Radius, SimClock,
+    Velocity,
 };
 
 /// An axis-aligned box, m (the paper's control cuboid for φ: x, y ∈ [2d, 22d], z ∈ [2d, 25d]).
@@ -61,11 +64,23 @@ pub struct Sample {
     pub coordination_walls: f64,
     /// Touching particle pairs.
     pub contacts: usize,
-    /// Mean normal force over touching particle pairs, N (0 with none).
+    /// Mean normal force f̄_n over touching particle pairs with f_n > 0, N (NaN with none).
     pub mean_normal_force: f64,
     /// Packing fraction in the control cuboid by centre count: Σ V_i of the spheres whose
     /// centres lie inside / V (the paper's definition); NaN without a cuboid.
     pub phi_centres: f64,
+    /// Packing fraction in the control cuboid by exact sphere–cuboid intersection volume.
+    pub phi_volume: f64,
+    /// Z without rattlers (fewer than 2 contacts, peeled iteratively).
+    pub coordination_no_rattlers: f64,
+    /// Number of rattlers.
+    pub rattlers: usize,
+    /// ⟨ζ⟩, ζ = |f_t|/(μ_p f_n) over touching pairs with f_n > 0.
+    pub zeta_mean: f64,
+    /// Gini coefficient G^ζ.
+    pub zeta_gini: f64,
+    /// Contacts with ζ > 1 (must stay 0: the Coulomb cap).
+    pub zeta_violations: usize,
     /// Largest particle speed |v|, m/s.
     pub max_speed: f64,
 }
@@ -79,7 +94,8 @@ pub fn count_fast(v: &[Velocity], m: &[Mass], r: &[Radius], g: f64) -> usize {
         .count()
 }
 
-/// Everything of a [`Sample`] but the time stamp and the peak, from plain data.
+/// Everything of a [`Sample`] but the time stamp and the peak, from plain data; `friction` is
+/// μ_p of the particle pairs (for ζ).
 #[allow(clippy::too_many_arguments)]
 pub fn measure(
     x: &[Position],
@@ -91,6 +107,7 @@ pub fn measure(
     pairs: &ContactStore,
     walls: &WallContactStore,
     g: f64,
+    friction: f64,
     cuboid: Option<&Cuboid>,
 ) -> Sample {
     let n = x.len();
@@ -99,25 +116,17 @@ pub fn measure(
     let mut mass = 0.0;
     let mut top = f64::NEG_INFINITY;
     let mut vmax_sq = 0.0f64;
-    let mut inside = 0.0;
     for k in 0..n {
         ke += 0.5 * m[k].0 * v[k].0.length_squared() + 0.5 * inertia[k].0 * w[k].0.length_squared();
         mz += m[k].0 * x[k].0.z;
         mass += m[k].0;
         top = top.max(x[k].0.z + r[k].0);
         vmax_sq = vmax_sq.max(v[k].0.length_squared());
-        if let Some(c) = cuboid
-            && c.contains(x[k].0)
-        {
-            inside += 4.0 / 3.0 * std::f64::consts::PI * r[k].0.powi(3);
-        }
     }
     let z = coordination(pairs, walls, n);
-    let (mut fsum, mut touching) = (0.0, 0usize);
-    for s in pairs.state.iter().filter(|s| s.touching) {
-        fsum += s.normal_force;
-        touching += 1;
-    }
+    let forces = force_stats(pairs, friction);
+    let (z_nr, rattlers) = coordination_without_rattlers(pairs, walls, n, 2);
+    let spheres = || x.iter().zip(r).map(|(x, r)| (x.0, r.0));
     Sample {
         time: 0.0,
         step: 0,
@@ -129,13 +138,15 @@ pub fn measure(
         top: if n > 0 { top } else { 0.0 },
         coordination: z.particles,
         coordination_walls: z.with_walls,
-        contacts: touching,
-        mean_normal_force: if touching > 0 {
-            fsum / touching as f64
-        } else {
-            0.0
-        },
-        phi_centres: cuboid.map_or(f64::NAN, |c| inside / c.volume()),
+        contacts: pairs.touching_count(),
+        mean_normal_force: forces.mean_normal_force,
+        phi_centres: cuboid.map_or(f64::NAN, |c| phi_centres(spheres(), c)),
+        phi_volume: cuboid.map_or(f64::NAN, |c| phi_volume(spheres(), c)),
+        coordination_no_rattlers: z_nr,
+        rattlers,
+        zeta_mean: forces.zeta_mean,
+        zeta_gini: forces.zeta_gini,
+        zeta_violations: forces.zeta_violations,
         max_speed: vmax_sq.sqrt(),
     }
 }
@@ -144,6 +155,7 @@ pub fn measure(
 /// table as contiguous slices: for use between steps.
 pub fn sample_world(world: &mut World, g: f64, cuboid: Option<&Cuboid>) -> Sample {
     let clock = *world.resource::<SimClock>();
+    let friction = world.resource::<Materials>().pair(0, 0).sliding_friction;
     let mut q = world.query_filtered::<ParticleSlices, With<Particle>>();
     let pairs = world.resource::<ContactStore>();
     let walls = world.resource::<WallContactStore>();
@@ -152,8 +164,20 @@ pub fn sample_world(world: &mut World, g: f64, cuboid: Option<&Cuboid>) -> Sampl
         .ok()
         .and_then(|mut it| it.find(|c| !c.0.is_empty()));
     let mut s = match chunk {
-        Some((x, v, w, m, i, r)) => measure(x, v, w, m, i, r, pairs, walls, g, cuboid),
-        None => measure(&[], &[], &[], &[], &[], &[], pairs, walls, g, cuboid),
+        Some((x, v, w, m, i, r)) => measure(x, v, w, m, i, r, pairs, walls, g, friction, cuboid),
+        None => measure(
+            &[],
+            &[],
+            &[],
+            &[],
+            &[],
+            &[],
+            pairs,
+            walls,
+            g,
+            friction,
+            cuboid,
+        ),
     };
     s.time = clock.time;
     s.step = clock.step;
@@ -194,17 +218,8 @@ pub fn record_samples(
     pairs: Res<ContactStore>,
     walls: Res<WallContactStore>,
     mut buffer: ResMut<SampleBuffer>,
-    q: Query<
-        (
-            &Position,
-            &Velocity,
-            &AngularVelocity,
-            &Mass,
-            &Inertia,
-            &Radius,
-        ),
-        With<Particle>,
-    >,
+    materials: Res<Materials>,
+    q: Query<ParticleSlices, With<Particle>>,
 ) {
     let row = buffer.every_steps > 0 && clock.step.is_multiple_of(buffer.every_steps);
     let peak = buffer.peak_every_steps > 0 && clock.step.is_multiple_of(buffer.peak_every_steps);
@@ -212,6 +227,7 @@ pub fn record_samples(
         return;
     }
     let g = gravity.0.length();
+    let friction = materials.pair(0, 0).sliding_friction;
     let Ok(mut it) = q.contiguous_iter() else {
         return;
     };
@@ -222,9 +238,19 @@ pub fn record_samples(
     }
     if row {
         let mut s = match chunk {
-            Some((x, v, w, m, i, r)) => {
-                measure(x, v, w, m, i, r, &pairs, &walls, g, buffer.cuboid.as_ref())
-            }
+            Some((x, v, w, m, i, r)) => measure(
+                x,
+                v,
+                w,
+                m,
+                i,
+                r,
+                &pairs,
+                &walls,
+                g,
+                friction,
+                buffer.cuboid.as_ref(),
+            ),
             None => measure(
                 &[],
                 &[],
@@ -235,6 +261,7 @@ pub fn record_samples(
                 &pairs,
                 &walls,
                 g,
+                friction,
                 buffer.cuboid.as_ref(),
             ),
         };
@@ -274,9 +301,12 @@ mod tests {
             &ContactStore::default(),
             &WallContactStore::default(),
             9.81,
+            0.5,
             Some(&c),
         );
         assert!((s.phi_centres - 4.0 / 3.0 * std::f64::consts::PI * 1e-3).abs() < 1e-15);
+        // The first sphere is wholly inside, the second wholly outside.
+        assert!((s.phi_volume - s.phi_centres).abs() < 1e-15);
         // z_cm = (1·0.5 + 3·1.5)/4.
         assert_eq!(s.z_cm, 1.25);
         assert_eq!(s.kinetic_energy, 1.5);

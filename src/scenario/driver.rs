@@ -99,7 +99,7 @@ struct Checkpoint {
 }
 
 /// Column names of `series.csv`: SI, then the paper's reduced units (SPEC §3).
-pub const SERIES_COLUMNS: [&str; 22] = [
+pub const SERIES_COLUMNS: [&str; 29] = [
     "time_s",
     "time_star",
     "step",
@@ -120,8 +120,15 @@ pub const SERIES_COLUMNS: [&str; 22] = [
     "mean_normal_force_N",
     "mean_normal_force_star",
     "phi_centres",
+    "phi_volume",
+    "coordination_no_rattlers",
+    "rattlers",
+    "zeta_mean",
+    "zeta_gini",
+    "zeta_violations",
     "max_speed_m_s",
     "max_speed_star",
+    "mean_normal_force_mg",
 ];
 
 /// The scales of the reduced units and N_K of a run.
@@ -172,8 +179,15 @@ impl Scales {
             s.mean_normal_force,
             u.force(s.mean_normal_force),
             s.phi_centres,
+            s.phi_volume,
+            s.coordination_no_rattlers,
+            s.rattlers as f64,
+            s.zeta_mean,
+            s.zeta_gini,
+            s.zeta_violations as f64,
             s.max_speed,
             s.max_speed / (u.gravity * u.diameter).sqrt(),
+            s.mean_normal_force / (self.mass * u.gravity),
         ]
     }
 }
@@ -202,6 +216,15 @@ pub fn sample_map(s: &Sample, scales_mgd: f64) -> rhai::Map {
     put("contacts", (s.contacts as i64).into());
     put("mean_normal_force", s.mean_normal_force.into());
     put("phi_centres", s.phi_centres.into());
+    put("phi_volume", s.phi_volume.into());
+    put(
+        "coordination_no_rattlers",
+        s.coordination_no_rattlers.into(),
+    );
+    put("rattlers", (s.rattlers as i64).into());
+    put("zeta_mean", s.zeta_mean.into());
+    put("zeta_gini", s.zeta_gini.into());
+    put("zeta_violations", (s.zeta_violations as i64).into());
     put("max_speed", s.max_speed.into());
     m
 }
