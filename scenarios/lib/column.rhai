@@ -58,10 +58,13 @@ fn run_column(p, mu, seed) {
     r.fill(#{ count: p.particles, diameter: d, seed: seed, fill_fraction: p.fill_fraction });
 
     // Outputs: every cheap observable each p.sample_every (N_K peaks every 0.1 ms, SPEC §4),
-    // φ in the paper's cuboid 2d from the walls and the floor, up to 25 d.
+    // φ in the paper's cuboid 2d from the walls and the floor, up to 25 d. The costlier ones
+    // (φ by volume, Z without rattlers, G^ζ, force chains) every 0.01 s: that includes the
+    // instant just before each extraction, as extraction starts on a criterion check.
     r.sample(#{
         every: p.sample_every,
         peak_every: 1e-4,
+        detail_every: 0.01,
         phi_region: #{ lo: [2.0 * d, 2.0 * d, 2.0 * d], hi: [w - 2.0 * d, w - 2.0 * d, p.phi_top_d * d] },
     });
     r.snapshots(#{ every: p.snapshot_every, contacts: true });

@@ -6,6 +6,7 @@
 pub mod center_of_mass;
 pub mod contact_forces;
 pub mod coordination;
+pub mod force_chains;
 pub mod gini;
 pub mod kinetic_energy;
 pub mod packing_fraction;

@@ -53,9 +53,10 @@ fn disk_rect_area(rho: f64, y0: f64, y1: f64, z0: f64, z1: f64) -> f64 {
 }
 
 /// Volume of the sphere (centre `x`, radius `r`) inside the cuboid, m³: exact when the sphere
-/// is wholly inside or outside; otherwise ∫ A(s) ds over the slices s along x, where A is the
-/// exact area of the slice disk inside the cuboid's cross-section, integrated by adaptive
-/// Simpson quadrature to a relative error below 1e-10 of the sphere's volume.
+/// is wholly inside or outside or cut by one face (sphere minus cap); otherwise ∫ A(s) ds over
+/// the slices s along x, where A is the exact area of the slice disk inside the cuboid's
+/// cross-section, integrated piecewise between its kinks by adaptive Simpson quadrature to a
+/// relative error below 1e-9 of the sphere's volume.
 pub fn sphere_box_volume(x: DVec3, r: f64, c: &Cuboid) -> f64 {
     let full = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     let (lo, hi) = (c.lo - x, c.hi - x);
@@ -65,12 +66,44 @@ pub fn sphere_box_volume(x: DVec3, r: f64, c: &Cuboid) -> f64 {
     if lo.cmple(DVec3::splat(-r)).all() && hi.cmpge(DVec3::splat(r)).all() {
         return full;
     }
+    // Faces that cut the sphere, as signed distances from the centre (positive: the centre
+    // is inside that face).
+    let cuts: Vec<f64> = [-lo.x, -lo.y, -lo.z, hi.x, hi.y, hi.z]
+        .into_iter()
+        .filter(|h| h.abs() < r)
+        .collect();
+    if let [h] = cuts[..] {
+        // One face (most boundary spheres): the sphere minus the cap beyond the face,
+        // cap(t) = π t² (3R − t)/3 with t = R − h.
+        let t = r - h;
+        return full - std::f64::consts::PI * t * t * (3.0 * r - t) / 3.0;
+    }
     let area = |s: f64| disk_rect_area((r * r - s * s).max(0.0).sqrt(), lo.y, hi.y, lo.z, hi.z);
     let (a, b) = (lo.x.max(-r), hi.x.min(r));
     if a >= b {
         return 0.0;
     }
-    adaptive_simpson(&area, a, b, 1e-10 * full, 40)
+    // Several faces (near the cuboid's edges and corners): A(s) has kinks where the slice
+    // disk reaches a face or an edge of the cross-section; split there, then adapt.
+    let mut knots = vec![a, b];
+    for h in [lo.y, hi.y, lo.z, hi.z] {
+        knots.push((r * r - h * h).max(0.0).sqrt());
+        knots.push(-(r * r - h * h).max(0.0).sqrt());
+    }
+    for (y, z) in [(lo.y, lo.z), (lo.y, hi.z), (hi.y, lo.z), (hi.y, hi.z)] {
+        let q = r * r - y * y - z * z;
+        if q > 0.0 {
+            knots.push(q.sqrt());
+            knots.push(-q.sqrt());
+        }
+    }
+    knots.retain(|k| *k >= a && *k <= b);
+    knots.sort_by(f64::total_cmp);
+    knots
+        .windows(2)
+        .filter(|w| w[1] > w[0])
+        .map(|w| adaptive_simpson(&area, w[0], w[1], 1e-9 * full, 20))
+        .sum()
 }
 
 fn adaptive_simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::observe::contact_forces::{coordination_without_rattlers, force_stats};
 use crate::observe::coordination::coordination;
+use crate::observe::force_chains::{chain_stats, find_chains};
 use crate::observe::packing_fraction::{phi_centres, phi_volume};
 use crate::physics::contact::{ContactStore, WallContactStore};
 use crate::world::{
@@ -81,9 +82,20 @@ pub struct Sample {
     pub zeta_gini: f64,
     /// Contacts with ζ > 1 (must stay 0: the Coulomb cap).
     pub zeta_violations: usize,
+    /// Force chains by the paper's criterion (30°, above the mean normal force).
+    pub chains: usize,
+    /// Mean chain length, particles.
+    pub chain_mean_length: f64,
+    /// ⟨F⟩: mean chain intensity, N.
+    pub chain_mean_intensity: f64,
+    /// G^F over chains.
+    pub chain_gini: f64,
     /// Largest particle speed |v|, m/s.
     pub max_speed: f64,
 }
+
+/// Largest turn between branch vectors along a force chain (SPEC §4: 30°).
+pub const CHAIN_ANGLE: f64 = std::f64::consts::PI / 6.0;
 
 /// N_K over slices: ½ m v² > m g d / 5 with d = 2R.
 pub fn count_fast(v: &[Velocity], m: &[Mass], r: &[Radius], g: f64) -> usize {
@@ -95,7 +107,9 @@ pub fn count_fast(v: &[Velocity], m: &[Mass], r: &[Radius], g: f64) -> usize {
 }
 
 /// Everything of a [`Sample`] but the time stamp and the peak, from plain data; `friction` is
-/// μ_p of the particle pairs (for ζ).
+/// μ_p of the particle pairs (for ζ). Without `detail` the costlier observables (φ by volume,
+/// Z without rattlers, G^ζ, force chains: ≈ 20 ms for 30 000 spheres, see
+/// `examples/observe_cost.rs`) are NaN (rattlers and chains 0).
 #[allow(clippy::too_many_arguments)]
 pub fn measure(
     x: &[Position],
@@ -109,6 +123,7 @@ pub fn measure(
     g: f64,
     friction: f64,
     cuboid: Option<&Cuboid>,
+    detail: bool,
 ) -> Sample {
     let n = x.len();
     let mut ke = 0.0;
@@ -125,8 +140,22 @@ pub fn measure(
     }
     let z = coordination(pairs, walls, n);
     let forces = force_stats(pairs, friction);
-    let (z_nr, rattlers) = coordination_without_rattlers(pairs, walls, n, 2);
+    let (z_nr, rattlers) = if detail {
+        coordination_without_rattlers(pairs, walls, n, 2)
+    } else {
+        (f64::NAN, 0)
+    };
     let spheres = || x.iter().zip(r).map(|(x, r)| (x.0, r.0));
+    let chains = if detail && pairs.ids.len() == n {
+        let centres: Vec<DVec3> = x.iter().map(|p| p.0).collect();
+        let touching: Vec<(u32, u32, f64)> = (0..pairs.len())
+            .filter(|&k| pairs.state[k].touching)
+            .map(|k| (pairs.i[k], pairs.j[k], pairs.state[k].normal_force))
+            .collect();
+        chain_stats(&find_chains(&centres, &touching, CHAIN_ANGLE))
+    } else {
+        chain_stats(&[])
+    };
     Sample {
         time: 0.0,
         step: 0,
@@ -141,12 +170,19 @@ pub fn measure(
         contacts: pairs.touching_count(),
         mean_normal_force: forces.mean_normal_force,
         phi_centres: cuboid.map_or(f64::NAN, |c| phi_centres(spheres(), c)),
-        phi_volume: cuboid.map_or(f64::NAN, |c| phi_volume(spheres(), c)),
+        phi_volume: match cuboid {
+            Some(c) if detail => phi_volume(spheres(), c),
+            _ => f64::NAN,
+        },
         coordination_no_rattlers: z_nr,
         rattlers,
         zeta_mean: forces.zeta_mean,
-        zeta_gini: forces.zeta_gini,
+        zeta_gini: if detail { forces.zeta_gini } else { f64::NAN },
         zeta_violations: forces.zeta_violations,
+        chains: chains.count,
+        chain_mean_length: chains.mean_length,
+        chain_mean_intensity: chains.mean_intensity,
+        chain_gini: chains.intensity_gini,
         max_speed: vmax_sq.sqrt(),
     }
 }
@@ -164,7 +200,9 @@ pub fn sample_world(world: &mut World, g: f64, cuboid: Option<&Cuboid>) -> Sampl
         .ok()
         .and_then(|mut it| it.find(|c| !c.0.is_empty()));
     let mut s = match chunk {
-        Some((x, v, w, m, i, r)) => measure(x, v, w, m, i, r, pairs, walls, g, friction, cuboid),
+        Some((x, v, w, m, i, r)) => {
+            measure(x, v, w, m, i, r, pairs, walls, g, friction, cuboid, true)
+        }
         None => measure(
             &[],
             &[],
@@ -177,6 +215,7 @@ pub fn sample_world(world: &mut World, g: f64, cuboid: Option<&Cuboid>) -> Sampl
             g,
             friction,
             cuboid,
+            true,
         ),
     };
     s.time = clock.time;
@@ -201,6 +240,8 @@ pub struct SampleBuffer {
     pub every_steps: u64,
     /// Steps between N_K peak checks (0: no peak tracking).
     pub peak_every_steps: u64,
+    /// Steps between rows with the costlier observables (0: every row).
+    pub detail_every_steps: u64,
     /// Control cuboid for φ.
     pub cuboid: Option<Cuboid>,
     /// Largest N_K since the last row.
@@ -228,6 +269,8 @@ pub fn record_samples(
     }
     let g = gravity.0.length();
     let friction = materials.pair(0, 0).sliding_friction;
+    let detail =
+        buffer.detail_every_steps == 0 || clock.step.is_multiple_of(buffer.detail_every_steps);
     let Ok(mut it) = q.contiguous_iter() else {
         return;
     };
@@ -250,6 +293,7 @@ pub fn record_samples(
                 g,
                 friction,
                 buffer.cuboid.as_ref(),
+                detail,
             ),
             None => measure(
                 &[],
@@ -263,6 +307,7 @@ pub fn record_samples(
                 g,
                 friction,
                 buffer.cuboid.as_ref(),
+                detail,
             ),
         };
         s.time = clock.time;
@@ -303,6 +348,7 @@ mod tests {
             9.81,
             0.5,
             Some(&c),
+            true,
         );
         assert!((s.phi_centres - 4.0 / 3.0 * std::f64::consts::PI * 1e-3).abs() < 1e-15);
         // The first sphere is wholly inside, the second wholly outside.

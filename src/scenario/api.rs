@@ -305,6 +305,8 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     "every_steps",
                     "peak_every",
                     "peak_every_steps",
+                    "detail_every",
+                    "detail_every_steps",
                     "phi_region",
                 ],
             )?;
@@ -314,6 +316,9 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     .steps("every", "every_steps", dt)?
                     .map_or_else(|| fail("sample", "give `every` (s) or `every_steps`"), Ok)?;
                 let peak = o.steps("peak_every", "peak_every_steps", dt)?.unwrap_or(0);
+                let detail = o
+                    .steps("detail_every", "detail_every_steps", dt)?
+                    .unwrap_or(0);
                 let cuboid = match o.map("phi_region")? {
                     None => None,
                     Some(m) => {
@@ -338,6 +343,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 b.spec.sample = Some(SampleSpec {
                     every_steps: every,
                     peak_every_steps: peak,
+                    detail_every_steps: detail,
                     cuboid,
                 });
                 Ok(())

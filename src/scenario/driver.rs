@@ -99,7 +99,7 @@ struct Checkpoint {
 }
 
 /// Column names of `series.csv`: SI, then the paper's reduced units (SPEC §3).
-pub const SERIES_COLUMNS: [&str; 29] = [
+pub const SERIES_COLUMNS: [&str; 34] = [
     "time_s",
     "time_star",
     "step",
@@ -126,6 +126,11 @@ pub const SERIES_COLUMNS: [&str; 29] = [
     "zeta_mean",
     "zeta_gini",
     "zeta_violations",
+    "chains",
+    "chain_mean_length",
+    "chain_mean_intensity_N",
+    "chain_mean_intensity_star",
+    "chain_gini",
     "max_speed_m_s",
     "max_speed_star",
     "mean_normal_force_mg",
@@ -185,6 +190,11 @@ impl Scales {
             s.zeta_mean,
             s.zeta_gini,
             s.zeta_violations as f64,
+            s.chains as f64,
+            s.chain_mean_length,
+            s.chain_mean_intensity,
+            u.force(s.chain_mean_intensity),
+            s.chain_gini,
             s.max_speed,
             s.max_speed / (u.gravity * u.diameter).sqrt(),
             s.mean_normal_force / (self.mass * u.gravity),
@@ -225,6 +235,9 @@ pub fn sample_map(s: &Sample, scales_mgd: f64) -> rhai::Map {
     put("zeta_mean", s.zeta_mean.into());
     put("zeta_gini", s.zeta_gini.into());
     put("zeta_violations", (s.zeta_violations as i64).into());
+    put("chains", (s.chains as i64).into());
+    put("chain_mean_intensity", s.chain_mean_intensity.into());
+    put("chain_gini", s.chain_gini.into());
     put("max_speed", s.max_speed.into());
     m
 }
@@ -537,6 +550,7 @@ pub fn execute(
             sim.world_mut().insert_resource(SampleBuffer {
                 every_steps: s.every_steps,
                 peak_every_steps: s.peak_every_steps,
+                detail_every_steps: s.detail_every_steps,
                 cuboid: s.cuboid,
                 ..Default::default()
             });

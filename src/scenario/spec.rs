@@ -116,6 +116,9 @@ pub struct SampleSpec {
     pub every_steps: u64,
     /// Steps between N_K peak checks (0: none).
     pub peak_every_steps: u64,
+    /// Steps between rows with the costlier observables (φ by volume, Z without rattlers,
+    /// G^ζ, force chains; 0: every row).
+    pub detail_every_steps: u64,
     /// Control cuboid for φ.
     pub cuboid: Option<Cuboid>,
 }

@@ -4,9 +4,11 @@
 use crate::common::*;
 use unjam::scenario::manifest::{Manifest, Status};
 
-/// Tiny-scale overrides of the column scenarios (paper, quick, sensitivity).
-const TINY: [&str; 6] = [
+/// Tiny-scale overrides of the column scenarios (paper, quick, sensitivity): 150 spheres in
+/// a 6d × 6d box, about five layers.
+const TINY: [&str; 7] = [
     "particles=150",
+    "width_d=6",
     "mu=0.9",
     "pour_max_time=0.03",
     "settle_max_time=0.01",
@@ -50,6 +52,22 @@ fn column_scenarios_run_at_a_tiny_scale_and_write_every_output() {
             last["time_star"],
             last["time_s"] / (1e-3f64 / 9.81).sqrt(),
             "{name}: t* = t/√(d/g)"
+        );
+        // The costlier observables every 0.01 s (1000 steps), NaN in between; the Coulomb cap
+        // holds at every contact (ζ ≤ 1), and the settled column carries force chains.
+        for row in &series {
+            let detail = (row["step"] as u64).is_multiple_of(1000);
+            assert_eq!(
+                !row["phi_volume"].is_nan(),
+                detail,
+                "{name} at step {}",
+                row["step"]
+            );
+            assert_eq!(row["zeta_violations"], 0.0, "{name}");
+        }
+        assert!(
+            series.iter().any(|r| r["chains"] > 0.0),
+            "{name}: no force chain found"
         );
         assert!(
             std::fs::read_dir(run.join("snapshots")).unwrap().count() >= 4,
