@@ -14,9 +14,9 @@ use unjam::protocol::settle::SettleCriterion;
 
 fn time<T>(what: &str, reps: u32, mut f: impl FnMut() -> T) -> T {
     let t = Instant::now();
-    let mut out = f();
+    let mut out = std::hint::black_box(f());
     for _ in 1..reps {
-        out = f();
+        out = std::hint::black_box(f());
     }
     println!(
         "{what:<28} {:>9.3} ms",
