@@ -199,25 +199,8 @@ pub fn sample_world(world: &mut World, g: f64, cuboid: Option<&Cuboid>) -> Sampl
         .contiguous_iter(world)
         .ok()
         .and_then(|mut it| it.find(|c| !c.0.is_empty()));
-    let mut s = match chunk {
-        Some((x, v, w, m, i, r)) => {
-            measure(x, v, w, m, i, r, pairs, walls, g, friction, cuboid, true)
-        }
-        None => measure(
-            &[],
-            &[],
-            &[],
-            &[],
-            &[],
-            &[],
-            pairs,
-            walls,
-            g,
-            friction,
-            cuboid,
-            true,
-        ),
-    };
+    let (x, v, w, m, i, r) = chunk.unwrap_or((&[], &[], &[], &[], &[], &[]));
+    let mut s = measure(x, v, w, m, i, r, pairs, walls, g, friction, cuboid, true);
     s.time = clock.time;
     s.step = clock.step;
     s
@@ -280,36 +263,22 @@ pub fn record_samples(
         buffer.peak = buffer.peak.max(nk);
     }
     if row {
-        let mut s = match chunk {
-            Some((x, v, w, m, i, r)) => measure(
-                x,
-                v,
-                w,
-                m,
-                i,
-                r,
-                &pairs,
-                &walls,
-                g,
-                friction,
-                buffer.cuboid.as_ref(),
-                detail,
-            ),
-            None => measure(
-                &[],
-                &[],
-                &[],
-                &[],
-                &[],
-                &[],
-                &pairs,
-                &walls,
-                g,
-                friction,
-                buffer.cuboid.as_ref(),
-                detail,
-            ),
-        };
+        let (x, v, w, m, i, r) = chunk.unwrap_or((&[], &[], &[], &[], &[], &[]));
+        let cuboid = buffer.cuboid;
+        let mut s = measure(
+            x,
+            v,
+            w,
+            m,
+            i,
+            r,
+            &pairs,
+            &walls,
+            g,
+            friction,
+            cuboid.as_ref(),
+            detail,
+        );
         s.time = clock.time;
         s.step = clock.step;
         s.n_k_peak = buffer.peak.max(s.n_k);

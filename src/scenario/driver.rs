@@ -687,7 +687,10 @@ pub fn execute(
         }
         Err(e) => {
             manifest.status = Status::Failed(e.message.clone());
-            let _ = write_final_snapshot(&mut sim, &mut st, &out, spec, &scales);
+            if spec.snapshots.is_some() {
+                // The state it failed in, for a look in ParaView (best effort).
+                let _ = snapshot(&mut sim, &mut st, &out, spec, &scales);
+            }
             manifest.save(&dir)?;
             return Err(UnjamError::new(
                 e.kind,
@@ -717,19 +720,6 @@ pub fn execute(
         Vec::new()
     };
     Ok((manifest, particles))
-}
-
-fn write_final_snapshot(
-    sim: &mut Simulation,
-    st: &mut DriverState,
-    out: &Outputs,
-    spec: &RunSpec,
-    scales: &Scales,
-) -> Result<()> {
-    if spec.snapshots.is_some() {
-        snapshot(sim, st, out, spec, scales)?;
-    }
-    Ok(())
 }
 
 fn snapshot(

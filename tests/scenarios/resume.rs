@@ -122,3 +122,28 @@ fn resuming_with_other_parameters_is_refused() {
     let err = run_file(&quick, e).unwrap_err();
     assert!(err.message.contains("different run"), "{err}");
 }
+
+#[test]
+fn a_blow_up_marks_the_run_failed_with_the_reason() {
+    let out = fresh_dir("blowup");
+    // Two spheres closing at 40 m/s: the overlap passes 25 % of R within a step or two.
+    let script = r#"
+        let r = new_run("crash", #{ dt: 1e-5, gravity: 0.0 });
+        r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });
+        r.sphere(#{ position: [0.0, 0.0, 0.0], velocity: [20.0, 0.0, 0.0], diameter: 1e-3 });
+        r.sphere(#{ position: [1.2e-3, 0.0, 0.0], velocity: [-20.0, 0.0, 0.0], diameter: 1e-3 });
+        r.snapshots(#{ every_steps: 1000 });
+        r.run_for(#{ time: 0.001 });
+        r.execute()
+    "#;
+    let e = run_text(&out, script, &[]).unwrap_err();
+    assert!(e.message.contains("run `crash` failed at t ="), "{e}");
+    assert!(e.message.contains("overlap"), "{e}");
+    assert_eq!(e.line, Some(8), "{e}");
+    let m = Manifest::load(&out.join("crash")).unwrap();
+    match m.status {
+        Status::Failed(why) => assert!(why.contains("overlap"), "{why}"),
+        s => panic!("status {s:?}"),
+    }
+    assert_eq!(m.state_hash, None);
+}
