@@ -156,6 +156,19 @@ impl Simulation {
         &mut self.world
     }
 
+    /// One resource of the world, mutably, without giving up the checked time step (unlike
+    /// [`Simulation::world_mut`], which makes the next step recheck Δt against the stability
+    /// limit, an O(N) pass). Changing [`Materials`] through it also triggers the recheck.
+    /// `None` if the world has no such resource.
+    pub fn resource_mut<R: Resource<Mutability = bevy_ecs::component::Mutable>>(
+        &mut self,
+    ) -> Option<Mut<'_, R>> {
+        if std::any::TypeId::of::<R>() == std::any::TypeId::of::<Materials>() {
+            self.limits_checked = false;
+        }
+        self.world.get_resource_mut::<R>()
+    }
+
     /// Adds systems to one of the open slots (`Protocol`, `Observe`, `Write`) of the step.
     pub fn add_systems<M>(
         &mut self,

@@ -9,8 +9,8 @@ use rhai::{Array, Dynamic, Engine, FnPtr, Map, NativeCallContext};
 
 use crate::observe::sample::Cuboid;
 use crate::scenario::Session;
-use crate::scenario::driver::{execute, sample_map};
-use crate::scenario::options::{Opts, ScriptResult, fail, from_vec3};
+use crate::scenario::driver::execute;
+use crate::scenario::options::{Opts, Required, ScriptResult, fail, from_vec3};
 use crate::scenario::spec::{
     Below, ContactChange, FillSpec, MaterialSpec, NormalSpec, OnTimeout, RunSpec, SampleSpec,
     SnapshotSpec, SphereSpec, StageSpec,
@@ -140,12 +140,12 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 "rolling_friction", "rolling_arm", "clip_normal_force",
             ],
         )?;
-        let density = o.positive("density", "kg/m³")?.map_or_else(|| fail("material", "missing `density` (kg/m³)"), Ok)?;
+        let density = o.positive("density", "kg/m³")?.or_missing("material", "missing `density` (kg/m³)")?;
         let normal = match (o.has("stiffness") || o.has("damping"), o.has("collision_time") || o.has("restitution")) {
             (true, true) => return fail("material", "give `stiffness` and `damping`, or `collision_time` and `restitution`, not both"),
             (true, false) => NormalSpec::Constants {
-                stiffness: o.positive("stiffness", "N/m")?.map_or_else(|| fail("material", "missing `stiffness` (N/m)"), Ok)?,
-                damping: o.non_negative("damping", "N s/m")?.map_or_else(|| fail("material", "missing `damping` (N s/m)"), Ok)?,
+                stiffness: o.positive("stiffness", "N/m")?.or_missing("material", "missing `stiffness` (N/m)")?,
+                damping: o.non_negative("damping", "N s/m")?.or_missing("material", "missing `damping` (N s/m)")?,
             },
             (false, true) => {
                 let e = o.req_f64("restitution", "")?;
@@ -153,14 +153,14 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     return fail("material", format!("`restitution` = {e} must lie in (0, 1]"));
                 }
                 NormalSpec::Collision {
-                    collision_time: o.positive("collision_time", "s")?.map_or_else(|| fail("material", "missing `collision_time` (s)"), Ok)?,
+                    collision_time: o.positive("collision_time", "s")?.or_missing("material", "missing `collision_time` (s)")?,
                     restitution: e,
                 }
             }
             (false, false) => return fail("material", "give `stiffness` (N/m) and `damping` (N s/m), or `collision_time` (s) and `restitution`"),
         };
         let ratio = |k: &str, d: f64| -> ScriptResult<f64> { Ok(o.non_negative(k, "")?.unwrap_or(d)) };
-        let friction = o.non_negative("friction", "")?.map_or_else(|| fail("material", "missing `friction` (μ_p, ≥ 0)"), Ok)?;
+        let friction = o.non_negative("friction", "")?.or_missing("material", "missing `friction` (μ_p, ≥ 0)")?;
         let arm = match o.string("rolling_arm")?.as_deref() {
             None | Some("mercury") => RollingArm::MercuryDpm,
             Some("lammps") => RollingArm::Lammps,
@@ -196,7 +196,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             let o = Opts::new("open_box", options, &["width", "depth"])?;
             let w = o
                 .positive("width", "m")?
-                .map_or_else(|| fail("open_box", "missing `width` (m)"), Ok)?;
+                .or_missing("open_box", "missing `width` (m)")?;
             let d = o.positive("depth", "m")?.unwrap_or(w);
             r.building("open_box", |b| {
                 b.spec.walls.extend(Wall::open_box(w, d, 0));
@@ -211,10 +211,10 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             let o = Opts::new("wall", options, &["point", "normal"])?;
             let point = o
                 .vec3("point")?
-                .map_or_else(|| fail("wall", "missing `point` [x, y, z] (m)"), Ok)?;
+                .or_missing("wall", "missing `point` [x, y, z] (m)")?;
             let normal = o
                 .vec3("normal")?
-                .map_or_else(|| fail("wall", "missing `normal` [x, y, z]"), Ok)?;
+                .or_missing("wall", "missing `normal` [x, y, z]")?;
             if normal.length() < 1e-12 {
                 return fail("wall", "`normal` must not be zero");
             }
@@ -231,8 +231,8 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
 
     engine.register_fn("fill", |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
         let o = Opts::new("fill", options, &["count", "diameter", "lo", "hi", "seed", "fill_fraction"])?;
-        let count = o.count("count")?.map_or_else(|| fail("fill", "missing `count`"), Ok)? as usize;
-        let d = o.positive("diameter", "m")?.map_or_else(|| fail("fill", "missing `diameter` (m)"), Ok)?;
+        let count = o.count("count")?.or_missing("fill", "missing `count`")? as usize;
+        let d = o.positive("diameter", "m")?.or_missing("fill", "missing `diameter` (m)")?;
         r.building("fill", |b| {
             // Default region: the box footprint (from its walls), height from fill_fraction.
             let lo = o.vec3("lo")?.unwrap_or(DVec3::ZERO);
@@ -280,12 +280,12 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             let s = SphereSpec {
                 position: o
                     .vec3("position")?
-                    .map_or_else(|| fail("sphere", "missing `position` [x, y, z] (m)"), Ok)?,
+                    .or_missing("sphere", "missing `position` [x, y, z] (m)")?,
                 velocity: o.vec3("velocity")?.unwrap_or(DVec3::ZERO),
                 angular_velocity: o.vec3("angular_velocity")?.unwrap_or(DVec3::ZERO),
                 diameter: o
                     .positive("diameter", "m")?
-                    .map_or_else(|| fail("sphere", "missing `diameter` (m)"), Ok)?,
+                    .or_missing("sphere", "missing `diameter` (m)")?,
             };
             r.building("sphere", |b| {
                 b.spec.spheres.push(s);
@@ -314,7 +314,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 let dt = b.spec.dt;
                 let every = o
                     .steps("every", "every_steps", dt)?
-                    .map_or_else(|| fail("sample", "give `every` (s) or `every_steps`"), Ok)?;
+                    .or_missing("sample", "give `every` (s) or `every_steps`")?;
                 let peak = o.steps("peak_every", "peak_every_steps", dt)?.unwrap_or(0);
                 let detail = o
                     .steps("detail_every", "detail_every_steps", dt)?
@@ -323,14 +323,12 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     None => None,
                     Some(m) => {
                         let c = Opts::new("sample.phi_region", m, &["lo", "hi"])?;
-                        let lo = c.vec3("lo")?.map_or_else(
-                            || fail("sample", "phi_region needs `lo` [x, y, z] (m)"),
-                            Ok,
-                        )?;
-                        let hi = c.vec3("hi")?.map_or_else(
-                            || fail("sample", "phi_region needs `hi` [x, y, z] (m)"),
-                            Ok,
-                        )?;
+                        let lo = c
+                            .vec3("lo")?
+                            .or_missing("sample", "phi_region needs `lo` [x, y, z] (m)")?;
+                        let hi = c
+                            .vec3("hi")?
+                            .or_missing("sample", "phi_region needs `hi` [x, y, z] (m)")?;
                         if hi.cmple(lo).any() {
                             return fail(
                                 "sample",
@@ -376,11 +374,9 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
         |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
             let o = Opts::new("checkpoints", options, &["every", "every_steps"])?;
             r.building("checkpoints", |b| {
-                b.spec.checkpoint_every_steps =
-                    o.steps("every", "every_steps", b.spec.dt)?.map_or_else(
-                        || fail("checkpoints", "give `every` (s) or `every_steps`"),
-                        Ok,
-                    )?;
+                b.spec.checkpoint_every_steps = o
+                    .steps("every", "every_steps", b.spec.dt)?
+                    .or_missing("checkpoints", "give `every` (s) or `every_steps`")?;
                 Ok(())
             })
         },
@@ -393,7 +389,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             r.building("run_for", |b| {
                 let steps = o
                     .steps("time", "steps", b.spec.dt)?
-                    .map_or_else(|| fail("run_for", "give `time` (s) or `steps`"), Ok)?;
+                    .or_missing("run_for", "give `time` (s) or `steps`")?;
                 let name = o
                     .string("name")?
                     .unwrap_or_else(|| format!("run{}", b.spec.stages.len()));
@@ -405,12 +401,12 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
 
     engine.register_fn("run_until", |ctx: NativeCallContext, r: &mut RunHandle, options: Map| -> ScriptResult<()> {
         let o = Opts::new("run_until", options, &["name", "criterion", "check_every", "check_every_steps", "max_time", "on_timeout"])?;
-        let f = o.fn_ptr("criterion")?.map_or_else(|| fail("run_until", "missing `criterion`: a function of the observables, e.g. |o| o.kinetic_energy < 1e-9"), Ok)?;
+        let f = o.fn_ptr("criterion")?.or_missing("run_until", "missing `criterion`: a function of the observables, e.g. |o| o.kinetic_energy < 1e-9")?;
         let at = format!("{}", ctx.call_position());
         r.building("run_until", |b| {
             let dt = b.spec.dt;
-            let every = o.steps("check_every", "check_every_steps", dt)?.map_or_else(|| fail("run_until", "give `check_every` (s) or `check_every_steps`"), Ok)?;
-            let max = o.positive("max_time", "s")?.map_or_else(|| fail("run_until", "missing `max_time` (s): the longest the stage may run"), Ok)?;
+            let every = o.steps("check_every", "check_every_steps", dt)?.or_missing("run_until", "give `check_every` (s) or `check_every_steps`")?;
+            let max = o.positive("max_time", "s")?.or_missing("run_until", "missing `max_time` (s): the longest the stage may run")?;
             let on_timeout = match o.string("on_timeout")?.as_deref() {
                 None | Some("continue") => OnTimeout::Continue,
                 Some("fail") => OnTimeout::Fail,
@@ -450,11 +446,11 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 let dt = b.spec.dt;
                 let every = o
                     .steps("every", "every_steps", dt)?
-                    .map_or_else(|| fail("extract", "give `every` (s) or `every_steps`"), Ok)?;
-                let count = o.count("count")?.map_or_else(
-                    || fail("extract", "missing `count` (particles per event)"),
-                    Ok,
-                )? as usize;
+                    .or_missing("extract", "give `every` (s) or `every_steps`")?;
+                let count = o
+                    .count("count")?
+                    .or_missing("extract", "missing `count` (particles per event)")?
+                    as usize;
                 let below = match (o.f64("below_fraction")?, o.positive("below", "m")?) {
                     (Some(_), Some(_)) => {
                         return fail(
@@ -474,7 +470,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 };
                 let duration = o
                     .positive("duration", "s")?
-                    .map_or_else(|| fail("extract", "missing `duration` (s)"), Ok)?;
+                    .or_missing("extract", "missing `duration` (s)")?;
                 let name = o.string("name")?.unwrap_or_else(|| "extract".to_string());
                 b.spec.stages.push(StageSpec::Extract {
                     name,
@@ -531,24 +527,9 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             s.check_overrides_declared()
                 .map_err(|e| format!("execute: {e}"))?;
             let params = s.declared();
-            let mgd = spec
-                .contact()
-                .map(|(_, _, m)| {
-                    m * spec.gravity.length().max(crate::units::G)
-                        * spec.first_diameter().unwrap_or(0.0)
-                })
-                .unwrap_or(0.0);
-            let mut call = |k: usize,
-                            now: &crate::observe::sample::Sample,
-                            prev: Option<&crate::observe::sample::Sample>|
-             -> Result<bool, String> {
-                let mut m = sample_map(now, mgd);
-                m.insert(
-                    "previous".into(),
-                    prev.map_or(Dynamic::UNIT, |p| Dynamic::from_map(sample_map(p, mgd))),
-                );
+            let mut call = |k: usize, observables: Map| -> Result<bool, String> {
                 let v: Dynamic = criteria[k]
-                    .call_within_context(&ctx, (Dynamic::from_map(m),))
+                    .call_within_context(&ctx, (Dynamic::from_map(observables),))
                     .map_err(|e| e.to_string())?;
                 v.as_bool()
                     .map_err(|t| format!("the criterion must return true or false, got {t}"))

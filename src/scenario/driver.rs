@@ -61,10 +61,10 @@ pub struct RunEnv {
     pub overrides: Vec<String>,
 }
 
-/// A script criterion: called with the run index of the closure, the sample now and at the
-/// previous check; returns whether the stage is done.
-pub type Criterion<'a> =
-    dyn FnMut(usize, &Sample, Option<&Sample>) -> std::result::Result<bool, String> + 'a;
+/// A script criterion: called with the index of the closure and the observables map (with
+/// `previous`, the map at the previous check, or `()` at the first); returns whether the
+/// stage is done.
+pub type Criterion<'a> = dyn FnMut(usize, rhai::Map) -> std::result::Result<bool, String> + 'a;
 
 /// The driver's own state, saved in checkpoints.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -630,7 +630,6 @@ pub fn execute(
         env,
         scales,
         bar: &bar,
-        planned,
     };
     let result = (|| -> Result<()> {
         if !resuming {
@@ -756,7 +755,6 @@ struct Ctx<'a> {
     env: &'a RunEnv,
     scales: Scales,
     bar: &'a ProgressBar,
-    planned: u64,
 }
 
 impl Ctx<'_> {
@@ -773,7 +771,10 @@ impl Ctx<'_> {
         let spec = self.spec;
         // Rows of this step.
         let removed = sim.world().resource::<Extraction>().removed;
-        let rows = std::mem::take(&mut sim.world_mut().resource_mut::<SampleBuffer>().rows);
+        let rows = sim
+            .resource_mut::<SampleBuffer>()
+            .map(|mut b| std::mem::take(&mut b.rows))
+            .unwrap_or_default();
         if let Some(series) = out.series.as_mut() {
             if !stepped && let Some(s) = &spec.sample {
                 // The state before the first step.
@@ -784,7 +785,10 @@ impl Ctx<'_> {
                 series.write_row(&self.scales.row(r, st.stage, removed))?;
             }
         }
-        let log = std::mem::take(&mut sim.world_mut().resource_mut::<Extraction>().log);
+        let log = sim
+            .resource_mut::<Extraction>()
+            .map(|mut e| std::mem::take(&mut e.log))
+            .unwrap_or_default();
         if let Some(removals) = out.removals.as_mut() {
             for e in &log {
                 let ids: Vec<String> = e.ids.iter().map(|i| i.to_string()).collect();
@@ -828,7 +832,15 @@ impl Ctx<'_> {
                     if elapsed > 0 && elapsed.is_multiple_of(*every_steps) {
                         let cuboid = spec.sample.and_then(|s| s.cuboid);
                         let now = sample_now(sim, cuboid.as_ref());
-                        let ok = criteria(*criterion, &now, st.previous.as_ref()).map_err(|e| {
+                        let mgd = self.scales.mgd();
+                        let mut map = sample_map(&now, mgd);
+                        map.insert(
+                            "previous".into(),
+                            st.previous.as_ref().map_or(rhai::Dynamic::UNIT, |p| {
+                                rhai::Dynamic::from_map(sample_map(p, mgd))
+                            }),
+                        );
+                        let ok = criteria(*criterion, map).map_err(|e| {
                             UnjamError::invalid(format!("criterion of stage `{name}`: {e}"))
                         })?;
                         st.previous = Some(now);
@@ -892,8 +904,7 @@ impl Ctx<'_> {
                 };
                 st.h0 = Some((top, z));
                 let seed = self.spec.seed;
-                let mut ex = sim.world_mut().resource_mut::<Extraction>();
-                *ex = Extraction {
+                sim.world_mut().insert_resource(Extraction {
                     active: true,
                     next_step: st.stage_start_step,
                     every_steps: *every_steps,
@@ -901,7 +912,7 @@ impl Ctx<'_> {
                     below: z,
                     seed,
                     ..Default::default()
-                };
+                });
                 if !self.env.quiet {
                     self.bar.suspend(|| eprintln!(
                         "[{}] extraction starts at t = {:.4} s: H0 = {:.2} d, candidates below z = {:.2} d",
@@ -944,7 +955,9 @@ impl Ctx<'_> {
             let ex = sim.world().resource::<Extraction>().clone();
             let (h0, z) = st.h0.unwrap_or((f64::NAN, f64::NAN));
             extraction = Some((h0, z, ex.removed));
-            sim.world_mut().resource_mut::<Extraction>().active = false;
+            if let Some(mut ex) = sim.resource_mut::<Extraction>() {
+                ex.active = false;
+            }
         }
         let report = StageReport {
             name: stage.name().to_string(),
@@ -962,7 +975,6 @@ impl Ctx<'_> {
             if let Some(len) = self.bar.length() {
                 self.bar.set_length(len.saturating_sub(unused));
             }
-            self.planned = self.planned.saturating_sub(unused);
         }
         if !self.env.quiet {
             let u = &self.scales.units;

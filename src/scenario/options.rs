@@ -13,6 +13,18 @@ pub fn fail<T>(function: &str, message: impl std::fmt::Display) -> ScriptResult<
     Err(format!("{function}: {message}").into())
 }
 
+/// A required option: `None` becomes the error `function: what`.
+pub trait Required<T> {
+    /// The value, or the error `function: what` (e.g. "missing `diameter` (m)").
+    fn or_missing(self, function: &str, what: &str) -> ScriptResult<T>;
+}
+
+impl<T> Required<T> for Option<T> {
+    fn or_missing(self, function: &str, what: &str) -> ScriptResult<T> {
+        self.map_or_else(|| fail(function, what), Ok)
+    }
+}
+
 /// A float from an integer or a float.
 pub fn as_f64(v: &Dynamic) -> Option<f64> {
     v.as_float()
@@ -66,10 +78,8 @@ impl Opts {
 
     /// A required number.
     pub fn req_f64(&self, key: &str, unit: &str) -> ScriptResult<f64> {
-        self.f64(key)?.map_or_else(
-            || fail(self.function, format!("missing `{key}` ({unit})")),
-            Ok,
-        )
+        self.f64(key)?
+            .or_missing(self.function, &format!("missing `{key}` ({unit})"))
     }
 
     /// An optional positive number (> 0).
