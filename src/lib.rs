@@ -65,6 +65,7 @@ pub mod io;
 pub mod observe;
 pub mod physics;
 pub mod protocol;
+pub mod report;
 pub mod scenario;
 pub mod schedule;
 pub mod simulation;

@@ -1,10 +1,11 @@
 //! `unjam`: runs a scenario script (`unjam scenarios/paper.rhai`), or continues one
-//! (`unjam --resume runs/paper`). See `scenarios/README.md` for the script API.
+//! (`unjam --resume runs/paper`); `unjam report RUN_DIR...` writes the paper's analysis from
+//! run folders. See `scenarios/README.md` for the script API and the outputs.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::Parser;
+use clap::{Parser, Subcommand};
 use unjam::scenario::{
     RunEnv, Session, choose_out_root, open_out_root, run_script, start_out_root,
 };
@@ -12,7 +13,10 @@ use unjam::scenario::{
 /// Discrete-element simulations of frictional spheres, driven by Rhai scenario scripts.
 #[derive(Parser, Debug)]
 #[command(name = "unjam", version, about, long_about = None)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
     /// The scenario script (e.g. scenarios/paper.rhai).
     #[arg(required_unless_present = "resume", conflicts_with = "resume")]
     script: Option<PathBuf>,
@@ -42,15 +46,46 @@ struct Cli {
     profile: bool,
 }
 
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// The paper's analysis of finished (or running) runs: fits, every figure panel as PNG
+    /// and SVG, report.md and report.csv with every number of SPEC §5 beside the paper's.
+    Report {
+        /// Run folders, output folders of runs (runs/paper), or folders of those (a job
+        /// array's outputs); runs at the same μ_p are averaged over seeds.
+        #[arg(required = true, value_name = "RUN_DIR")]
+        runs: Vec<PathBuf>,
+        /// Where to write (default: <first RUN_DIR>/report).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match run(cli) {
+    let result = match cli.command {
+        Some(Command::Report { runs, out }) => report(&runs, out),
+        None => run(cli),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(msg) => {
             eprintln!("error: {msg}");
             ExitCode::FAILURE
         }
     }
+}
+
+fn report(runs: &[PathBuf], out: Option<PathBuf>) -> Result<(), String> {
+    let out = out.unwrap_or_else(|| runs[0].join("report"));
+    let r = unjam::report::report(runs, &out).map_err(|e| e.to_string())?;
+    eprintln!(
+        "unjam report: {} runs → {} ({} files; open report.md)",
+        r.runs,
+        r.out.display(),
+        r.files.len()
+    );
+    Ok(())
 }
 
 fn run(cli: Cli) -> Result<(), String> {

@@ -1,12 +1,14 @@
 //! Observables: read-only measurements of the state (SPEC §4), one file each, each a pure
 //! function over plain data. [`sample`] gathers the cheap ones into one time-series row and
-//! holds the recording system; the force statistics and force chains of SPEC §4 arrive with
-//! the observables issue.
+//! holds the recording system; [`distributions`] holds the histograms (normal force, ζ, chain
+//! length) of the detail rows.
 
 pub mod center_of_mass;
 pub mod contact_forces;
 pub mod coordination;
+pub mod distributions;
 pub mod force_chains;
+pub mod force_chains_peters;
 pub mod gini;
 pub mod kinetic_energy;
 pub mod packing_fraction;

@@ -7,9 +7,11 @@ use bevy_ecs::prelude::*;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-use crate::observe::contact_forces::{coordination_without_rattlers, force_stats};
+use crate::observe::contact_forces::{coordination_without_rattlers, force_stats, plasticity};
+use crate::observe::distributions::{Distributions, distributions};
 use crate::observe::coordination::coordination;
 use crate::observe::force_chains::{chain_stats, find_chains};
+use crate::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters};
 use crate::observe::packing_fraction::{phi_centres, phi_volume};
 use crate::physics::contact::{ContactStore, WallContactStore};
 use crate::world::{
@@ -94,6 +96,19 @@ pub struct Sample {
     pub max_speed: f64,
 }
 
+/// The force-chain criterion of the chain observables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum ChainCriterion {
+    /// The paper's (SPEC §4): contacts above the mean normal force, branch vectors within
+    /// 30° ([`crate::observe::force_chains`]).
+    #[default]
+    Paper,
+    /// Peters et al. (2005): particles above the mean most compressive principal stress,
+    /// principal directions within 45° of the branch vector
+    /// ([`crate::observe::force_chains_peters`]).
+    Peters,
+}
+
 /// Largest turn between branch vectors along a force chain (SPEC §4: 30°).
 pub const CHAIN_ANGLE: f64 = std::f64::consts::PI / 6.0;
 
@@ -109,7 +124,8 @@ pub fn count_fast(v: &[Velocity], m: &[Mass], r: &[Radius], g: f64) -> usize {
 /// Everything of a [`Sample`] but the time stamp and the peak, from plain data; `friction` is
 /// μ_p of the particle pairs (for ζ). Without `detail` the costlier observables (φ by volume,
 /// Z without rattlers, G^ζ, force chains: ≈ 20 ms for 30 000 spheres, see
-/// `examples/observe_cost.rs`) are NaN (rattlers and chains 0).
+/// `examples/observe_cost.rs`) are NaN (rattlers and chains 0); with `detail` the
+/// distributions of the instant come with the sample.
 #[allow(clippy::too_many_arguments)]
 pub fn measure(
     x: &[Position],
@@ -124,7 +140,8 @@ pub fn measure(
     friction: f64,
     cuboid: Option<&Cuboid>,
     detail: bool,
-) -> Sample {
+    criterion: ChainCriterion,
+) -> (Sample, Option<Distributions>) {
     let n = x.len();
     let mut ke = 0.0;
     let mut mz = 0.0;
@@ -146,17 +163,33 @@ pub fn measure(
         (f64::NAN, 0)
     };
     let spheres = || x.iter().zip(r).map(|(x, r)| (x.0, r.0));
-    let chains = if detail && pairs.ids.len() == n {
+    let found = if detail && pairs.ids.len() == n {
         let centres: Vec<DVec3> = x.iter().map(|p| p.0).collect();
         let touching: Vec<(u32, u32, f64)> = (0..pairs.len())
             .filter(|&k| pairs.state[k].touching)
             .map(|k| (pairs.i[k], pairs.j[k], pairs.state[k].normal_force))
             .collect();
-        chain_stats(&find_chains(&centres, &touching, CHAIN_ANGLE))
+        match criterion {
+            ChainCriterion::Paper => find_chains(&centres, &touching, CHAIN_ANGLE),
+            ChainCriterion::Peters => {
+                let radii: Vec<f64> = r.iter().map(|r| r.0).collect();
+                find_chains_peters(&centres, &radii, &touching, PETERS_ANGLE)
+            }
+        }
     } else {
-        chain_stats(&[])
+        Vec::new()
     };
-    Sample {
+    let chains = chain_stats(&found);
+    let dist = detail.then(|| {
+        let normal: Vec<f64> = pairs
+            .state
+            .iter()
+            .filter(|s| s.touching && s.normal_force > 0.0)
+            .map(|s| s.normal_force)
+            .collect();
+        distributions(&normal, &plasticity(pairs, friction), &found)
+    });
+    let sample = Sample {
         time: 0.0,
         step: 0,
         particles: n,
@@ -184,7 +217,8 @@ pub fn measure(
         chain_mean_intensity: chains.mean_intensity,
         chain_gini: chains.intensity_gini,
         max_speed: vmax_sq.sqrt(),
-    }
+    };
+    (sample, dist)
 }
 
 /// A [`Sample`] of `world` now (time and step from its clock; no peak), reading the particle
@@ -192,6 +226,9 @@ pub fn measure(
 pub fn sample_world(world: &mut World, g: f64, cuboid: Option<&Cuboid>) -> Sample {
     let clock = *world.resource::<SimClock>();
     let friction = world.resource::<Materials>().pair(0, 0).sliding_friction;
+    let criterion = world
+        .get_resource::<SampleBuffer>()
+        .map_or(ChainCriterion::Paper, |b| b.chains);
     let mut q = world.query_filtered::<ParticleSlices, With<Particle>>();
     let pairs = world.resource::<ContactStore>();
     let walls = world.resource::<WallContactStore>();
@@ -200,7 +237,21 @@ pub fn sample_world(world: &mut World, g: f64, cuboid: Option<&Cuboid>) -> Sampl
         .ok()
         .and_then(|mut it| it.find(|c| !c.0.is_empty()));
     let (x, v, w, m, i, r) = chunk.unwrap_or((&[], &[], &[], &[], &[], &[]));
-    let mut s = measure(x, v, w, m, i, r, pairs, walls, g, friction, cuboid, true);
+    let (mut s, _) = measure(
+        x,
+        v,
+        w,
+        m,
+        i,
+        r,
+        pairs,
+        walls,
+        g,
+        friction,
+        cuboid,
+        true,
+        criterion,
+    );
     s.time = clock.time;
     s.step = clock.step;
     s
@@ -227,10 +278,15 @@ pub struct SampleBuffer {
     pub detail_every_steps: u64,
     /// Control cuboid for φ.
     pub cuboid: Option<Cuboid>,
+    /// Force-chain criterion.
+    pub chains: ChainCriterion,
     /// Largest N_K since the last row.
     pub peak: usize,
     /// Rows not yet written.
     pub rows: Vec<Sample>,
+    /// Distributions of the detail rows, not yet written.
+    #[serde(default)]
+    pub distributions: Vec<Distributions>,
 }
 
 /// System (`Observe` slot): at every `every_steps`-th step, pushes a [`Sample`] of the state
@@ -265,7 +321,7 @@ pub fn record_samples(
     if row {
         let (x, v, w, m, i, r) = chunk.unwrap_or((&[], &[], &[], &[], &[], &[]));
         let cuboid = buffer.cuboid;
-        let mut s = measure(
+        let (mut s, dist) = measure(
             x,
             v,
             w,
@@ -278,12 +334,17 @@ pub fn record_samples(
             friction,
             cuboid.as_ref(),
             detail,
+            buffer.chains,
         );
         s.time = clock.time;
         s.step = clock.step;
         s.n_k_peak = buffer.peak.max(s.n_k);
         buffer.peak = 0;
         buffer.rows.push(s);
+        if let Some(mut d) = dist {
+            d.time = clock.time;
+            buffer.distributions.push(d);
+        }
     }
 }
 
@@ -305,7 +366,7 @@ mod tests {
             lo: DVec3::ZERO,
             hi: DVec3::ONE,
         };
-        let s = measure(
+        let (s, _) = measure(
             &x,
             &v,
             &w,
@@ -318,6 +379,7 @@ mod tests {
             0.5,
             Some(&c),
             true,
+            ChainCriterion::Paper,
         );
         assert!((s.phi_centres - 4.0 / 3.0 * std::f64::consts::PI * 1e-3).abs() < 1e-15);
         // The first sphere is wholly inside, the second wholly outside.

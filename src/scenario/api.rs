@@ -7,7 +7,7 @@ use std::sync::{Arc, Mutex};
 use glam::DVec3;
 use rhai::{Array, Dynamic, Engine, FnPtr, Map, NativeCallContext};
 
-use crate::observe::sample::Cuboid;
+use crate::observe::sample::{ChainCriterion, Cuboid};
 use crate::scenario::Session;
 use crate::scenario::driver::execute;
 use crate::scenario::options::{Opts, Required, ScriptResult, fail, from_vec3};
@@ -308,9 +308,20 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     "detail_every",
                     "detail_every_steps",
                     "phi_region",
+                    "chains",
                 ],
             )?;
             r.building("sample", |b| {
+                let chains = match o.string("chains")?.as_deref() {
+                    None | Some("paper") => ChainCriterion::Paper,
+                    Some("peters") => ChainCriterion::Peters,
+                    Some(other) => {
+                        return fail(
+                            "sample",
+                            format!("`chains` = \"{other}\": use \"paper\" (SPEC §4) or \"peters\" (Peters et al. 2005)"),
+                        );
+                    }
+                };
                 let dt = b.spec.dt;
                 let every = o
                     .steps("every", "every_steps", dt)?
@@ -343,6 +354,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     peak_every_steps: peak,
                     detail_every_steps: detail,
                     cuboid,
+                    chains,
                 });
                 Ok(())
             })

@@ -37,7 +37,7 @@ use crate::world::{
 };
 
 /// Version of the checkpoint layout.
-pub const CHECKPOINT_VERSION: u32 = 1;
+pub const CHECKPOINT_VERSION: u32 = 2;
 
 /// Where and how runs execute (from the command line).
 #[derive(Debug, Clone)]
@@ -79,6 +79,7 @@ struct DriverState {
     buffer: SampleBuffer,
     series_len: u64,
     removals_len: u64,
+    distributions_len: u64,
     snapshots: Vec<(f64, String)>,
     contact_snapshots: Vec<(f64, String)>,
     snap_count: u64,
@@ -134,6 +135,21 @@ pub const SERIES_COLUMNS: [&str; 34] = [
     "max_speed_m_s",
     "max_speed_star",
     "mean_normal_force_mg",
+];
+
+/// Columns of `distributions.csv`: one line per detail row and kind (`normal_force`: f_n / f̄_n
+/// with `mean` = f̄_n in N; `zeta`: ζ with `mean` = ⟨ζ⟩; `chain_length`: particles per chain);
+/// `counts` holds the bins k = 0, 1, … (each [k w, (k + 1) w), w = `bin_width`), separated by
+/// spaces; `overflow` the values above the last bin.
+pub const DISTRIBUTION_COLUMNS: [&str; 8] = [
+    "time_s",
+    "time_star",
+    "kind",
+    "n",
+    "mean",
+    "bin_width",
+    "overflow",
+    "counts",
 ];
 
 /// The scales of the reduced units and N_K of a run.
@@ -447,6 +463,7 @@ struct Outputs {
     dir: PathBuf,
     series: Option<CsvLog>,
     removals: Option<CsvLog>,
+    distributions: Option<CsvLog>,
 }
 
 /// Executes `spec` in `env`; returns the final manifest and, for small systems (≤ 10 000
@@ -516,6 +533,7 @@ pub fn execute(
         dir: dir.clone(),
         series: None,
         removals: None,
+        distributions: None,
     };
     let has_extraction = spec
         .stages
@@ -530,6 +548,10 @@ pub fn execute(
         sim.world_mut().insert_resource(st.buffer.clone());
         if spec.sample.is_some() {
             out.series = Some(CsvLog::resume(&dir.join("series.csv"), st.series_len)?);
+            out.distributions = Some(CsvLog::resume(
+                &dir.join("distributions.csv"),
+                st.distributions_len,
+            )?);
         }
         if has_extraction {
             out.removals = Some(CsvLog::resume(&dir.join("removals.csv"), st.removals_len)?);
@@ -547,11 +569,16 @@ pub fn execute(
             .map_err(|e| io(&dir, format!("cannot create the run folder: {e}")))?;
         if let Some(s) = &spec.sample {
             out.series = Some(CsvLog::create(&dir.join("series.csv"), &SERIES_COLUMNS)?);
+            out.distributions = Some(CsvLog::create(
+                &dir.join("distributions.csv"),
+                &DISTRIBUTION_COLUMNS,
+            )?);
             sim.world_mut().insert_resource(SampleBuffer {
                 every_steps: s.every_steps,
                 peak_every_steps: s.peak_every_steps,
                 detail_every_steps: s.detail_every_steps,
                 cuboid: s.cuboid,
+                chains: s.chains,
                 ..Default::default()
             });
         }
@@ -579,6 +606,7 @@ pub fn execute(
             buffer: SampleBuffer::default(),
             series_len: 0,
             removals_len: 0,
+            distributions_len: 0,
             snapshots: Vec::new(),
             contact_snapshots: Vec::new(),
             snap_count: 0,
@@ -783,6 +811,32 @@ impl Ctx<'_> {
             }
             for r in &rows {
                 series.write_row(&self.scales.row(r, st.stage, removed))?;
+            }
+        }
+        let dists = sim
+            .resource_mut::<SampleBuffer>()
+            .map(|mut b| std::mem::take(&mut b.distributions))
+            .unwrap_or_default();
+        if let Some(log) = out.distributions.as_mut() {
+            for d in &dists {
+                let t = self.scales.units.time(d.time);
+                for (kind, h) in [
+                    ("normal_force", &d.normal_force),
+                    ("zeta", &d.zeta),
+                    ("chain_length", &d.chain_length),
+                ] {
+                    let counts: Vec<String> = h.counts.iter().map(|c| c.to_string()).collect();
+                    log.write_line(&format!(
+                        "{:?},{:?},{kind},{},{:?},{:?},{},{}",
+                        d.time,
+                        t,
+                        h.n,
+                        h.mean,
+                        h.width,
+                        h.overflow,
+                        counts.join(" ")
+                    ))?;
+                }
             }
         }
         let log = sim
@@ -1018,6 +1072,10 @@ impl Ctx<'_> {
         if let Some(r) = out.removals.as_mut() {
             r.sync()?;
             st.removals_len = r.len();
+        }
+        if let Some(d) = out.distributions.as_mut() {
+            d.sync()?;
+            st.distributions_len = d.len();
         }
         st.extraction = sim.world().resource::<Extraction>().clone();
         st.buffer = sim.world().resource::<SampleBuffer>().clone();

@@ -121,7 +121,12 @@ pub struct SampleSpec {
     pub detail_every_steps: u64,
     /// Control cuboid for φ.
     pub cuboid: Option<Cuboid>,
+    /// Which force-chain criterion the chain columns use.
+    #[serde(default)]
+    pub chains: ChainCriterion,
 }
+
+pub use crate::observe::sample::ChainCriterion;
 
 /// ParaView snapshots.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

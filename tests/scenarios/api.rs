@@ -102,6 +102,10 @@ fn bad_values_name_the_line_and_the_value() {
         ),
         ("r.frobnicate(1);", "Function not found: frobnicate"),
         (
+            "r.sample(#{ every: 1e-3, chains: \"longest\" });",
+            "`chains` = \"longest\": use \"paper\"",
+        ),
+        (
             "r.sphere(#{ position: [0, 0], diameter: 1e-3 });",
             "`position` must be an array of three numbers",
         ),
@@ -164,4 +168,27 @@ fn a_syntax_error_has_its_place() {
             .starts_with(&format!("{}:2:", out.join("script.rhai").display())),
         "{e}"
     );
+}
+
+#[test]
+fn both_chain_criteria_find_chains_in_a_settled_column() {
+    // 60 spheres poured for 0.06 s: a few layers at rest under gravity carry chains by both
+    // criteria; the criterion is recorded in the plan.
+    for criterion in ["paper", "peters"] {
+        let out = fresh_dir(&format!("chains-{criterion}"));
+        let script = format!(
+            "{TINY_BOX}
+            r.sample(#{{ every: 0.01, chains: \"{criterion}\" }});
+            r.run_for(#{{ time: 0.06 }});
+            r.execute();"
+        );
+        run_text(&out, &script, &[]).unwrap_or_else(|e| panic!("{e}"));
+        let series = read_csv(&out.join("tiny/series.csv"));
+        let last = series.last().unwrap();
+        assert!(last["chains"] > 0.0, "{criterion}: no chain at the end");
+        assert!(last["chain_mean_length"] >= 3.0, "{criterion}");
+        let manifest = std::fs::read_to_string(out.join("tiny/manifest.ron")).unwrap();
+        let want = if criterion == "paper" { "Paper" } else { "Peters" };
+        assert!(manifest.contains(&format!("chains: {want}")), "{criterion}");
+    }
 }

@@ -6,5 +6,6 @@ mod api;
 mod cli;
 mod common;
 mod extraction;
+mod report;
 mod resume;
 mod shipped;

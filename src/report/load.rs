@@ -1,0 +1,323 @@
+//! Reading run folders for the report: `manifest.ron` (μ_p, seed, stages, the extraction
+//! settings), `series.csv` (by column name) and `distributions.csv`. Times are turned into
+//! t* since the start of extraction, the paper's clock. Reads only; writes nothing.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{ErrorKind, Result, UnjamError};
+use crate::scenario::manifest::{Manifest, Status};
+use crate::scenario::spec::StageSpec;
+
+fn err(path: &Path, msg: impl std::fmt::Display) -> UnjamError {
+    UnjamError::new(ErrorKind::Io, format!("{}: {msg}", path.display()))
+}
+
+/// A CSV of numbers by column (non-numbers read as NaN).
+#[derive(Debug, Clone, Default)]
+pub struct Table {
+    /// Column names, in file order.
+    pub columns: Vec<String>,
+    /// Values per column.
+    pub data: Vec<Vec<f64>>,
+}
+
+impl Table {
+    /// Reads a CSV file with a header line.
+    pub fn read(path: &Path) -> Result<Self> {
+        let mut r = csv::Reader::from_path(path).map_err(|e| err(path, e))?;
+        let columns: Vec<String> = r
+            .headers()
+            .map_err(|e| err(path, e))?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        let mut data = vec![Vec::new(); columns.len()];
+        for (line, rec) in r.records().enumerate() {
+            let rec = rec.map_err(|e| err(path, format!("line {}: {e}", line + 2)))?;
+            for (k, v) in rec.iter().enumerate().take(columns.len()) {
+                data[k].push(v.parse().unwrap_or(f64::NAN));
+            }
+        }
+        Ok(Self { columns, data })
+    }
+
+    /// The values of `name`.
+    pub fn col(&self, name: &str) -> Option<&[f64]> {
+        let k = self.columns.iter().position(|c| c == name)?;
+        Some(&self.data[k])
+    }
+
+    /// Rows.
+    pub fn len(&self) -> usize {
+        self.data.first().map_or(0, Vec::len)
+    }
+
+    /// Whether there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// One histogram line of `distributions.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DistRow {
+    /// t* since the start of extraction.
+    pub t: f64,
+    /// `normal_force`, `zeta` or `chain_length`.
+    pub kind: String,
+    /// Values counted.
+    pub n: u64,
+    /// Their mean (f̄_n in N, ⟨ζ⟩, mean length).
+    pub mean: f64,
+    /// Bin width.
+    pub width: f64,
+    /// Values above the last bin.
+    pub overflow: u64,
+    /// Counts per bin.
+    pub counts: Vec<u64>,
+}
+
+impl DistRow {
+    /// (bin centre, density normalised to unit area over all n values, count) per bin.
+    pub fn density(&self) -> Vec<(f64, f64, u64)> {
+        let total = self.n.max(1) as f64 * self.width;
+        self.counts
+            .iter()
+            .enumerate()
+            .map(|(k, &c)| ((k as f64 + 0.5) * self.width, c as f64 / total, c))
+            .collect()
+    }
+}
+
+/// One run folder, read.
+#[derive(Debug, Clone)]
+pub struct RunData {
+    /// Run name.
+    pub name: String,
+    /// Its folder.
+    pub dir: PathBuf,
+    /// μ_p of the extraction stage.
+    pub mu: f64,
+    /// Seed.
+    pub seed: u64,
+    /// The manifest.
+    pub manifest: Manifest,
+    /// Start of extraction, t* of the run clock.
+    pub t0: f64,
+    /// Extraction interval Δt_e, t*.
+    pub dt_e: f64,
+    /// Spheres removed per event N_e.
+    pub n_e: u64,
+    /// H0 (top of the column at the start of extraction), d.
+    pub h0: f64,
+    /// Time series; `t` holds t* since the start of extraction.
+    pub series: Table,
+    /// t* since the start of extraction, per row of `series`.
+    pub t: Vec<f64>,
+    /// Histograms, in file order.
+    pub distributions: Vec<DistRow>,
+}
+
+impl RunData {
+    /// The values of series column `name` during extraction (t ≥ 0) with their times; rows
+    /// where it is not finite are left out.
+    pub fn during(&self, name: &str) -> (Vec<f64>, Vec<f64>) {
+        let Some(y) = self.series.col(name) else {
+            return (Vec::new(), Vec::new());
+        };
+        self.t
+            .iter()
+            .zip(y)
+            .filter(|(t, y)| **t >= -1e-9 && y.is_finite())
+            .map(|(t, y)| (*t, *y))
+            .unzip()
+    }
+
+    /// The value of `name` at the start of extraction (the last finite value at t ≤ 0).
+    pub fn at_start(&self, name: &str) -> f64 {
+        let Some(y) = self.series.col(name) else {
+            return f64::NAN;
+        };
+        self.t
+            .iter()
+            .zip(y)
+            .filter(|(t, y)| **t <= 1e-9 && y.is_finite())
+            .map(|(_, y)| *y)
+            .next_back()
+            .unwrap_or(f64::NAN)
+    }
+
+    /// The histograms of `kind` during extraction.
+    pub fn histograms<'a>(&'a self, kind: &'a str) -> impl Iterator<Item = &'a DistRow> + 'a {
+        self.distributions
+            .iter()
+            .filter(move |d| d.kind == kind && d.t >= -1e-9)
+    }
+
+    /// The histogram of `kind` closest to t*.
+    pub fn histogram_at<'a>(&'a self, kind: &'a str, t: f64) -> Option<&'a DistRow> {
+        self.histograms(kind)
+            .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+    }
+
+    /// Duration of extraction, t*.
+    pub fn duration(&self) -> f64 {
+        self.t.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+/// The run folders under `inputs`: each input is a run folder (it holds `manifest.ron`) or
+/// a folder of them (an output root, or a folder of roots from a job array), searched two
+/// levels deep. Sorted by (μ_p, seed) after loading.
+pub fn find_runs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut found = Vec::new();
+    for input in inputs {
+        if !input.is_dir() {
+            return Err(err(input, "not a folder"));
+        }
+        if input.join("manifest.ron").exists() {
+            found.push(input.clone());
+            continue;
+        }
+        let before = found.len();
+        for level in [1, 2] {
+            if found.len() > before {
+                break;
+            }
+            let mut dirs = vec![input.clone()];
+            for _ in 0..level {
+                let mut next = Vec::new();
+                for d in &dirs {
+                    let mut entries: Vec<PathBuf> = std::fs::read_dir(d)
+                        .map_err(|e| err(d, e))?
+                        .filter_map(|e| e.ok().map(|e| e.path()))
+                        .filter(|p| p.is_dir())
+                        .collect();
+                    entries.sort();
+                    next.extend(entries);
+                }
+                dirs = next;
+            }
+            found.extend(dirs.into_iter().filter(|d| d.join("manifest.ron").exists()));
+        }
+        if found.len() == before {
+            return Err(err(input, "holds no run folder (no manifest.ron one or two levels down)"));
+        }
+    }
+    Ok(found)
+}
+
+/// Reads one run folder. It must have an extraction stage that has started.
+pub fn load_run(dir: &Path) -> Result<RunData> {
+    let manifest = Manifest::load(dir)?;
+    let (stage, every, count) = manifest
+        .spec
+        .stages
+        .iter()
+        .enumerate()
+        .find_map(|(k, s)| match s {
+            StageSpec::Extract {
+                every_steps, count, ..
+            } => Some((k, *every_steps, *count)),
+            _ => None,
+        })
+        .ok_or_else(|| err(dir, "the run has no extraction stage: nothing to report"))?;
+    let units = crate::units::ReducedUnits {
+        diameter: first_diameter(&manifest)
+            .ok_or_else(|| err(dir, "no particle size in the plan"))?,
+        gravity: manifest.spec.gravity.length(),
+        density: manifest.spec.material.as_ref().map_or(2500.0, |m| m.density),
+    };
+    // The extraction stage's report once it ended; while it runs, the settle stage's end.
+    let start = match manifest.stages.get(stage) {
+        Some(r) => Some((r.start_time, r.extraction.map(|e| e.0))),
+        None if manifest.stages.len() == stage => manifest
+            .stages
+            .last()
+            .map(|r| (r.start_time + r.duration, None)),
+        None => None,
+    };
+    let Some((t0_s, h0)) = start else {
+        return Err(err(dir, "extraction has not started yet"));
+    };
+    if let Status::Failed(why) = &manifest.status {
+        eprintln!("warning: {}: the run failed ({why}); reporting what it wrote", dir.display());
+    }
+    let series = Table::read(&dir.join("series.csv"))?;
+    let t0 = units.time(t0_s);
+    let t: Vec<f64> = series
+        .col("time_s")
+        .ok_or_else(|| err(&dir.join("series.csv"), "no time_s column"))?
+        .iter()
+        .map(|&s| units.time(s) - t0)
+        .collect();
+    let h0 = match h0 {
+        Some(h) => units.length(h),
+        None => {
+            let top = series.col("top_d").unwrap_or(&[]);
+            t.iter()
+                .zip(top)
+                .filter(|(t, _)| **t <= 1e-9)
+                .map(|(_, h)| *h)
+                .next_back()
+                .unwrap_or(f64::NAN)
+        }
+    };
+    let distributions = read_distributions(&dir.join("distributions.csv"), t0)?;
+    Ok(RunData {
+        name: manifest.name.clone(),
+        dir: dir.to_path_buf(),
+        mu: manifest.contact_now.sliding_friction,
+        seed: manifest.spec.seed,
+        t0,
+        dt_e: units.time(every as f64 * manifest.spec.dt),
+        n_e: count as u64,
+        h0,
+        series,
+        t,
+        distributions,
+        manifest,
+    })
+}
+
+fn first_diameter(m: &Manifest) -> Option<f64> {
+    m.spec
+        .fills
+        .first()
+        .map(|f| f.diameter)
+        .or_else(|| m.spec.spheres.first().map(|s| s.diameter))
+}
+
+fn read_distributions(path: &Path, t0: f64) -> Result<Vec<DistRow>> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let mut r = csv::Reader::from_path(path).map_err(|e| err(path, e))?;
+    let mut out = Vec::new();
+    for (line, rec) in r.records().enumerate() {
+        let bad = |what: &str| err(path, format!("line {}: {what}", line + 2));
+        let rec = rec.map_err(|e| bad(&e.to_string()))?;
+        let num = |k: usize| -> Result<f64> {
+            rec.get(k)
+                .and_then(|v| v.parse().ok())
+                .ok_or_else(|| bad(&format!("column {} is not a number", k + 1)))
+        };
+        let counts = rec
+            .get(7)
+            .unwrap_or("")
+            .split_whitespace()
+            .map(|c| c.parse::<u64>())
+            .collect::<std::result::Result<Vec<_>, _>>()
+            .map_err(|e| bad(&format!("counts: {e}")))?;
+        out.push(DistRow {
+            t: num(1)? - t0,
+            kind: rec.get(2).unwrap_or("").to_string(),
+            n: num(3)? as u64,
+            mean: num(4)?,
+            width: num(5)?,
+            overflow: num(6)? as u64,
+            counts,
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,353 @@
+//! `unjam report`: the paper's analysis from run folders. Reads one or many runs (a μ_p
+//! sweep, several seeds per μ_p, folders from a cluster job array), fits and averages them
+//! ([`analysis`], [`fit`]), and writes into the output folder: one PNG and one SVG per
+//! figure panel of the paper ([`figures`]), `report.md` with every number of SPEC §5 beside
+//! the paper's, and `report.csv` with the same numbers as the same strings.
+
+pub mod analysis;
+pub mod figures;
+pub mod fit;
+pub mod load;
+pub mod paper;
+pub mod plot;
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::error::{ErrorKind, Result, UnjamError};
+use crate::io::atomic::write_atomic;
+use analysis::{Group, QUANTITIES, RunAnalysis, analyse, group};
+use fit::{Fit, Rational, Reciprocal, fit};
+use load::{RunData, find_runs, load_run};
+
+/// One number of the report, as written to both `report.md` and `report.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// `paper` (side by side with SPEC §5) or `per_mu` (every quantity per μ_p).
+    pub section: &'static str,
+    /// What it is.
+    pub quantity: String,
+    /// μ_p, or `all`.
+    pub mu: String,
+    /// Our value (mean over seeds).
+    pub ours: String,
+    /// Standard deviation over seeds (0 with one seed; empty for fits over μ_p).
+    pub spread: String,
+    /// Runs behind the value.
+    pub n: usize,
+    /// The paper's value or statement.
+    pub paper: String,
+    /// Ours − paper, where both are numbers.
+    pub difference: String,
+}
+
+/// What `unjam report` wrote.
+#[derive(Debug, Clone)]
+pub struct Report {
+    /// The output folder.
+    pub out: PathBuf,
+    /// Runs read.
+    pub runs: usize,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+    /// The numbers.
+    pub rows: Vec<Row>,
+}
+
+/// A number with 4 significant digits (exponent form outside [1e-3, 1e5)); `–` for NaN.
+pub fn num(v: f64) -> String {
+    if !v.is_finite() {
+        return "–".into();
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        return format!("{v:.3e}");
+    }
+    let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
+fn mu_str(mu: f64) -> String {
+    format!("{mu:.2}")
+}
+
+/// The cross-μ_p fits.
+struct MuFits {
+    phi_c: Option<Fit>,
+    zeta_c: Option<Fit>,
+}
+
+fn fit_over_mu(groups: &[Group]) -> MuFits {
+    let pts = |key: &str| -> (Vec<f64>, Vec<f64>) {
+        groups
+            .iter()
+            .map(|g| (g.mu, g.values[key].0))
+            .filter(|p| p.1.is_finite())
+            .unzip()
+    };
+    let (m, y) = pts("phi_c");
+    let phi_c = fit(&Rational, &m, &y, None, &paper::PHI_C_FIT);
+    let (m, y) = pts("zeta_c");
+    let zeta_c = fit(&Reciprocal, &m, &y, None, &paper::ZETA_C_FIT);
+    MuFits { phi_c, zeta_c }
+}
+
+/// Runs the whole report: reads `inputs`, writes into `out`.
+pub fn report(inputs: &[PathBuf], out: &Path) -> Result<Report> {
+    let dirs = find_runs(inputs)?;
+    let mut runs: Vec<RunData> = dirs.iter().map(|d| load_run(d)).collect::<Result<_>>()?;
+    runs.sort_by(|a, b| a.mu.total_cmp(&b.mu).then(a.seed.cmp(&b.seed)));
+    let analyses: Vec<RunAnalysis> = runs.iter().map(analyse).collect();
+    let groups = group(&analyses);
+    let fits = fit_over_mu(&groups);
+    std::fs::create_dir_all(out).map_err(|e| {
+        UnjamError::new(ErrorKind::Io, format!("{}: {e}", out.display()))
+    })?;
+    let inputs_f = figures::Inputs {
+        runs: &runs,
+        analyses: &analyses,
+        groups: &groups,
+        phi_c_fit: fits.phi_c.as_ref().map(|f| f.params.as_slice()),
+        zeta_c_fit: fits.zeta_c.as_ref().map(|f| f.params.as_slice()),
+    };
+    let mut files = Vec::new();
+    let mut figure_list = Vec::new();
+    for (stem, fig) in figures::all(&inputs_f) {
+        files.extend(plot::save(&fig, &out.join(stem))?);
+        figure_list.push((stem, fig.title.clone()));
+    }
+    let rows = rows(&runs, &groups, &fits);
+    let md = markdown(&runs, &analyses, &groups, &rows, &figure_list);
+    write_atomic(&out.join("report.md"), md.as_bytes())?;
+    files.push(out.join("report.md"));
+    write_atomic(&out.join("report.csv"), csv_text(&rows).as_bytes())?;
+    files.push(out.join("report.csv"));
+    Ok(Report {
+        out: out.to_path_buf(),
+        runs: runs.len(),
+        files,
+        rows,
+    })
+}
+
+fn row(section: &'static str, quantity: &str, mu: String, (m, s): (f64, f64), n: usize, paper: Option<f64>, paper_text: &str) -> Row {
+    Row {
+        section,
+        quantity: quantity.to_string(),
+        mu,
+        ours: num(m),
+        spread: num(s),
+        n,
+        paper: match paper {
+            Some(p) => num(p),
+            None => paper_text.to_string(),
+        },
+        difference: paper.map_or(String::new(), |p| num(m - p)),
+    }
+}
+
+fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
+    let mut out = Vec::new();
+    let per = |out: &mut Vec<Row>, key: &str, label: &str, paper: &dyn Fn(f64) -> Option<f64>, text: &str| {
+        for g in groups {
+            out.push(row("paper", label, mu_str(g.mu), g.values[key], g.runs.len(), paper(g.mu), text));
+        }
+    };
+    let none = |_: f64| None;
+    per(&mut out, "h0", "H0 (d)", &|_| Some(paper::H0), "");
+    per(&mut out, "phi0", "φ0 of the φ(t) fit (paper: implied φ_c/(1 − α t_c))", &paper::phi0, "–");
+    per(&mut out, "phi0_volume", "φ0 by exact volume at t* = 0", &paper::phi0, "–");
+    per(&mut out, "alpha", "α (per t*)", &|_| Some(paper::ALPHA), "");
+    per(&mut out, "alpha_line", "α of a straight line for t* < 60", &|_| Some(paper::ALPHA), "");
+    per(&mut out, "alpha_predicted", "α predicted from the protocol, N_e/(N_below Δt_e)", &|_| Some(paper::ALPHA), "");
+    per(&mut out, "t_c", "t_c (Table 1)", &paper::t_c, "–");
+    per(&mut out, "phi_c", "φ_c (paper: its rational fit)", &|m| Some(paper::phi_c(m)), "");
+    let n = runs.len();
+    let fit_rows = |out: &mut Vec<Row>, name: &str, f: &Option<Fit>, names: &[&str], paper: &[f64], r2: f64| {
+        let dof = f.as_ref().map_or(0, |f| f.points.saturating_sub(f.params.len()));
+        for (k, pname) in names.iter().enumerate() {
+            let v = f.as_ref().map_or(f64::NAN, |f| f.params[k]);
+            out.push(row("paper", &format!("{name}: {pname}"), "all".into(), (v, f64::NAN), n, Some(paper[k]), ""));
+        }
+        let r = f.as_ref().map_or(f64::NAN, |f| f.r_squared);
+        out.push(row(
+            "paper",
+            &format!("{name}: R² ({dof} degrees of freedom)"),
+            "all".into(),
+            (r, f64::NAN),
+            n,
+            Some(r2),
+            "",
+        ));
+    };
+    fit_rows(&mut out, "φ_c(μ_p) = (p1 μ + p2)/(μ + q1)", &fits.phi_c, &["p1", "p2", "q1"], &paper::PHI_C_FIT, paper::PHI_C_R2);
+    per(&mut out, "z_c", "Z_c (paper: decreases with μ_p)", &none, "decreases with μ_p");
+    for g in groups {
+        let phi_c = g.values["phi_c"].0;
+        out.push(row(
+            "paper",
+            "Z_c without rattlers (paper: on Song's line Z = 2√3 φ_c/(1 − φ_c))",
+            mu_str(g.mu),
+            g.values["z_c_no_rattlers"],
+            g.runs.len(),
+            phi_c.is_finite().then(|| paper::song_z(phi_c)),
+            "–",
+        ));
+    }
+    per(&mut out, "c_0", "tail exponent c at t* = 0", &|_| Some(paper::C_START), "");
+    per(&mut out, "c_c", "tail exponent c after t_c (paper: 0.8 ± 0.1)", &|_| Some(paper::C_PLATEAU), "");
+    per(&mut out, "zeta_c", "ζ_c (paper: its fit p0/(μ + q0))", &|m| Some(paper::zeta_c(m)), "");
+    fit_rows(&mut out, "ζ_c(μ_p) = p0/(μ + q0)", &fits.zeta_c, &["p0", "q0"], &paper::ZETA_C_FIT, paper::ZETA_C_R2);
+    per(&mut out, "zeta_violations", "contacts with ζ > 1", &|_| Some(0.0), "");
+    per(&mut out, "zeta_gini_0", "G^ζ at t* = 0", &none, "decreases to a plateau");
+    per(&mut out, "zeta_gini_c", "G^ζ_c (paper: higher for larger μ_p)", &none, "higher for larger μ_p");
+    per(&mut out, "chain_gini_c", "G^F_c (paper: 0.284 for all μ_p)", &|_| Some(paper::GINI_F_C), "");
+    per(&mut out, "chains_0", "force chains at t* = 0", &none, "decrease toward unjamming");
+    per(&mut out, "chains_c", "force chains after t_c", &none, "decrease toward unjamming");
+    per(&mut out, "chain_intensity_0", "⟨F⟩* at t* = 0", &none, "decreases toward unjamming");
+    per(&mut out, "chain_intensity_c", "⟨F⟩* after t_c", &none, "decreases toward unjamming");
+    per(&mut out, "chain_length_scale", "λ of P(L) ∝ exp(−L/λ)", &none, "exponential");
+    per(&mut out, "nk_0", "N_K, first 20 t*", &none, "grows, then saturates");
+    per(&mut out, "nk_c", "N_K after t_c", &none, "grows, then saturates");
+    per(&mut out, "zcm_rise", "z_cm slope before its maximum (d per t*)", &none, "rises linearly");
+    per(&mut out, "t_zcm_max", "t* of the z_cm maximum", &none, "–");
+    per(&mut out, "zcm_late_slope", "late z_cm slope (d per t*)", &|_| Some(paper::ZCM_LATE_SLOPE), "");
+    per(&mut out, "zcm_predicted_slope", "late z_cm slope predicted −z_cm⁰ N_e/(N0 Δt_e)", &|_| Some(paper::ZCM_LATE_SLOPE), "");
+    for g in groups {
+        for q in QUANTITIES {
+            out.push(row("per_mu", q.label, mu_str(g.mu), g.values[q.key], g.runs.len(), None, ""));
+        }
+    }
+    out
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn csv_text(rows: &[Row]) -> String {
+    let mut s = String::from("section,quantity,mu,ours,spread,n,paper,difference\n");
+    for r in rows {
+        let f = [
+            r.section.to_string(),
+            r.quantity.clone(),
+            r.mu.clone(),
+            r.ours.clone(),
+            r.spread.clone(),
+            r.n.to_string(),
+            r.paper.clone(),
+            r.difference.clone(),
+        ];
+        let line: Vec<String> = f.iter().map(|v| csv_field(v)).collect();
+        s.push_str(&line.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+fn markdown(
+    runs: &[RunData],
+    analyses: &[RunAnalysis],
+    groups: &[Group],
+    rows: &[Row],
+    figures: &[(&str, String)],
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# unjam report\n");
+    let _ = writeln!(
+        s,
+        "{} runs at {} values of μ_p, written by {} on {}. Every number below is also in \
+         `report.csv`, as the same string. Times t* are in units of √(d/g) since the start of \
+         extraction; forces in ρ d³ g (SPEC §3).\n",
+        runs.len(),
+        groups.len(),
+        crate::scenario::manifest::code_version(),
+        crate::scenario::manifest::now()
+    );
+    let _ = writeln!(s, "## Runs\n");
+    let _ = writeln!(
+        s,
+        "| run | μ_p | seed | status | N0 | H0 (d) | φ0 centres | φ0 volume | Z0 | preparation (s) | folder |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for (r, a) in runs.iter().zip(analyses) {
+        let v = |k: &str| num(a.values.get(k).copied().unwrap_or(f64::NAN));
+        let status = match &r.manifest.status {
+            crate::scenario::manifest::Status::Finished => "finished".to_string(),
+            crate::scenario::manifest::Status::Running => "running".to_string(),
+            crate::scenario::manifest::Status::Failed(w) => format!("failed: {w}"),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {status} | {} | {} | {} | {} | {} | {} | `{}` |",
+            r.name,
+            mu_str(r.mu),
+            r.seed,
+            v("n0"),
+            v("h0"),
+            v("phi0_centres"),
+            v("phi0_volume"),
+            v("z0"),
+            v("prep_time"),
+            r.dir.display()
+        );
+    }
+    let _ = writeln!(s, "\n## t_c beside the paper's Table 1\n");
+    let _ = writeln!(s, "| μ_p | ours | ± | runs | paper | ours − paper |\n|---|---|---|---|---|---|");
+    for r in rows.iter().filter(|r| r.section == "paper" && r.quantity == "t_c (Table 1)") {
+        let _ = writeln!(s, "| {} | {} | {} | {} | {} | {} |", r.mu, r.ours, r.spread, r.n, r.paper, r.difference);
+    }
+    let _ = writeln!(s, "\n## Every number of SPEC §5 beside the paper\n");
+    let _ = writeln!(s, "± is the standard deviation over seeds (0 with one seed).\n");
+    let _ = writeln!(s, "| quantity | μ_p | ours | ± | runs | paper | ours − paper |\n|---|---|---|---|---|---|---|");
+    for r in rows.iter().filter(|r| r.section == "paper") {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            r.quantity, r.mu, r.ours, r.spread, r.n, r.paper, r.difference
+        );
+    }
+    let _ = writeln!(s, "\n## Every quantity per μ_p\n");
+    let _ = writeln!(s, "| quantity | μ_p | mean | ± | runs |\n|---|---|---|---|---|");
+    for r in rows.iter().filter(|r| r.section == "per_mu") {
+        let _ = writeln!(s, "| {} | {} | {} | {} | {} |", r.quantity, r.mu, r.ours, r.spread, r.n);
+    }
+    let _ = writeln!(s, "\n## Figures\n");
+    for (stem, title) in figures {
+        let _ = writeln!(s, "### {title}\n\n![{title}]({stem}.png)\n\n([SVG]({stem}.svg))\n");
+    }
+    let _ = writeln!(s, "## How the numbers are computed\n");
+    let _ = writeln!(
+        s,
+        "- **φ(t) fit:** φ(t) = max(φ0 (1 − α t), φ_c) over every row during extraction (φ by \
+         centre count, the paper's definition), by Levenberg–Marquardt; t_c = (1 − φ_c/φ0)/α is \
+         where the line meets the plateau. SPEC §5 reads the paper's formula this way (its φ0 is \
+         the initial packing fraction).\n\
+         - **Plateaus** (Z_c, ζ_c, G^ζ_c, G^F_c, c, N_K): the mean over all rows after t_c (after \
+         the last third of the run when φ(t) could not be fitted).\n\
+         - **Z** counts particle–particle contacts over all particles; with wall contacts and \
+         without rattlers (fewer than 2 contacts, peeled iteratively) are in the per-μ_p table. \
+         Song et al.'s line is compared with Z_c without rattlers, as their theory counts \
+         mechanically active contacts.\n\
+         - **c(t):** ln P(f_n/f̄_n) = ln A − (f_n/f̄_n)^c fitted to the normal-force histogram \
+         (bins of 0.05 f̄_n) above f̄_n, bins with at least {} contacts, weighted by √count.\n\
+         - **Chains** follow SPEC §4 (both contacts above the mean normal force, branch vectors \
+         within 30°, the mutually straightest continuation at a branch). λ is fitted to ln P(L) \
+         for chain lengths with at least 5 chains after t_c.\n\
+         - **Late z_cm slope:** a straight line through z_cm(t) after both its maximum and t_c; \
+         the prediction is −z_cm⁰ N_e/(N0 Δt_e).\n\
+         - **α predicted:** the fraction of the bottom half removed per t*, N_e/(N_below Δt_e), \
+         with N_below the candidates at the first extraction (the paper's N*_e/(Δt_e N*_0) \
+         counts the cuboid instead).\n\
+         - Fits over μ_p use the mean per μ_p; with as many μ_p values as parameters the fit is \
+         exact and its R² says nothing (see the degrees of freedom).",
+        analysis::TAIL_MIN_COUNT
+    );
+    s
+}
