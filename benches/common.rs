@@ -1,20 +1,14 @@
 //! The settled 30 000-sphere packing every bench starts from (paper parameters, μ_p = 0.5),
-//! built once and cached under `target/unjam-cache/`.
+//! built once and cached under `target/unjam-cache/` — the same packing and cache as
+//! `unjam bench` (`unjam::bench::column`, `unjam::bench::packing_path`).
 
 use unjam::Simulation;
-use unjam::protocol::column::Column;
 use unjam::protocol::settle::SettleCriterion;
-use unjam::world::ContactParams;
 
 pub fn settled(particles: usize, threads: usize) -> Simulation {
-    let column = Column {
-        particles,
-        threads,
-        contact: ContactParams::linear(2032.23, 0.0136).with_mercury_ratios(0.5, 0.05),
-        ..Default::default()
-    };
+    let column = unjam::bench::column(particles, 0.5, threads);
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let path = root.join(format!("target/unjam-cache/packing-{particles}-mu0.5.bin"));
+    let path = unjam::bench::packing_path(&root.join("target/unjam-cache"), particles, 0.5);
     let criterion = SettleCriterion {
         max_time: 1.0,
         ..Default::default()

@@ -9,7 +9,7 @@ use unjam::observe::force_chains::find_chains;
 use unjam::observe::packing_fraction::{phi_centres, phi_volume};
 use unjam::observe::sample::{CHAIN_ANGLE, Cuboid, sample_world};
 use unjam::physics::contact::{ContactStore, WallContactStore};
-use unjam::protocol::column::Column;
+use unjam::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters};
 use unjam::protocol::settle::SettleCriterion;
 
 fn time<T>(what: &str, reps: u32, mut f: impl FnMut() -> T) -> T {
@@ -26,9 +26,14 @@ fn time<T>(what: &str, reps: u32, mut f: impl FnMut() -> T) -> T {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let column = Column::default();
-    let path = std::path::Path::new("target/unjam-cache/packing-30000-mu0.5.bin");
-    let mut sim = column.settled_cached(path, &SettleCriterion::default())?;
+    // The packing of `unjam bench` and the criterion benches (same cache file).
+    let column = unjam::bench::column(30_000, 0.5, 2);
+    let path = unjam::bench::packing_path(std::path::Path::new("target/unjam-cache"), 30_000, 0.5);
+    let criterion = SettleCriterion {
+        max_time: 1.0,
+        ..Default::default()
+    };
+    let mut sim = column.settled_cached(&path, &criterion)?;
     sim.run(20)?;
     let d = column.diameter;
     let cuboid = Cuboid {
@@ -68,6 +73,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         find_chains(&x, &touching, CHAIN_ANGLE)
     });
     println!("  {} chains", chains.len());
+    let radii: Vec<f64> = {
+        let w = sim.world_mut();
+        let mut q = w.query::<&unjam::world::Radius>();
+        q.iter(w).map(|r| r.0).collect()
+    };
+    let peters = time("force chains (Peters)", 20, || {
+        find_chains_peters(&x, &radii, &touching, PETERS_ANGLE)
+    });
+    println!("  {} chains (Peters)", peters.len());
     time("whole sample", 20, || {
         sample_world(sim.world_mut(), 9.81, Some(&cuboid))
     });

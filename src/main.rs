@@ -59,12 +59,49 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
+    /// Time S steps on a settled packing of N spheres with the paper's parameters (built
+    /// once and cached), for one or several schedule variants side by side: particle-steps/s,
+    /// ns per particle-step and the wall time per schedule stage.
+    Bench {
+        /// Spheres in the paper's 24 d × 24 d box.
+        #[arg(long, default_value_t = 30_000)]
+        particles: usize,
+        /// Timed steps (after 200 warm-up steps).
+        #[arg(long, default_value_t = 2000)]
+        steps: u64,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// μ_p of the packing and the timed steps.
+        #[arg(long, default_value_t = 0.5)]
+        mu: f64,
+        /// Schedule variants to compare, comma-separated: `single` / `multi` (bevy
+        /// executor), `skin=D` (Verlet skin in diameters), joined by `+`
+        /// (`single,multi,skin=0.05,multi+skin=0.2`).
+        #[arg(long, default_value = "single", value_delimiter = ',')]
+        variants: Vec<String>,
+        /// Timed repetitions per variant (the fastest and the median are reported).
+        #[arg(long, default_value_t = 1)]
+        repeat: usize,
+        /// Folder of the cached settled packings.
+        #[arg(long, default_value = "target/unjam-cache")]
+        cache: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Report { runs, out }) => report(&runs, out),
+        Some(Command::Bench {
+            particles,
+            steps,
+            threads,
+            mu,
+            variants,
+            repeat,
+            cache,
+        }) => bench(particles, steps, threads, mu, &variants, repeat, cache),
         None => run(cli),
     };
     match result {
@@ -88,14 +125,47 @@ fn report(runs: &[PathBuf], out: Option<PathBuf>) -> Result<(), String> {
     Ok(())
 }
 
-fn run(cli: Cli) -> Result<(), String> {
-    let threads = match cli.threads {
-        Some(0) => return Err("--threads 0: need at least one thread".into()),
-        Some(n) => n,
-        None => std::thread::available_parallelism()
+fn thread_count(threads: Option<usize>) -> Result<usize, String> {
+    match threads {
+        Some(0) => Err("--threads 0: need at least one thread".into()),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism()
             .map(|n| n.get())
-            .unwrap_or(1),
+            .unwrap_or(1)),
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn bench(
+    particles: usize,
+    steps: u64,
+    threads: Option<usize>,
+    mu: f64,
+    variants: &[String],
+    repeat: usize,
+    cache: PathBuf,
+) -> Result<(), String> {
+    let opts = unjam::bench::BenchOptions {
+        particles,
+        steps,
+        threads: thread_count(threads)?,
+        mu,
+        variants: variants
+            .iter()
+            .map(|v| unjam::bench::Variant::parse(v))
+            .collect::<Result<_, _>>()
+            .map_err(|e| e.to_string())?,
+        cache,
+        repeat,
     };
+    let results = unjam::bench::bench(&opts, &mut |line| eprintln!("unjam bench: {line}"))
+        .map_err(|e| e.to_string())?;
+    print!("{}", unjam::bench::format_results(&opts, &results));
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    let threads = thread_count(cli.threads)?;
     let abort_at_step = std::env::var("UNJAM_ABORT_AT_STEP")
         .ok()
         .and_then(|s| s.parse().ok());

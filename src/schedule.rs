@@ -13,7 +13,9 @@
 use std::time::{Duration, Instant};
 
 use bevy_ecs::prelude::*;
-use bevy_ecs::schedule::{LogLevel, ScheduleBuildSettings, ScheduleLabel, SingleThreadedExecutor};
+use bevy_ecs::schedule::{
+    LogLevel, MultiThreadedExecutor, ScheduleBuildSettings, ScheduleLabel, SingleThreadedExecutor,
+};
 
 use crate::physics::broadphase::update_neighbor_list;
 use crate::physics::forces::{accumulate_contact_forces, apply_gravity};
@@ -119,6 +121,28 @@ fn stamp_stage_end(index: usize) -> impl FnMut(ResMut<StageTimes>) {
         }
         times.last = Some(now);
     }
+}
+
+/// Which bevy executor runs the step schedule. The stages are chained, so neither runs two
+/// core systems at once; the hot systems parallelise inside themselves on the rayon pool.
+/// The single-threaded executor is the default (≈ 0.2 µs per step against 10–15 µs for the
+/// multi-threaded one, `../shared/notes/rust-stack.md`); `unjam bench --variants single,multi`
+/// measures the difference on a real step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Executor {
+    /// bevy's `SingleThreadedExecutor`.
+    #[default]
+    SingleThreaded,
+    /// bevy's `MultiThreadedExecutor` (systems run on bevy's task pool).
+    MultiThreaded,
+}
+
+/// Sets `executor` on `schedule`.
+pub fn set_executor(schedule: &mut Schedule, executor: Executor) {
+    match executor {
+        Executor::SingleThreaded => schedule.set_executor(SingleThreadedExecutor::new()),
+        Executor::MultiThreaded => schedule.set_executor(MultiThreadedExecutor::new()),
+    };
 }
 
 fn strict(schedule: &mut Schedule) {

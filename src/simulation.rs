@@ -69,6 +69,7 @@ pub struct Simulation {
     limits_checked: bool,
     next_id: u32,
     next_wall: u16,
+    executor: crate::schedule::Executor,
 }
 
 impl Simulation {
@@ -123,6 +124,7 @@ impl Simulation {
             limits_checked: false,
             next_id: 0,
             next_wall: 0,
+            executor: crate::schedule::Executor::SingleThreaded,
         };
         sim.initialize_schedules()?;
         Ok(sim)
@@ -412,6 +414,26 @@ impl Simulation {
         }
     }
 
+    /// Runs the step schedule on `executor` (see [`Executor`](crate::schedule::Executor)).
+    pub fn set_executor(&mut self, executor: crate::schedule::Executor) -> Result<()> {
+        crate::schedule::set_executor(&mut self.schedule, executor);
+        self.executor = executor;
+        self.initialize_schedules()
+    }
+
+    /// Changes the Verlet skin (m) and forces a rebuild at the next step.
+    pub fn set_skin(&mut self, skin: f64) -> Result<()> {
+        if !(skin.is_finite() && skin > 0.0) {
+            return Err(UnjamError::invalid(format!(
+                "Verlet skin {skin} m must be positive"
+            )));
+        }
+        let mut list = self.world.resource_mut::<NeighborList>();
+        list.skin = skin;
+        list.force_rebuild = true;
+        Ok(())
+    }
+
     /// Advances one step of Δt. Refuses to start with a time step above the stability limit;
     /// stops with an error naming the particle on a non-finite state or a runaway overlap.
     pub fn step(&mut self) -> Result<()> {
@@ -430,9 +452,15 @@ impl Simulation {
         }
         // Run the whole step on the pool, so that the systems' own `install` calls are inline
         // and no step pays a hand-over between the caller's thread and a pool thread.
+        // The multi-threaded executor blocks its calling thread while bevy's pool runs the
+        // systems, and those hand their loops to the rayon pool: run it from outside the pool,
+        // or a one-thread pool would wait on itself.
         let pool = self.world.resource::<Threads>().0.clone();
         let (schedule, world) = (&mut self.schedule, &mut self.world);
-        pool.install(|| schedule.run(world));
+        match self.executor {
+            crate::schedule::Executor::SingleThreaded => pool.install(|| schedule.run(world)),
+            crate::schedule::Executor::MultiThreaded => schedule.run(world),
+        }
         self.world.clear_trackers();
         self.take_fault()
     }

@@ -54,12 +54,14 @@ impl Default for Column {
 }
 
 impl Column {
-    /// Height of the fill region, m: N π d³/6 / (φ_fill L²).
+    /// Height of the fill region, m: N π d³/6 / (φ_fill L²), and at least 4 d (so that a few
+    /// hundred spheres in the paper's wide box still have room to be placed).
     pub fn fill_height(&self) -> f64 {
         let l = self.width_d * self.diameter;
-        self.particles as f64 * std::f64::consts::PI * self.diameter.powi(3)
+        let h = self.particles as f64 * std::f64::consts::PI * self.diameter.powi(3)
             / 6.0
-            / (self.fill_fraction * l * l)
+            / (self.fill_fraction * l * l);
+        h.max(4.0 * self.diameter)
     }
 
     /// Builds the box, fills it, and returns the simulation (nothing stepped yet).

@@ -182,7 +182,7 @@ fn both_chain_criteria_find_chains_in_a_settled_column() {
             r.run_for(#{{ time: 0.06 }});
             r.execute();"
         );
-        run_text(&out, &script, &[]).unwrap_or_else(|e| panic!("{e}"));
+        let _ = run_text(&out, &script, &[]).unwrap_or_else(|e| panic!("{e}"));
         let series = read_csv(&out.join("tiny/series.csv"));
         let last = series.last().unwrap();
         assert!(last["chains"] > 0.0, "{criterion}: no chain at the end");

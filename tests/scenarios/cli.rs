@@ -102,3 +102,47 @@ fn set_and_resume_through_the_command_line() {
     let (code, _, err) = unjam(&["--resume", "o", "--set", "steps=3"], &dir);
     assert_eq!(code, 1, "{err}");
 }
+
+#[test]
+fn bench_times_each_variant_and_prints_the_stage_profile() {
+    // 200 spheres (settled once into the test's own cache), 20 steps on one thread, both
+    // executors: one summary line and one profile column per variant.
+    let dir = fresh_dir("cli-bench");
+    let cache = dir.join("cache");
+    let args = [
+        "bench",
+        "--particles",
+        "200",
+        "--steps",
+        "20",
+        "--threads",
+        "1",
+        "--variants",
+        "single,multi+skin=0.2",
+        "--cache",
+        cache.to_str().unwrap(),
+    ];
+    let (code, out, err) = unjam(&args, &dir);
+    assert_eq!(code, 0, "{err}");
+    assert!(cache.join("packing-200-mu0.5.bin").exists());
+    for label in ["single+skin=0.1", "multi+skin=0.2"] {
+        let line = out
+            .lines()
+            .find(|l| l.trim_start().starts_with(label))
+            .unwrap_or_else(|| panic!("no summary for {label}:\n{out}"));
+        let pps: f64 = line
+            .split(',')
+            .find(|f| f.contains("M particle-steps/s"))
+            .and_then(|f| f.split_whitespace().next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{line}"));
+        assert!(pps > 0.0, "{line}");
+    }
+    for stage in ["neighbour search", "contact forces", "kick+drift", "observables"] {
+        let row = out.lines().find(|l| l.trim_start().starts_with(stage));
+        assert!(row.is_some_and(|r| r.matches('%').count() == 2), "{stage}:\n{out}");
+    }
+    let (code, _, err) = unjam(&["bench", "--variants", "fastest"], &dir);
+    assert_eq!(code, 1);
+    assert!(err.contains("unknown variant `fastest`"), "{err}");
+}

@@ -1,0 +1,287 @@
+//! `unjam bench`: times S steps on a settled packing of N spheres with the paper's parameters
+//! (SPEC §1; built once by filling the 24 d × 24 d box and settling it to KE < 1e-5 N m g d,
+//! then cached), for one or several schedule variants side by side, and reports
+//! particle-steps/s, ns per particle-step, rebuilds and the wall time per schedule stage.
+//! Reads the cache folder; writes the packing there when it is missing.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use crate::error::{Result, UnjamError};
+use crate::protocol::column::Column;
+use crate::protocol::settle::SettleCriterion;
+use crate::schedule::{Executor, StepSystems};
+use crate::world::ContactParams;
+
+/// One schedule variant: the executor and the Verlet skin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variant {
+    /// The bevy executor of the step schedule.
+    pub executor: Executor,
+    /// Verlet skin in diameters (the default 0.1).
+    pub skin_d: f64,
+}
+
+impl Default for Variant {
+    fn default() -> Self {
+        Self {
+            executor: Executor::SingleThreaded,
+            skin_d: 0.1,
+        }
+    }
+}
+
+impl Variant {
+    /// Parses `single`, `multi`, `skin=0.2` or combinations joined by `+`
+    /// (`multi+skin=0.05`); unnamed settings keep their defaults.
+    pub fn parse(text: &str) -> Result<Self> {
+        let mut v = Variant::default();
+        for part in text.split('+').map(str::trim) {
+            match part {
+                "single" => v.executor = Executor::SingleThreaded,
+                "multi" => v.executor = Executor::MultiThreaded,
+                p if p.starts_with("skin=") => {
+                    let s: f64 = p[5..].parse().map_err(|_| {
+                        UnjamError::invalid(format!("--variants: `{p}`: the skin is a number of diameters"))
+                    })?;
+                    if !(s > 0.0 && s.is_finite() && s <= 2.0) {
+                        return Err(UnjamError::invalid(format!(
+                            "--variants: `{p}`: the skin must lie in (0, 2] diameters"
+                        )));
+                    }
+                    v.skin_d = s;
+                }
+                other => {
+                    return Err(UnjamError::invalid(format!(
+                        "--variants: unknown variant `{other}` (use single, multi, skin=D, joined by +)"
+                    )));
+                }
+            }
+        }
+        Ok(v)
+    }
+
+    /// A label for tables.
+    pub fn label(&self) -> String {
+        let e = match self.executor {
+            Executor::SingleThreaded => "single",
+            Executor::MultiThreaded => "multi",
+        };
+        format!("{e}+skin={}", self.skin_d)
+    }
+}
+
+/// What to time.
+#[derive(Debug, Clone)]
+pub struct BenchOptions {
+    /// Spheres N.
+    pub particles: usize,
+    /// Timed steps S.
+    pub steps: u64,
+    /// Worker threads.
+    pub threads: usize,
+    /// μ_p of the packing and the timed steps.
+    pub mu: f64,
+    /// The variants, timed one after the other from the same packing.
+    pub variants: Vec<Variant>,
+    /// Where settled packings are cached.
+    pub cache: PathBuf,
+    /// Timed repetitions per variant (the report gives the fastest and the median).
+    pub repeat: usize,
+}
+
+/// The timing of one variant.
+#[derive(Debug, Clone)]
+pub struct BenchResult {
+    /// The variant.
+    pub variant: Variant,
+    /// Spheres.
+    pub particles: usize,
+    /// Wall time per step of each repetition, s (sorted, fastest first).
+    pub step_times: Vec<f64>,
+    /// Neighbour-list rebuilds in the fastest repetition.
+    pub rebuilds: u64,
+    /// (stage, ms per step) of the fastest repetition, in step order.
+    pub stages: Vec<(&'static str, f64)>,
+    /// Candidate pairs and touching pairs at the end.
+    pub pairs: (usize, usize),
+}
+
+impl BenchResult {
+    /// The fastest time per step, s.
+    pub fn best(&self) -> f64 {
+        self.step_times[0]
+    }
+
+    /// The median time per step, s.
+    pub fn median(&self) -> f64 {
+        self.step_times[self.step_times.len() / 2]
+    }
+
+    /// Particle-steps per second of the fastest repetition.
+    pub fn particle_steps_per_s(&self) -> f64 {
+        self.particles as f64 / self.best()
+    }
+}
+
+/// The paper's column of `particles` spheres with μ_p = `mu` (SPEC §1).
+pub fn column(particles: usize, mu: f64, threads: usize) -> Column {
+    Column {
+        particles,
+        threads,
+        contact: ContactParams::linear(2032.23, 0.0136).with_mercury_ratios(mu, 0.05),
+        ..Default::default()
+    }
+}
+
+/// The cache file of the settled packing.
+pub fn packing_path(cache: &Path, particles: usize, mu: f64) -> PathBuf {
+    cache.join(format!("packing-{particles}-mu{mu}.bin"))
+}
+
+/// Times every variant of `opts`; `progress` gets one line per phase.
+pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<BenchResult>> {
+    if opts.particles == 0 || opts.steps == 0 || opts.repeat == 0 {
+        return Err(UnjamError::invalid(
+            "--particles, --steps and --repeat must be at least 1",
+        ));
+    }
+    if !(0.0..=10.0).contains(&opts.mu) {
+        return Err(UnjamError::invalid(format!("--mu {}: μ_p must lie in [0, 10]", opts.mu)));
+    }
+    let col = column(opts.particles, opts.mu, opts.threads);
+    let path = packing_path(&opts.cache, opts.particles, opts.mu);
+    std::fs::create_dir_all(&opts.cache)
+        .map_err(|e| UnjamError::invalid(format!("{}: {e}", opts.cache.display())))?;
+    let criterion = SettleCriterion {
+        max_time: 1.0,
+        ..Default::default()
+    };
+    if !path.exists() {
+        progress(&format!(
+            "building the settled packing of {} spheres (once; cached in {})",
+            opts.particles,
+            path.display()
+        ));
+    }
+    let t = Instant::now();
+    drop(col.settled_cached(&path, &criterion)?);
+    progress(&format!("packing ready in {:.1} s", t.elapsed().as_secs_f64()));
+    let mut out = Vec::new();
+    for v in &opts.variants {
+        let mut times = Vec::new();
+        let mut best: Option<(f64, u64, Vec<(&'static str, f64)>, (usize, usize))> = None;
+        for _ in 0..opts.repeat {
+            let mut sim = col.settled_cached(&path, &criterion)?;
+            sim.set_executor(v.executor)?;
+            sim.set_skin(v.skin_d * col.diameter)?;
+            // Warm-up: contacts re-form their history, the list is rebuilt with this skin.
+            sim.run(200)?;
+            sim.reset_profile();
+            let r0 = sim.rebuilds();
+            let t = Instant::now();
+            sim.run(opts.steps)?;
+            let per_step = t.elapsed().as_secs_f64() / opts.steps as f64;
+            times.push(per_step);
+            if best.as_ref().is_none_or(|b| per_step < b.0) {
+                let p = sim.profile();
+                let stages = StepSystems::ALL
+                    .iter()
+                    .enumerate()
+                    .map(|(i, s)| (s.name(), p.totals[i].as_secs_f64() / opts.steps as f64 * 1e3))
+                    .collect();
+                let store = sim.world().resource::<crate::physics::contact::ContactStore>();
+                best = Some((
+                    per_step,
+                    sim.rebuilds() - r0,
+                    stages,
+                    (store.len(), store.touching_count()),
+                ));
+            }
+        }
+        times.sort_by(f64::total_cmp);
+        let (_, rebuilds, stages, pairs) = best.expect("repeat ≥ 1");
+        let r = BenchResult {
+            variant: *v,
+            particles: opts.particles,
+            step_times: times,
+            rebuilds,
+            stages,
+            pairs,
+        };
+        progress(&format!(
+            "{}: {:.3} ms/step, {:.2} M particle-steps/s",
+            v.label(),
+            r.best() * 1e3,
+            r.particle_steps_per_s() / 1e6
+        ));
+        out.push(r);
+    }
+    Ok(out)
+}
+
+/// Peak resident set size of this process, bytes (Linux `VmHWM`; None elsewhere).
+pub fn peak_rss() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// The report of [`bench`] as text: one summary line per variant, then the per-stage table
+/// with one column per variant.
+pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "unjam bench: {} spheres, μ_p = {}, {} steps × {} repetition(s), {} thread(s)",
+        opts.particles, opts.mu, opts.steps, opts.repeat, opts.threads
+    );
+    for r in results {
+        let _ = writeln!(
+            s,
+            "  {:<22} {:>8.3} ms/step (median {:.3}), {:>6.2} M particle-steps/s, {:>6.1} ns/particle-step, {} rebuilds, {} pairs ({} touching)",
+            r.variant.label(),
+            r.best() * 1e3,
+            r.median() * 1e3,
+            r.particle_steps_per_s() / 1e6,
+            1e9 / r.particle_steps_per_s(),
+            r.rebuilds,
+            r.pairs.0,
+            r.pairs.1
+        );
+    }
+    let _ = write!(s, "\n  {:<20}", "stage (ms/step)");
+    for r in results {
+        let _ = write!(s, " {:>22}", r.variant.label());
+    }
+    let _ = writeln!(s);
+    for (k, (name, _)) in results[0].stages.iter().enumerate() {
+        let _ = write!(s, "  {name:<20}");
+        for r in results {
+            let total: f64 = r.stages.iter().map(|x| x.1).sum();
+            let v = r.stages[k].1;
+            let _ = write!(s, " {:>13.3} ({:>5.1} %)", v, 100.0 * v / total.max(1e-300));
+        }
+        let _ = writeln!(s);
+    }
+    if let Some(rss) = peak_rss() {
+        let _ = writeln!(s, "\n  peak resident memory (VmHWM): {:.1} MB", rss as f64 / 1e6);
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn variants_parse_and_refuse_nonsense() {
+        assert_eq!(Variant::parse("single").unwrap(), Variant::default());
+        let v = Variant::parse("multi+skin=0.05").unwrap();
+        assert_eq!((v.executor, v.skin_d), (Executor::MultiThreaded, 0.05));
+        assert!(Variant::parse("skin=-1").unwrap_err().to_string().contains("(0, 2]"));
+        assert!(Variant::parse("fast").unwrap_err().to_string().contains("`fast`"));
+    }
+}
