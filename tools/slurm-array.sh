@@ -8,7 +8,7 @@
 #
 # A task that is killed (time limit, preemption) continues from its last checkpoint when it
 # is submitted again with the same index: the script resumes an existing run folder.
-# Afterwards: unjam report runs/paper-array/*/mu*-seed* (once the report command exists).
+# Afterwards: unjam report runs/paper-array (finds every run folder two levels down).
 #SBATCH --job-name=unjam-paper
 #SBATCH --array=0-23
 #SBATCH --cpus-per-task=2
