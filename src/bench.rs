@@ -42,7 +42,9 @@ impl Variant {
                 "multi" => v.executor = Executor::MultiThreaded,
                 p if p.starts_with("skin=") => {
                     let s: f64 = p[5..].parse().map_err(|_| {
-                        UnjamError::invalid(format!("--variants: `{p}`: the skin is a number of diameters"))
+                        UnjamError::invalid(format!(
+                            "--variants: `{p}`: the skin is a number of diameters"
+                        ))
                     })?;
                     if !(s > 0.0 && s.is_finite() && s <= 2.0) {
                         return Err(UnjamError::invalid(format!(
@@ -147,7 +149,10 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         ));
     }
     if !(0.0..=10.0).contains(&opts.mu) {
-        return Err(UnjamError::invalid(format!("--mu {}: μ_p must lie in [0, 10]", opts.mu)));
+        return Err(UnjamError::invalid(format!(
+            "--mu {}: μ_p must lie in [0, 10]",
+            opts.mu
+        )));
     }
     let col = column(opts.particles, opts.mu, opts.threads);
     let path = packing_path(&opts.cache, opts.particles, opts.mu);
@@ -166,7 +171,10 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
     }
     let t = Instant::now();
     drop(col.settled_cached(&path, &criterion)?);
-    progress(&format!("packing ready in {:.1} s", t.elapsed().as_secs_f64()));
+    progress(&format!(
+        "packing ready in {:.1} s",
+        t.elapsed().as_secs_f64()
+    ));
     let mut out = Vec::new();
     for v in &opts.variants {
         let mut times = Vec::new();
@@ -188,9 +196,16 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
                 let stages = StepSystems::ALL
                     .iter()
                     .enumerate()
-                    .map(|(i, s)| (s.name(), p.totals[i].as_secs_f64() / opts.steps as f64 * 1e3))
+                    .map(|(i, s)| {
+                        (
+                            s.name(),
+                            p.totals[i].as_secs_f64() / opts.steps as f64 * 1e3,
+                        )
+                    })
                     .collect();
-                let store = sim.world().resource::<crate::physics::contact::ContactStore>();
+                let store = sim
+                    .world()
+                    .resource::<crate::physics::contact::ContactStore>();
                 best = Some((
                     per_step,
                     sim.rebuilds() - r0,
@@ -267,7 +282,11 @@ pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
         let _ = writeln!(s);
     }
     if let Some(rss) = peak_rss() {
-        let _ = writeln!(s, "\n  peak resident memory (VmHWM): {:.1} MB", rss as f64 / 1e6);
+        let _ = writeln!(
+            s,
+            "\n  peak resident memory (VmHWM): {:.1} MB",
+            rss as f64 / 1e6
+        );
     }
     s
 }
@@ -281,7 +300,17 @@ mod tests {
         assert_eq!(Variant::parse("single").unwrap(), Variant::default());
         let v = Variant::parse("multi+skin=0.05").unwrap();
         assert_eq!((v.executor, v.skin_d), (Executor::MultiThreaded, 0.05));
-        assert!(Variant::parse("skin=-1").unwrap_err().to_string().contains("(0, 2]"));
-        assert!(Variant::parse("fast").unwrap_err().to_string().contains("`fast`"));
+        assert!(
+            Variant::parse("skin=-1")
+                .unwrap_err()
+                .to_string()
+                .contains("(0, 2]")
+        );
+        assert!(
+            Variant::parse("fast")
+                .unwrap_err()
+                .to_string()
+                .contains("`fast`")
+        );
     }
 }

@@ -66,6 +66,7 @@ pub mod io;
 pub mod observe;
 pub mod physics;
 pub mod protocol;
+pub mod render;
 pub mod report;
 pub mod scenario;
 pub mod schedule;

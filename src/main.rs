@@ -59,6 +59,32 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
+    /// Pictures of the packing from a run's snapshots: shaded spheres seen from the side,
+    /// coloured by contact force (log scale), activity (K > K_c), extraction eligibility or
+    /// height; one PNG, or with --frames one per snapshot for a movie.
+    Render {
+        /// The run folder (it holds particles.pvd).
+        #[arg(value_name = "RUN_DIR")]
+        run: PathBuf,
+        /// Physical time of the snapshot, s (the nearest snapshot is drawn; default: the last).
+        #[arg(long, value_name = "T")]
+        time: Option<f64>,
+        /// force, active, extraction or height.
+        #[arg(long, default_value = "force")]
+        colour: unjam::render::Colouring,
+        /// Leave out the front half of the column to show its inside.
+        #[arg(long)]
+        cut: bool,
+        /// Image width, pixels.
+        #[arg(long, default_value_t = 600)]
+        width: u32,
+        /// Output PNG (default: RUN_DIR/render_<colour>_<time>.png).
+        #[arg(long, value_name = "FILE.png")]
+        out: Option<PathBuf>,
+        /// Write every snapshot as DIR/frame_NNNN.png instead of one picture.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["time", "out"])]
+        frames: Option<PathBuf>,
+    },
     /// Time S steps on a settled packing of N spheres with the paper's parameters (built
     /// once and cached), for one or several schedule variants side by side: particle-steps/s,
     /// ns per particle-step and the wall time per schedule stage.
@@ -93,6 +119,15 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Report { runs, out }) => report(&runs, out),
+        Some(Command::Render {
+            run,
+            time,
+            colour,
+            cut,
+            width,
+            out,
+            frames,
+        }) => render(&run, time, colour, cut, width, out, frames),
         Some(Command::Bench {
             particles,
             steps,
@@ -121,6 +156,42 @@ fn report(runs: &[PathBuf], out: Option<PathBuf>) -> Result<(), String> {
         r.runs,
         r.out.display(),
         r.files.len()
+    );
+    Ok(())
+}
+
+fn render(
+    run: &std::path::Path,
+    time: Option<f64>,
+    colour: unjam::render::Colouring,
+    cut: bool,
+    width: u32,
+    out: Option<PathBuf>,
+    frames: Option<PathBuf>,
+) -> Result<(), String> {
+    if !(16..=8192).contains(&width) {
+        return Err(format!("--width {width}: use 16 … 8192 pixels"));
+    }
+    let opts = unjam::render::RenderOptions { colour, cut, width };
+    let t0 = std::time::Instant::now();
+    if let Some(dir) = frames {
+        let files = unjam::render::render_frames(run, &opts, &dir).map_err(|e| e.to_string())?;
+        eprintln!(
+            "unjam render: {} frames → {} in {:.1} s",
+            files.len(),
+            dir.display(),
+            t0.elapsed().as_secs_f64()
+        );
+        return Ok(());
+    }
+    let (t, _) = unjam::render::pick_snapshot(run, time).map_err(|e| e.to_string())?;
+    let name = format!("render_{colour:?}_{t:.3}s.png").to_lowercase();
+    let out = out.unwrap_or_else(|| run.join(name));
+    unjam::render::render_run(run, Some(t), &opts, &out).map_err(|e| e.to_string())?;
+    eprintln!(
+        "unjam render: t = {t} s → {} in {:.2} s",
+        out.display(),
+        t0.elapsed().as_secs_f64()
     );
     Ok(())
 }

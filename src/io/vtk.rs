@@ -172,6 +172,94 @@ pub fn appended_block(file: &[u8], offset: usize) -> Option<&[u8]> {
     file.get(start + 8..start + 8 + len)
 }
 
+/// The points and arrays of a `.vtu` written by [`write_points_vtu`] or a `.vtp` written by
+/// [`write_lines_vtp`] (every array as f64, components interleaved; the lines' point pairs
+/// under `connectivity`).
+#[derive(Debug, Clone, Default)]
+pub struct PointFile {
+    /// Point coordinates, m.
+    pub points: Vec<[f64; 3]>,
+    /// Arrays by name: (components, values).
+    pub arrays: std::collections::BTreeMap<String, (usize, Vec<f64>)>,
+}
+
+/// Reads a `.vtu` file written by [`write_points_vtu`] (or a `.vtp` by [`write_lines_vtp`]);
+/// errors name the file and what is missing.
+pub fn read_points_vtu(path: &Path) -> Result<PointFile> {
+    use crate::error::{ErrorKind, UnjamError};
+    let bad = |what: &str| UnjamError::new(ErrorKind::Io, format!("{}: {what}", path.display()));
+    let file = std::fs::read(path).map_err(|e| bad(&e.to_string()))?;
+    let head_end = file
+        .windows(2)
+        .position(|w| w == b"\n_")
+        .ok_or_else(|| bad("no appended data block"))?;
+    let head = std::str::from_utf8(&file[..head_end]).map_err(|_| bad("header is not UTF-8"))?;
+    let attr = |tag: &str, key: &str| -> Option<String> {
+        let at = tag.find(&format!("{key}=\""))? + key.len() + 2;
+        Some(tag[at..at + tag[at..].find('"')?].to_string())
+    };
+    let mut out = PointFile::default();
+    let mut in_points = false;
+    for line in head.lines() {
+        if line.starts_with("<Points>") {
+            in_points = true;
+        }
+        if line.starts_with("</Points>") {
+            in_points = false;
+        }
+        if !line.starts_with("<DataArray") {
+            continue;
+        }
+        let ty = attr(line, "type").ok_or_else(|| bad("DataArray without type"))?;
+        let offset: usize = attr(line, "offset")
+            .and_then(|o| o.parse().ok())
+            .ok_or_else(|| bad("DataArray without offset"))?;
+        let comps: usize = attr(line, "NumberOfComponents")
+            .and_then(|o| o.parse().ok())
+            .unwrap_or(1);
+        let block = appended_block(&file, offset).ok_or_else(|| bad("truncated data block"))?;
+        let values: Vec<f64> = match ty.as_str() {
+            "Float64" => block
+                .chunks_exact(8)
+                .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+                .collect(),
+            "Int32" => block
+                .chunks_exact(4)
+                .map(|c| i32::from_le_bytes(c.try_into().expect("4 bytes")) as f64)
+                .collect(),
+            "Int64" => block
+                .chunks_exact(8)
+                .map(|c| i64::from_le_bytes(c.try_into().expect("8 bytes")) as f64)
+                .collect(),
+            _ => continue,
+        };
+        if in_points {
+            out.points = values.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        } else if let Some(name) = attr(line, "Name") {
+            out.arrays.insert(name, (comps, values));
+        }
+    }
+    Ok(out)
+}
+
+/// The (time, file) entries of a `.pvd` collection written by [`write_pvd`].
+pub fn read_pvd(path: &Path) -> Result<Vec<(f64, String)>> {
+    use crate::error::{ErrorKind, UnjamError};
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| UnjamError::new(ErrorKind::Io, format!("{}: {e}", path.display())))?;
+    let mut out = Vec::new();
+    for line in text.lines().filter(|l| l.contains("<DataSet")) {
+        let get = |key: &str| -> Option<&str> {
+            let at = line.find(&format!("{key}=\""))? + key.len() + 2;
+            Some(&line[at..at + line[at..].find('"')?])
+        };
+        if let (Some(t), Some(f)) = (get("timestep").and_then(|t| t.parse().ok()), get("file")) {
+            out.push((t, f.to_string()));
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -210,5 +298,30 @@ mod tests {
         assert_eq!(off, [1i64.to_le_bytes(), 2i64.to_le_bytes()].concat());
         assert!(bytes.ends_with(b"</VTKFile>\n"));
         std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn points_and_collections_read_back() {
+        let dir = std::env::temp_dir().join(format!("unjam-vtk-read-{}", std::process::id()));
+        let p = dir.join("b.vtu");
+        write_points_vtu(
+            &p,
+            &[0.0, 1.0, 2.0, 3.0, 4.0, 5.0],
+            &[
+                Array::F64("velocity", 3, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]),
+                Array::I32("id", 1, vec![7, 9]),
+            ],
+        )
+        .unwrap();
+        let f = read_points_vtu(&p).unwrap();
+        assert_eq!(f.points, [[0.0, 1.0, 2.0], [3.0, 4.0, 5.0]]);
+        assert_eq!(f.arrays["id"], (1, vec![7.0, 9.0]));
+        assert_eq!(f.arrays["velocity"].1[5], 6.0);
+        write_pvd(&dir.join("c.pvd"), &[(0.0, "a".into()), (0.25, "b".into())]).unwrap();
+        assert_eq!(
+            read_pvd(&dir.join("c.pvd")).unwrap(),
+            [(0.0, "a".to_string()), (0.25, "b".to_string())]
+        );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -39,7 +39,13 @@ impl Histogram {
     /// Counts `values` (already in the histogram's unit) into `bins` bins of `width`;
     /// `mean` is stored as given. With `closed`, a value equal to the upper edge goes into
     /// the last bin (ζ = 1 of a sliding contact), with a tolerance of 1e-9.
-    pub fn of(values: impl Iterator<Item = f64>, width: f64, bins: usize, mean: f64, closed: bool) -> Self {
+    pub fn of(
+        values: impl Iterator<Item = f64>,
+        width: f64,
+        bins: usize,
+        mean: f64,
+        closed: bool,
+    ) -> Self {
         let mut h = Histogram {
             n: 0,
             mean,
@@ -140,7 +146,10 @@ mod tests {
     fn sliding_contacts_stay_in_range_and_violations_overflow() {
         let d = distributions(&[1.0; 4], &[0.0, 0.5, 1.0, 1.5], &[]);
         let h = &d.zeta;
-        assert_eq!((h.counts[0], h.counts[25], h.counts[49], h.overflow), (1, 1, 1, 1));
+        assert_eq!(
+            (h.counts[0], h.counts[25], h.counts[49], h.overflow),
+            (1, 1, 1, 1)
+        );
         assert_eq!(h.mean, 0.75);
     }
 

@@ -38,15 +38,25 @@ pub const PETERS_ANGLE: f64 = std::f64::consts::FRAC_PI_4;
 
 /// Most compressive principal stress σ₁ (N m, compression positive) and its unit direction
 /// per particle, from touching pairs (a, b, f_n) with f_n > 0 over centres `x` and radii `r`.
-pub fn principal_stresses(x: &[DVec3], r: &[f64], contacts: &[(u32, u32, f64)]) -> Vec<(f64, DVec3)> {
+pub fn principal_stresses(
+    x: &[DVec3],
+    r: &[f64],
+    contacts: &[(u32, u32, f64)],
+) -> Vec<(f64, DVec3)> {
     let mut s = vec![Matrix3::<f64>::zeros(); x.len()];
     for &(a, b, f) in contacts.iter().filter(|c| c.2 > 0.0) {
         let (a, b) = (a as usize, b as usize);
         let n = (x[b] - x[a]).normalize_or_zero();
         let nn = Matrix3::new(
-            n.x * n.x, n.x * n.y, n.x * n.z,
-            n.y * n.x, n.y * n.y, n.y * n.z,
-            n.z * n.x, n.z * n.y, n.z * n.z,
+            n.x * n.x,
+            n.x * n.y,
+            n.x * n.z,
+            n.y * n.x,
+            n.y * n.y,
+            n.y * n.z,
+            n.z * n.x,
+            n.z * n.y,
+            n.z * n.z,
         );
         // Compressive-positive: f_n r_c n̂ n̂ with r_c = R along the normal for each sphere.
         s[a] += nn * (f * r[a]);
@@ -60,7 +70,10 @@ pub fn principal_stresses(x: &[DVec3], r: &[f64], contacts: &[(u32, u32, f64)]) 
             let e = SymmetricEigen::new(m);
             let k = e.eigenvalues.imax();
             let v = e.eigenvectors.column(k);
-            (e.eigenvalues[k], DVec3::new(v[0], v[1], v[2]).normalize_or_zero())
+            (
+                e.eigenvalues[k],
+                DVec3::new(v[0], v[1], v[2]).normalize_or_zero(),
+            )
         })
         .collect()
 }
@@ -101,7 +114,8 @@ pub fn find_chains_peters(
         for (p, q, c) in [(a, b, ca), (b, a, -cb)] {
             let side = usize::from(c < 0.0);
             let score = c.abs();
-            let better = best[p][side].is_none_or(|(s, j, _)| score > s || (score == s && (q as u32) < j));
+            let better =
+                best[p][side].is_none_or(|(s, j, _)| score > s || (score == s && (q as u32) < j));
             if better {
                 best[p][side] = Some((score, q as u32, f));
             }
@@ -110,7 +124,9 @@ pub fn find_chains_peters(
     // Mutual choices are links.
     let link = |p: usize, side: usize| -> Option<(usize, f64)> {
         let (_, q, f) = best[p][side]?;
-        let back = best[q as usize].iter().any(|b| b.is_some_and(|(_, j, _)| j as usize == p));
+        let back = best[q as usize]
+            .iter()
+            .any(|b| b.is_some_and(|(_, j, _)| j as usize == p));
         back.then_some((q as usize, f))
     };
     let links: Vec<[Option<(usize, f64)>; 2]> = (0..n).map(|p| [link(p, 0), link(p, 1)]).collect();
@@ -216,14 +232,17 @@ mod tests {
             let vertical = ch.particles.iter().filter(|&&p| p <= 6).count();
             assert!(vertical < 3 || !ch.particles.contains(&3), "{chains:?}");
         }
-        assert!(!chains.iter().any(|ch| ch.particles.contains(&2) && ch.particles.contains(&4)));
-        let paper = crate::observe::force_chains::find_chains(
-            &x,
-            &c,
-            crate::observe::sample::CHAIN_ANGLE,
-        );
         assert!(
-            paper.iter().any(|ch| ch.particles.len() == 7 && ch.particles.contains(&3)),
+            !chains
+                .iter()
+                .any(|ch| ch.particles.contains(&2) && ch.particles.contains(&4))
+        );
+        let paper =
+            crate::observe::force_chains::find_chains(&x, &c, crate::observe::sample::CHAIN_ANGLE);
+        assert!(
+            paper
+                .iter()
+                .any(|ch| ch.particles.len() == 7 && ch.particles.contains(&3)),
             "{paper:?}"
         );
     }

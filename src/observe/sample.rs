@@ -8,8 +8,8 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use crate::observe::contact_forces::{coordination_without_rattlers, force_stats, plasticity};
-use crate::observe::distributions::{Distributions, distributions};
 use crate::observe::coordination::coordination;
+use crate::observe::distributions::{Distributions, distributions};
 use crate::observe::force_chains::{chain_stats, find_chains};
 use crate::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters};
 use crate::observe::packing_fraction::{phi_centres, phi_volume};
@@ -238,19 +238,7 @@ pub fn sample_world(world: &mut World, g: f64, cuboid: Option<&Cuboid>) -> Sampl
         .and_then(|mut it| it.find(|c| !c.0.is_empty()));
     let (x, v, w, m, i, r) = chunk.unwrap_or((&[], &[], &[], &[], &[], &[]));
     let (mut s, _) = measure(
-        x,
-        v,
-        w,
-        m,
-        i,
-        r,
-        pairs,
-        walls,
-        g,
-        friction,
-        cuboid,
-        true,
-        criterion,
+        x, v, w, m, i, r, pairs, walls, g, friction, cuboid, true, criterion,
     );
     s.time = clock.time;
     s.step = clock.step;

@@ -42,44 +42,158 @@ pub struct Quantity {
 
 /// The per-run scalars, in report order.
 pub const QUANTITIES: &[Quantity] = &[
-    Quantity { key: "n0", label: "N0: particles at the start of extraction" },
-    Quantity { key: "h0", label: "H0 (d)" },
-    Quantity { key: "prep_time", label: "preparation time before extraction (s)" },
-    Quantity { key: "phi0_centres", label: "φ0 measured at t* = 0 (centre count)" },
-    Quantity { key: "phi0_volume", label: "φ0 measured at t* = 0 (exact volume)" },
-    Quantity { key: "z0", label: "Z0 at t* = 0" },
-    Quantity { key: "phi0", label: "φ0 of the φ(t) fit" },
-    Quantity { key: "alpha", label: "α of the φ(t) fit (per t*)" },
-    Quantity { key: "alpha_line", label: "α of a straight line for t* < 60" },
-    Quantity { key: "alpha_predicted", label: "α predicted N_e/(N_below Δt_e)" },
-    Quantity { key: "t_c", label: "t_c of the φ(t) fit" },
-    Quantity { key: "phi_c", label: "φ_c of the φ(t) fit" },
-    Quantity { key: "phi_fit_r2", label: "R² of the φ(t) fit" },
-    Quantity { key: "phi_c_volume", label: "φ_c of the fit to φ by exact volume" },
-    Quantity { key: "z_c", label: "Z_c (plateau after t_c)" },
-    Quantity { key: "z_c_walls", label: "Z_c with wall contacts" },
-    Quantity { key: "z_c_no_rattlers", label: "Z_c without rattlers" },
-    Quantity { key: "zeta_c", label: "ζ_c (plateau of ⟨ζ⟩)" },
-    Quantity { key: "zeta_gini_0", label: "G^ζ at t* = 0" },
-    Quantity { key: "zeta_gini_c", label: "G^ζ_c (plateau)" },
-    Quantity { key: "zeta_violations", label: "contacts with ζ > 1 (largest count in a row)" },
-    Quantity { key: "chain_gini_0", label: "G^F at t* = 0" },
-    Quantity { key: "chain_gini_c", label: "G^F_c (plateau)" },
-    Quantity { key: "chains_0", label: "force chains at t* = 0" },
-    Quantity { key: "chains_c", label: "force chains (plateau)" },
-    Quantity { key: "chain_intensity_0", label: "⟨F⟩* at t* = 0 (ρ d³ g)" },
-    Quantity { key: "chain_intensity_c", label: "⟨F⟩* (plateau)" },
-    Quantity { key: "chain_length_scale", label: "λ of P(L) ∝ exp(−L/λ) after t_c (particles)" },
-    Quantity { key: "c_0", label: "c at t* = 0" },
-    Quantity { key: "c_c", label: "c (plateau after t_c)" },
-    Quantity { key: "c_c_spread", label: "c: standard deviation after t_c" },
-    Quantity { key: "nk_0", label: "N_K peak per interval, first 20 t*" },
-    Quantity { key: "nk_c", label: "N_K peak per interval (plateau)" },
-    Quantity { key: "zcm_0", label: "z_cm at t* = 0 (d)" },
-    Quantity { key: "zcm_rise", label: "z_cm slope before its maximum (d per t*)" },
-    Quantity { key: "t_zcm_max", label: "t* of the z_cm maximum" },
-    Quantity { key: "zcm_late_slope", label: "late z_cm slope (d per t*)" },
-    Quantity { key: "zcm_predicted_slope", label: "predicted late slope −z_cm⁰ N_e/(N0 Δt_e)" },
+    Quantity {
+        key: "n0",
+        label: "N0: particles at the start of extraction",
+    },
+    Quantity {
+        key: "h0",
+        label: "H0 (d)",
+    },
+    Quantity {
+        key: "prep_time",
+        label: "preparation time before extraction (s)",
+    },
+    Quantity {
+        key: "phi0_centres",
+        label: "φ0 measured at t* = 0 (centre count)",
+    },
+    Quantity {
+        key: "phi0_volume",
+        label: "φ0 measured at t* = 0 (exact volume)",
+    },
+    Quantity {
+        key: "z0",
+        label: "Z0 at t* = 0",
+    },
+    Quantity {
+        key: "phi0",
+        label: "φ0 of the φ(t) fit",
+    },
+    Quantity {
+        key: "alpha",
+        label: "α of the φ(t) fit (per t*)",
+    },
+    Quantity {
+        key: "alpha_line",
+        label: "α of a straight line for t* < 60",
+    },
+    Quantity {
+        key: "alpha_predicted",
+        label: "α predicted N_e/(N_below Δt_e)",
+    },
+    Quantity {
+        key: "t_c",
+        label: "t_c of the φ(t) fit",
+    },
+    Quantity {
+        key: "phi_c",
+        label: "φ_c of the φ(t) fit",
+    },
+    Quantity {
+        key: "phi_fit_r2",
+        label: "R² of the φ(t) fit",
+    },
+    Quantity {
+        key: "phi_c_volume",
+        label: "φ_c of the fit to φ by exact volume",
+    },
+    Quantity {
+        key: "z_c",
+        label: "Z_c (plateau after t_c)",
+    },
+    Quantity {
+        key: "z_c_walls",
+        label: "Z_c with wall contacts",
+    },
+    Quantity {
+        key: "z_c_no_rattlers",
+        label: "Z_c without rattlers",
+    },
+    Quantity {
+        key: "zeta_c",
+        label: "ζ_c (plateau of ⟨ζ⟩)",
+    },
+    Quantity {
+        key: "zeta_gini_0",
+        label: "G^ζ at t* = 0",
+    },
+    Quantity {
+        key: "zeta_gini_c",
+        label: "G^ζ_c (plateau)",
+    },
+    Quantity {
+        key: "zeta_violations",
+        label: "contacts with ζ > 1 (largest count in a row)",
+    },
+    Quantity {
+        key: "chain_gini_0",
+        label: "G^F at t* = 0",
+    },
+    Quantity {
+        key: "chain_gini_c",
+        label: "G^F_c (plateau)",
+    },
+    Quantity {
+        key: "chains_0",
+        label: "force chains at t* = 0",
+    },
+    Quantity {
+        key: "chains_c",
+        label: "force chains (plateau)",
+    },
+    Quantity {
+        key: "chain_intensity_0",
+        label: "⟨F⟩* at t* = 0 (ρ d³ g)",
+    },
+    Quantity {
+        key: "chain_intensity_c",
+        label: "⟨F⟩* (plateau)",
+    },
+    Quantity {
+        key: "chain_length_scale",
+        label: "λ of P(L) ∝ exp(−L/λ) after t_c (particles)",
+    },
+    Quantity {
+        key: "c_0",
+        label: "c at t* = 0",
+    },
+    Quantity {
+        key: "c_c",
+        label: "c (plateau after t_c)",
+    },
+    Quantity {
+        key: "c_c_spread",
+        label: "c: standard deviation after t_c",
+    },
+    Quantity {
+        key: "nk_0",
+        label: "N_K peak per interval, first 20 t*",
+    },
+    Quantity {
+        key: "nk_c",
+        label: "N_K peak per interval (plateau)",
+    },
+    Quantity {
+        key: "zcm_0",
+        label: "z_cm at t* = 0 (d)",
+    },
+    Quantity {
+        key: "zcm_rise",
+        label: "z_cm slope before its maximum (d per t*)",
+    },
+    Quantity {
+        key: "t_zcm_max",
+        label: "t* of the z_cm maximum",
+    },
+    Quantity {
+        key: "zcm_late_slope",
+        label: "late z_cm slope (d per t*)",
+    },
+    Quantity {
+        key: "zcm_predicted_slope",
+        label: "predicted late slope −z_cm⁰ N_e/(N0 Δt_e)",
+    },
 ];
 
 fn mean_std(v: &[f64]) -> (f64, f64) {
@@ -271,12 +385,7 @@ pub fn chain_length_scale(counts: &[u64]) -> f64 {
 }
 
 fn run_time_unit(run: &RunData) -> f64 {
-    let d = run
-        .manifest
-        .spec
-        .fills
-        .first()
-        .map_or(1e-3, |f| f.diameter);
+    let d = run.manifest.spec.fills.first().map_or(1e-3, |f| f.diameter);
     (d / run.manifest.spec.gravity.length()).sqrt()
 }
 

@@ -32,7 +32,9 @@ pub struct Inputs<'a> {
 pub fn binned(points: impl Iterator<Item = (f64, f64)>, width: f64) -> Vec<(f64, f64)> {
     let mut bins: std::collections::BTreeMap<i64, (f64, f64, usize)> = Default::default();
     for (t, y) in points.filter(|p| p.0.is_finite() && p.1.is_finite()) {
-        let e = bins.entry((t / width).round() as i64).or_insert((0.0, 0.0, 0));
+        let e = bins
+            .entry((t / width).round() as i64)
+            .or_insert((0.0, 0.0, 0));
         e.0 += t;
         e.1 += y;
         e.2 += 1;
@@ -293,12 +295,9 @@ pub fn force_pdf(inp: &Inputs) -> Figure {
         let x: Vec<f64> = d.iter().map(|p| p.0).collect();
         let p: Vec<f64> = d.iter().map(|p| p.1).collect();
         let c: Vec<u64> = d.iter().map(|p| p.2).collect();
-        if let Some((a, c, _)) = crate::report::fit::fit_tail(
-            &x,
-            &p,
-            &c,
-            crate::report::analysis::TAIL_MIN_COUNT,
-        ) {
+        if let Some((a, c, _)) =
+            crate::report::fit::fit_tail(&x, &p, &c, crate::report::analysis::TAIL_MIN_COUNT)
+        {
             curves.push(Curve {
                 label: Some(format!("A exp(−(f/⟨f⟩)^c), c = {c:.2}")),
                 colour: colours[k],
@@ -466,7 +465,10 @@ pub fn chain_lengths(inp: &Inputs) -> Figure {
         for &k in &g.runs {
             let from = inp.analyses[k].values.get("t_c").copied().unwrap_or(0.0);
             let from = if from.is_finite() { from } else { 0.0 };
-            for h in inp.runs[k].histograms("chain_length").filter(|h| h.t >= from) {
+            for h in inp.runs[k]
+                .histograms("chain_length")
+                .filter(|h| h.t >= from)
+            {
                 if counts.len() < h.counts.len() {
                     counts.resize(h.counts.len(), 0);
                 }
@@ -531,7 +533,10 @@ mod tests {
 
     #[test]
     fn binning_averages_within_bins() {
-        let b = binned([(0.1, 1.0), (0.2, 3.0), (1.0, 5.0), (f64::NAN, 9.0)].into_iter(), 1.0);
+        let b = binned(
+            [(0.1, 1.0), (0.2, 3.0), (1.0, 5.0), (f64::NAN, 9.0)].into_iter(),
+            1.0,
+        );
         assert_eq!(b.len(), 2);
         assert!((b[0].0 - 0.15).abs() < 1e-12 && b[0].1 == 2.0);
         assert_eq!(b[1], (1.0, 5.0));

@@ -77,7 +77,13 @@ impl<M: Model> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, M> {
 /// Least-squares fit of `model` to (x, y) with weights `w` (residual w_k (f(x_k) − y_k);
 /// None: all 1) from the initial guess `p0`. None with fewer points than parameters or
 /// non-finite results.
-pub fn fit<M: Model>(model: &M, x: &[f64], y: &[f64], w: Option<&[f64]>, p0: &[f64]) -> Option<Fit> {
+pub fn fit<M: Model>(
+    model: &M,
+    x: &[f64],
+    y: &[f64],
+    w: Option<&[f64]>,
+    p0: &[f64],
+) -> Option<Fit> {
     assert_eq!(p0.len(), M::PARAMS);
     if x.len() < M::PARAMS || x.len() != y.len() {
         return None;
@@ -229,7 +235,12 @@ impl Model for StretchedTail {
 /// the bin counts: residuals on ln P_k weighted by √count_k (the Poisson error of ln P_k is
 /// 1/√count_k); bins with fewer than `min_count` values are left out. Returns (A, c, R² on
 /// ln P).
-pub fn fit_tail(x: &[f64], density: &[f64], counts: &[u64], min_count: u64) -> Option<(f64, f64, f64)> {
+pub fn fit_tail(
+    x: &[f64],
+    density: &[f64],
+    counts: &[u64],
+    min_count: u64,
+) -> Option<(f64, f64, f64)> {
     let mut xs = Vec::new();
     let mut ys = Vec::new();
     let mut ws = Vec::new();
@@ -363,7 +374,10 @@ mod tests {
             }
         }
         let x: Vec<f64> = (0..200).map(|k| (k as f64 + 0.5) * 0.05).collect();
-        let density: Vec<f64> = counts.iter().map(|&k| k as f64 / (n as f64 * 0.05)).collect();
+        let density: Vec<f64> = counts
+            .iter()
+            .map(|&k| k as f64 / (n as f64 * 0.05))
+            .collect();
         let (_, got, r2) = fit_tail(&x, &density, &counts, 10).unwrap();
         assert!((got - c).abs() < 0.03, "c = {got}");
         assert!(r2 > 0.99);

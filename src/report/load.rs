@@ -110,6 +110,8 @@ pub struct RunData {
     pub n_e: u64,
     /// H0 (top of the column at the start of extraction), d.
     pub h0: f64,
+    /// The time unit √(d/g), s.
+    pub tau: f64,
     /// Time series; `t` holds t* since the start of extraction.
     pub series: Table,
     /// t* since the start of extraction, per row of `series`.
@@ -201,7 +203,10 @@ pub fn find_runs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
             found.extend(dirs.into_iter().filter(|d| d.join("manifest.ron").exists()));
         }
         if found.len() == before {
-            return Err(err(input, "holds no run folder (no manifest.ron one or two levels down)"));
+            return Err(err(
+                input,
+                "holds no run folder (no manifest.ron one or two levels down)",
+            ));
         }
     }
     Ok(found)
@@ -226,7 +231,11 @@ pub fn load_run(dir: &Path) -> Result<RunData> {
         diameter: first_diameter(&manifest)
             .ok_or_else(|| err(dir, "no particle size in the plan"))?,
         gravity: manifest.spec.gravity.length(),
-        density: manifest.spec.material.as_ref().map_or(2500.0, |m| m.density),
+        density: manifest
+            .spec
+            .material
+            .as_ref()
+            .map_or(2500.0, |m| m.density),
     };
     // The extraction stage's report once it ended; while it runs, the settle stage's end.
     let start = match manifest.stages.get(stage) {
@@ -241,7 +250,10 @@ pub fn load_run(dir: &Path) -> Result<RunData> {
         return Err(err(dir, "extraction has not started yet"));
     };
     if let Status::Failed(why) = &manifest.status {
-        eprintln!("warning: {}: the run failed ({why}); reporting what it wrote", dir.display());
+        eprintln!(
+            "warning: {}: the run failed ({why}); reporting what it wrote",
+            dir.display()
+        );
     }
     let series = Table::read(&dir.join("series.csv"))?;
     let t0 = units.time(t0_s);
@@ -273,6 +285,7 @@ pub fn load_run(dir: &Path) -> Result<RunData> {
         dt_e: units.time(every as f64 * manifest.spec.dt),
         n_e: count as u64,
         h0,
+        tau: units.time_unit(),
         series,
         t,
         distributions,

@@ -103,9 +103,8 @@ pub fn report(inputs: &[PathBuf], out: &Path) -> Result<Report> {
     let analyses: Vec<RunAnalysis> = runs.iter().map(analyse).collect();
     let groups = group(&analyses);
     let fits = fit_over_mu(&groups);
-    std::fs::create_dir_all(out).map_err(|e| {
-        UnjamError::new(ErrorKind::Io, format!("{}: {e}", out.display()))
-    })?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| UnjamError::new(ErrorKind::Io, format!("{}: {e}", out.display())))?;
     let inputs_f = figures::Inputs {
         runs: &runs,
         analyses: &analyses,
@@ -119,8 +118,9 @@ pub fn report(inputs: &[PathBuf], out: &Path) -> Result<Report> {
         files.extend(plot::save(&fig, &out.join(stem))?);
         figure_list.push((stem, fig.title.clone()));
     }
+    let pictures = pictures(&runs, &analyses, &groups, out, &mut files)?;
     let rows = rows(&runs, &groups, &fits);
-    let md = markdown(&runs, &analyses, &groups, &rows, &figure_list);
+    let md = markdown(&runs, &analyses, &groups, &rows, &figure_list, &pictures);
     write_atomic(&out.join("report.md"), md.as_bytes())?;
     files.push(out.join("report.md"));
     write_atomic(&out.join("report.csv"), csv_text(&rows).as_bytes())?;
@@ -133,7 +133,56 @@ pub fn report(inputs: &[PathBuf], out: &Path) -> Result<Report> {
     })
 }
 
-fn row(section: &'static str, quantity: &str, mu: String, (m, s): (f64, f64), n: usize, paper: Option<f64>, paper_text: &str) -> Row {
+/// Pictures of the packing (force-coloured, `unjam render`) at the start of extraction, at
+/// the unjamming point t_c and at the end, for the first run of each μ_p that wrote
+/// snapshots: (μ_p, [(caption, file name)]).
+type Pictures = Vec<(f64, Vec<(String, String)>)>;
+
+fn pictures(
+    runs: &[RunData],
+    analyses: &[RunAnalysis],
+    groups: &[Group],
+    out: &Path,
+    files: &mut Vec<PathBuf>,
+) -> Result<Pictures> {
+    let opts = crate::render::RenderOptions {
+        colour: crate::render::Colouring::Force,
+        cut: false,
+        width: 260,
+    };
+    let mut all = Vec::new();
+    for g in groups {
+        let k = g.runs[0];
+        let run = &runs[k];
+        if !run.dir.join("particles.pvd").exists() {
+            continue;
+        }
+        let t_c = analyses[k].values.get("t_c").copied().unwrap_or(f64::NAN);
+        let mut row = Vec::new();
+        for (what, t_star) in [("start", 0.0), ("t_c", t_c), ("end", run.duration())] {
+            if !t_star.is_finite() {
+                continue;
+            }
+            let want = (run.t0 + t_star) * run.tau;
+            let name = format!("render_mu{:.2}_{what}.png", g.mu);
+            let t = crate::render::render_run(&run.dir, Some(want), &opts, &out.join(&name))?;
+            files.push(out.join(&name));
+            row.push((format!("{what}: t* = {:.0}", t / run.tau - run.t0), name));
+        }
+        all.push((g.mu, row));
+    }
+    Ok(all)
+}
+
+fn row(
+    section: &'static str,
+    quantity: &str,
+    mu: String,
+    (m, s): (f64, f64),
+    n: usize,
+    paper: Option<f64>,
+    paper_text: &str,
+) -> Row {
     Row {
         section,
         quantity: quantity.to_string(),
@@ -151,26 +200,83 @@ fn row(section: &'static str, quantity: &str, mu: String, (m, s): (f64, f64), n:
 
 fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
     let mut out = Vec::new();
-    let per = |out: &mut Vec<Row>, key: &str, label: &str, paper: &dyn Fn(f64) -> Option<f64>, text: &str| {
+    let per = |out: &mut Vec<Row>,
+               key: &str,
+               label: &str,
+               paper: &dyn Fn(f64) -> Option<f64>,
+               text: &str| {
         for g in groups {
-            out.push(row("paper", label, mu_str(g.mu), g.values[key], g.runs.len(), paper(g.mu), text));
+            out.push(row(
+                "paper",
+                label,
+                mu_str(g.mu),
+                g.values[key],
+                g.runs.len(),
+                paper(g.mu),
+                text,
+            ));
         }
     };
     let none = |_: f64| None;
     per(&mut out, "h0", "H0 (d)", &|_| Some(paper::H0), "");
-    per(&mut out, "phi0", "φ0 of the φ(t) fit (paper: implied φ_c/(1 − α t_c))", &paper::phi0, "–");
-    per(&mut out, "phi0_volume", "φ0 by exact volume at t* = 0", &paper::phi0, "–");
+    per(
+        &mut out,
+        "phi0",
+        "φ0 of the φ(t) fit (paper: implied φ_c/(1 − α t_c))",
+        &paper::phi0,
+        "–",
+    );
+    per(
+        &mut out,
+        "phi0_volume",
+        "φ0 by exact volume at t* = 0",
+        &paper::phi0,
+        "–",
+    );
     per(&mut out, "alpha", "α (per t*)", &|_| Some(paper::ALPHA), "");
-    per(&mut out, "alpha_line", "α of a straight line for t* < 60", &|_| Some(paper::ALPHA), "");
-    per(&mut out, "alpha_predicted", "α predicted from the protocol, N_e/(N_below Δt_e)", &|_| Some(paper::ALPHA), "");
+    per(
+        &mut out,
+        "alpha_line",
+        "α of a straight line for t* < 60",
+        &|_| Some(paper::ALPHA),
+        "",
+    );
+    per(
+        &mut out,
+        "alpha_predicted",
+        "α predicted from the protocol, N_e/(N_below Δt_e)",
+        &|_| Some(paper::ALPHA),
+        "",
+    );
     per(&mut out, "t_c", "t_c (Table 1)", &paper::t_c, "–");
-    per(&mut out, "phi_c", "φ_c (paper: its rational fit)", &|m| Some(paper::phi_c(m)), "");
+    per(
+        &mut out,
+        "phi_c",
+        "φ_c (paper: its rational fit)",
+        &|m| Some(paper::phi_c(m)),
+        "",
+    );
     let n = runs.len();
-    let fit_rows = |out: &mut Vec<Row>, name: &str, f: &Option<Fit>, names: &[&str], paper: &[f64], r2: f64| {
-        let dof = f.as_ref().map_or(0, |f| f.points.saturating_sub(f.params.len()));
+    let fit_rows = |out: &mut Vec<Row>,
+                    name: &str,
+                    f: &Option<Fit>,
+                    names: &[&str],
+                    paper: &[f64],
+                    r2: f64| {
+        let dof = f
+            .as_ref()
+            .map_or(0, |f| f.points.saturating_sub(f.params.len()));
         for (k, pname) in names.iter().enumerate() {
             let v = f.as_ref().map_or(f64::NAN, |f| f.params[k]);
-            out.push(row("paper", &format!("{name}: {pname}"), "all".into(), (v, f64::NAN), n, Some(paper[k]), ""));
+            out.push(row(
+                "paper",
+                &format!("{name}: {pname}"),
+                "all".into(),
+                (v, f64::NAN),
+                n,
+                Some(paper[k]),
+                "",
+            ));
         }
         let r = f.as_ref().map_or(f64::NAN, |f| f.r_squared);
         out.push(row(
@@ -183,8 +289,21 @@ fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
             "",
         ));
     };
-    fit_rows(&mut out, "φ_c(μ_p) = (p1 μ + p2)/(μ + q1)", &fits.phi_c, &["p1", "p2", "q1"], &paper::PHI_C_FIT, paper::PHI_C_R2);
-    per(&mut out, "z_c", "Z_c (paper: decreases with μ_p)", &none, "decreases with μ_p");
+    fit_rows(
+        &mut out,
+        "φ_c(μ_p) = (p1 μ + p2)/(μ + q1)",
+        &fits.phi_c,
+        &["p1", "p2", "q1"],
+        &paper::PHI_C_FIT,
+        paper::PHI_C_R2,
+    );
+    per(
+        &mut out,
+        "z_c",
+        "Z_c (paper: decreases with μ_p)",
+        &none,
+        "decreases with μ_p",
+    );
     for g in groups {
         let phi_c = g.values["phi_c"].0;
         out.push(row(
@@ -197,28 +316,145 @@ fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
             "–",
         ));
     }
-    per(&mut out, "c_0", "tail exponent c at t* = 0", &|_| Some(paper::C_START), "");
-    per(&mut out, "c_c", "tail exponent c after t_c (paper: 0.8 ± 0.1)", &|_| Some(paper::C_PLATEAU), "");
-    per(&mut out, "zeta_c", "ζ_c (paper: its fit p0/(μ + q0))", &|m| Some(paper::zeta_c(m)), "");
-    fit_rows(&mut out, "ζ_c(μ_p) = p0/(μ + q0)", &fits.zeta_c, &["p0", "q0"], &paper::ZETA_C_FIT, paper::ZETA_C_R2);
-    per(&mut out, "zeta_violations", "contacts with ζ > 1", &|_| Some(0.0), "");
-    per(&mut out, "zeta_gini_0", "G^ζ at t* = 0", &none, "decreases to a plateau");
-    per(&mut out, "zeta_gini_c", "G^ζ_c (paper: higher for larger μ_p)", &none, "higher for larger μ_p");
-    per(&mut out, "chain_gini_c", "G^F_c (paper: 0.284 for all μ_p)", &|_| Some(paper::GINI_F_C), "");
-    per(&mut out, "chains_0", "force chains at t* = 0", &none, "decrease toward unjamming");
-    per(&mut out, "chains_c", "force chains after t_c", &none, "decrease toward unjamming");
-    per(&mut out, "chain_intensity_0", "⟨F⟩* at t* = 0", &none, "decreases toward unjamming");
-    per(&mut out, "chain_intensity_c", "⟨F⟩* after t_c", &none, "decreases toward unjamming");
-    per(&mut out, "chain_length_scale", "λ of P(L) ∝ exp(−L/λ)", &none, "exponential");
-    per(&mut out, "nk_0", "N_K, first 20 t*", &none, "grows, then saturates");
-    per(&mut out, "nk_c", "N_K after t_c", &none, "grows, then saturates");
-    per(&mut out, "zcm_rise", "z_cm slope before its maximum (d per t*)", &none, "rises linearly");
+    per(
+        &mut out,
+        "c_0",
+        "tail exponent c at t* = 0",
+        &|_| Some(paper::C_START),
+        "",
+    );
+    per(
+        &mut out,
+        "c_c",
+        "tail exponent c after t_c (paper: 0.8 ± 0.1)",
+        &|_| Some(paper::C_PLATEAU),
+        "",
+    );
+    per(
+        &mut out,
+        "zeta_c",
+        "ζ_c (paper: its fit p0/(μ + q0))",
+        &|m| Some(paper::zeta_c(m)),
+        "",
+    );
+    fit_rows(
+        &mut out,
+        "ζ_c(μ_p) = p0/(μ + q0)",
+        &fits.zeta_c,
+        &["p0", "q0"],
+        &paper::ZETA_C_FIT,
+        paper::ZETA_C_R2,
+    );
+    per(
+        &mut out,
+        "zeta_violations",
+        "contacts with ζ > 1",
+        &|_| Some(0.0),
+        "",
+    );
+    per(
+        &mut out,
+        "zeta_gini_0",
+        "G^ζ at t* = 0",
+        &none,
+        "decreases to a plateau",
+    );
+    per(
+        &mut out,
+        "zeta_gini_c",
+        "G^ζ_c (paper: higher for larger μ_p)",
+        &none,
+        "higher for larger μ_p",
+    );
+    per(
+        &mut out,
+        "chain_gini_c",
+        "G^F_c (paper: 0.284 for all μ_p)",
+        &|_| Some(paper::GINI_F_C),
+        "",
+    );
+    per(
+        &mut out,
+        "chains_0",
+        "force chains at t* = 0",
+        &none,
+        "decrease toward unjamming",
+    );
+    per(
+        &mut out,
+        "chains_c",
+        "force chains after t_c",
+        &none,
+        "decrease toward unjamming",
+    );
+    per(
+        &mut out,
+        "chain_intensity_0",
+        "⟨F⟩* at t* = 0",
+        &none,
+        "decreases toward unjamming",
+    );
+    per(
+        &mut out,
+        "chain_intensity_c",
+        "⟨F⟩* after t_c",
+        &none,
+        "decreases toward unjamming",
+    );
+    per(
+        &mut out,
+        "chain_length_scale",
+        "λ of P(L) ∝ exp(−L/λ)",
+        &none,
+        "exponential",
+    );
+    per(
+        &mut out,
+        "nk_0",
+        "N_K, first 20 t*",
+        &none,
+        "grows, then saturates",
+    );
+    per(
+        &mut out,
+        "nk_c",
+        "N_K after t_c",
+        &none,
+        "grows, then saturates",
+    );
+    per(
+        &mut out,
+        "zcm_rise",
+        "z_cm slope before its maximum (d per t*)",
+        &none,
+        "rises linearly",
+    );
     per(&mut out, "t_zcm_max", "t* of the z_cm maximum", &none, "–");
-    per(&mut out, "zcm_late_slope", "late z_cm slope (d per t*)", &|_| Some(paper::ZCM_LATE_SLOPE), "");
-    per(&mut out, "zcm_predicted_slope", "late z_cm slope predicted −z_cm⁰ N_e/(N0 Δt_e)", &|_| Some(paper::ZCM_LATE_SLOPE), "");
+    per(
+        &mut out,
+        "zcm_late_slope",
+        "late z_cm slope (d per t*)",
+        &|_| Some(paper::ZCM_LATE_SLOPE),
+        "",
+    );
+    per(
+        &mut out,
+        "zcm_predicted_slope",
+        "late z_cm slope predicted −z_cm⁰ N_e/(N0 Δt_e)",
+        &|_| Some(paper::ZCM_LATE_SLOPE),
+        "",
+    );
     for g in groups {
         for q in QUANTITIES {
-            out.push(row("per_mu", q.label, mu_str(g.mu), g.values[q.key], g.runs.len(), None, ""));
+            out.push(row(
+                "per_mu",
+                q.label,
+                mu_str(g.mu),
+                g.values[q.key],
+                g.runs.len(),
+                None,
+                "",
+            ));
         }
     }
     out
@@ -258,6 +494,7 @@ fn markdown(
     groups: &[Group],
     rows: &[Row],
     figures: &[(&str, String)],
+    pictures: &Pictures,
 ) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# unjam report\n");
@@ -299,13 +536,29 @@ fn markdown(
         );
     }
     let _ = writeln!(s, "\n## t_c beside the paper's Table 1\n");
-    let _ = writeln!(s, "| μ_p | ours | ± | runs | paper | ours − paper |\n|---|---|---|---|---|---|");
-    for r in rows.iter().filter(|r| r.section == "paper" && r.quantity == "t_c (Table 1)") {
-        let _ = writeln!(s, "| {} | {} | {} | {} | {} | {} |", r.mu, r.ours, r.spread, r.n, r.paper, r.difference);
+    let _ = writeln!(
+        s,
+        "| μ_p | ours | ± | runs | paper | ours − paper |\n|---|---|---|---|---|---|"
+    );
+    for r in rows
+        .iter()
+        .filter(|r| r.section == "paper" && r.quantity == "t_c (Table 1)")
+    {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} |",
+            r.mu, r.ours, r.spread, r.n, r.paper, r.difference
+        );
     }
     let _ = writeln!(s, "\n## Every number of SPEC §5 beside the paper\n");
-    let _ = writeln!(s, "± is the standard deviation over seeds (0 with one seed).\n");
-    let _ = writeln!(s, "| quantity | μ_p | ours | ± | runs | paper | ours − paper |\n|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "± is the standard deviation over seeds (0 with one seed).\n"
+    );
+    let _ = writeln!(
+        s,
+        "| quantity | μ_p | ours | ± | runs | paper | ours − paper |\n|---|---|---|---|---|---|---|"
+    );
     for r in rows.iter().filter(|r| r.section == "paper") {
         let _ = writeln!(
             s,
@@ -314,13 +567,44 @@ fn markdown(
         );
     }
     let _ = writeln!(s, "\n## Every quantity per μ_p\n");
-    let _ = writeln!(s, "| quantity | μ_p | mean | ± | runs |\n|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "| quantity | μ_p | mean | ± | runs |\n|---|---|---|---|---|"
+    );
     for r in rows.iter().filter(|r| r.section == "per_mu") {
-        let _ = writeln!(s, "| {} | {} | {} | {} | {} |", r.quantity, r.mu, r.ours, r.spread, r.n);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} |",
+            r.quantity, r.mu, r.ours, r.spread, r.n
+        );
+    }
+    if !pictures.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## The packing at the start, at t_c and at the end\n\nSpheres coloured by \
+             the sum of their contact-force magnitudes over m g, logarithmic from 0.1 (dark) to \
+             100 (light) — `unjam render RUN_DIR --colour force`; the nearest snapshot to each \
+             time is drawn (snapshots are every `snapshot_every`).\n"
+        );
+        for (mu, row) in pictures {
+            let cells: Vec<String> = row
+                .iter()
+                .map(|(cap, file)| format!("![{cap}]({file})<br>{cap}"))
+                .collect();
+            let _ = writeln!(
+                s,
+                "**μ_p = {mu:.2}**\n\n| {} |\n|{}\n",
+                cells.join(" | "),
+                "---|".repeat(cells.len())
+            );
+        }
     }
     let _ = writeln!(s, "\n## Figures\n");
     for (stem, title) in figures {
-        let _ = writeln!(s, "### {title}\n\n![{title}]({stem}.png)\n\n([SVG]({stem}.svg))\n");
+        let _ = writeln!(
+            s,
+            "### {title}\n\n![{title}]({stem}.png)\n\n([SVG]({stem}.svg))\n"
+        );
     }
     let _ = writeln!(s, "## How the numbers are computed\n");
     let _ = writeln!(

@@ -78,7 +78,8 @@ pub const BLACK_RGB: (u8, u8, u8) = (0, 0, 0);
 
 static FONT: Once = Once::new();
 
-fn register_font() {
+/// Registers the compiled-in font with plotters (once).
+pub fn register_font() {
     FONT.call_once(|| {
         // DejaVu Sans is a valid TrueType font shipped inside the dejavu crate: registering it
         // cannot fail, and a plot without a font would draw no text.
@@ -111,10 +112,7 @@ pub fn save(fig: &Figure, stem: &Path) -> Result<Vec<PathBuf>> {
 }
 
 fn visible(fig: &Figure, p: &(f64, f64)) -> bool {
-    p.0.is_finite()
-        && p.1.is_finite()
-        && (!fig.log_x || p.0 > 0.0)
-        && (!fig.log_y || p.1 > 0.0)
+    p.0.is_finite() && p.1.is_finite() && (!fig.log_x || p.0 > 0.0) && (!fig.log_y || p.1 > 0.0)
 }
 
 /// Data range of one axis with a margin (logarithmic: a factor).
@@ -138,7 +136,8 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-type DrawResult<DB> = std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+type DrawResult<DB> =
+    std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> DrawResult<DB> {
     root.fill(&WHITE)?;
@@ -148,7 +147,9 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> DrawR
             .flat_map(|c| c.points.iter().copied())
             .filter(|p| visible(fig, p))
     };
-    let xr = fig.x_range.unwrap_or_else(|| range(pts().map(|p| p.0), fig.log_x));
+    let xr = fig
+        .x_range
+        .unwrap_or_else(|| range(pts().map(|p| p.0), fig.log_x));
     let yr = fig.y_range.unwrap_or_else(|| {
         // Error bars count in the y range.
         let bars = fig.curves.iter().flat_map(|c| match &c.mark {
@@ -183,8 +184,7 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> DrawR
             plot_in(&mut c, fig)?;
         }
         (true, true) => {
-            let mut c =
-                b.build_cartesian_2d((xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale())?;
+            let mut c = b.build_cartesian_2d((xr.0..xr.1).log_scale(), (yr.0..yr.1).log_scale())?;
             plot_in(&mut c, fig)?;
         }
     }
@@ -211,16 +211,18 @@ where
     let mut labelled = false;
     for c in &fig.curves {
         let colour = RGBColor(c.colour.0, c.colour.1, c.colour.2);
-        let pts: Vec<(f64, f64)> = c.points.iter().copied().filter(|p| visible(fig, p)).collect();
+        let pts: Vec<(f64, f64)> = c
+            .points
+            .iter()
+            .copied()
+            .filter(|p| visible(fig, p))
+            .collect();
         let anno = match &c.mark {
             Mark::Line => chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?,
             Mark::Thick => chart.draw_series(LineSeries::new(pts, colour.stroke_width(4)))?,
-            Mark::Dashed => chart.draw_series(DashedLineSeries::new(
-                pts,
-                8,
-                5,
-                colour.stroke_width(2),
-            ))?,
+            Mark::Dashed => {
+                chart.draw_series(DashedLineSeries::new(pts, 8, 5, colour.stroke_width(2)))?
+            }
             Mark::Points => chart.draw_series(
                 pts.iter()
                     .map(|&(x, y)| Circle::new((x, y), 4, colour.filled())),
@@ -232,7 +234,11 @@ where
                     .zip(e)
                     .filter(|(p, _)| visible(fig, p))
                     .map(|(&(x, y), &e)| {
-                        let lo = if fig.log_y { (y - e).max(y * 1e-3) } else { y - e };
+                        let lo = if fig.log_y {
+                            (y - e).max(y * 1e-3)
+                        } else {
+                            y - e
+                        };
                         ErrorBar::new_vertical(x, lo, y, y + e, colour.stroke_width(2), 10)
                     })
                     .collect();
@@ -271,7 +277,10 @@ mod tests {
         let blue = friction_colour(0.2);
         let red = friction_colour(0.9);
         assert!(blue.2 > 100 && blue.0 == 0 && blue.1 == 0, "{blue:?}");
-        assert!(red.0 > 100 && red.0 < 200 && red.1 == 0 && red.2 == 0, "{red:?}");
+        assert!(
+            red.0 > 100 && red.0 < 200 && red.1 == 0 && red.2 == 0,
+            "{red:?}"
+        );
         // The middle is green-yellow, not grey.
         let mid = friction_colour(0.55);
         assert!(mid.1 > 200, "{mid:?}");

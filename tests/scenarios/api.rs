@@ -188,7 +188,11 @@ fn both_chain_criteria_find_chains_in_a_settled_column() {
         assert!(last["chains"] > 0.0, "{criterion}: no chain at the end");
         assert!(last["chain_mean_length"] >= 3.0, "{criterion}");
         let manifest = std::fs::read_to_string(out.join("tiny/manifest.ron")).unwrap();
-        let want = if criterion == "paper" { "Paper" } else { "Peters" };
+        let want = if criterion == "paper" {
+            "Paper"
+        } else {
+            "Peters"
+        };
         assert!(manifest.contains(&format!("chains: {want}")), "{criterion}");
     }
 }

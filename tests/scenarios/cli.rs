@@ -138,9 +138,17 @@ fn bench_times_each_variant_and_prints_the_stage_profile() {
             .unwrap_or_else(|| panic!("{line}"));
         assert!(pps > 0.0, "{line}");
     }
-    for stage in ["neighbour search", "contact forces", "kick+drift", "observables"] {
+    for stage in [
+        "neighbour search",
+        "contact forces",
+        "kick+drift",
+        "observables",
+    ] {
         let row = out.lines().find(|l| l.trim_start().starts_with(stage));
-        assert!(row.is_some_and(|r| r.matches('%').count() == 2), "{stage}:\n{out}");
+        assert!(
+            row.is_some_and(|r| r.matches('%').count() == 2),
+            "{stage}:\n{out}"
+        );
     }
     let (code, _, err) = unjam(&["bench", "--variants", "fastest"], &dir);
     assert_eq!(code, 1);

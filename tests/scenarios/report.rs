@@ -53,10 +53,16 @@ fn report_on_quick_writes_every_figure_and_numbers_that_match_the_csv() {
         "extract_time=0.3",
         "snapshot_every=0.1",
     ];
-    let _ = run_file(&scenario("quick.rhai"), env(&runs, 2, &overrides)).unwrap_or_else(|e| panic!("{e}"));
+    let _ = run_file(&scenario("quick.rhai"), env(&runs, 2, &overrides))
+        .unwrap_or_else(|e| panic!("{e}"));
     let report = out.join("report");
     let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
-        .args(["report", runs.to_str().unwrap(), "--out", report.to_str().unwrap()])
+        .args([
+            "report",
+            runs.to_str().unwrap(),
+            "--out",
+            report.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -66,7 +72,10 @@ fn report_on_quick_writes_every_figure_and_numbers_that_match_the_csv() {
         // An empty 800 × 560 white panel compresses to ~3 kB; axes, text and curves add more.
         assert!(png.len() > 10_000, "{stem}.png: {} bytes", png.len());
         let svg = std::fs::read_to_string(report.join(format!("{stem}.svg"))).unwrap();
-        assert!(svg.starts_with("<svg") && svg.contains("<text"), "{stem}.svg");
+        assert!(
+            svg.starts_with("<svg") && svg.contains("<text"),
+            "{stem}.svg"
+        );
     }
     let md = std::fs::read_to_string(report.join("report.md")).unwrap();
     let rows = read_rows(&report.join("report.csv"));
@@ -74,14 +83,20 @@ fn report_on_quick_writes_every_figure_and_numbers_that_match_the_csv() {
     for r in &rows {
         // section, quantity, mu, ours, spread, n, paper, difference
         let line = if r[0] == "paper" {
-            format!("| {} | {} | {} | {} | {} | {} | {} |", r[1], r[2], r[3], r[4], r[5], r[6], r[7])
+            format!(
+                "| {} | {} | {} | {} | {} | {} | {} |",
+                r[1], r[2], r[3], r[4], r[5], r[6], r[7]
+            )
         } else {
             format!("| {} | {} | {} | {} | {} |", r[1], r[2], r[3], r[4], r[5])
         };
         assert!(md.contains(&line), "report.md lacks the CSV row {line}");
     }
     for stem in STEMS {
-        assert!(md.contains(&format!("]({stem}.png)")), "report.md does not show {stem}");
+        assert!(
+            md.contains(&format!("]({stem}.png)")),
+            "report.md does not show {stem}"
+        );
     }
     // The numbers are the runs': N0 and H0 (in d) per μ_p, averaged over the two seeds.
     for mu in [0.2, 0.5, 0.9] {
@@ -105,8 +120,74 @@ fn report_on_quick_writes_every_figure_and_numbers_that_match_the_csv() {
         };
         assert_eq!(find("N0"), n0, "N0 at μ_p = {mu}");
         // 4 significant digits.
-        assert!((find("H0") - h0).abs() < 5e-4 * h0, "H0 at μ_p = {mu}: {} vs {h0}", find("H0"));
+        assert!(
+            (find("H0") - h0).abs() < 5e-4 * h0,
+            "H0 at μ_p = {mu}: {} vs {h0}",
+            find("H0")
+        );
     }
+    // Pictures of the packing at the start, t_c and the end of each μ_p, shown in report.md.
+    for mu in ["0.20", "0.50", "0.90"] {
+        let name = format!("render_mu{mu}_start.png");
+        let png = std::fs::read(report.join(&name)).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}");
+        assert!(
+            md.contains(&format!("]({name})")),
+            "{name} not in report.md"
+        );
+    }
+    // `unjam render`: one picture, and one frame per snapshot.
+    let run = runs.join("mu0.5-seed1");
+    let pic = out.join("active.png");
+    let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
+        .args([
+            "render",
+            run.to_str().unwrap(),
+            "--colour",
+            "active",
+            "--cut",
+            "--time",
+            "0.05",
+        ])
+        .args(["--out", pic.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::read(&pic).unwrap().starts_with(b"\x89PNG"));
+    let frames = out.join("frames");
+    let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
+        .args([
+            "render",
+            run.to_str().unwrap(),
+            "--frames",
+            frames.to_str().unwrap(),
+            "--width",
+            "120",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let snapshots = std::fs::read_dir(run.join("snapshots"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .ends_with(".vtu")
+        })
+        .count();
+    assert_eq!(std::fs::read_dir(&frames).unwrap().count(), snapshots);
+    let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
+        .args(["render", run.to_str().unwrap(), "--colour", "pink"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "clap rejects an unknown colouring"
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("`pink`"));
     // Bad input: a folder without runs names the folder.
     let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
         .args(["report", report.to_str().unwrap()])
