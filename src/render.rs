@@ -310,24 +310,43 @@ pub fn colour_spheres(
         .fold(0.0, f64::max);
     let (colours, legend): (Vec<[u8; 3]>, String) = match opts.colour {
         Colouring::Force => {
-            // Σ_c |f_c| in units of the sphere's weight, log10 over [−1, 2] (0.1 … 100 m g);
-            // without the contact snapshot, the magnitude of the net contact force |F − m g|.
-            let c = (0..n)
+            // Σ_c |f_c| in units of the sphere's weight (without the contact snapshot, the
+            // magnitude of the net contact force |F − m g|), on a log scale from the 2nd to
+            // the 98th percentile of the scene (rattlers and the deep bottom saturate).
+            let f: Vec<f64> = (0..n)
                 .map(|k| {
                     let m = mass(snap.radii[k]);
-                    let f = match &snap.contact_force_sum {
+                    let total = match &snap.contact_force_sum {
                         Some(s) => s[k],
                         None => (snap.forces[k] - m * g).length(),
-                    } / (m * g.length().max(1e-300));
-                    inferno((f.max(1e-3).log10() + 1.0) / 3.0)
+                    };
+                    total / (m * g.length().max(1e-300))
                 })
+                .collect();
+            let mut logs: Vec<f64> = f.iter().filter(|v| **v > 0.0).map(|v| v.log10()).collect();
+            logs.sort_by(f64::total_cmp);
+            let pick = |q: f64| logs.get(((logs.len() as f64 - 1.0) * q) as usize).copied();
+            let (lo, hi) = match (pick(0.02), pick(0.98)) {
+                (Some(a), Some(b)) if b > a => (a, b),
+                _ => (-1.0, 2.0),
+            };
+            let c = f
+                .iter()
+                .map(|&v| inferno((v.max(1e-12).log10() - lo) / (hi - lo)))
                 .collect();
             let what = if snap.contact_force_sum.is_some() {
                 "Σ|contact forces|"
             } else {
                 "|net contact force| (no contact snapshot)"
             };
-            (c, format!("colour: {what} / m g, log scale 0.1 … 100"))
+            (
+                c,
+                format!(
+                    "colour: {what} / m g, log scale {} (dark) … {} (light)",
+                    crate::report::num(10f64.powf(lo)),
+                    crate::report::num(10f64.powf(hi))
+                ),
+            )
         }
         Colouring::Active => {
             let gl = g.length();
