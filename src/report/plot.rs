@@ -206,7 +206,7 @@ where
         .y_desc(fig.y_label.as_str())
         .label_style(("sans-serif", 16))
         .axis_desc_style(("sans-serif", 18))
-        .light_line_style(RGBColor(235, 235, 235))
+        .light_line_style(TRANSPARENT)
         .draw()?;
     let mut labelled = false;
     for c in &fig.curves {
