@@ -141,6 +141,9 @@ pub fn packing_path(cache: &Path, particles: usize, mu: f64) -> PathBuf {
     cache.join(format!("packing-{particles}-mu{mu}.bin"))
 }
 
+/// The fastest repetition: (s per step, rebuilds, stage times, (pairs, touching)).
+type Fastest = (f64, u64, Vec<(&'static str, f64)>, (usize, usize));
+
 /// Times every variant of `opts`; `progress` gets one line per phase.
 pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<BenchResult>> {
     if opts.particles == 0 || opts.steps == 0 || opts.repeat == 0 {
@@ -178,7 +181,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
     let mut out = Vec::new();
     for v in &opts.variants {
         let mut times = Vec::new();
-        let mut best: Option<(f64, u64, Vec<(&'static str, f64)>, (usize, usize))> = None;
+        let mut best: Option<Fastest> = None;
         for _ in 0..opts.repeat {
             let mut sim = col.settled_cached(&path, &criterion)?;
             sim.set_executor(v.executor)?;
@@ -243,7 +246,7 @@ pub fn peak_rss() -> Option<u64> {
     Some(kb * 1024)
 }
 
-/// The report of [`bench`] as text: one summary line per variant, then the per-stage table
+/// The report of [`bench()`] as text: one summary line per variant, then the per-stage table
 /// with one column per variant.
 pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
     use std::fmt::Write as _;

@@ -183,11 +183,7 @@ pub fn inferno(t: f64) -> [u8; 3] {
     let k = STOPS.iter().position(|s| s.0 >= t).unwrap_or(4).max(1);
     let (a, b) = (STOPS[k - 1], STOPS[k]);
     let f = (t - a.0) / (b.0 - a.0);
-    let mut out = [0u8; 3];
-    for c in 0..3 {
-        out[c] = (a.1[c] + f * (b.1[c] - a.1[c])).round() as u8;
-    }
-    out
+    std::array::from_fn(|c| (a.1[c] + f * (b.1[c] - a.1[c])).round() as u8)
 }
 
 /// What to draw of a run.

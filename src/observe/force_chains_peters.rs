@@ -183,7 +183,9 @@ mod tests {
     /// A vertical column of 7 unit-diameter spheres under load 2 N, plus a weakly loaded
     /// horizontal pair far away. The end spheres have one contact each, so half the
     /// principal stress of the inner ones: below the mean, they are not in the chain.
-    fn column() -> (Vec<DVec3>, Vec<f64>, Vec<(u32, u32, f64)>) {
+    type Scene = (Vec<DVec3>, Vec<f64>, Vec<(u32, u32, f64)>);
+
+    fn column() -> Scene {
         let mut x: Vec<DVec3> = (0..7).map(|k| DVec3::new(0.0, 0.0, k as f64)).collect();
         let mut c: Vec<(u32, u32, f64)> = (0..6).map(|k| (k, k + 1, 2.0)).collect();
         x.extend([DVec3::new(50.0, 0.0, 0.0), DVec3::new(51.0, 0.0, 0.0)]);

@@ -1,6 +1,6 @@
 //! `unjam report`: the paper's analysis from run folders. Reads one or many runs (a μ_p
 //! sweep, several seeds per μ_p, folders from a cluster job array), fits and averages them
-//! ([`analysis`], [`fit`]), and writes into the output folder: one PNG and one SVG per
+//! ([`analysis`], [`mod@fit`]), and writes into the output folder: one PNG and one SVG per
 //! figure panel of the paper ([`figures`]), `report.md` with every number of SPEC §5 beside
 //! the paper's, and `report.csv` with the same numbers as the same strings.
 
