@@ -94,6 +94,8 @@ impl Image {
             let mut enc = png::Encoder::new(&mut bytes, self.width, self.height);
             enc.set_color(png::ColorType::Rgb);
             enc.set_depth(png::BitDepth::Eight);
+            enc.set_compression(png::Compression::Best);
+            enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
             let mut w = enc.write_header().map_err(|e| fail(&e))?;
             w.write_image_data(&self.rgb).map_err(|e| fail(&e))?;
         }
@@ -485,11 +487,20 @@ pub fn render_file(
     );
     let d = 2.0 * snap.radii.first().copied().unwrap_or(5e-4);
     let tau = (d / manifest.spec.gravity.length().max(1e-300)).sqrt();
+    // t* since the start of extraction when the manifest records it (the paper's clock).
+    let since = manifest
+        .stages
+        .iter()
+        .find(|s| s.extraction.is_some())
+        .map(|s| s.start_time);
+    let clock = match since {
+        Some(t0) => format!("t* = {:.1} since extraction", (t - t0) / tau),
+        None => format!("t* = {:.1}", t / tau),
+    };
     let caption = format!(
-        "{}  t = {:.3} s (t* = {:.1}), N = {}{}",
+        "{}  t = {:.3} s ({clock}), N = {}{}",
         manifest.name,
         t,
-        t / tau,
         snap.centres.len(),
         if opts.cut { ", cut open" } else { "" }
     );
