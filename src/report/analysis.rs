@@ -240,7 +240,7 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
     };
     v.insert("n0", run.at_start("particles"));
     v.insert("h0", run.h0);
-    v.insert("prep_time", run.t0 * run_time_unit(run));
+    v.insert("prep_time", run.t0 * run.tau);
     v.insert("phi0_centres", run.at_start("phi_centres"));
     v.insert("phi0_volume", run.at_start("phi_volume"));
     v.insert("z0", run.at_start("coordination"));
@@ -347,15 +347,7 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
     v.insert("c_c_spread", cs);
 
     // Chain lengths after t_c, summed: λ of an exponential fit to ln P(L).
-    let mut counts: Vec<u64> = Vec::new();
-    for h in run.histograms("chain_length").filter(|h| h.t >= from) {
-        if counts.len() < h.counts.len() {
-            counts.resize(h.counts.len(), 0);
-        }
-        for (k, c) in h.counts.iter().enumerate() {
-            counts[k] += c;
-        }
-    }
+    let counts = run.summed_counts("chain_length", from);
     v.insert("chain_length_scale", chain_length_scale(&counts));
     RunAnalysis {
         name: run.name.clone(),
@@ -382,11 +374,6 @@ pub fn chain_length_scale(counts: &[u64]) -> f64 {
     };
     let guess = if b < 0.0 { -1.0 / b } else { 2.0 };
     fit(&ExponentialLog, &l, &y, Some(&w), &[a, guess]).map_or(f64::NAN, |f| f.params[1])
-}
-
-fn run_time_unit(run: &RunData) -> f64 {
-    let d = run.manifest.spec.fills.first().map_or(1e-3, |f| f.diameter);
-    (d / run.manifest.spec.gravity.length()).sqrt()
 }
 
 /// Candidates (centres below the extraction height) at the first extraction event, from

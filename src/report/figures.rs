@@ -463,18 +463,14 @@ pub fn chain_lengths(inp: &Inputs) -> Figure {
     for g in inp.groups {
         let mut counts: Vec<u64> = Vec::new();
         for &k in &g.runs {
-            let from = inp.analyses[k].values.get("t_c").copied().unwrap_or(0.0);
-            let from = if from.is_finite() { from } else { 0.0 };
-            for h in inp.runs[k]
-                .histograms("chain_length")
-                .filter(|h| h.t >= from)
-            {
-                if counts.len() < h.counts.len() {
-                    counts.resize(h.counts.len(), 0);
-                }
-                for (b, c) in h.counts.iter().enumerate() {
-                    counts[b] += c;
-                }
+            let t_c = inp.analyses[k].values.get("t_c").copied().unwrap_or(0.0);
+            let from = if t_c.is_finite() { t_c } else { 0.0 };
+            let run = inp.runs[k].summed_counts("chain_length", from);
+            if counts.len() < run.len() {
+                counts.resize(run.len(), 0);
+            }
+            for (b, c) in run.iter().enumerate() {
+                counts[b] += c;
             }
         }
         let total: u64 = counts.iter().sum();

@@ -156,6 +156,20 @@ impl RunData {
             .filter(move |d| d.kind == kind && d.t >= -1e-9)
     }
 
+    /// The counts of the histograms of `kind` at t* ≥ `from`, summed bin by bin.
+    pub fn summed_counts(&self, kind: &str, from: f64) -> Vec<u64> {
+        let mut counts: Vec<u64> = Vec::new();
+        for h in self.histograms(kind).filter(|h| h.t >= from) {
+            if counts.len() < h.counts.len() {
+                counts.resize(h.counts.len(), 0);
+            }
+            for (k, c) in h.counts.iter().enumerate() {
+                counts[k] += c;
+            }
+        }
+        counts
+    }
+
     /// The histogram of `kind` closest to t*.
     pub fn histogram_at<'a>(&'a self, kind: &'a str, t: f64) -> Option<&'a DistRow> {
         self.histograms(kind)
