@@ -68,13 +68,14 @@ impl Histogram {
     }
 
     /// The probability density at each bin centre, normalised to unit area over all values
-    /// (∫ P dx = 1 including the overflow), with the bin centres: (x_k, P_k).
-    pub fn density(&self) -> Vec<(f64, f64)> {
+    /// (∫ P dx = 1 including the overflow), with the bin centres and counts:
+    /// (x_k, P_k, count_k).
+    pub fn density(&self) -> Vec<(f64, f64, u64)> {
         let total = self.n.max(1) as f64 * self.width;
         self.counts
             .iter()
             .enumerate()
-            .map(|(k, &c)| ((k as f64 + 0.5) * self.width, c as f64 / total))
+            .map(|(k, &c)| ((k as f64 + 0.5) * self.width, c as f64 / total, c))
             .collect()
     }
 }
@@ -138,7 +139,7 @@ mod tests {
         assert_eq!((h.counts[10], h.counts[20], h.counts[40]), (2, 1, 1));
         assert_eq!(h.counts.iter().sum::<u64>(), 4);
         // Unit area: Σ P_k w = 1 when nothing overflows.
-        let area: f64 = h.density().iter().map(|(_, p)| p * h.width).sum();
+        let area: f64 = h.density().iter().map(|(_, p, _)| p * h.width).sum();
         assert!((area - 1.0).abs() < 1e-12);
     }
 

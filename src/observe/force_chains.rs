@@ -12,7 +12,8 @@
 //!
 //! Peters et al. (2005) define chains from particle stress tensors instead (the most
 //! compressive principal stress above the mean, its direction within an angle of the branch
-//! vector, ≥ 3 particles); that variant is not implemented yet.
+//! vector, ≥ 3 particles): [`crate::observe::force_chains_peters`], selected with
+//! `sample(#{ chains: "peters" })`.
 
 use glam::DVec3;
 

@@ -331,7 +331,7 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
     let tail: Vec<(f64, f64)> = run
         .histograms("normal_force")
         .filter_map(|h| {
-            let d = h.density();
+            let d = h.hist.density();
             let x: Vec<f64> = d.iter().map(|p| p.0).collect();
             let p: Vec<f64> = d.iter().map(|p| p.1).collect();
             let c: Vec<u64> = d.iter().map(|p| p.2).collect();

@@ -285,7 +285,7 @@ pub fn force_pdf(inp: &Inputs) -> Figure {
         let Some(h) = run.histogram_at("normal_force", t) else {
             continue;
         };
-        let d = h.density();
+        let d = h.hist.density();
         curves.push(Curve {
             label: Some(format!("t* = {:.0}", h.t)),
             colour: colours[k],
@@ -360,7 +360,7 @@ pub fn zeta_pdf(inp: &Inputs) -> Figure {
             curves.push(Curve {
                 label: Some(mu_label(g.mu)),
                 colour: friction_colour(g.mu),
-                points: h.density().iter().map(|p| (p.0, p.1)).collect(),
+                points: h.hist.density().iter().map(|p| (p.0, p.1)).collect(),
                 mark: Mark::Line,
             });
         }

@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{ErrorKind, Result, UnjamError};
+use crate::observe::distributions::Histogram;
 use crate::scenario::manifest::{Manifest, Status};
 use crate::scenario::spec::StageSpec;
 
@@ -65,28 +66,8 @@ pub struct DistRow {
     pub t: f64,
     /// `normal_force`, `zeta` or `chain_length`.
     pub kind: String,
-    /// Values counted.
-    pub n: u64,
-    /// Their mean (f̄_n in N, ⟨ζ⟩, mean length).
-    pub mean: f64,
-    /// Bin width.
-    pub width: f64,
-    /// Values above the last bin.
-    pub overflow: u64,
-    /// Counts per bin.
-    pub counts: Vec<u64>,
-}
-
-impl DistRow {
-    /// (bin centre, density normalised to unit area over all n values, count) per bin.
-    pub fn density(&self) -> Vec<(f64, f64, u64)> {
-        let total = self.n.max(1) as f64 * self.width;
-        self.counts
-            .iter()
-            .enumerate()
-            .map(|(k, &c)| ((k as f64 + 0.5) * self.width, c as f64 / total, c))
-            .collect()
-    }
+    /// The histogram as the recorder made it (its `density` gives the PDF).
+    pub hist: Histogram,
 }
 
 /// One run folder, read.
@@ -160,10 +141,10 @@ impl RunData {
     pub fn summed_counts(&self, kind: &str, from: f64) -> Vec<u64> {
         let mut counts: Vec<u64> = Vec::new();
         for h in self.histograms(kind).filter(|h| h.t >= from) {
-            if counts.len() < h.counts.len() {
-                counts.resize(h.counts.len(), 0);
+            if counts.len() < h.hist.counts.len() {
+                counts.resize(h.hist.counts.len(), 0);
             }
-            for (k, c) in h.counts.iter().enumerate() {
+            for (k, c) in h.hist.counts.iter().enumerate() {
                 counts[k] += c;
             }
         }
@@ -339,11 +320,13 @@ fn read_distributions(path: &Path, t0: f64) -> Result<Vec<DistRow>> {
         out.push(DistRow {
             t: num(1)? - t0,
             kind: rec.get(2).unwrap_or("").to_string(),
-            n: num(3)? as u64,
-            mean: num(4)?,
-            width: num(5)?,
-            overflow: num(6)? as u64,
-            counts,
+            hist: Histogram {
+                n: num(3)? as u64,
+                mean: num(4)?,
+                width: num(5)?,
+                overflow: num(6)? as u64,
+                counts,
+            },
         });
     }
     Ok(out)
