@@ -65,9 +65,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     time("Z without rattlers", 20, || {
         coordination_without_rattlers(pairs, walls, n, 2)
     });
-    let touching: Vec<(u32, u32, f64)> = (0..pairs.len())
-        .filter(|&k| pairs.state[k].touching)
-        .map(|k| (pairs.i[k], pairs.j[k], pairs.state[k].normal_force))
+    let touching: Vec<(u32, u32, f64)> = pairs
+        .touching_states()
+        .map(|(k, s)| (pairs.i[k], pairs.j[k], s.normal_force))
         .collect();
     let chains = time("force chains", 20, || {
         find_chains(&x, &touching, CHAIN_ANGLE)

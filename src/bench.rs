@@ -8,18 +8,21 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::error::{Result, UnjamError};
+use crate::physics::contact::ContactKernel;
 use crate::protocol::column::Column;
 use crate::protocol::settle::SettleCriterion;
 use crate::schedule::{Executor, StepSystems};
 use crate::world::ContactParams;
 
-/// One schedule variant: the executor and the Verlet skin.
+/// One schedule variant: the executor, the Verlet skin and the contact kernel.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Variant {
     /// The bevy executor of the step schedule.
     pub executor: Executor,
     /// Verlet skin in diameters (the default 0.1).
     pub skin_d: f64,
+    /// How the contact stage evaluates pairs (default: batched on the widest SIMD).
+    pub kernel: ContactKernel,
 }
 
 impl Default for Variant {
@@ -27,12 +30,14 @@ impl Default for Variant {
         Self {
             executor: Executor::SingleThreaded,
             skin_d: 0.1,
+            kernel: ContactKernel::default(),
         }
     }
 }
 
 impl Variant {
-    /// Parses `single`, `multi`, `skin=0.2` or combinations joined by `+`
+    /// Parses `single`, `multi`, `skin=0.2`, `kernel=scalar` (or `batched`,
+    /// `batched-baseline`, `batched-avx2`, `batched-avx512`) or combinations joined by `+`
     /// (`multi+skin=0.05`); unnamed settings keep their defaults.
     pub fn parse(text: &str) -> Result<Self> {
         let mut v = Variant::default();
@@ -53,9 +58,14 @@ impl Variant {
                     }
                     v.skin_d = s;
                 }
+                p if p.starts_with("kernel=") => {
+                    v.kernel = ContactKernel::parse(&p[7..])
+                        .map_err(|e| UnjamError::invalid(format!("--variants: `{p}`: {e}")))?;
+                }
                 other => {
                     return Err(UnjamError::invalid(format!(
-                        "--variants: unknown variant `{other}` (use single, multi, skin=D, joined by +)"
+                        "--variants: unknown variant `{other}` (use single, multi, skin=D, \
+                         kernel=K, joined by +)"
                     )));
                 }
             }
@@ -69,7 +79,7 @@ impl Variant {
             Executor::SingleThreaded => "single",
             Executor::MultiThreaded => "multi",
         };
-        format!("{e}+skin={}", self.skin_d)
+        format!("{e}+skin={}+{}", self.skin_d, self.kernel.name())
     }
 }
 
@@ -186,6 +196,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             let mut sim = col.settled_cached(&path, &criterion)?;
             sim.set_executor(v.executor)?;
             sim.set_skin(v.skin_d * col.diameter)?;
+            sim.set_contact_kernel(v.kernel);
             // Warm-up: contacts re-form their history, the list is rebuilt with this skin.
             sim.run(200)?;
             sim.reset_profile();

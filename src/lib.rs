@@ -57,7 +57,9 @@
 //! Every parallel loop works on fixed chunks (independent of the thread count) and writes only
 //! its own slots; per-particle force sums run over the pairs in a fixed order. The same initial
 //! state gives bit-identical trajectories for any number of threads.
-#![forbid(unsafe_code)]
+// Denied everywhere; allowed only where the contact stage calls its kernel compiled for a
+// SIMD instruction set the CPU has just reported (`physics::forces`).
+#![deny(unsafe_code)]
 #![deny(missing_docs)]
 
 pub mod bench;

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::physics::broadphase::{NeighborList, single_chunk};
-use crate::physics::contact::{ContactState, ContactStore, WallContactStore};
+use crate::physics::contact::{ContactRecord, ContactStore, WallContactStore};
 use crate::schedule::{StageTimes, StepSystems, build_prime_schedule, build_step_schedule};
 use crate::world::{
     AngularVelocity, Fault, Gravity, Guards, Inertia, Mass, MaterialId, Materials, Particle,
@@ -112,6 +112,7 @@ impl Simulation {
         world.insert_resource(config.guards);
         world.insert_resource(NeighborList::new(config.skin));
         world.insert_resource(ContactStore::default());
+        world.insert_resource(crate::physics::contact::ContactKernel::default());
         world.insert_resource(WallContactStore::default());
         world.insert_resource(StepDiagnostics::default());
         world.insert_resource(Fault::default());
@@ -421,6 +422,12 @@ impl Simulation {
         self.initialize_schedules()
     }
 
+    /// Chooses how the contact stage evaluates particle pairs (the default is the batched
+    /// kernel on the widest SIMD instruction set; every choice gives the same bits).
+    pub fn set_contact_kernel(&mut self, kernel: crate::physics::contact::ContactKernel) {
+        self.world.insert_resource(kernel);
+    }
+
     /// Changes the Verlet skin (m) and forces a rebuild at the next step.
     pub fn set_skin(&mut self, skin: f64) -> Result<()> {
         if !(skin.is_finite() && skin > 0.0) {
@@ -596,9 +603,9 @@ pub struct SimulationState {
     /// Particles in storage (row) order.
     pub particles: Vec<StoredParticle>,
     /// Particle pairs of the neighbour list: (id i, id j, history and forces).
-    pub pairs: Vec<(u32, u32, ContactState)>,
+    pub pairs: Vec<(u32, u32, ContactRecord)>,
     /// Particle–wall pairs: (particle id, wall index, history and forces).
-    pub wall_pairs: Vec<(u32, u16, ContactState)>,
+    pub wall_pairs: Vec<(u32, u16, ContactRecord)>,
     /// Next particle id to assign.
     pub next_id: u32,
     /// Neighbour-list rebuilds so far.
@@ -667,23 +674,23 @@ impl Simulation {
         let row_order: Vec<u32> = particles.iter().map(|p| p.id).collect();
         let store = self.world.resource::<ContactStore>();
         let walls_store = self.world.resource::<WallContactStore>();
-        let pairs: Vec<(u32, u32, ContactState)> = if store.ids.len() == row_order.len() {
+        let pairs: Vec<(u32, u32, ContactRecord)> = if store.ids.len() == row_order.len() {
             (0..store.len())
                 .map(|k| {
                     let (a, b) = store.key(k);
-                    (a, b, store.state[k])
+                    (a, b, ContactRecord::new(store.state[k], store.touching[k]))
                 })
                 .collect()
         } else {
             Vec::new()
         };
-        let wall_pairs: Vec<(u32, u16, ContactState)> = if store.ids.len() == row_order.len() {
+        let wall_pairs: Vec<(u32, u16, ContactRecord)> = if store.ids.len() == row_order.len() {
             (0..walls_store.len())
                 .map(|k| {
                     (
                         store.ids[walls_store.row[k] as usize],
                         walls_store.wall[k],
-                        walls_store.state[k],
+                        ContactRecord::new(walls_store.state[k], walls_store.touching[k]),
                     )
                 })
                 .collect()
@@ -756,12 +763,12 @@ impl Simulation {
             row_of[p.id as usize] = r as u32;
         }
         let row = |id: u32| row_of.get(id as usize).copied().filter(|&r| r != u32::MAX);
-        let pairs: Vec<(u32, u32, ContactState)> = state
+        let pairs: Vec<(u32, u32, ContactRecord)> = state
             .pairs
             .iter()
             .filter_map(|&(a, b, s)| Some((row(a)?, row(b)?, s)))
             .collect();
-        let mut wall_pairs: Vec<(u32, u16, ContactState)> = state
+        let mut wall_pairs: Vec<(u32, u16, ContactRecord)> = state
             .wall_pairs
             .iter()
             .filter_map(|&(a, w, s)| Some((row(a)?, w, s)))

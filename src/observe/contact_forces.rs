@@ -27,9 +27,9 @@ pub fn plasticity(pairs: &ContactStore, friction: f64) -> Vec<f64> {
         return Vec::new();
     }
     pairs
-        .state
-        .iter()
-        .filter(|s| s.touching && s.normal_force > 0.0)
+        .touching_states()
+        .map(|(_, s)| s)
+        .filter(|s| s.normal_force > 0.0)
         .map(|s| s.tangential_force_sq.sqrt() / (friction * s.normal_force))
         .collect()
 }
@@ -37,10 +37,9 @@ pub fn plasticity(pairs: &ContactStore, friction: f64) -> Vec<f64> {
 /// The statistics of [`ForceStats`] for sliding friction μ_p = `friction`.
 pub fn force_stats(pairs: &ContactStore, friction: f64) -> ForceStats {
     let (mut n, mut sum) = (0usize, 0.0);
-    for s in pairs
-        .state
-        .iter()
-        .filter(|s| s.touching && s.normal_force > 0.0)
+    for (_, s) in pairs
+        .touching_states()
+        .filter(|(_, s)| s.normal_force > 0.0)
     {
         n += 1;
         sum += s.normal_force;
@@ -71,10 +70,7 @@ pub fn coordination_without_rattlers(
     min_contacts: usize,
 ) -> (f64, usize) {
     let touching: Vec<(usize, usize)> = pairs
-        .state
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.touching)
+        .touching_states()
         .map(|(k, _)| (pairs.i[k] as usize, pairs.j[k] as usize))
         .filter(|&(i, j)| i < rows && j < rows)
         .collect();
@@ -83,8 +79,8 @@ pub fn coordination_without_rattlers(
         count[i] += 1;
         count[j] += 1;
     }
-    for (k, s) in walls.state.iter().enumerate() {
-        if s.touching && (walls.row[k] as usize) < rows {
+    for (k, _) in walls.touching_states() {
+        if (walls.row[k] as usize) < rows {
             count[walls.row[k] as usize] += 1;
         }
     }
@@ -107,9 +103,9 @@ pub fn coordination_without_rattlers(
                 count[j] += 1;
             }
         }
-        for (k, s) in walls.state.iter().enumerate() {
+        for (k, _) in walls.touching_states() {
             let r = walls.row[k] as usize;
-            if s.touching && r < rows && alive[r] {
+            if r < rows && alive[r] {
                 count[r] += 1;
             }
         }
@@ -130,7 +126,7 @@ pub fn coordination_without_rattlers(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::contact::ContactState;
+    use crate::physics::contact::ContactRecord;
 
     fn store(pairs: &[(u32, u32, f64, f64)]) -> ContactStore {
         let n = pairs.iter().map(|p| p.1 + 1).max().unwrap_or(0);
@@ -142,7 +138,7 @@ mod tests {
                     (
                         i,
                         j,
-                        ContactState {
+                        ContactRecord {
                             normal_force: f_n,
                             tangential_force_sq: f_t * f_t,
                             touching: true,

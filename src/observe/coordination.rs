@@ -20,7 +20,7 @@ pub fn coordination(pairs: &ContactStore, walls: &WallContactStore, n: usize) ->
         };
     }
     let pp = pairs.touching_count() as f64;
-    let pw = walls.state.iter().filter(|s| s.touching).count() as f64;
+    let pw = walls.touching_count() as f64;
     Coordination {
         particles: 2.0 * pp / n as f64,
         with_walls: (2.0 * pp + pw) / n as f64,

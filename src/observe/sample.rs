@@ -165,9 +165,9 @@ pub fn measure(
     let spheres = || x.iter().zip(r).map(|(x, r)| (x.0, r.0));
     let found = if detail && pairs.ids.len() == n {
         let centres: Vec<DVec3> = x.iter().map(|p| p.0).collect();
-        let touching: Vec<(u32, u32, f64)> = (0..pairs.len())
-            .filter(|&k| pairs.state[k].touching)
-            .map(|k| (pairs.i[k], pairs.j[k], pairs.state[k].normal_force))
+        let touching: Vec<(u32, u32, f64)> = pairs
+            .touching_states()
+            .map(|(k, s)| (pairs.i[k], pairs.j[k], s.normal_force))
             .collect();
         match criterion {
             ChainCriterion::Paper => find_chains(&centres, &touching, CHAIN_ANGLE),
@@ -182,10 +182,9 @@ pub fn measure(
     let chains = chain_stats(&found);
     let dist = detail.then(|| {
         let normal: Vec<f64> = pairs
-            .state
-            .iter()
-            .filter(|s| s.touching && s.normal_force > 0.0)
-            .map(|s| s.normal_force)
+            .touching_states()
+            .map(|(_, s)| s.normal_force)
+            .filter(|&f| f > 0.0)
             .collect();
         distributions(&normal, &plasticity(pairs, friction), &found)
     });

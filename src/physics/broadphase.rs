@@ -343,13 +343,15 @@ pub(crate) fn rebuild(
 
         // History transfer by (id_i, id_j).
         let mut state = vec![ContactState::default(); total];
+        let mut touching = vec![false; total];
         if !old.is_empty() {
             state
                 .par_chunks_mut(ROW_CHUNK * 8)
+                .zip(touching.par_chunks_mut(ROW_CHUNK * 8))
                 .enumerate()
-                .for_each(|(c, st)| {
+                .for_each(|(c, (st, tc))| {
                     let base = c * ROW_CHUNK * 8;
-                    for (o, st) in st.iter_mut().enumerate() {
+                    for (o, (st, tc)) in st.iter_mut().zip(tc.iter_mut()).enumerate() {
                         let k = base + o;
                         let (ri, rj) = (new.i[k] as usize, new.j[k] as usize);
                         let Some(oi) = lookup(ids[ri].0) else {
@@ -360,6 +362,7 @@ pub(crate) fn rebuild(
                         for &ok in &old.owner_pairs[range] {
                             if old.ids[old.j[ok as usize] as usize] == want {
                                 *st = old.state[ok as usize];
+                                *tc = old.touching[ok as usize];
                                 break;
                             }
                         }
@@ -367,6 +370,7 @@ pub(crate) fn rebuild(
                 });
         }
         new.state = state;
+        new.touching = touching;
         new.effective_radius = new
             .i
             .iter()
@@ -388,17 +392,18 @@ pub(crate) fn rebuild(
             let cut = rad[r].0 + skin;
             for (index, wall) in walls {
                 if wall.distance(x) < cut {
-                    let mut history = ContactState::default();
+                    let mut history = (ContactState::default(), false);
                     if let Some(or) = lookup(ids[r].0) {
                         let range =
                             old_walls.row_start[or] as usize..old_walls.row_start[or + 1] as usize;
                         if let Some(ok) = range.into_iter().find(|&k| old_walls.wall[k] == *index) {
-                            history = old_walls.state[ok];
+                            history = (old_walls.state[ok], old_walls.touching[ok]);
                         }
                     }
                     w.row.push(r as u32);
                     w.wall.push(*index);
-                    w.state.push(history);
+                    w.state.push(history.0);
+                    w.touching.push(history.1);
                 }
             }
             w.row_start.push(w.wall.len() as u32);

@@ -12,8 +12,9 @@ use rayon::prelude::*;
 
 use crate::error::{ErrorKind, UnjamError};
 use crate::physics::broadphase::{ROW_CHUNK, single_chunk};
+use crate::physics::contact::batch::{LANES, PairBatch, evaluate_lanes};
 use crate::physics::contact::{
-    ContactGeometry, ContactState, ContactStore, WallContactStore, evaluate,
+    ContactGeometry, ContactKernel, ContactState, ContactStore, Isa, WallContactStore, evaluate,
 };
 use crate::world::{
     AngularVelocity, ContactParams, Fault, Force, Gravity, Mass, MaterialId, Materials, Particle,
@@ -45,6 +46,29 @@ fn split_at_ends<T>(mut data: &mut [T], ends: impl Iterator<Item = usize>) -> Ve
     out
 }
 
+/// A run of contacts: their states and their touching flags (kept apart, see
+/// [`ContactStore::touching`]).
+#[derive(Default)]
+struct StateSlice<'a> {
+    state: &'a mut [ContactState],
+    touching: &'a mut [bool],
+}
+
+impl<'a> StateSlice<'a> {
+    /// Both arrays cut at the same `ends`.
+    fn split(
+        state: &'a mut [ContactState],
+        touching: &'a mut [bool],
+        ends: impl Iterator<Item = usize> + Clone,
+    ) -> Vec<Self> {
+        split_at_ends(state, ends.clone())
+            .into_iter()
+            .zip(split_at_ends(touching, ends))
+            .map(|(state, touching)| Self { state, touching })
+            .collect()
+    }
+}
+
 /// Read-only inputs of the pair loop.
 struct PairInputs<'a> {
     i: &'a [u32],
@@ -58,22 +82,222 @@ struct PairInputs<'a> {
     table: &'a [ContactParams],
     n_mat: usize,
     dt: f64,
+    kernel: ContactKernel,
+}
+
+/// [`run_batched`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn run_avx2(
+    inputs: &PairInputs,
+    first: usize,
+    states: StateSlice,
+    base: usize,
+    force: &mut [Force],
+    torque: &mut [Torque],
+) -> Deepest {
+    run_batched(inputs, first, states, base, force, torque)
+}
+
+/// [`run_batched`] compiled for AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn run_avx512(
+    inputs: &PairInputs,
+    first: usize,
+    states: StateSlice,
+    base: usize,
+    force: &mut [Force],
+    torque: &mut [Torque],
+) -> Deepest {
+    run_batched(inputs, first, states, base, force, torque)
+}
+
+/// The batched pair loop: tests every pair for contact, gathers the touching ones into a
+/// [`PairBatch`], evaluates full batches with [`evaluate_lanes`] and adds the results into
+/// the particles lane by lane — in pair order, as the scalar loop does, so the sums and the
+/// bits are the same.
+#[inline(always)]
+fn run_batched(
+    inputs: &PairInputs,
+    first: usize,
+    StateSlice {
+        state: states,
+        touching: flags,
+    }: StateSlice,
+    base: usize,
+    force: &mut [Force],
+    torque: &mut [Torque],
+) -> Deepest {
+    let mut deepest: Deepest = (0.0, usize::MAX);
+    let mut lanes = Lanes {
+        inputs,
+        first,
+        base,
+        batch: PairBatch::default(),
+        slot: [0; LANES],
+        rows: [(0, 0); LANES],
+        loaded: [usize::MAX; LANES],
+    };
+    let mut m = 0;
+    // Pass 1 over a run of pairs: the contact test alone, compacting the touching pairs'
+    // offsets into `hits` (branch-free: every offset is written, the count advances only on
+    // contact). Pass 2 gathers just those into lanes. Non-touching pairs — about 40 % of the
+    // list — cost only their positions and radii.
+    const RUN: usize = 256;
+    let mut hits = [0u32; RUN];
+    for start in (0..states.len()).step_by(RUN) {
+        let end = (start + RUN).min(states.len());
+        let mut h = 0;
+        for o in start..end {
+            let k = first + o;
+            let (a, b) = (inputs.i[k] as usize, inputs.j[k] as usize);
+            let dist_sq = (inputs.pos[b].0 - inputs.pos[a].0).length_squared();
+            let sum = inputs.rad[a].0 + inputs.rad[b].0;
+            // As in `ContactGeometry::spheres` (a NaN distance counts as touching, so that
+            // it reaches the finite-state check).
+            let limit = sum * sum;
+            let touching = (dist_sq < limit) | dist_sq.is_nan() | limit.is_nan();
+            hits[h] = o as u32;
+            h += touching as usize;
+            // A contact that opened this step loses its history (rare: one branch, on a
+            // flag array that keeps the 64-byte states of non-touching pairs out of the cache).
+            if !touching & flags[o] {
+                states[o] = ContactState::default();
+                flags[o] = false;
+            }
+        }
+        for &o in &hits[..h] {
+            let o = o as usize;
+            let k = first + o;
+            let (a, b) = (inputs.i[k] as usize, inputs.j[k] as usize);
+            let d = inputs.pos[b].0 - inputs.pos[a].0;
+            let st = &states[o];
+            let batch = &mut lanes.batch;
+            let v = inputs.vel[a].0 - inputs.vel[b].0;
+            let (wa, wb) = (inputs.ang[a].0, inputs.ang[b].0);
+            for c in 0..3 {
+                batch.d[c][m] = d[c];
+                batch.v[c][m] = v[c];
+                batch.wi[c][m] = wa[c];
+                batch.wj[c][m] = wb[c];
+                batch.tangential[c][m] = st.tangential[c];
+                batch.rolling[c][m] = st.rolling[c];
+            }
+            batch.dist_sq[m] = d.length_squared();
+            batch.ri[m] = inputs.rad[a].0;
+            batch.rj[m] = inputs.rad[b].0;
+            batch.r_eff[m] = inputs.r_eff[k];
+            let entry = inputs.mat[a].0 as usize * inputs.n_mat + inputs.mat[b].0 as usize;
+            if lanes.loaded[m] != entry {
+                batch.set_params(m, &inputs.table[entry]);
+                lanes.loaded[m] = entry;
+            }
+            lanes.slot[m] = o;
+            lanes.rows[m] = (a, b);
+            flags[o] = true;
+            m += 1;
+            if m == LANES {
+                flush(&mut lanes, LANES, states, force, torque, &mut deepest);
+                m = 0;
+            }
+        }
+    }
+    if m > 0 {
+        flush(&mut lanes, m, states, force, torque, &mut deepest);
+    }
+    deepest
+}
+
+/// A batch being filled: the lanes, and per lane the pair's offset in the states, its two
+/// rows and the material-table entry whose constants the lane holds (constants are rewritten
+/// only when that changes).
+struct Lanes<'a> {
+    inputs: &'a PairInputs<'a>,
+    first: usize,
+    base: usize,
+    batch: PairBatch,
+    slot: [usize; LANES],
+    rows: [(usize, usize); LANES],
+    loaded: [usize; LANES],
+}
+
+/// Evaluates the first `m` lanes and adds their forces and torques into the particles, lane by
+/// lane (pair order); stores each pair's new history and forces.
+#[inline(always)]
+fn flush(
+    lanes: &mut Lanes,
+    m: usize,
+    states: &mut [ContactState],
+    force: &mut [Force],
+    torque: &mut [Torque],
+    deepest: &mut Deepest,
+) {
+    let batch = &mut lanes.batch;
+    evaluate_lanes(batch, lanes.inputs.dt);
+    let base = lanes.base;
+    let at = |a: &[[f64; LANES]; 3], l: usize| DVec3::new(a[0][l], a[1][l], a[2][l]);
+    for l in 0..m {
+        let (a, b) = lanes.rows[l];
+        let f = at(&batch.force, l);
+        force[a - base].0 += f;
+        torque[a - base].0 += at(&batch.torque_i, l);
+        force[b - base].0 -= f;
+        torque[b - base].0 += at(&batch.torque_j, l);
+        let o = lanes.slot[l];
+        let st = &mut states[o];
+        st.tangential = at(&batch.tangential, l);
+        st.rolling = at(&batch.rolling, l);
+        st.normal_force = batch.normal_force[l];
+        st.tangential_force_sq = batch.tangential_force_sq[l];
+        *deepest = deeper(*deepest, (batch.overlap_fraction[l], lanes.first + o));
+    }
 }
 
 impl PairInputs<'_> {
     /// Evaluates pairs `first..first + states.len()` and adds their forces and torques into
     /// `force`/`torque`, which hold the rows from `base` on. Returns the deepest overlap.
     #[inline]
+    #[allow(unsafe_code)]
     fn run(
         &self,
         first: usize,
-        states: &mut [ContactState],
+        states: StateSlice,
+        base: usize,
+        force: &mut [Force],
+        torque: &mut [Torque],
+    ) -> Deepest {
+        match self.kernel {
+            ContactKernel::Scalar => self.run_scalar(first, states, base, force, torque),
+            #[cfg(target_arch = "x86_64")]
+            ContactKernel::Batched(Isa::Avx512)
+                if std::arch::is_x86_feature_detected!("avx512f") =>
+            {
+                // SAFETY: the CPU has just reported AVX-512F.
+                unsafe { run_avx512(self, first, states, base, force, torque) }
+            }
+            #[cfg(target_arch = "x86_64")]
+            ContactKernel::Batched(Isa::Avx2) if std::arch::is_x86_feature_detected!("avx2") => {
+                // SAFETY: the CPU has just reported AVX2.
+                unsafe { run_avx2(self, first, states, base, force, torque) }
+            }
+            ContactKernel::Batched(_) => run_batched(self, first, states, base, force, torque),
+        }
+    }
+
+    /// The scalar pair loop (the reference [`ContactKernel::Scalar`]).
+    #[inline]
+    fn run_scalar(
+        &self,
+        first: usize,
+        states: StateSlice,
         base: usize,
         force: &mut [Force],
         torque: &mut [Torque],
     ) -> Deepest {
         let mut deepest: Deepest = (0.0, usize::MAX);
-        for (o, st) in states.iter_mut().enumerate() {
+        let pieces = states.state.iter_mut().zip(states.touching.iter_mut());
+        for (o, (st, touching)) in pieces.enumerate() {
             let k = first + o;
             let (a, b) = (self.i[k] as usize, self.j[k] as usize);
             let (ra, rb) = (self.rad[a].0, self.rad[b].0);
@@ -89,8 +313,9 @@ impl PairInputs<'_> {
                 self.ang[b].0,
             );
             let Some(g) = geometry else {
-                if st.touching {
+                if *touching {
                     *st = ContactState::default();
+                    *touching = false;
                 }
                 continue;
             };
@@ -102,7 +327,7 @@ impl PairInputs<'_> {
             torque[b - base].0 += out.torque_j;
             st.normal_force = out.normal_force;
             st.tangential_force_sq = out.tangential_force_sq;
-            st.touching = true;
+            *touching = true;
             deepest = deeper(deepest, (g.overlap / ra.min(rb), k));
         }
         deepest
@@ -140,6 +365,7 @@ pub fn accumulate_contact_forces(
     mut diagnostics: ResMut<StepDiagnostics>,
     mut wall_cache: Local<Vec<Wall>>,
     mut fault: ResMut<Fault>,
+    kernel: Res<ContactKernel>,
 ) {
     let chunk = match particles.contiguous_iter_mut() {
         Ok(it) => single_chunk(it, |c| c.0.len()),
@@ -196,19 +422,22 @@ pub fn accumulate_contact_forces(
         table,
         n_mat,
         dt,
+        kernel: *kernel,
     };
     let wstore = &mut *wall_pairs;
     let (ws, wwall) = (&wstore.row_start, &wstore.wall);
     let (deep_pair, deep_wall) = threads.0.install(|| {
         // The pair states of every block, cut into [inner, to previous, to next, far].
         let cuts = bp.iter().flat_map(|o| o[1..].iter().map(|&x| x as usize));
-        let mut pieces: Vec<Option<&mut [ContactState]>> = split_at_ends(&mut store.state, cuts)
-            .into_iter()
-            .map(Some)
-            .collect();
+        let mut pieces: Vec<Option<StateSlice>> =
+            StateSlice::split(&mut store.state, &mut store.touching, cuts)
+                .into_iter()
+                .map(Some)
+                .collect();
         let mut take = |b: usize, g: usize| pieces[4 * b + g].take().unwrap_or_default();
-        let mut wall_pieces: Vec<Option<&mut [ContactState]>> = split_at_ends(
+        let mut wall_pieces: Vec<Option<StateSlice>> = StateSlice::split(
             &mut wstore.state,
+            &mut wstore.touching,
             blocks[1..].iter().map(|&e| ws[e as usize] as usize),
         )
         .into_iter()
@@ -261,14 +490,16 @@ pub fn accumulate_contact_forces(
                     for r in base..lo(b + 1) {
                         let o = r - base;
                         for k in ws[r] as usize..ws[r + 1] as usize {
-                            let st = &mut wstate[k - wbase];
+                            let st = &mut wstate.state[k - wbase];
+                            let touching = &mut wstate.touching[k - wbase];
                             let wall = &walls[wwall[k] as usize];
                             let geometry = ContactGeometry::sphere_wall(
                                 wall, pos[r].0, rad[r].0, vel[r].0, ang[r].0,
                             );
                             let Some(g) = geometry else {
-                                if st.touching {
+                                if *touching {
                                     *st = ContactState::default();
+                                    *touching = false;
                                 }
                                 continue;
                             };
@@ -278,7 +509,7 @@ pub fn accumulate_contact_forces(
                             t[o].0 += out.torque_i;
                             st.normal_force = out.normal_force;
                             st.tangential_force_sq = out.tangential_force_sq;
-                            st.touching = true;
+                            *touching = true;
                             deep_wall = deeper(deep_wall, (g.overlap / rad[r].0, r));
                         }
                     }

@@ -388,16 +388,12 @@ fn write_snapshot(
     let valid =
         pairs.ids.len() == rows.len() && pairs.ids.iter().zip(&rows).all(|(a, b)| *a == b.0);
     if valid {
-        for (k, s) in pairs.state.iter().enumerate() {
-            if s.touching {
-                z[pairs.i[k] as usize] += 1;
-                z[pairs.j[k] as usize] += 1;
-            }
+        for (k, _) in pairs.touching_states() {
+            z[pairs.i[k] as usize] += 1;
+            z[pairs.j[k] as usize] += 1;
         }
-        for (k, s) in walls.state.iter().enumerate() {
-            if s.touching {
-                zw[walls.row[k] as usize] += 1;
-            }
+        for (k, _) in walls.touching_states() {
+            zw[walls.row[k] as usize] += 1;
         }
     }
     let mut order: Vec<usize> = (0..rows.len()).collect();
@@ -434,13 +430,11 @@ fn write_snapshot(
         }
         let mut lines = Vec::new();
         let (mut fnorm, mut ftan, mut fstar) = (Vec::new(), Vec::new(), Vec::new());
-        for (k, s) in pairs.state.iter().enumerate() {
-            if s.touching {
-                lines.push([place[pairs.i[k] as usize], place[pairs.j[k] as usize]]);
-                fnorm.push(s.normal_force);
-                ftan.push(s.tangential_force_sq.sqrt());
-                fstar.push(s.normal_force / force_unit);
-            }
+        for (k, s) in pairs.touching_states() {
+            lines.push([place[pairs.i[k] as usize], place[pairs.j[k] as usize]]);
+            fnorm.push(s.normal_force);
+            ftan.push(s.tangential_force_sq.sqrt());
+            fstar.push(s.normal_force / force_unit);
         }
         let cname = format!("snapshots/contacts_{k:06}.vtp");
         write_lines_vtp(

@@ -21,7 +21,7 @@ fn removing_particles_keeps_every_other_contacts_history() {
     let walls_before = s.world().resource::<WallContactStore>().clone();
     let mut history: FxHashMap<(u32, u32), _> = FxHashMap::default();
     for k in 0..before.len() {
-        if before.state[k].touching {
+        if before.touching[k] {
             history.insert(
                 before.key(k),
                 (before.state[k].tangential, before.state[k].rolling),
@@ -77,7 +77,7 @@ fn removing_particles_keeps_every_other_contacts_history() {
     let mut wall_history = FxHashMap::default();
     for (r, &id) in ids.iter().enumerate() {
         for k in walls_before.row_start[r] as usize..walls_before.row_start[r + 1] as usize {
-            if walls_before.state[k].touching {
+            if walls_before.touching[k] {
                 wall_history.insert((id, walls_before.wall[k]), walls_before.state[k].tangential);
             }
         }

@@ -5,6 +5,7 @@
 //! A wall is a partner of infinite mass and infinite radius, so particle–particle and
 //! particle–wall contacts go through the same [`evaluate`].
 
+pub mod batch;
 pub mod linear_spring_dashpot;
 pub mod rolling_resistance;
 pub mod store;
@@ -14,7 +15,8 @@ use glam::DVec3;
 
 use crate::world::{ContactParams, Wall};
 
-pub use store::{BLOCK_ROWS, ContactState, ContactStore, WallContactStore};
+pub use batch::{ContactKernel, Isa};
+pub use store::{BLOCK_ROWS, ContactRecord, ContactState, ContactStore, WallContactStore};
 
 /// Geometry and kinematics of one touching pair (i, j), or of particle i and a wall.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -13,8 +13,11 @@ use bevy_ecs::prelude::*;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-/// The per-step state of one contact: its history springs and this step's forces.
-#[derive(Debug, Default, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The per-step state of one contact: its history springs and this step's forces — exactly
+/// one 64-byte cache line. Whether it touches is kept apart (`ContactStore::touching`), so
+/// that the contact test of a pair that does not touch never loads this line.
+#[derive(Debug, Default, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
 pub struct ContactState {
     /// Tangential history spring ξ_t, m (zero when not touching).
     pub tangential: DVec3,
@@ -24,8 +27,57 @@ pub struct ContactState {
     pub normal_force: f64,
     /// |F_t|² this step, N² (squared: the hot loop takes no root; observables do).
     pub tangential_force_sq: f64,
-    /// Whether the pair overlapped this step.
+}
+
+/// One contact as a checkpoint stores it: its [`ContactState`] and whether it touched (the
+/// field order of checkpoint version 2, so older checkpoints still load).
+#[derive(Debug, Default, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactRecord {
+    /// Tangential history spring ξ_t, m.
+    pub tangential: DVec3,
+    /// Rolling history spring ξ_r, m.
+    pub rolling: DVec3,
+    /// Signed normal force f_n, N.
+    pub normal_force: f64,
+    /// |F_t|², N².
+    pub tangential_force_sq: f64,
+    /// Whether the pair overlapped at that step.
     pub touching: bool,
+}
+
+impl ContactRecord {
+    /// The record of a contact in state `s`, touching or not.
+    pub fn new(s: ContactState, touching: bool) -> Self {
+        Self {
+            tangential: s.tangential,
+            rolling: s.rolling,
+            normal_force: s.normal_force,
+            tangential_force_sq: s.tangential_force_sq,
+            touching,
+        }
+    }
+
+    /// The state part.
+    pub fn state(&self) -> ContactState {
+        ContactState {
+            tangential: self.tangential,
+            rolling: self.rolling,
+            normal_force: self.normal_force,
+            tangential_force_sq: self.tangential_force_sq,
+        }
+    }
+}
+
+fn touching_states<'a>(
+    state: &'a [ContactState],
+    touching: &'a [bool],
+) -> impl Iterator<Item = (usize, &'a ContactState)> {
+    state
+        .iter()
+        .zip(touching)
+        .enumerate()
+        .filter(|(_, (_, t))| **t)
+        .map(|(k, (s, _))| (k, s))
 }
 
 /// Most rows per block of the contact stage. The broadphase picks the block size from the
@@ -50,6 +102,8 @@ pub struct ContactStore {
     pub j: Vec<u32>,
     /// History and forces per pair.
     pub state: Vec<ContactState>,
+    /// Whether each pair overlapped this step.
+    pub touching: Vec<bool>,
     /// R_eff = R_i R_j/(R_i + R_j) per pair, m (radii never change: computed at the build).
     pub effective_radius: Vec<f64>,
     /// Particle id of each row when the list was built.
@@ -79,7 +133,12 @@ impl ContactStore {
 
     /// Number of pairs touching this step.
     pub fn touching_count(&self) -> usize {
-        self.state.iter().filter(|s| s.touching).count()
+        self.touching.iter().filter(|&&t| t).count()
+    }
+
+    /// (pair index, state) of every pair touching this step.
+    pub fn touching_states(&self) -> impl Iterator<Item = (usize, &ContactState)> {
+        touching_states(&self.state, &self.touching)
     }
 
     /// The (smaller id, larger id) key of pair `k`.
@@ -88,9 +147,9 @@ impl ContactStore {
     }
 
     /// A store that holds only history, to be carried into the lists by the next rebuild:
-    /// `row_ids[r]` is the id of particle row r, `pairs` the (row i, row j, state) triples.
+    /// `row_ids[r]` is the id of particle row r, `pairs` the (row i, row j, record) triples.
     /// Used to restore a checkpoint; the broadphase must rebuild before the next force pass.
-    pub fn from_history(row_ids: Vec<u32>, pairs: &[(u32, u32, ContactState)]) -> Self {
+    pub fn from_history(row_ids: Vec<u32>, pairs: &[(u32, u32, ContactRecord)]) -> Self {
         let n = row_ids.len();
         let mut owner_start = vec![0u32; n + 1];
         for p in pairs {
@@ -108,7 +167,8 @@ impl ContactStore {
         Self {
             i: pairs.iter().map(|p| p.0).collect(),
             j: pairs.iter().map(|p| p.1).collect(),
-            state: pairs.iter().map(|p| p.2).collect(),
+            state: pairs.iter().map(|p| p.2.state()).collect(),
+            touching: pairs.iter().map(|p| p.2.touching).collect(),
             ids: row_ids,
             owner_start,
             owner_pairs,
@@ -129,6 +189,8 @@ pub struct WallContactStore {
     pub wall: Vec<u16>,
     /// History and forces per pair.
     pub state: Vec<ContactState>,
+    /// Whether each pair overlapped this step.
+    pub touching: Vec<bool>,
 }
 
 impl WallContactStore {
@@ -142,9 +204,19 @@ impl WallContactStore {
         self.wall.is_empty()
     }
 
+    /// (pair index, state) of every particle–wall pair touching this step.
+    pub fn touching_states(&self) -> impl Iterator<Item = (usize, &ContactState)> {
+        touching_states(&self.state, &self.touching)
+    }
+
+    /// Number of particle–wall pairs touching this step.
+    pub fn touching_count(&self) -> usize {
+        self.touching.iter().filter(|&&t| t).count()
+    }
+
     /// The history-only counterpart of [`ContactStore::from_history`]: `pairs` are
-    /// (particle row, wall index, state), sorted by row; `rows` is the number of particle rows.
-    pub fn from_history(rows: usize, pairs: &[(u32, u16, ContactState)]) -> Self {
+    /// (particle row, wall index, record), sorted by row; `rows` is the number of particle rows.
+    pub fn from_history(rows: usize, pairs: &[(u32, u16, ContactRecord)]) -> Self {
         let mut row_start = vec![0u32; rows + 1];
         for p in pairs {
             row_start[p.0 as usize + 1] += 1;
@@ -156,7 +228,8 @@ impl WallContactStore {
             row_start,
             row: pairs.iter().map(|p| p.0).collect(),
             wall: pairs.iter().map(|p| p.1).collect(),
-            state: pairs.iter().map(|p| p.2).collect(),
+            state: pairs.iter().map(|p| p.2.state()).collect(),
+            touching: pairs.iter().map(|p| p.2.touching).collect(),
         }
     }
 }

@@ -1,0 +1,422 @@
+//! The paper's contact law evaluated for [`LANES`] touching pairs at once: the same arithmetic
+//! as [`evaluate`](super::evaluate), operation for operation, on struct-of-arrays lanes, so that
+//! the compiler turns it into SIMD (8 f64 lanes with AVX-512, 4 with AVX2, 2 with SSE2) and the
+//! Coulomb caps become blends instead of branches.
+//!
+//! Reads a [`PairBatch`] filled by the contact stage (the pair's separation, radii, relative
+//! velocity, angular velocities, history springs and constants); writes into it the force and
+//! torques of each lane, the updated springs, f_n, |F_t|² and the overlap fraction.
+//!
+//! Bit-identical to [`evaluate`](super::evaluate): every lane performs the same IEEE
+//! operations in the same order (Rust never fuses a multiply and an add on its own, and each
+//! selected value is what the scalar branch returns), so trajectories do not depend on the
+//! instruction set the machine offers, nor on how pairs fall into batches. A unit test checks
+//! this on every instruction set the machine has.
+
+use bevy_ecs::prelude::*;
+
+use crate::world::ContactParams;
+
+/// Pairs per batch: one AVX-512 register of f64.
+pub const LANES: usize = 8;
+
+type Lane = [f64; LANES];
+
+/// Inputs and outputs of up to [`LANES`] touching pairs (i, j), one array per quantity.
+#[derive(Debug, Clone, Default)]
+pub struct PairBatch {
+    /// Separation x_j − x_i, m.
+    pub d: [Lane; 3],
+    /// |x_j − x_i|², m².
+    pub dist_sq: Lane,
+    /// R_i, m.
+    pub ri: Lane,
+    /// R_j, m.
+    pub rj: Lane,
+    /// R_eff, m.
+    pub r_eff: Lane,
+    /// v_i − v_j, m/s.
+    pub v: [Lane; 3],
+    /// ω_i, rad/s.
+    pub wi: [Lane; 3],
+    /// ω_j, rad/s.
+    pub wj: [Lane; 3],
+    /// Tangential history spring ξ_t, m (read, then overwritten with the new one).
+    pub tangential: [Lane; 3],
+    /// Rolling history spring ξ_r, m (read, then overwritten).
+    pub rolling: [Lane; 3],
+    /// k, γ_n, k_t, γ_t, μ_p, k_r, γ_r, μ_r, the rolling arm per R_eff (a = this × R_eff), and
+    /// 1.0 where the normal force is clipped at zero (0.0 elsewhere): see [`ContactParams`].
+    pub params: [Lane; 10],
+    /// Force on i, N.
+    pub force: [Lane; 3],
+    /// Torque on i, N m.
+    pub torque_i: [Lane; 3],
+    /// Torque on j, N m.
+    pub torque_j: [Lane; 3],
+    /// Signed normal force f_n, N.
+    pub normal_force: Lane,
+    /// |F_t|², N².
+    pub tangential_force_sq: Lane,
+    /// δ / min(R_i, R_j).
+    pub overlap_fraction: Lane,
+}
+
+/// A SIMD instruction set the batched contact stage is compiled for (chosen at run time).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    /// The target's baseline (SSE2 on x86-64: 2 lanes).
+    Baseline,
+    /// AVX2 (4 lanes).
+    Avx2,
+    /// AVX-512F (8 lanes).
+    Avx512,
+}
+
+impl Isa {
+    /// The widest instruction set this machine offers.
+    pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return Isa::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Baseline
+    }
+
+    /// Every instruction set this machine offers, narrowest first.
+    pub fn available() -> Vec<Self> {
+        let best = Self::detect();
+        [Isa::Baseline, Isa::Avx2, Isa::Avx512]
+            .into_iter()
+            .filter(|&i| i as u8 <= best as u8)
+            .collect()
+    }
+
+    /// `baseline`, `avx2` or `avx512`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Isa::Baseline => "baseline",
+            Isa::Avx2 => "avx2",
+            Isa::Avx512 => "avx512",
+        }
+    }
+}
+
+/// How the contact stage evaluates particle–particle pairs. Both give the same bits (see the
+/// module header); the choice is a speed knob for `unjam bench`.
+#[derive(Resource, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactKernel {
+    /// One pair at a time through [`evaluate`](super::evaluate), branching on contact and on
+    /// the Coulomb caps (the reference implementation).
+    Scalar,
+    /// Touching pairs gathered into [`PairBatch`]es of [`LANES`] and evaluated by
+    /// [`evaluate_lanes`] compiled for the given instruction set.
+    Batched(Isa),
+}
+
+impl Default for ContactKernel {
+    /// Batched, on AVX2 where the machine has it. AVX-512 is not the default: on the Xeon
+    /// (Sapphire Rapids) VM of `benches/README.md` it measured 5–10 % slower than AVX2 in the
+    /// same `unjam bench` runs (wider registers, but the stage is bound by gathering the pairs'
+    /// data, not by the arithmetic).
+    fn default() -> Self {
+        ContactKernel::Batched(match Isa::detect() {
+            Isa::Avx512 => Isa::Avx2,
+            isa => isa,
+        })
+    }
+}
+
+impl ContactKernel {
+    /// Parses `scalar`, `batched` (the default), `batched-widest` or `batched-baseline`,
+    /// `batched-avx2`, `batched-avx512`; refuses an instruction set the machine lacks.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        let kernel = match s {
+            "scalar" => ContactKernel::Scalar,
+            "batched" => ContactKernel::default(),
+            "batched-widest" => ContactKernel::Batched(Isa::detect()),
+            "batched-baseline" => ContactKernel::Batched(Isa::Baseline),
+            "batched-avx2" => ContactKernel::Batched(Isa::Avx2),
+            "batched-avx512" => ContactKernel::Batched(Isa::Avx512),
+            _ => {
+                return Err(format!(
+                    "unknown contact kernel `{s}` (scalar, batched, batched-widest, \
+                     batched-baseline, batched-avx2, batched-avx512)"
+                ));
+            }
+        };
+        if let ContactKernel::Batched(isa) = kernel
+            && !Isa::available().contains(&isa)
+        {
+            return Err(format!("this machine has no {} instructions", isa.name()));
+        }
+        Ok(kernel)
+    }
+
+    /// The name [`parse`](Self::parse) reads.
+    pub fn name(self) -> String {
+        match self {
+            ContactKernel::Scalar => "scalar".into(),
+            ContactKernel::Batched(isa) => format!("batched-{}", isa.name()),
+        }
+    }
+}
+
+const KN: usize = 0;
+const GN: usize = 1;
+const KT: usize = 2;
+const GT: usize = 3;
+const MU: usize = 4;
+const KR: usize = 5;
+const GR: usize = 6;
+const MUR: usize = 7;
+const ARM: usize = 8;
+const CLIP: usize = 9;
+
+impl PairBatch {
+    /// Writes the constants of `p` into lane `l`.
+    #[inline(always)]
+    pub fn set_params(&mut self, l: usize, p: &ContactParams) {
+        let values = [
+            p.normal_stiffness,
+            p.normal_damping,
+            p.tangential_stiffness,
+            p.tangential_damping,
+            p.sliding_friction,
+            p.rolling_stiffness,
+            p.rolling_damping,
+            p.rolling_friction,
+            p.rolling_arm.arm(1.0),
+            if p.clip_normal_force { 1.0 } else { 0.0 },
+        ];
+        for (q, v) in values.into_iter().enumerate() {
+            self.params[q][l] = v;
+        }
+    }
+}
+
+/// One capped spring–dashpot, as [`tangential_force`](super::tangential_spring::tangential_force):
+/// returns (F, new ξ) for spring `s`, normal `n`, velocity `v`, stiffness `k`, damping `g`,
+/// friction `mu`, |f_n| `f_abs`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn capped_spring(
+    s: [f64; 3],
+    n: [f64; 3],
+    v: [f64; 3],
+    k: f64,
+    g: f64,
+    mu: f64,
+    f_abs: f64,
+    dt: f64,
+) -> ([f64; 3], [f64; 3]) {
+    let s_n = (s[0] * n[0]) + (s[1] * n[1]) + (s[2] * n[2]);
+    let mut xi = [0.0; 3];
+    let mut f = [0.0; 3];
+    for c in 0..3 {
+        xi[c] = (s[c] - s_n * n[c]) + v[c] * dt;
+        f[c] = (-k) * xi[c] - g * v[c];
+    }
+    let cap = mu * f_abs;
+    let f_sq = (f[0] * f[0]) + (f[1] * f[1]) + (f[2] * f[2]);
+    let slip = f_sq > cap * cap;
+    let scale = cap / f_sq.sqrt();
+    let back = -1.0 / k;
+    let stuck = mu == 0.0;
+    for c in 0..3 {
+        let f_slip = f[c] * scale;
+        let xi_slip = (f_slip + g * v[c]) * back;
+        let fc = if slip { f_slip } else { f[c] };
+        let xc = if slip { xi_slip } else { xi[c] };
+        f[c] = if stuck { 0.0 } else { fc };
+        xi[c] = if stuck { 0.0 } else { xc };
+    }
+    (f, xi)
+}
+
+#[inline(always)]
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - b[1] * a[2],
+        a[2] * b[0] - b[2] * a[0],
+        a[0] * b[1] - b[0] * a[1],
+    ]
+}
+
+/// The contact law on every lane of `b` (lanes past the pairs filled hold stale but finite
+/// data or zeros; their results are ignored). `dt` is Δt, s.
+#[inline(always)]
+pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
+    for l in 0..LANES {
+        let at = |a: &[Lane; 3]| [a[0][l], a[1][l], a[2][l]];
+        let dist = b.dist_sq[l].sqrt();
+        let inv = 1.0 / dist;
+        let d = at(&b.d);
+        let n = [d[0] * inv, d[1] * inv, d[2] * inv];
+        let (ri, rj) = (b.ri[l], b.rj[l]);
+        let overlap = (ri + rj) - dist;
+        let arm_i = ri - 0.5 * overlap;
+        let arm_j = rj - 0.5 * overlap;
+        let (wi, wj, v) = (at(&b.wi), at(&b.wj), at(&b.v));
+        let lever = [
+            arm_i * wi[0] + arm_j * wj[0],
+            arm_i * wi[1] + arm_j * wj[1],
+            arm_i * wi[2] + arm_j * wj[2],
+        ];
+        let spin = cross(lever, n);
+        let vc = [v[0] + spin[0], v[1] + spin[1], v[2] + spin[2]];
+        let v_n = (vc[0] * n[0]) + (vc[1] * n[1]) + (vc[2] * n[2]);
+        let p = |q: usize| b.params[q][l];
+        let f_lin = p(KN) * overlap + p(GN) * v_n;
+        let f_n = if p(CLIP) != 0.0 {
+            f_lin.max(0.0)
+        } else {
+            f_lin
+        };
+        let f_abs = f_n.abs();
+        let v_t = [vc[0] - v_n * n[0], vc[1] - v_n * n[1], vc[2] - v_n * n[2]];
+        let (f_t, xi_t) = capped_spring(at(&b.tangential), n, v_t, p(KT), p(GT), p(MU), f_abs, dt);
+        // `RollingArm::arm` multiplies R_eff by 2 or 1: the same product, bit for bit.
+        let arm = p(ARM) * b.r_eff[l];
+        let w_rel = [wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]];
+        let roll = cross(w_rel, n);
+        let v_r = [arm * roll[0], arm * roll[1], arm * roll[2]];
+        let (f_r, xi_r) = capped_spring(at(&b.rolling), n, v_r, p(KR), p(GR), p(MUR), f_abs, dt);
+        let nfr = cross(n, f_r);
+        let nft = cross(n, f_t);
+        for c in 0..3 {
+            let m_r = arm * nfr[c];
+            b.force[c][l] = f_t[c] - f_n * n[c];
+            b.torque_i[c][l] = arm_i * nft[c] + m_r;
+            b.torque_j[c][l] = arm_j * nft[c] - m_r;
+            b.tangential[c][l] = xi_t[c];
+            b.rolling[c][l] = xi_r[c];
+        }
+        b.normal_force[l] = f_n;
+        b.tangential_force_sq[l] = (f_t[0] * f_t[0]) + (f_t[1] * f_t[1]) + (f_t[2] * f_t[2]);
+        b.overlap_fraction[l] = overlap / ri.min(rj);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+
+    use super::*;
+    use crate::physics::contact::{ContactGeometry, evaluate};
+    use crate::world::RollingArm;
+
+    /// A small deterministic generator (xorshift) for the random contacts.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn sym(&mut self, scale: f64) -> f64 {
+            (2.0 * self.next() - 1.0) * scale
+        }
+        fn vec(&mut self, scale: f64) -> DVec3 {
+            DVec3::new(self.sym(scale), self.sym(scale), self.sym(scale))
+        }
+    }
+
+    /// Fills a batch with random touching contacts — sticking and sliding, clipped and not,
+    /// frictionless and frictional, both rolling arms — and checks every output bit against
+    /// the scalar law.
+    pub(crate) fn check_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let dt = 1e-5;
+        for round in 0..500 {
+            let mut b = PairBatch::default();
+            let mut expected = Vec::new();
+            for l in 0..LANES {
+                let (ri, rj) = (
+                    5e-4 * (0.8 + 0.4 * rng.next()),
+                    5e-4 * (0.8 + 0.4 * rng.next()),
+                );
+                let dir = rng.vec(1.0).normalize();
+                let xi = rng.vec(1e-2);
+                let xj = xi + dir * (ri + rj) * (1.0 - 0.02 * rng.next());
+                let (vi, vj, wi, wj) = (rng.vec(0.1), rng.vec(0.1), rng.vec(50.0), rng.vec(50.0));
+                let mut p = ContactParams::linear(2032.23, 0.0136)
+                    .with_mercury_ratios(if l % 4 == 0 { 0.0 } else { rng.next() }, 0.05);
+                p.clip_normal_force = round % 2 == 0;
+                p.rolling_arm = if l % 3 == 0 {
+                    RollingArm::Lammps
+                } else {
+                    RollingArm::MercuryDpm
+                };
+                // Springs from tiny (sticking) to large (sliding).
+                let scale = if l % 2 == 0 { 1e-9 } else { 1e-5 };
+                let (mut t, mut r) = (rng.vec(scale), rng.vec(scale));
+                let r_eff = crate::physics::contact::effective_radius(ri, rj);
+                let g = ContactGeometry::spheres(xi, xj, ri, rj, r_eff, vi, vj, wi, wj).unwrap();
+                let d = xj - xi;
+                for c in 0..3 {
+                    b.d[c][l] = d[c];
+                    b.v[c][l] = (vi - vj)[c];
+                    b.wi[c][l] = wi[c];
+                    b.wj[c][l] = wj[c];
+                    b.tangential[c][l] = t[c];
+                    b.rolling[c][l] = r[c];
+                }
+                b.dist_sq[l] = d.length_squared();
+                (b.ri[l], b.rj[l], b.r_eff[l]) = (ri, rj, r_eff);
+                b.set_params(l, &p);
+                let out = evaluate(&g, &p, &mut t, &mut r, dt);
+                expected.push((out, t, r, g.overlap / ri.min(rj)));
+            }
+            run(&mut b, dt);
+            for (l, (out, t, r, frac)) in expected.iter().enumerate() {
+                let got = |a: &[Lane; 3]| DVec3::new(a[0][l], a[1][l], a[2][l]);
+                let bits = |v: DVec3| v.to_array().map(f64::to_bits);
+                assert_eq!(bits(got(&b.force)), bits(out.force), "force, lane {l}");
+                assert_eq!(bits(got(&b.torque_i)), bits(out.torque_i), "torque i");
+                assert_eq!(bits(got(&b.torque_j)), bits(out.torque_j), "torque j");
+                assert_eq!(bits(got(&b.tangential)), bits(*t), "tangential spring");
+                assert_eq!(bits(got(&b.rolling)), bits(*r), "rolling spring");
+                assert_eq!(b.normal_force[l].to_bits(), out.normal_force.to_bits());
+                assert_eq!(
+                    b.tangential_force_sq[l].to_bits(),
+                    out.tangential_force_sq.to_bits()
+                );
+                assert_eq!(b.overlap_fraction[l].to_bits(), frac.to_bits());
+            }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn lanes_avx2(b: &mut PairBatch, dt: f64) {
+        evaluate_lanes(b, dt)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn lanes_avx512(b: &mut PairBatch, dt: f64) {
+        evaluate_lanes(b, dt)
+    }
+
+    #[test]
+    #[allow(unsafe_code)]
+    fn lanes_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set() {
+        check_against_scalar(evaluate_lanes);
+        #[cfg(target_arch = "x86_64")]
+        for isa in Isa::available() {
+            match isa {
+                Isa::Baseline => {}
+                // SAFETY: `Isa::available` lists only instruction sets the CPU reports.
+                Isa::Avx2 => check_against_scalar(|b, dt| unsafe { lanes_avx2(b, dt) }),
+                Isa::Avx512 => check_against_scalar(|b, dt| unsafe { lanes_avx512(b, dt) }),
+            }
+        }
+    }
+}
