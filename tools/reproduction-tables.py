@@ -1,0 +1,104 @@
+#!/usr/bin/env python3
+"""Prints the side-by-side tables of docs/paper-reproduction.md from `unjam report`'s report.csv.
+
+    python3 tools/reproduction-tables.py results/paper/report/report.csv
+
+The page embeds the output between the markers `<!-- tables:begin -->` and
+`<!-- tables:end -->`; `--write docs/paper-reproduction.md` replaces that block in place.
+Every number is copied as report.csv writes it (four significant figures), never recomputed.
+"""
+import csv
+import sys
+from collections import defaultdict
+
+
+def load(path):
+    rows = defaultdict(dict)
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            rows[(r["section"], r["quantity"])][r["mu"]] = r
+    return rows
+
+
+def val(rows, section, quantity, mu, field="ours"):
+    r = rows.get((section, quantity), {}).get(mu)
+    if r is None:
+        return "–"
+    v = r[field]
+    if field == "ours" and r["n"] not in ("", "1") and r["spread"] not in ("", "0", "–"):
+        v = f"{v} ± {r['spread']}"
+    return v
+
+
+def tables(rows):
+    mus = sorted({mu for q in rows.values() for mu in q if mu != "all"}, key=float)
+    seeds = {mu: rows[("paper", "t_c (Table 1)")][mu]["n"] for mu in mus}
+    P = "paper"
+    out = []
+    out.append("| μ_p | seeds | H0 (d) | φ0: ours / paper | t_c: ours / paper (Table 1) | "
+               "φ_c: ours / paper's fit | Z_c (Z_c w/o rattlers / Song's line) | "
+               "ζ_c: ours / paper's fit | c: t* = 0 → after t_c | G^ζ: t* = 0 → G^ζ_c | "
+               "G^F_c (paper 0.284) | late z_cm slope (paper −0.011; predicted) |")
+    out.append("|" + "---|" * 12)
+    phi0 = "φ0 of the φ(t) fit (paper: implied φ_c/(1 − α t_c))"
+    zeta = "ζ_c (paper: its fit p0/(μ + q0))"
+    song = "Z_c without rattlers (paper: on Song's line Z = 2√3 φ_c/(1 − φ_c))"
+    for mu in mus:
+        v = lambda q, f="ours": val(rows, P, q, mu, f)
+        out.append(
+            f"| {mu} | {seeds[mu]} | {v('H0 (d)')} | {v(phi0)} / {v(phi0, 'paper')} | "
+            f"{v('t_c (Table 1)')} / {v('t_c (Table 1)', 'paper')} | "
+            f"{v('φ_c (paper: its rational fit)')} / {v('φ_c (paper: its rational fit)', 'paper')} | "
+            f"{v('Z_c (paper: decreases with μ_p)')} ({v(song)} / {v(song, 'paper')}) | "
+            f"{v(zeta)} / {v(zeta, 'paper')} | "
+            f"{v('tail exponent c at t* = 0')} → {v('tail exponent c after t_c (paper: 0.8 ± 0.1)')} | "
+            f"{v('G^ζ at t* = 0')} → {v('G^ζ_c (paper: higher for larger μ_p)')} | "
+            f"{v('G^F_c (paper: 0.284 for all μ_p)')} | "
+            f"{v('late z_cm slope (d per t*)')} ({v('late z_cm slope predicted −z_cm⁰ N_e/(N0 Δt_e)')}) |"
+        )
+    out.append("")
+    out.append("Fits over μ_p, to our per-μ_p means (with as many μ_p values as parameters a fit is "
+               "exact and its R² says nothing, so the degrees of freedom are given):")
+    out.append("")
+    out.append("| fit | parameter | ours | paper |")
+    out.append("|---|---|---|---|")
+    for (section, q), by_mu in rows.items():
+        if section == P and "all" in by_mu and "(μ_p) =" in q:
+            fit, param = q.split(": ", 1)
+            r = by_mu["all"]
+            out.append(f"| {fit} | {param} | {r['ours']} | {r['paper']} |")
+    out.append("")
+    out.append("The first regime and the chain statistics:")
+    out.append("")
+    out.append("| μ_p | α fit | α line t* < 60 | α predicted | N_K first 20 t* → after t_c | "
+               "chains t* = 0 → after t_c | ⟨F⟩* t* = 0 → after t_c | λ of P(L) | ζ > 1 |")
+    out.append("|" + "---|" * 9)
+    for mu in mus:
+        v = lambda q: val(rows, P, q, mu)
+        out.append(
+            f"| {mu} | {v('α (per t*)')} | {v('α of a straight line for t* < 60')} | "
+            f"{v('α predicted from the protocol, N_e/(N_below Δt_e)')} | "
+            f"{v('N_K, first 20 t*')} → {v('N_K after t_c')} | "
+            f"{v('force chains at t* = 0')} → {v('force chains after t_c')} | "
+            f"{v('⟨F⟩* at t* = 0')} → {v('⟨F⟩* after t_c')} | "
+            f"{v('λ of P(L) ∝ exp(−L/λ)')} | {v('contacts with ζ > 1')} |"
+        )
+    return "\n".join(out)
+
+
+def main():
+    args = sys.argv[1:]
+    if not args:
+        sys.exit(__doc__)
+    text = tables(load(args[0]))
+    if len(args) == 3 and args[1] == "--write":
+        page = open(args[2]).read()
+        begin, end = "<!-- tables:begin -->", "<!-- tables:end -->"
+        a, b = page.index(begin) + len(begin), page.index(end)
+        open(args[2], "w").write(page[:a] + "\n" + text + "\n" + page[b:])
+    else:
+        print(text)
+
+
+if __name__ == "__main__":
+    main()
