@@ -45,9 +45,10 @@ pub struct PairBatch {
     pub tangential: [Lane; 3],
     /// Rolling history spring ξ_r, m (read, then overwritten).
     pub rolling: [Lane; 3],
-    /// k, γ_n, k_t, γ_t, μ_p, k_r, γ_r, μ_r, the rolling arm per R_eff (a = this × R_eff), and
-    /// 1.0 where the normal force is clipped at zero (0.0 elsewhere): see [`ContactParams`].
-    pub params: [Lane; 10],
+    /// k, γ_n, k_t, γ_t, μ_p, k_r, γ_r, μ_r, the rolling arm per R_eff (a = this × R_eff),
+    /// 1.0 where the normal force is clipped at zero (0.0 elsewhere), −1/k_t and −1/k_r (the
+    /// quotients the scalar law takes per sliding contact, taken once): see [`ContactParams`].
+    pub params: [Lane; 12],
     /// Force on i, N.
     pub force: [Lane; 3],
     /// Torque on i, N m.
@@ -177,6 +178,8 @@ const GR: usize = 6;
 const MUR: usize = 7;
 const ARM: usize = 8;
 const CLIP: usize = 9;
+const BACK_T: usize = 10;
+const BACK_R: usize = 11;
 
 impl PairBatch {
     /// Writes the constants of `p` into lane `l`.
@@ -193,6 +196,8 @@ impl PairBatch {
             p.rolling_friction,
             p.rolling_arm.arm(1.0),
             if p.clip_normal_force { 1.0 } else { 0.0 },
+            -1.0 / p.tangential_stiffness,
+            -1.0 / p.rolling_stiffness,
         ];
         for (q, v) in values.into_iter().enumerate() {
             self.params[q][l] = v;
@@ -201,15 +206,15 @@ impl PairBatch {
 }
 
 /// One capped spring–dashpot, as [`tangential_force`](super::tangential_spring::tangential_force):
-/// returns (F, new ξ) for spring `s`, normal `n`, velocity `v`, stiffness `k`, damping `g`,
-/// friction `mu`, |f_n| `f_abs`.
+/// returns (F, new ξ) for spring `s`, normal `n`, velocity `v`, stiffness `k` (and
+/// `back` = −1/k), damping `g`, friction `mu`, |f_n| `f_abs`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn capped_spring(
     s: [f64; 3],
     n: [f64; 3],
     v: [f64; 3],
-    k: f64,
+    (k, back): (f64, f64),
     g: f64,
     mu: f64,
     f_abs: f64,
@@ -226,7 +231,6 @@ fn capped_spring(
     let f_sq = (f[0] * f[0]) + (f[1] * f[1]) + (f[2] * f[2]);
     let slip = f_sq > cap * cap;
     let scale = cap / f_sq.sqrt();
-    let back = -1.0 / k;
     let stuck = mu == 0.0;
     for c in 0..3 {
         let f_slip = f[c] * scale;
@@ -280,13 +284,31 @@ pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
         };
         let f_abs = f_n.abs();
         let v_t = [vc[0] - v_n * n[0], vc[1] - v_n * n[1], vc[2] - v_n * n[2]];
-        let (f_t, xi_t) = capped_spring(at(&b.tangential), n, v_t, p(KT), p(GT), p(MU), f_abs, dt);
+        let (f_t, xi_t) = capped_spring(
+            at(&b.tangential),
+            n,
+            v_t,
+            (p(KT), p(BACK_T)),
+            p(GT),
+            p(MU),
+            f_abs,
+            dt,
+        );
         // `RollingArm::arm` multiplies R_eff by 2 or 1: the same product, bit for bit.
         let arm = p(ARM) * b.r_eff[l];
         let w_rel = [wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]];
         let roll = cross(w_rel, n);
         let v_r = [arm * roll[0], arm * roll[1], arm * roll[2]];
-        let (f_r, xi_r) = capped_spring(at(&b.rolling), n, v_r, p(KR), p(GR), p(MUR), f_abs, dt);
+        let (f_r, xi_r) = capped_spring(
+            at(&b.rolling),
+            n,
+            v_r,
+            (p(KR), p(BACK_R)),
+            p(GR),
+            p(MUR),
+            f_abs,
+            dt,
+        );
         let nfr = cross(n, f_r);
         let nft = cross(n, f_t);
         for c in 0..3 {
