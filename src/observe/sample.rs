@@ -86,6 +86,9 @@ pub struct Sample {
     pub zeta_violations: usize,
     /// Force chains by the paper's criterion (30°, above the mean normal force).
     pub chains: usize,
+    /// Whether the costly observables were measured for this sample (see [`measure`]):
+    /// without them the counts `rattlers` and `chains` are 0 but mean "not measured".
+    pub detail: bool,
     /// Mean chain length, particles.
     pub chain_mean_length: f64,
     /// ⟨F⟩: mean chain intensity, N.
@@ -124,7 +127,8 @@ pub fn count_fast(v: &[Velocity], m: &[Mass], r: &[Radius], g: f64) -> usize {
 /// Everything of a [`Sample`] but the time stamp and the peak, from plain data; `friction` is
 /// μ_p of the particle pairs (for ζ). Without `detail` the costlier observables (φ by volume,
 /// Z without rattlers, G^ζ, force chains: ≈ 20 ms for 30 000 spheres, see
-/// `examples/observe_cost.rs`) are NaN (rattlers and chains 0); with `detail` the
+/// `examples/observe_cost.rs`) are NaN (rattlers and chains 0, with `Sample::detail` false;
+/// `series.csv` writes those two as NaN); with `detail` the
 /// distributions of the instant come with the sample.
 #[allow(clippy::too_many_arguments)]
 pub fn measure(
@@ -212,6 +216,7 @@ pub fn measure(
         zeta_gini: if detail { forces.zeta_gini } else { f64::NAN },
         zeta_violations: forces.zeta_violations,
         chains: chains.count,
+        detail,
         chain_mean_length: chains.mean_length,
         chain_mean_intensity: chains.mean_intensity,
         chain_gini: chains.intensity_gini,

@@ -22,6 +22,30 @@ pub struct Table {
     pub data: Vec<Vec<f64>>,
 }
 
+/// Files written before the recorder wrote NaN for them hold 0 in the count columns `chains`
+/// and `rattlers` on rows without the costly observables (9 rows in 10): those become NaN
+/// here, told by `coordination_no_rattlers` (measured on exactly those rows), so that a plateau is a mean
+/// over measured rows only.
+fn mask_unmeasured_counts(series: &mut Table) {
+    let Some(k) = series
+        .columns
+        .iter()
+        .position(|c| c == "coordination_no_rattlers")
+    else {
+        return;
+    };
+    let measured: Vec<bool> = series.data[k].iter().map(|v| !v.is_nan()).collect();
+    for name in ["chains", "rattlers"] {
+        if let Some(c) = series.columns.iter().position(|c| c == name) {
+            for (v, &m) in series.data[c].iter_mut().zip(&measured) {
+                if !m {
+                    *v = f64::NAN;
+                }
+            }
+        }
+    }
+}
+
 impl Table {
     /// Reads a CSV file with a header line.
     pub fn read(path: &Path) -> Result<Self> {
@@ -250,7 +274,8 @@ pub fn load_run(dir: &Path) -> Result<RunData> {
             dir.display()
         );
     }
-    let series = Table::read(&dir.join("series.csv"))?;
+    let mut series = Table::read(&dir.join("series.csv"))?;
+    mask_unmeasured_counts(&mut series);
     let t0 = units.time(t0_s);
     let t: Vec<f64> = series
         .col("time_s")
@@ -330,4 +355,41 @@ fn read_distributions(path: &Path, t0: f64) -> Result<Vec<DistRow>> {
         });
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An old file's chain count of 0 on a row without the costly observables is "not
+    /// measured", not "no chains": only measured rows (and a real 0 on one of them) survive.
+    #[test]
+    fn unmeasured_counts_become_nan_and_measured_zeros_stay() {
+        let nan = f64::NAN;
+        let mut t = Table {
+            columns: vec![
+                "coordination_no_rattlers".into(),
+                "chains".into(),
+                "rattlers".into(),
+            ],
+            data: vec![
+                vec![4.5, nan, nan, 4.4, nan],
+                vec![4000.0, 0.0, 0.0, 0.0, 0.0],
+                vec![120.0, 0.0, 0.0, 118.0, 0.0],
+            ],
+        };
+        mask_unmeasured_counts(&mut t);
+        let chains = t.col("chains").unwrap();
+        assert_eq!(chains[0], 4000.0);
+        assert_eq!(chains[3], 0.0, "a measured 0 is kept");
+        assert!(chains[1].is_nan() && chains[2].is_nan() && chains[4].is_nan());
+        let finite: Vec<f64> = t
+            .col("rattlers")
+            .unwrap()
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite())
+            .collect();
+        assert_eq!(finite, vec![120.0, 118.0]);
+    }
 }

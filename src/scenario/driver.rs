@@ -202,11 +202,16 @@ impl Scales {
             s.phi_centres,
             s.phi_volume,
             s.coordination_no_rattlers,
-            s.rattlers as f64,
+            // Counts of the costly observables: NaN on rows that did not measure them.
+            if s.detail {
+                s.rattlers as f64
+            } else {
+                f64::NAN
+            },
             s.zeta_mean,
             s.zeta_gini,
             s.zeta_violations as f64,
-            s.chains as f64,
+            if s.detail { s.chains as f64 } else { f64::NAN },
             s.chain_mean_length,
             s.chain_mean_intensity,
             u.force(s.chain_mean_intensity),

@@ -1,0 +1,78 @@
+//! The force-chain statistics of a finished run by both chain criteria, from its contact
+//! snapshots: the paper's (contact directions within 30°, forces above the mean) and Peters et
+//! al.'s (2005: principal stress directions within 45°), side by side per snapshot.
+//!
+//!   cargo run --release --example chain_criteria -- RUN_DIR [RUN_DIR...] > chains.csv
+//!
+//! Reads each run's manifest (for t* and the start of extraction), `contacts.pvd` and the
+//! `snapshots/contacts_*.vtp` it lists (points in id order, the touching pairs and their f_n;
+//! radii from the matching `particles_*.vtu`). Writes CSV to stdout: run, μ_p, t*, criterion,
+//! chains, mean length, ⟨F⟩* (mean chain intensity in ρ d³ g) and G^F.
+
+use std::path::Path;
+
+use glam::DVec3;
+use unjam::io::vtk::{read_points_vtu, read_pvd};
+use unjam::observe::force_chains::{Chain, chain_stats, find_chains};
+use unjam::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters};
+use unjam::observe::sample::CHAIN_ANGLE;
+use unjam::report::load::load_run;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let dirs: Vec<String> = std::env::args().skip(1).collect();
+    if dirs.is_empty() {
+        return Err("usage: chain_criteria RUN_DIR [RUN_DIR...]".into());
+    }
+    println!("run,mu,time_star,criterion,chains,mean_length,mean_intensity_star,gini_f");
+    for dir in dirs {
+        let dir = Path::new(&dir);
+        let run = load_run(dir)?;
+        for (time, file) in read_pvd(&dir.join("contacts.pvd"))? {
+            let t_star = time / run.tau - run.t0;
+            if t_star < -1e-9 {
+                continue;
+            }
+            let contacts = read_points_vtu(&dir.join(&file))?;
+            let particles = read_points_vtu(
+                &dir.join(file.replace("contacts_", "particles_"))
+                    .with_extension("vtu"),
+            )?;
+            let centres: Vec<DVec3> = contacts.points.iter().map(|p| DVec3::from(*p)).collect();
+            let radii = &particles
+                .arrays
+                .get("radius")
+                .ok_or("particles: no radius")?
+                .1;
+            let pairs = &contacts
+                .arrays
+                .get("connectivity")
+                .ok_or("contacts: no lines")?
+                .1;
+            // f_n in ρ d³ g: both criteria are unchanged by the force unit.
+            let f_n = &contacts
+                .arrays
+                .get("normal_force_star")
+                .ok_or("contacts: no f_n")?
+                .1;
+            let touching: Vec<(u32, u32, f64)> = pairs
+                .chunks_exact(2)
+                .zip(f_n)
+                .map(|(p, &f)| (p[0] as u32, p[1] as u32, f))
+                .collect();
+            let paper = find_chains(&centres, &touching, CHAIN_ANGLE);
+            let peters = find_chains_peters(&centres, radii, &touching, PETERS_ANGLE);
+            for (name, chains) in [("paper", &paper), ("peters", &peters)] {
+                print_row(&run.name, run.mu, t_star, name, chains);
+            }
+        }
+    }
+    Ok(())
+}
+
+fn print_row(run: &str, mu: f64, t_star: f64, criterion: &str, chains: &[Chain]) {
+    let s = chain_stats(chains);
+    println!(
+        "{run},{mu},{t_star:.2},{criterion},{},{:.4},{:.4},{:.4}",
+        s.count, s.mean_length, s.mean_intensity, s.intensity_gini
+    );
+}
