@@ -320,6 +320,15 @@ mod tests {
                 .to_string()
                 .contains("(0, 2]")
         );
+        let v = Variant::parse("single+kernel=scalar").unwrap();
+        assert_eq!(v.kernel, ContactKernel::Scalar);
+        assert!(v.label().ends_with("+scalar"), "{}", v.label());
+        assert!(
+            Variant::parse("kernel=warp")
+                .unwrap_err()
+                .to_string()
+                .contains("unknown contact kernel `warp`")
+        );
         assert!(
             Variant::parse("fast")
                 .unwrap_err()

@@ -102,8 +102,10 @@ enum Command {
         #[arg(long, default_value_t = 0.5)]
         mu: f64,
         /// Schedule variants to compare, comma-separated: `single` / `multi` (bevy
-        /// executor), `skin=D` (Verlet skin in diameters), joined by `+`
-        /// (`single,multi,skin=0.05,multi+skin=0.2`).
+        /// executor), `skin=D` (Verlet skin in diameters), `kernel=K` (contact kernel:
+        /// `scalar`, `batched` = AVX2 where present, `batched-widest`, `batched-baseline`,
+        /// `batched-avx2`, `batched-avx512`), joined by `+`
+        /// (`single,multi,skin=0.05,multi+skin=0.2,kernel=scalar`).
         #[arg(long, default_value = "single", value_delimiter = ',')]
         variants: Vec<String>,
         /// Timed repetitions per variant (the fastest and the median are reported).
