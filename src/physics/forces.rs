@@ -85,33 +85,31 @@ struct PairInputs<'a> {
     kernel: ContactKernel,
 }
 
-/// [`run_batched`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn run_avx2(
-    inputs: &PairInputs,
-    first: usize,
-    states: StateSlice,
-    base: usize,
-    force: &mut [Force],
-    torque: &mut [Torque],
-) -> Deepest {
-    run_batched(inputs, first, states, base, force, torque)
+/// `run_batched` compiled for one SIMD instruction set: `$name` with `$feature` enabled.
+macro_rules! run_batched_on {
+    ($name:ident, $feature:literal, $doc:literal) => {
+        #[doc = $doc]
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        fn $name(
+            inputs: &PairInputs,
+            first: usize,
+            states: StateSlice,
+            base: usize,
+            force: &mut [Force],
+            torque: &mut [Torque],
+        ) -> Deepest {
+            run_batched(inputs, first, states, base, force, torque)
+        }
+    };
 }
 
-/// [`run_batched`] compiled for AVX-512F.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn run_avx512(
-    inputs: &PairInputs,
-    first: usize,
-    states: StateSlice,
-    base: usize,
-    force: &mut [Force],
-    torque: &mut [Torque],
-) -> Deepest {
-    run_batched(inputs, first, states, base, force, torque)
-}
+run_batched_on!(run_avx2, "avx2", "[`run_batched`] compiled for AVX2.");
+run_batched_on!(
+    run_avx512,
+    "avx512f",
+    "[`run_batched`] compiled for AVX-512F."
+);
 
 /// The batched pair loop: tests every pair for contact, gathers the touching ones into a
 /// [`PairBatch`], evaluates full batches with [`evaluate_lanes`] and adds the results into
