@@ -422,8 +422,9 @@ impl Simulation {
         self.initialize_schedules()
     }
 
-    /// Chooses how the contact stage evaluates particle pairs (the default is the batched
-    /// kernel on the widest SIMD instruction set; every choice gives the same bits).
+    /// Chooses how the contact stage evaluates particle pairs (the default is
+    /// [`ContactKernel::default`](crate::physics::contact::ContactKernel): batched, on AVX2
+    /// where the machine has it; every choice gives the same bits).
     pub fn set_contact_kernel(&mut self, kernel: crate::physics::contact::ContactKernel) {
         self.world.insert_resource(kernel);
     }

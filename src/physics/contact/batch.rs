@@ -353,7 +353,7 @@ mod tests {
     /// Fills a batch with random touching contacts — sticking and sliding, clipped and not,
     /// frictionless and frictional, both rolling arms — and checks every output bit against
     /// the scalar law.
-    pub(crate) fn check_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
+    fn check_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
         let dt = 1e-5;
         for round in 0..500 {
