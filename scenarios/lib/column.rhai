@@ -36,16 +36,25 @@ fn run_column(p, mu, seed) {
     let material = #{
         density: p.density,
         // MercuryDPM driver convention (SPEC §1): k_t = 2/7 k, γ_t = 2/7 γ_n,
-        // k_r = 2/5 k, γ_r = 2/5 γ_n; rolling arm 2 R_eff.
-        tangential_stiffness_ratio: 2.0 / 7.0,
-        tangential_damping_ratio: 2.0 / 7.0,
-        rolling_stiffness_ratio: 0.4,
-        rolling_damping_ratio: 0.4,
+        // k_r = 2/5 k, γ_r = 2/5 γ_n; rolling arm 2 R_eff. Parameters, for the sensitivity
+        // runs (scenarios/sensitivity.rhai).
+        tangential_stiffness_ratio: p.tangential_stiffness_ratio,
+        tangential_damping_ratio: p.tangential_damping_ratio,
+        rolling_stiffness_ratio: p.rolling_stiffness_ratio,
+        rolling_damping_ratio: p.rolling_damping_ratio,
         rolling_arm: p.rolling_arm,
         // Preparation friction first; the study's values are set after the pour.
         friction: p.prep_friction,
         rolling_friction: p.prep_rolling_friction,
     };
+    // The walls are the spheres' material (μ_p and μ_r follow the switch after the pour)
+    // unless p.wall_friction / p.wall_rolling_friction are ≥ 0: then they keep those values.
+    if p.wall_friction >= 0.0 {
+        material.wall_friction = p.wall_friction;
+    }
+    if p.wall_rolling_friction >= 0.0 {
+        material.wall_rolling_friction = p.wall_rolling_friction;
+    }
     if p.collision_time > 0.0 {
         material.collision_time = p.collision_time;
         material.restitution = p.restitution;
@@ -85,8 +94,10 @@ fn run_column(p, mu, seed) {
 
     // Extraction (SPEC §2 step 3): every 0.02 s, p.extract_count particles chosen at random
     // among those with centres below H0/2 (H0 measured now), for p.extract_time seconds.
-    r.extract(#{ every: 0.02, count: p.extract_count, below_fraction: 0.5,
-                 duration: p.extract_time });
+    // p.extract_of_height = "current" reads "bottom half" as half the column's height at each
+    // event instead.
+    r.extract(#{ every: 0.02, count: p.extract_count, below_fraction: p.extract_below_fraction,
+                 of_height: p.extract_of_height, duration: p.extract_time });
     r.execute()
 }
 
@@ -104,6 +115,10 @@ fn paper_defaults() {
         restitution: 0.5,
         rolling_friction: 0.05,
         rolling_arm: "mercury",
+        tangential_stiffness_ratio: 2.0 / 7.0,
+        tangential_damping_ratio: 2.0 / 7.0,
+        rolling_stiffness_ratio: 0.4,
+        rolling_damping_ratio: 0.4,
         prep_friction: 0.0,
         prep_rolling_friction: 0.0,
         fill_fraction: 0.25,
@@ -111,7 +126,11 @@ fn paper_defaults() {
         pour_energy_fraction: 2e-4,
         pour_max_time: 1.0,
         settle_max_time: 1.0,
+        wall_friction: -1.0, // < 0: the spheres' μ_p
+        wall_rolling_friction: -1.0, // < 0: the spheres' μ_r
         extract_count: 30,
+        extract_below_fraction: 0.5,
+        extract_of_height: "initial",
         extract_time: 4.0,
         sample_every: 1e-3,
         phi_top_d: 25.0,

@@ -1,6 +1,7 @@
 //! Extraction (SPEC §2 step 3): every Δt_e, remove N_e particles chosen uniformly at random
 //! among those whose centres lie below a height (the paper: the bottom half, z < H0/2 with H0
-//! measured when extraction starts). Reads positions and ids; despawns particles.
+//! measured when extraction starts; with [`FollowTop`], a fraction of the column's height at
+//! each event instead). Reads positions, radii and ids; despawns particles.
 //!
 //! The choice is deterministic: the candidates are sorted by particle id and event k draws
 //! from its own ChaCha8 stream (seed, k), so a run resumed from a checkpoint removes the same
@@ -11,7 +12,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::world::{Particle, ParticleId, Position, SimClock};
+use crate::world::{Particle, ParticleId, Position, Radius, SimClock};
 
 /// The extraction schedule and what it has done. Inactive by default.
 #[derive(Resource, Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -35,6 +36,12 @@ pub struct Extraction {
     /// Events not yet logged: (time s, event, candidates, removed ids).
     pub log: Vec<ExtractionEvent>,
 }
+
+/// Present when the candidate height follows the column: before each event the height
+/// becomes this fraction of max(z + R) over the particles. Not part of [`Extraction`] (and so
+/// not of checkpoints): the driver re-inserts it from the run's plan.
+#[derive(Resource, Debug, Clone, Copy, PartialEq)]
+pub struct FollowTop(pub f64);
 
 /// One extraction event.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -72,12 +79,22 @@ pub fn extract_particles(world: &mut World) {
     if !ex.active || step != ex.next_step {
         return;
     }
-    let (below, count, seed, event) = (ex.below, ex.count, ex.seed, ex.events);
-    let mut q = world.query_filtered::<(Entity, &ParticleId, &Position), With<Particle>>();
+    let (mut below, count, seed, event) = (ex.below, ex.count, ex.seed, ex.events);
+    let follow = world.get_resource::<FollowTop>().copied();
+    let mut q = world.query_filtered::<(Entity, &ParticleId, &Position, &Radius), With<Particle>>();
+    if let Some(FollowTop(f)) = follow {
+        let top = q
+            .iter(world)
+            .map(|(_, _, x, r)| x.0.z + r.0)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if top.is_finite() {
+            below = f * top;
+        }
+    }
     let mut candidates: Vec<(u32, Entity)> = q
         .iter(world)
-        .filter(|(_, _, x)| x.0.z < below)
-        .map(|(e, id, _)| (id.0, e))
+        .filter(|(_, _, x, _)| x.0.z < below)
+        .map(|(e, id, _, _)| (id.0, e))
         .collect();
     candidates.sort_unstable_by_key(|c| c.0);
     let ids: Vec<u32> = candidates.iter().map(|c| c.0).collect();
@@ -87,6 +104,7 @@ pub fn extract_particles(world: &mut World) {
         world.despawn(candidates[k].1);
     }
     let mut ex = world.resource_mut::<Extraction>();
+    ex.below = below;
     ex.events += 1;
     ex.removed += picked.len() as u64;
     ex.next_step += ex.every_steps;

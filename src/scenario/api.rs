@@ -137,7 +137,8 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 "density", "stiffness", "damping", "collision_time", "restitution",
                 "tangential_stiffness_ratio", "tangential_damping_ratio",
                 "rolling_stiffness_ratio", "rolling_damping_ratio", "friction",
-                "rolling_friction", "rolling_arm", "clip_normal_force",
+                "rolling_friction", "rolling_arm", "clip_normal_force", "wall_friction",
+                "wall_rolling_friction",
             ],
         )?;
         let density = o.positive("density", "kg/m³")?.or_missing("material", "missing `density` (kg/m³)")?;
@@ -177,6 +178,8 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             rolling_friction: o.non_negative("rolling_friction", "")?.unwrap_or(0.0),
             rolling_arm: arm,
             clip_normal_force: o.bool("clip_normal_force")?.unwrap_or(false),
+            wall_friction: o.non_negative("wall_friction", "")?,
+            wall_rolling_friction: o.non_negative("wall_rolling_friction", "")?,
         };
         if let NormalSpec::Constants { .. } = m.normal {
             m.contact(1.0).map_err(|e| format!("material: {e}"))?;
@@ -450,6 +453,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     "every_steps",
                     "count",
                     "below_fraction",
+                    "of_height",
                     "below",
                     "duration",
                 ],
@@ -470,7 +474,22 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                             "give `below_fraction` (of H0) or `below` (m), not both",
                         );
                     }
-                    (Some(f), None) if f > 0.0 && f <= 1.0 => Below::FractionOfHeight(f),
+                    (Some(f), None) if f > 0.0 && f <= 1.0 => {
+                        match o.string("of_height")?.as_deref() {
+                            None | Some("initial") => Below::FractionOfHeight(f),
+                            Some("current") => Below::FractionOfCurrentHeight(f),
+                            Some(other) => {
+                                return fail(
+                                    "extract",
+                                    format!(
+                                        "`of_height` = \"{other}\": expected \"initial\" (H0, \
+                                         measured when extraction starts) or \"current\" \
+                                         (re-measured at every event)"
+                                    ),
+                                );
+                            }
+                        }
+                    }
                     (Some(f), None) => {
                         return fail(
                             "extract",

@@ -23,7 +23,7 @@ use crate::io::series::CsvLog;
 use crate::io::vtk::{Array, write_lines_vtp, write_points_vtu, write_pvd};
 use crate::observe::sample::{Sample, SampleBuffer, record_samples, sample_world};
 use crate::physics::contact::{ContactStore, WallContactStore};
-use crate::protocol::extract::{Extraction, extract_particles};
+use crate::protocol::extract::{Extraction, FollowTop, extract_particles};
 use crate::protocol::fill::random_positions;
 use crate::scenario::manifest::{
     Collision, Derived, Manifest, StageReport, Status, code_version, now,
@@ -34,6 +34,7 @@ use crate::simulation::{ParticleState, Simulation, SimulationConfig, SimulationS
 use crate::units::ReducedUnits;
 use crate::world::{
     AngularVelocity, Force, Guards, Materials, Particle, ParticleId, Position, Radius, Velocity,
+    Wall,
 };
 
 /// Version of the checkpoint layout.
@@ -274,21 +275,30 @@ fn build(
     threads: usize,
     with_particles: bool,
 ) -> Result<(Simulation, Derived, f64)> {
-    let (_, contact, mass) = spec.contact()?;
+    let (material, contact, mass) = spec.contact()?;
     let dmin = spec.min_diameter().unwrap_or(1e-3);
+    // Walls of their own friction are a second material; otherwise they are the spheres'.
+    let mut materials = Materials::uniform("spheres", contact);
+    let wall_material = match material.wall_contact(mass)? {
+        Some(w) => materials.add("walls", w),
+        None => 0,
+    };
     let config = SimulationConfig {
         dt: spec.dt,
         gravity: spec.gravity,
         skin: spec.skin.unwrap_or(0.1 * dmin),
         threads,
-        materials: Materials::uniform("spheres", contact),
+        materials,
         guards: Guards {
             max_overlap_fraction: spec.max_overlap_fraction,
         },
     };
     let mut sim = Simulation::new(config)?;
     for w in &spec.walls {
-        sim.add_wall(*w)?;
+        sim.add_wall(Wall {
+            material: wall_material,
+            ..*w
+        })?;
     }
     let density = spec.material.map_or(0.0, |m| m.density);
     if with_particles {
@@ -545,6 +555,15 @@ pub fn execute(
         st.resumed += 1;
         sim.world_mut().insert_resource(st.extraction.clone());
         sim.world_mut().insert_resource(st.buffer.clone());
+        for stage in &spec.stages {
+            if let StageSpec::Extract {
+                below: Below::FractionOfCurrentHeight(f),
+                ..
+            } = stage
+            {
+                sim.world_mut().insert_resource(FollowTop(*f));
+            }
+        }
         if spec.sample.is_some() {
             out.series = Some(CsvLog::resume(&dir.join("series.csv"), st.series_len)?);
             out.distributions = Some(CsvLog::resume(
@@ -952,9 +971,12 @@ impl Ctx<'_> {
                 let cuboid = self.spec.sample.and_then(|s| s.cuboid);
                 let top = sample_now(sim, cuboid.as_ref()).top;
                 let z = match below {
-                    Below::FractionOfHeight(f) => f * top,
+                    Below::FractionOfHeight(f) | Below::FractionOfCurrentHeight(f) => f * top,
                     Below::Height(h) => *h,
                 };
+                if let Below::FractionOfCurrentHeight(f) = below {
+                    sim.world_mut().insert_resource(FollowTop(*f));
+                }
                 st.h0 = Some((top, z));
                 let seed = self.spec.seed;
                 sim.world_mut().insert_resource(Extraction {
@@ -977,6 +999,8 @@ impl Ctx<'_> {
                 }
             }
             StageSpec::SetContact { change, .. } => {
+                // The spheres' self-contact (and the walls', when they are the spheres'
+                // material); walls of their own friction keep it.
                 let mut m = sim.materials().clone();
                 let mut p = *m.pair(0, 0);
                 if let Some(f) = change.friction {
@@ -985,7 +1009,7 @@ impl Ctx<'_> {
                 if let Some(f) = change.rolling_friction {
                     p.rolling_friction = f;
                 }
-                m = Materials::uniform(m.name(0), p);
+                m.set_pair(0, 0, p)?;
                 sim.set_materials(m)?;
             }
             _ => {}
@@ -1011,6 +1035,7 @@ impl Ctx<'_> {
             if let Some(mut ex) = sim.resource_mut::<Extraction>() {
                 ex.active = false;
             }
+            sim.world_mut().remove_resource::<FollowTop>();
         }
         let report = StageReport {
             name: stage.name().to_string(),

@@ -52,6 +52,13 @@ pub struct MaterialSpec {
     pub rolling_arm: RollingArm,
     /// Clip attractive normal forces to zero.
     pub clip_normal_force: bool,
+    /// Sliding friction of the walls, if they differ from the spheres (then the walls are a
+    /// material of their own, and `set_contact` leaves it alone); `None`: the spheres' μ_p.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_friction: Option<f64>,
+    /// Rolling friction of the walls, likewise; `None`: the spheres' μ_r.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_rolling_friction: Option<f64>,
 }
 
 impl MaterialSpec {
@@ -78,6 +85,20 @@ impl MaterialSpec {
         p.clip_normal_force = self.clip_normal_force;
         p.validate()?;
         Ok(p)
+    }
+
+    /// The sphere–wall constants when the walls have a friction of their own (the spheres'
+    /// `contact` with `wall_friction` and `wall_rolling_friction` in place of μ_p and μ_r);
+    /// `None` when the walls are the spheres' material.
+    pub fn wall_contact(&self, mass: f64) -> Result<Option<ContactParams>> {
+        if self.wall_friction.is_none() && self.wall_rolling_friction.is_none() {
+            return Ok(None);
+        }
+        let mut p = self.contact(mass)?;
+        p.sliding_friction = self.wall_friction.unwrap_or(self.friction);
+        p.rolling_friction = self.wall_rolling_friction.unwrap_or(self.rolling_friction);
+        p.validate()?;
+        Ok(Some(p))
     }
 }
 
@@ -146,6 +167,9 @@ pub enum Below {
     FractionOfHeight(f64),
     /// Centres below this height, m.
     Height(f64),
+    /// Centres below this fraction of the column's height now, max(z + R), re-measured at
+    /// every event (the other reading of the paper's "bottom half of the column").
+    FractionOfCurrentHeight(f64),
 }
 
 /// What to do when a `run_until` criterion is not met within its time.
