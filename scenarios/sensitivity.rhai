@@ -10,7 +10,7 @@
 //   unjam scenarios/sensitivity.rhai --set rolling_arm=lammps                 # arm R_eff
 //   unjam scenarios/sensitivity.rhai --set dt=5e-6                            # Δt/2
 //   unjam scenarios/sensitivity.rhai --set tangential_damping_ratio=1 --set rolling_damping_ratio=1
-//   unjam scenarios/sensitivity.rhai --set energy_fraction=1e-6               # stricter settle
+//   unjam scenarios/sensitivity.rhai --set rest_time=0.5                      # rest 0.5 s more
 //   unjam scenarios/sensitivity.rhai --set wall_friction=0 --set wall_rolling_friction=0
 //   unjam scenarios/sensitivity.rhai --set extract_of_height=current          # H(t)/2
 //   unjam scenarios/sensitivity.rhai --set prep_friction=0.1                  # denser pour

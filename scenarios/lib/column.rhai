@@ -91,6 +91,11 @@ fn run_column(p, mu, seed) {
     r.set_contact(#{ name: "friction", friction: mu, rolling_friction: p.rolling_friction });
     r.run_until(#{ name: "settle", criterion: |o| at_rest(o, fraction), check_every: 0.01,
                    max_time: p.settle_max_time });
+    // Optionally rest longer before extracting (a column still creeping would compact
+    // during the rest: the settle-duration check of SPEC §2).
+    if p.rest_time > 0.0 {
+        r.run_for(#{ name: "rest", time: p.rest_time });
+    }
 
     // Extraction (SPEC §2 step 3): every 0.02 s, p.extract_count particles chosen at random
     // among those with centres below H0/2 (H0 measured now), for p.extract_time seconds.
@@ -126,6 +131,7 @@ fn paper_defaults() {
         pour_energy_fraction: 2e-4,
         pour_max_time: 1.0,
         settle_max_time: 1.0,
+        rest_time: 0.0,
         wall_friction: -1.0, // < 0: the spheres' μ_p
         wall_rolling_friction: -1.0, // < 0: the spheres' μ_r
         extract_count: 30,

@@ -1,0 +1,53 @@
+#!/usr/bin/env python3
+"""N_K (particles with K > m g d / 5) by how it is sampled, from committed series.csv files:
+the peak over the 0.1 ms checks of each 1 ms row (what the report plots), the instantaneous
+value at each 1 ms row, and the value only at the rows just before each extraction event
+(every 0.02 s: what a sampler tied to the extraction would see, SPEC §4). Means over the first
+20 t* of extraction and after t_c (t_c from `unjam report`'s report.csv), seeds pooled.
+
+    python3 tools/nk-sampling.py results/paper/report/report.csv results/paper/mu*/series.csv
+"""
+import collections
+import csv
+import sys
+
+if len(sys.argv) < 3:
+    sys.exit(__doc__)
+tc = {}
+for r in csv.DictReader(open(sys.argv[1])):
+    if r["section"] == "paper" and r["quantity"] == "t_c (Table 1)":
+        tc[r["mu"]] = float(r["ours"])
+acc = collections.defaultdict(list)
+for path in sys.argv[2:]:
+    rows = [r for r in csv.DictReader(open(path)) if r["stage"] == "3"]
+    if not rows:
+        continue
+    mu = path.split("/")[-2].split("-")[0].removeprefix("mu")
+    mu = f"{float(mu):.2f}"
+    if mu not in tc:
+        continue
+    t0 = float(rows[0]["time_star"])
+    dt_e = 0.02 / 0.0100964  # Δt_e in t*
+    for r in rows:
+        t = float(r["time_star"]) - t0
+        when = "first" if t < 20 else ("after" if t > tc[mu] else None)
+        if when is None:
+            continue
+        acc[(mu, when, "peak")].append(float(r["n_k_peak"]))
+        acc[(mu, when, "row")].append(float(r["n_k"]))
+        # The row just before an event: its time is within one row (0.1 t*) below a multiple of Δt_e.
+        phase = (t / dt_e) % 1.0
+        if phase > 1.0 - 0.0999 / dt_e:
+            acc[(mu, when, "event")].append(float(r["n_k"]))
+
+
+def mean(k):
+    v = acc[k]
+    return sum(v) / len(v) if v else float("nan")
+
+
+print("| μ_p | peak per 1 ms row: first 20 t* → after t_c | instantaneous, every 1 ms | only before each extraction (every 20 ms) |")
+print("|---|---|---|---|")
+for mu in sorted({k[0] for k in acc}, key=float):
+    cells = [f"{mean((mu, 'first', s)):.3f} → {mean((mu, 'after', s)):.2f}" for s in ("peak", "row", "event")]
+    print(f"| {mu} | " + " | ".join(cells) + " |")

@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""Summarises the per-snapshot CSVs of the examples as the tables of docs/paper-reproduction.md:
+the value at t* = 0 and the mean over the snapshots after t_c (t_c from `unjam report`'s
+report.csv; seeds pooled).
+
+    python3 tools/snapshot-tables.py chains results/paper/chain-criteria.csv results/paper/report/report.csv
+    python3 tools/snapshot-tables.py zeta results/paper/zeta-conventions.csv results/paper/report/report.csv
+
+`chains`: examples/chain_criteria (the paper's chain rule against Peters et al.'s).
+`zeta`: examples/zeta_conventions (⟨ζ⟩ averaged over all contacts, the strong network, force
+weighted, ...), each column beside the paper's fit ζ_c = p0/(μ_p + q0), with our own fit of
+that form per column and its largest distance from the paper's fit.
+"""
+import collections
+import csv
+import sys
+
+if len(sys.argv) != 4 or sys.argv[1] not in ("chains", "zeta"):
+    sys.exit(__doc__)
+kind, rows_csv, report_csv = sys.argv[1:]
+tc = {}
+for r in csv.DictReader(open(report_csv)):
+    if r["section"] == "paper" and r["quantity"] == "t_c (Table 1)":
+        tc[r["mu"]] = float(r["ours"])
+agg = collections.defaultdict(list)
+for r in csv.DictReader(open(rows_csv)):
+    mu, t = f"{float(r['mu']):.2f}", float(r["time_star"])
+    if mu not in tc:
+        continue
+    key = (mu, r.get("criterion", ""))
+    if t == 0:
+        agg[key + ("start",)].append(r)
+    elif t > tc[mu]:
+        agg[key + ("after",)].append(r)
+
+
+def m(mu, crit, when, field):
+    v = [float(r[field]) for r in agg[(mu, crit, when)]]
+    return sum(v) / len(v) if v else float("nan")
+
+
+mus = sorted(tc, key=float)
+if kind == "chains":
+    print("| μ_p | paper: chains t* = 0 → after t_c | paper: G^F | Peters: chains | Peters: G^F | Peters: mean length |")
+    print("|---|---|---|---|---|---|")
+    for mu in mus:
+        cells = [
+            f"{m(mu, c, 'start', f):{fmt}} → {m(mu, c, 'after', f):{fmt}}"
+            for c, f, fmt in [("paper", "chains", ".0f"), ("paper", "gini_f", ".3f"),
+                              ("peters", "chains", ".0f"), ("peters", "gini_f", ".3f"),
+                              ("peters", "mean_length", ".2f")]
+        ]
+        print(f"| {mu} | " + " | ".join(cells) + " |")
+    sys.exit()
+
+
+def fit(xs, ys):
+    """Least squares ζ = p0/(μ + q0) by Gauss-Newton from the linearised 1/ζ = (μ + q0)/p0."""
+    n = len(xs)
+    inv = [1 / y for y in ys]
+    sx, sy = sum(xs), sum(inv)
+    sxx, sxy = sum(x * x for x in xs), sum(x * v for x, v in zip(xs, inv))
+    slope = (n * sxy - sx * sy) / (n * sxx - sx * sx)
+    p0 = 1 / slope
+    q0 = (sy - slope * sx) / n * p0
+    for _ in range(50):
+        # Residuals r = y − p0/(x + q0); Jacobian columns ∂/∂p0 = 1/(x+q0), ∂/∂q0 = −p0/(x+q0)².
+        a = [1 / (x + q0) for x in xs]
+        b = [-p0 / (x + q0) ** 2 for x in xs]
+        r = [y - p0 / (x + q0) for x, y in zip(xs, ys)]
+        aa, ab, bb = sum(u * u for u in a), sum(u * v for u, v in zip(a, b)), sum(v * v for v in b)
+        ar, br = sum(u * v for u, v in zip(a, r)), sum(u * v for u, v in zip(b, r))
+        det = aa * bb - ab * ab
+        p0 += (bb * ar - ab * br) / det
+        q0 += (aa * br - ab * ar) / det
+    return p0, q0
+
+
+cols = ["all", "strong", "weak", "force_weighted", "cuboid", "not_sliding", "median"]
+paper = {mu: 0.4747 / (float(mu) + 0.4417) for mu in mus}
+after = {(mu, c): m(mu, "", "after", c) for mu in mus for c in cols}
+print("| μ_p | paper's fit | " + " | ".join(cols) + " |")
+print("|---|---|" + "---|" * len(cols))
+for mu in mus:
+    print(f"| {mu} | {paper[mu]:.3f} | " + " | ".join(f"{after[(mu, c)]:.3f}" for c in cols) + " |")
+fits = [fit([float(mu) for mu in mus], [after[(mu, c)] for mu in mus]) for c in cols]
+print("| p0 (paper 0.4747) | | " + " | ".join(f"{p:.4f}" for p, _ in fits) + " |")
+print("| q0 (paper 0.4417) | | " + " | ".join(f"{q:.4f}" for _, q in fits) + " |")
+print("| largest distance from the paper's fit | | "
+      + " | ".join(f"{max(abs(after[(mu, c)] - paper[mu]) for mu in mus):.3f}" for c in cols) + " |")
