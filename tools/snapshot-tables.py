@@ -4,24 +4,27 @@ the value at t* = 0 and the mean over the snapshots after t_c (t_c from `unjam r
 report.csv; seeds pooled).
 
     python3 tools/snapshot-tables.py chains results/paper/chain-criteria.csv results/paper/report/report.csv
-    python3 tools/snapshot-tables.py zeta results/paper/zeta-conventions.csv results/paper/report/report.csv
+    python3 tools/snapshot-tables.py conventions results/paper/snapshot-conventions.csv results/paper/report/report.csv
 
 `chains`: examples/chain_criteria (the paper's chain rule against Peters et al.'s).
-`zeta`: examples/zeta_conventions (⟨ζ⟩ averaged over all contacts, the strong network, force
-weighted, ...), each column beside the paper's fit ζ_c = p0/(μ_p + q0), with our own fit of
-that form per column and its largest distance from the paper's fit.
+`conventions`: examples/snapshot_conventions. First ⟨ζ⟩ averaged over all contacts, the strong
+network, force weighted, ..., each column beside the paper's fit ζ_c = p0/(μ_p + q0), with our
+own fit of that form per column and its largest distance from the paper's fit. Then Z over the
+column and in the φ cuboid (with and without rattlers) beside Song et al.'s line at our φ_c.
 """
 import collections
 import csv
 import sys
 
-if len(sys.argv) != 4 or sys.argv[1] not in ("chains", "zeta"):
+if len(sys.argv) != 4 or sys.argv[1] not in ("chains", "conventions"):
     sys.exit(__doc__)
 kind, rows_csv, report_csv = sys.argv[1:]
-tc = {}
+tc, phi_c = {}, {}
 for r in csv.DictReader(open(report_csv)):
     if r["section"] == "paper" and r["quantity"] == "t_c (Table 1)":
         tc[r["mu"]] = float(r["ours"])
+    if r["section"] == "paper" and r["quantity"].startswith("φ_c (paper"):
+        phi_c[r["mu"]] = float(r["ours"])
 agg = collections.defaultdict(list)
 for r in csv.DictReader(open(rows_csv)):
     mu, t = f"{float(r['mu']):.2f}", float(r["time_star"])
@@ -88,3 +91,11 @@ print("| p0 (paper 0.4747) | | " + " | ".join(f"{p:.4f}" for p, _ in fits) + " |
 print("| q0 (paper 0.4417) | | " + " | ".join(f"{q:.4f}" for _, q in fits) + " |")
 print("| largest distance from the paper's fit | | "
       + " | ".join(f"{max(abs(after[(mu, c)] - paper[mu]) for mu in mus):.3f}" for c in cols) + " |")
+print()
+zc = ["z_column", "z_cuboid", "z_cuboid_no_rattlers"]
+print("| μ_p | φ_c | Song's line 2√3 φ_c/(1 − φ_c) | " + " | ".join(zc) + " |")
+print("|---|---|---|" + "---|" * len(zc))
+for mu in mus:
+    f = phi_c[mu]
+    print(f"| {mu} | {f:.4f} | {2 * 3 ** 0.5 * f / (1 - f):.3f} | "
+          + " | ".join(f"{m(mu, '', 'after', c):.3f}" for c in zc) + " |")
