@@ -497,30 +497,42 @@ pub fn render_file(
         Some(t0) => format!("t* = {:.1} since extraction", (t - t0) / tau),
         None => format!("t* = {:.1}", t / tau),
     };
-    let caption = format!(
-        "{}  t = {:.3} s ({clock}), N = {}{}",
-        manifest.name,
-        t,
-        snap.centres.len(),
-        if opts.cut { ", cut open" } else { "" }
-    );
-    caption_image(&mut img, &caption, &legend)?;
+    let caption = [
+        format!("{}  t = {:.3} s", manifest.name, t),
+        format!(
+            "{clock}, N = {}{}",
+            snap.centres.len(),
+            if opts.cut { ", cut open" } else { "" }
+        ),
+    ];
+    let mut lines: Vec<String> = caption.to_vec();
+    // A long legend goes on two lines, split at its first comma.
+    match legend.split_once(", ") {
+        Some((a, b)) if legend.chars().count() > 40 => {
+            lines.push(format!("{a},"));
+            lines.push(b.to_string());
+        }
+        _ => lines.push(legend),
+    }
+    caption_image(&mut img, &lines)?;
     img.save_png(out)
 }
 
-fn caption_image(img: &mut Image, caption: &str, legend: &str) -> Result<()> {
+/// Draws `lines` at the top left of `img`, in a size that fits the longest line into the
+/// width (a glyph of this font is about 0.55 of its size wide), 11–22 px when room allows.
+fn caption_image(img: &mut Image, lines: &[String]) -> Result<()> {
     crate::report::plot::register_font();
-    let size = (img.height as f64 / 45.0).clamp(11.0, 22.0);
     let (w, h) = (img.width, img.height);
+    let longest = lines.iter().map(|l| l.chars().count()).max().unwrap_or(1).max(1);
+    let fit = (w as f64 - 12.0) / (0.55 * longest as f64);
+    let size = (h as f64 / 45.0).clamp(11.0, 22.0).min(fit).max(7.0);
     let root = BitMapBackend::with_buffer(&mut img.rgb, (w, h)).into_drawing_area();
     let style = ("sans-serif", size).into_font().color(&BLACK);
     let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
-        root.draw(&Text::new(caption.to_string(), (6, 4), style.clone()))?;
-        root.draw(&Text::new(
-            legend.to_string(),
-            (6, 6 + size as i32),
-            style.clone(),
-        ))?;
+        for (k, line) in lines.iter().enumerate() {
+            let y = 4 + (k as f64 * 1.15 * size) as i32;
+            root.draw(&Text::new(line.clone(), (6, y), style.clone()))?;
+        }
         root.present()?;
         Ok(())
     };
