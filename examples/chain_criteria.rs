@@ -1,10 +1,11 @@
 //! The force-chain statistics of a finished run by both chain criteria, from its contact
 //! snapshots: the paper's (contact directions within 30°, forces above the mean) and Peters et
-//! al.'s (2005: principal stress directions within 45°), side by side per snapshot.
+//! al.'s (2005: principal stress directions within 45°), side by side per snapshot; and the
+//! paper's rule on the contacts inside the run's φ cuboid only (`paper_cuboid`).
 //!
 //!   cargo run --release --example chain_criteria -- RUN_DIR [RUN_DIR...] > chains.csv
 //!
-//! Reads each run's manifest (for t* and the start of extraction), `contacts.pvd` and the
+//! Reads each run's manifest (for t*, the start of extraction and the cuboid), `contacts.pvd` and the
 //! `snapshots/contacts_*.vtp` it lists (points in id order, the touching pairs and their f_n;
 //! radii from the matching `particles_*.vtu`). Writes CSV to stdout: run, μ_p, t*, criterion,
 //! chains, mean length, ⟨F⟩* (mean chain intensity in ρ d³ g) and G^F.
@@ -27,6 +28,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for dir in dirs {
         let dir = Path::new(&dir);
         let run = load_run(dir)?;
+        let cuboid = run
+            .manifest
+            .spec
+            .sample
+            .and_then(|s| s.cuboid)
+            .ok_or("the run has no φ cuboid")?;
         for (time, file) in read_pvd(&dir.join("contacts.pvd"))? {
             let t_star = time / run.tau - run.t0;
             if t_star < -1e-9 {
@@ -61,7 +68,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .collect();
             let paper = find_chains(&centres, &touching, CHAIN_ANGLE);
             let peters = find_chains_peters(&centres, radii, &touching, PETERS_ANGLE);
-            for (name, chains) in [("paper", &paper), ("peters", &peters)] {
+            // The paper's rule on the contacts between spheres centred in the φ cuboid only
+            // (the mean force that selects chain contacts is then the cuboid's).
+            let inside = |k: u32| {
+                let x = centres[k as usize];
+                x.cmpgt(cuboid.lo).all() && x.cmplt(cuboid.hi).all()
+            };
+            let in_cuboid: Vec<(u32, u32, f64)> = touching
+                .iter()
+                .copied()
+                .filter(|&(i, j, _)| inside(i) && inside(j))
+                .collect();
+            let cuboid_chains = find_chains(&centres, &in_cuboid, CHAIN_ANGLE);
+            for (name, chains) in [
+                ("paper", &paper),
+                ("peters", &peters),
+                ("paper_cuboid", &cuboid_chains),
+            ] {
                 print_row(&run.name, run.mu, t_star, name, chains);
             }
         }

@@ -523,7 +523,12 @@ pub fn render_file(
 fn caption_image(img: &mut Image, lines: &[String]) -> Result<()> {
     crate::report::plot::register_font();
     let (w, h) = (img.width, img.height);
-    let longest = lines.iter().map(|l| l.chars().count()).max().unwrap_or(1).max(1);
+    let longest = lines
+        .iter()
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap_or(1)
+        .max(1);
     let fit = (w as f64 - 12.0) / (0.55 * longest as f64);
     let size = (h as f64 / 45.0).clamp(11.0, 22.0).min(fit).max(7.0);
     let root = BitMapBackend::with_buffer(&mut img.rgb, (w, h)).into_drawing_area();

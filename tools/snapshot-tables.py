@@ -6,7 +6,8 @@ report.csv; seeds pooled).
     python3 tools/snapshot-tables.py chains results/paper/chain-criteria.csv results/paper/report/report.csv
     python3 tools/snapshot-tables.py conventions results/paper/snapshot-conventions.csv results/paper/report/report.csv
 
-`chains`: examples/chain_criteria (the paper's chain rule against Peters et al.'s).
+`chains`: examples/chain_criteria (the paper's chain rule against Peters et al.'s, and the
+paper's rule inside the φ cuboid only).
 `conventions`: examples/snapshot_conventions. First ⟨ζ⟩ averaged over all contacts, the strong
 network, force weighted, ..., each column beside the paper's fit ζ_c = p0/(μ_p + q0), with our
 own fit of that form per column and its largest distance from the paper's fit. Then Z over the
@@ -44,14 +45,15 @@ def m(mu, crit, when, field):
 
 mus = sorted(tc, key=float)
 if kind == "chains":
-    print("| μ_p | paper: chains t* = 0 → after t_c | paper: G^F | Peters: chains | Peters: G^F | Peters: mean length |")
-    print("|---|---|---|---|---|---|")
+    print("| μ_p | paper: chains t* = 0 → after t_c | paper: G^F | Peters: chains | Peters: G^F | Peters: mean length | paper's rule in the φ cuboid: chains | in the cuboid: G^F |")
+    print("|---|---|---|---|---|---|---|---|")
     for mu in mus:
         cells = [
             f"{m(mu, c, 'start', f):{fmt}} → {m(mu, c, 'after', f):{fmt}}"
             for c, f, fmt in [("paper", "chains", ".0f"), ("paper", "gini_f", ".3f"),
                               ("peters", "chains", ".0f"), ("peters", "gini_f", ".3f"),
-                              ("peters", "mean_length", ".2f")]
+                              ("peters", "mean_length", ".2f"),
+                              ("paper_cuboid", "chains", ".0f"), ("paper_cuboid", "gini_f", ".3f")]
         ]
         print(f"| {mu} | " + " | ".join(cells) + " |")
     sys.exit()
