@@ -34,10 +34,26 @@ impl CsvLog {
     }
 
     /// Opens `path` for appending after cutting it back to `len` bytes (its length at a
-    /// checkpoint).
-    pub fn resume(path: &Path, len: u64) -> Result<Self> {
+    /// checkpoint). Its header must be `columns`: a file written by a version of unjam with
+    /// other columns is refused (appending would mix two layouts in one file).
+    pub fn resume(path: &Path, len: u64, columns: &[&str]) -> Result<Self> {
         let fail =
             |e: std::io::Error| UnjamError::new(ErrorKind::Io, format!("{}: {e}", path.display()));
+        let text = std::fs::read(path).map_err(fail)?;
+        let header = text.split(|&b| b == b'\n').next().unwrap_or_default();
+        if header != columns.join(",").as_bytes() {
+            return Err(UnjamError::new(
+                ErrorKind::Io,
+                format!(
+                    "{}: its columns are not this version's ({} here, {} in the file): the run \
+                     was started by another unjam version (its code_version is in manifest.ron); \
+                     resume it with that version",
+                    path.display(),
+                    columns.len(),
+                    header.split(|&b| b == b',').count()
+                ),
+            ));
+        }
         let file = OpenOptions::new().write(true).open(path).map_err(fail)?;
         let have = file.metadata().map_err(fail)?.len();
         if have < len {
@@ -120,7 +136,13 @@ mod tests {
         let mark = a.len();
         a.write_row(&[1.0, 2.5]).unwrap();
         drop(a);
-        let mut b = CsvLog::resume(&p, mark).unwrap();
+        let err = CsvLog::resume(&p, mark, &["t", "x", "y"]).unwrap_err();
+        assert!(
+            err.message.contains("not this version's"),
+            "{}",
+            err.message
+        );
+        let mut b = CsvLog::resume(&p, mark, &["t", "x"]).unwrap();
         b.write_row(&[1.0, 3.5]).unwrap();
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "t,x\n0,1.5\n1,3.5\n");
         assert!(CsvLog::create(&p, &["t"]).is_err(), "never overwrites");

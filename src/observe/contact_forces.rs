@@ -1,7 +1,8 @@
 //! Contact-force statistics (SPEC §4): the mean normal force, the plasticity index
-//! ζ = |f_t| / (μ_p f_n) per contact with its mean, its Gini coefficient G^ζ and the count of
-//! ζ > 1 (the Coulomb cap makes ζ ≤ 1: any violation is a bug), and the coordination number
-//! without rattlers. Reads the particle-pair contact list.
+//! ζ = |f_t| / (μ_p f_n) per contact with its mean (over all contacts and over the strong
+//! network), its Gini coefficient G^ζ and the count of ζ > 1 (the Coulomb cap makes ζ ≤ 1: any
+//! violation is a bug), and the coordination number without rattlers. Reads the
+//! particle-pair contact list.
 
 use crate::observe::gini::gini;
 use crate::physics::contact::{ContactStore, WallContactStore};
@@ -15,6 +16,10 @@ pub struct ForceStats {
     pub mean_normal_force: f64,
     /// ⟨ζ⟩ (NaN for μ_p = 0 or no contact).
     pub zeta_mean: f64,
+    /// ⟨ζ⟩ over the strong network, the contacts with f_n > f̄_n (Radjai et al., PRL 80, 61,
+    /// 1998); NaN as `zeta_mean`. The paper's ζ_c fit matches this average
+    /// (docs/paper-reproduction.md).
+    pub zeta_mean_strong: f64,
     /// G^ζ.
     pub zeta_gini: f64,
     /// Contacts with ζ > 1 + 1e-9.
@@ -45,14 +50,26 @@ pub fn force_stats(pairs: &ContactStore, friction: f64) -> ForceStats {
         sum += s.normal_force;
     }
     let zeta = plasticity(pairs, friction);
+    let mean_normal_force = if n > 0 { sum / n as f64 } else { f64::NAN };
+    let (mut strong, mut k) = (0.0, 0usize);
+    if friction > 0.0 {
+        for (_, s) in pairs
+            .touching_states()
+            .filter(|(_, s)| s.normal_force > mean_normal_force)
+        {
+            strong += s.tangential_force_sq.sqrt() / (friction * s.normal_force);
+            k += 1;
+        }
+    }
     ForceStats {
         contacts: n,
-        mean_normal_force: if n > 0 { sum / n as f64 } else { f64::NAN },
+        mean_normal_force,
         zeta_mean: if zeta.is_empty() {
             f64::NAN
         } else {
             zeta.iter().sum::<f64>() / zeta.len() as f64
         },
+        zeta_mean_strong: if k > 0 { strong / k as f64 } else { f64::NAN },
         zeta_gini: gini(&zeta),
         zeta_violations: zeta.iter().filter(|&&z| z > 1.0 + 1e-9).count(),
     }
@@ -161,6 +178,8 @@ mod tests {
         assert_eq!(f.contacts, 2);
         assert_eq!(f.mean_normal_force, 3.0);
         assert!((f.zeta_mean - 0.75).abs() < 1e-15);
+        // Only the f_n = 4 contact lies above f̄_n = 3.
+        assert!((f.zeta_mean_strong - 1.0).abs() < 1e-15);
         assert_eq!(f.zeta_violations, 0);
         // G of {0.5, 1}: (1/2)(3 − 2(2·0.5 + 1)/1.5) = 1/6.
         assert!((f.zeta_gini - 1.0 / 6.0).abs() < 1e-15);

@@ -80,6 +80,8 @@ pub struct Sample {
     pub rattlers: usize,
     /// ⟨ζ⟩, ζ = |f_t|/(μ_p f_n) over touching pairs with f_n > 0.
     pub zeta_mean: f64,
+    /// ⟨ζ⟩ over the strong network (f_n > f̄_n).
+    pub zeta_mean_strong: f64,
     /// Gini coefficient G^ζ.
     pub zeta_gini: f64,
     /// Contacts with ζ > 1 (must stay 0: the Coulomb cap).
@@ -213,6 +215,7 @@ pub fn measure(
         coordination_no_rattlers: z_nr,
         rattlers,
         zeta_mean: forces.zeta_mean,
+        zeta_mean_strong: forces.zeta_mean_strong,
         zeta_gini: if detail { forces.zeta_gini } else { f64::NAN },
         zeta_violations: forces.zeta_violations,
         chains: chains.count,

@@ -115,6 +115,10 @@ pub const QUANTITIES: &[Quantity] = &[
         label: "ζ_c (plateau of ⟨ζ⟩)",
     },
     Quantity {
+        key: "zeta_c_strong",
+        label: "ζ_c over the strong network, f_n > f̄_n (plateau)",
+    },
+    Quantity {
         key: "zeta_gini_0",
         label: "G^ζ at t* = 0",
     },
@@ -272,6 +276,7 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
         ("z_c_walls", "coordination_walls"),
         ("z_c_no_rattlers", "coordination_no_rattlers"),
         ("zeta_c", "zeta_mean"),
+        ("zeta_c_strong", "zeta_mean_strong"),
         ("zeta_gini_c", "zeta_gini"),
         ("chain_gini_c", "chain_gini"),
         ("chains_c", "chains"),

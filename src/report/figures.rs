@@ -380,10 +380,25 @@ pub fn zeta_mean(inp: &Inputs) -> Figure {
     inp.time_panel("Fig. 5b: mean plasticity index", "zeta_mean", "⟨ζ⟩", 1.0)
 }
 
-/// Fig. 5c: ζ_c(μ_p) with our fit p0/(μ + q0) and the paper's.
+/// Fig. 5c: ζ_c(μ_p) with our fit p0/(μ + q0) and the paper's; in black, ζ_c over the strong
+/// network for the runs that record it.
 pub fn zeta_c(inp: &Inputs) -> Figure {
     let mut f = inp.mu_panel("Fig. 5c: critical plasticity index", "zeta_c", "ζ_c");
     let r = mu_range(inp.groups);
+    let strong: Vec<(f64, f64)> = inp
+        .groups
+        .iter()
+        .filter_map(|g| g.values.get("zeta_c_strong").map(|v| (g.mu, v.0)))
+        .filter(|p| p.1.is_finite())
+        .collect();
+    if !strong.is_empty() {
+        f.curves.push(Curve {
+            label: Some("strong network f_n > mean".into()),
+            colour: BLACK_RGB,
+            points: strong,
+            mark: Mark::Points,
+        });
+    }
     if let Some(p) = inp.zeta_c_fit {
         f.curves.push(Curve {
             label: Some("fit p0/(μ + q0)".into()),

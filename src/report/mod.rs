@@ -78,6 +78,8 @@ fn mu_str(mu: f64) -> String {
 struct MuFits {
     phi_c: Option<Fit>,
     zeta_c: Option<Fit>,
+    /// The same form fitted to ζ_c over the strong network (runs that record it).
+    zeta_c_strong: Option<Fit>,
 }
 
 fn fit_over_mu(groups: &[Group]) -> MuFits {
@@ -92,7 +94,13 @@ fn fit_over_mu(groups: &[Group]) -> MuFits {
     let phi_c = fit(&Rational, &m, &y, None, &paper::PHI_C_FIT);
     let (m, y) = pts("zeta_c");
     let zeta_c = fit(&Reciprocal, &m, &y, None, &paper::ZETA_C_FIT);
-    MuFits { phi_c, zeta_c }
+    let (m, y) = pts("zeta_c_strong");
+    let zeta_c_strong = fit(&Reciprocal, &m, &y, None, &paper::ZETA_C_FIT);
+    MuFits {
+        phi_c,
+        zeta_c,
+        zeta_c_strong,
+    }
 }
 
 /// Runs the whole report: reads `inputs`, writes into `out`.
@@ -341,6 +349,21 @@ fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
         &mut out,
         "ζ_c(μ_p) = p0/(μ + q0)",
         &fits.zeta_c,
+        &["p0", "q0"],
+        &paper::ZETA_C_FIT,
+        paper::ZETA_C_R2,
+    );
+    per(
+        &mut out,
+        "zeta_c_strong",
+        "ζ_c over the strong network f_n > f̄_n (paper: its fit)",
+        &|m| Some(paper::zeta_c(m)),
+        "",
+    );
+    fit_rows(
+        &mut out,
+        "strong-network ζ_c(μ_p) = p0/(μ + q0)",
+        &fits.zeta_c_strong,
         &["p0", "q0"],
         &paper::ZETA_C_FIT,
         paper::ZETA_C_R2,

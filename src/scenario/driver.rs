@@ -101,7 +101,7 @@ struct Checkpoint {
 }
 
 /// Column names of `series.csv`: SI, then the paper's reduced units (SPEC §3).
-pub const SERIES_COLUMNS: [&str; 34] = [
+pub const SERIES_COLUMNS: [&str; 35] = [
     "time_s",
     "time_star",
     "step",
@@ -136,6 +136,17 @@ pub const SERIES_COLUMNS: [&str; 34] = [
     "max_speed_m_s",
     "max_speed_star",
     "mean_normal_force_mg",
+    "zeta_mean_strong",
+];
+
+/// Columns of `removals.csv`: one line per extraction event.
+pub const REMOVAL_COLUMNS: [&str; 6] = [
+    "time_s",
+    "time_star",
+    "event",
+    "candidates",
+    "removed",
+    "ids",
 ];
 
 /// Columns of `distributions.csv`: one line per detail row and kind (`normal_force`: f_n / f̄_n
@@ -220,6 +231,7 @@ impl Scales {
             s.max_speed,
             s.max_speed / (u.gravity * u.diameter).sqrt(),
             s.mean_normal_force / (self.mass * u.gravity),
+            s.zeta_mean_strong,
         ]
     }
 }
@@ -255,6 +267,7 @@ pub fn sample_map(s: &Sample, scales_mgd: f64) -> rhai::Map {
     );
     put("rattlers", (s.rattlers as i64).into());
     put("zeta_mean", s.zeta_mean.into());
+    put("zeta_mean_strong", s.zeta_mean_strong.into());
     put("zeta_gini", s.zeta_gini.into());
     put("zeta_violations", (s.zeta_violations as i64).into());
     put("chains", (s.chains as i64).into());
@@ -565,14 +578,23 @@ pub fn execute(
             }
         }
         if spec.sample.is_some() {
-            out.series = Some(CsvLog::resume(&dir.join("series.csv"), st.series_len)?);
+            out.series = Some(CsvLog::resume(
+                &dir.join("series.csv"),
+                st.series_len,
+                &SERIES_COLUMNS,
+            )?);
             out.distributions = Some(CsvLog::resume(
                 &dir.join("distributions.csv"),
                 st.distributions_len,
+                &DISTRIBUTION_COLUMNS,
             )?);
         }
         if has_extraction {
-            out.removals = Some(CsvLog::resume(&dir.join("removals.csv"), st.removals_len)?);
+            out.removals = Some(CsvLog::resume(
+                &dir.join("removals.csv"),
+                st.removals_len,
+                &REMOVAL_COLUMNS,
+            )?);
         }
         if !env.quiet {
             eprintln!(
@@ -601,17 +623,7 @@ pub fn execute(
             });
         }
         if has_extraction {
-            out.removals = Some(CsvLog::create(
-                &dir.join("removals.csv"),
-                &[
-                    "time_s",
-                    "time_star",
-                    "event",
-                    "candidates",
-                    "removed",
-                    "ids",
-                ],
-            )?);
+            out.removals = Some(CsvLog::create(&dir.join("removals.csv"), &REMOVAL_COLUMNS)?);
         }
         st = DriverState {
             stage: 0,
