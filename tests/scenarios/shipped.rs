@@ -18,7 +18,12 @@ const TINY: [&str; 7] = [
 
 #[test]
 fn column_scenarios_run_at_a_tiny_scale_and_write_every_output() {
-    for name in ["paper.rhai", "quick.rhai", "sensitivity-tcol.rhai"] {
+    for name in [
+        "paper.rhai",
+        "quick.rhai",
+        "sensitivity.rhai",
+        "sensitivity-tcol.rhai",
+    ] {
         let out = fresh_dir(&format!("shipped-{name}"));
         let _ = run_file(&scenario(name), env(&out, 2, &TINY)).unwrap_or_else(|e| panic!("{e}"));
         let run = out.join("mu0.9-seed1");
