@@ -102,7 +102,7 @@ fn of_height_current_follows_the_column_as_it_sinks() {
             .collect()
     };
     let current = fresh_dir("extract-current");
-    run_text(&current, &script("current"), &[]).unwrap();
+    let _ = run_text(&current, &script("current"), &[]).unwrap();
     let ev = rows(&current);
     assert_eq!(ev.len(), 5);
     for (k, (candidates, _)) in ev.iter().take(3).enumerate() {
@@ -121,7 +121,7 @@ fn of_height_current_follows_the_column_as_it_sinks() {
     );
 
     let initial = fresh_dir("extract-initial");
-    run_text(&initial, &script("initial"), &[]).unwrap();
+    let _ = run_text(&initial, &script("initial"), &[]).unwrap();
     let ev = rows(&initial);
     for (k, (candidates, _)) in ev.iter().take(3).enumerate() {
         assert_eq!(*candidates, 100 - 7 * k, "event {k}: H0 fixed at the start");
@@ -158,7 +158,7 @@ fn walls_of_their_own_friction_keep_it() {
     };
     let speed = |extra: &str, name: &str| {
         let out = fresh_dir(name);
-        run_text(&out, &script(extra), &[]).unwrap();
+        let _ = run_text(&out, &script(extra), &[]).unwrap();
         read_csv(&out.join("slide/series.csv")).last().unwrap()["max_speed_m_s"]
     };
     let rough = speed("", "wall-rough");
