@@ -66,6 +66,8 @@ def tables(rows):
         if section == P and "all" in by_mu and "(μ_p) =" in q:
             fit, param = q.split(": ", 1)
             r = by_mu["all"]
+            if r["ours"] in ("–", "NaN"):
+                continue  # not measured by these runs (a column older runs lack)
             out.append(f"| {fit} | {param} | {r['ours']} | {r['paper']} |")
     out.append("")
     out.append("The first regime and the chain statistics:")
