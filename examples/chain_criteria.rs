@@ -13,11 +13,10 @@
 use std::path::Path;
 
 use glam::DVec3;
-use unjam::io::vtk::{read_points_vtu, read_pvd};
 use unjam::observe::force_chains::{Chain, chain_stats, find_chains};
 use unjam::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters};
 use unjam::observe::sample::CHAIN_ANGLE;
-use unjam::report::load::load_run;
+use unjam::report::load::{for_each_contact_snapshot, load_run};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dirs: Vec<String> = std::env::args().skip(1).collect();
@@ -28,39 +27,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for dir in dirs {
         let dir = Path::new(&dir);
         let run = load_run(dir)?;
-        let cuboid = run
-            .manifest
-            .spec
-            .sample
-            .and_then(|s| s.cuboid)
-            .ok_or("the run has no φ cuboid")?;
-        for (time, file) in read_pvd(&dir.join("contacts.pvd"))? {
-            let t_star = time / run.tau - run.t0;
-            if t_star < -1e-9 {
-                continue;
-            }
-            let contacts = read_points_vtu(&dir.join(&file))?;
-            let particles = read_points_vtu(
-                &dir.join(file.replace("contacts_", "particles_"))
-                    .with_extension("vtu"),
-            )?;
+        let cuboid = run.cuboid().ok_or("the run has no φ cuboid")?;
+        for_each_contact_snapshot(&run, |t_star, contacts, particles| {
             let centres: Vec<DVec3> = contacts.points.iter().map(|p| DVec3::from(*p)).collect();
-            let radii = &particles
-                .arrays
-                .get("radius")
-                .ok_or("particles: no radius")?
-                .1;
-            let pairs = &contacts
-                .arrays
-                .get("connectivity")
-                .ok_or("contacts: no lines")?
-                .1;
+            let radii = particles.array("radius")?;
+            let pairs = contacts.array("connectivity")?;
             // f_n in ρ d³ g: both criteria are unchanged by the force unit.
-            let f_n = &contacts
-                .arrays
-                .get("normal_force_star")
-                .ok_or("contacts: no f_n")?
-                .1;
+            let f_n = contacts.array("normal_force_star")?;
             let touching: Vec<(u32, u32, f64)> = pairs
                 .chunks_exact(2)
                 .zip(f_n)
@@ -87,7 +60,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ] {
                 print_row(&run.name, run.mu, t_star, name, chains);
             }
-        }
+            Ok(())
+        })?;
     }
     Ok(())
 }

@@ -21,9 +21,8 @@
 use std::path::Path;
 
 use glam::DVec3;
-use unjam::io::vtk::{read_points_vtu, read_pvd};
 use unjam::observe::sample::Cuboid;
-use unjam::report::load::load_run;
+use unjam::report::load::{for_each_contact_snapshot, load_run};
 
 /// The ζ averages, in the order of their CSV columns.
 const ZETA: [&str; 7] = [
@@ -52,40 +51,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for dir in dirs {
         let dir = Path::new(&dir);
         let run = load_run(dir)?;
-        let cuboid = run
-            .manifest
-            .spec
-            .sample
-            .and_then(|s| s.cuboid)
-            .ok_or("the run has no φ cuboid")?;
-        for (time, file) in read_pvd(&dir.join("contacts.pvd"))? {
-            let t_star = time / run.tau - run.t0;
-            if t_star < -1e-9 {
-                continue;
-            }
-            let c = read_points_vtu(&dir.join(&file))?;
-            let p = read_points_vtu(
-                &dir.join(file.replace("contacts_", "particles_"))
-                    .with_extension("vtu"),
-            )?;
-            let get = |f: &unjam::io::vtk::PointFile, k: &str| {
-                f.arrays
-                    .get(k)
-                    .map(|a| a.1.clone())
-                    .ok_or(format!("{file}: no {k}"))
-            };
-            let pairs: Vec<(usize, usize)> = get(&c, "connectivity")?
+        let cuboid = run.cuboid().ok_or("the run has no φ cuboid")?;
+        for_each_contact_snapshot(&run, |t_star, c, p| {
+            let pairs: Vec<(usize, usize)> = c
+                .array("connectivity")?
                 .chunks_exact(2)
                 .map(|q| (q[0] as usize, q[1] as usize))
                 .collect();
-            let (f_n, f_t) = (get(&c, "normal_force")?, get(&c, "tangential_force")?);
+            let (f_n, f_t) = (c.array("normal_force")?, c.array("tangential_force")?);
             let centres: Vec<DVec3> = c.points.iter().map(|x| DVec3::from(*x)).collect();
-            let walls = get(&p, "wall_contacts")?;
+            let walls = p.array("wall_contacts")?;
             let inside = |x: DVec3| x.cmpgt(cuboid.lo).all() && x.cmplt(cuboid.hi).all();
-            let Some(zeta) = zeta_averages(&pairs, &f_n, &f_t, run.mu, &centres, &inside) else {
-                continue;
+            let Some(zeta) = zeta_averages(&pairs, f_n, f_t, run.mu, &centres, &inside) else {
+                return Ok(());
             };
-            let z = coordination(&pairs, &walls, &centres, &cuboid);
+            let z = coordination(&pairs, walls, &centres, &cuboid);
             let cells: Vec<String> = zeta.iter().chain(&z).map(|v| format!("{v:.4}")).collect();
             let touching = f_n.iter().filter(|&&f| f > 0.0).count();
             println!(
@@ -94,7 +74,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 run.mu,
                 cells.join(",")
             );
-        }
+            Ok(())
+        })?;
     }
     Ok(())
 }

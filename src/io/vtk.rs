@@ -183,6 +183,21 @@ pub struct PointFile {
     pub arrays: std::collections::BTreeMap<String, (usize, Vec<f64>)>,
 }
 
+impl PointFile {
+    /// The values of array `name`, or an error naming it.
+    pub fn array(&self, name: &str) -> Result<&[f64]> {
+        self.arrays
+            .get(name)
+            .map(|a| a.1.as_slice())
+            .ok_or_else(|| {
+                crate::error::UnjamError::new(
+                    crate::error::ErrorKind::Io,
+                    format!("a snapshot file has no `{name}` array"),
+                )
+            })
+    }
+}
+
 /// Reads a `.vtu` file written by [`write_points_vtu`] (or a `.vtp` by [`write_lines_vtp`]);
 /// errors name the file and what is missing.
 pub fn read_points_vtu(path: &Path) -> Result<PointFile> {

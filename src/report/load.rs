@@ -1,10 +1,12 @@
 //! Reading run folders for the report: `manifest.ron` (μ_p, seed, stages, the extraction
-//! settings), `series.csv` (by column name) and `distributions.csv`. Times are turned into
-//! t* since the start of extraction, the paper's clock. Reads only; writes nothing.
+//! settings), `series.csv` (by column name) and `distributions.csv`; and, for the studies that
+//! recompute observables, the contact snapshots. Times are turned into t* since the start of
+//! extraction, the paper's clock. Reads only; writes nothing.
 
 use std::path::{Path, PathBuf};
 
 use crate::error::{ErrorKind, Result, UnjamError};
+use crate::io::vtk::{PointFile, read_points_vtu, read_pvd};
 use crate::observe::distributions::Histogram;
 use crate::scenario::manifest::{Manifest, Status};
 use crate::scenario::spec::StageSpec;
@@ -126,6 +128,11 @@ pub struct RunData {
 }
 
 impl RunData {
+    /// The φ cuboid the run sampled in, if it had one.
+    pub fn cuboid(&self) -> Option<crate::observe::sample::Cuboid> {
+        self.manifest.spec.sample.and_then(|s| s.cuboid)
+    }
+
     /// The values of series column `name` during extraction (t ≥ 0) with their times; rows
     /// where it is not finite are left out.
     pub fn during(&self, name: &str) -> (Vec<f64>, Vec<f64>) {
@@ -229,6 +236,30 @@ pub fn find_runs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
         }
     }
     Ok(found)
+}
+
+/// Calls `f(t*, contacts, particles)` for every contact snapshot of `run` from the start of
+/// extraction on, in time order: `contacts` is its `snapshots/contacts_*.vtp` (points in id
+/// order, the touching pairs as `connectivity`, with `normal_force`, `tangential_force` and
+/// `normal_force_star`), `particles` the matching `particles_*.vtu` (radius, wall contacts, …).
+pub fn for_each_contact_snapshot(
+    run: &RunData,
+    mut f: impl FnMut(f64, &PointFile, &PointFile) -> Result<()>,
+) -> Result<()> {
+    for (time, file) in read_pvd(&run.dir.join("contacts.pvd"))? {
+        let t_star = time / run.tau - run.t0;
+        if t_star < -1e-9 {
+            continue;
+        }
+        let contacts = read_points_vtu(&run.dir.join(&file))?;
+        let particles = read_points_vtu(
+            &run.dir
+                .join(file.replace("contacts_", "particles_"))
+                .with_extension("vtu"),
+        )?;
+        f(t_star, &contacts, &particles)?;
+    }
+    Ok(())
 }
 
 /// Reads one run folder. It must have an extraction stage that has started.

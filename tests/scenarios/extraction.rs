@@ -127,7 +127,11 @@ fn of_height_current_follows_the_column_as_it_sinks() {
         assert_eq!(*candidates, 100 - 7 * k, "event {k}: H0 fixed at the start");
     }
     // By 6 ms the falling sphere (z = 8 mm) is below the fixed 10.25 mm and eligible too.
-    assert_eq!(ev[3].0, 100 - 21 + 1, "event 3: the layers and the falling sphere");
+    assert_eq!(
+        ev[3].0,
+        100 - 21 + 1,
+        "event 3: the layers and the falling sphere"
+    );
 
     let bad = fresh_dir("extract-bad");
     let err = run_text(&bad, &script("middle"), &[])
