@@ -9,7 +9,7 @@
 # series.csv (so a sensitivity run of the same name is not mixed in).
 # Writes results/paper/report/, results/paper/chain-criteria.csv,
 # results/paper/snapshot-conventions.csv and the generated blocks of the page (between its
-# tables, chains, zeta and coordination markers).
+# tables, chains, zeta, coordination and sensitivity markers).
 set -euo pipefail
 root=${1:?usage: tools/regenerate-reproduction.sh RUNS_ROOT}
 cd "$(dirname "$0")/.."
@@ -32,13 +32,21 @@ python3 tools/snapshot-tables.py chains results/paper/chain-criteria.csv \
     results/paper/report/report.csv > target/chains.md
 python3 tools/snapshot-tables.py conventions results/paper/snapshot-conventions.csv \
     results/paper/report/report.csv > target/conventions.md
+# The sensitivity table: the baseline first, then its second seed, then the variants.
+sens=results/sensitivity/small
+args=()
+for v in base base-s2 dt2 lammps damp1 damphalf rest0.5 wall0 current; do
+    [ -f "$sens/$v/report.csv" ] && args+=("$v=$sens/$v/report.csv")
+done
+python3 tools/sensitivity-table.py "${args[@]}" > target/sensitivity.md
 python3 - <<'PY'
 import re
 p = "docs/paper-reproduction.md"
 s = open(p).read()
 zeta, coordination = open("target/conventions.md").read().strip().split("\n\n")
 for tag, table in [("chains", open("target/chains.md").read()), ("zeta", zeta + "\n"),
-                   ("coordination", coordination + "\n")]:
+                   ("coordination", coordination + "\n"),
+                   ("sensitivity", open("target/sensitivity.md").read())]:
     s = re.sub(rf"(<!-- {tag}:begin -->\n).*?(<!-- {tag}:end -->)",
                lambda m: m.group(1) + table + m.group(2), s, flags=re.S)
 open(p, "w").write(s)
