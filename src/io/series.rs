@@ -39,9 +39,13 @@ impl CsvLog {
     pub fn resume(path: &Path, len: u64, columns: &[&str]) -> Result<Self> {
         let fail =
             |e: std::io::Error| UnjamError::new(ErrorKind::Io, format!("{}: {e}", path.display()));
-        let text = std::fs::read(path).map_err(fail)?;
-        let header = text.split(|&b| b == b'\n').next().unwrap_or_default();
-        if header != columns.join(",").as_bytes() {
+        let mut header = String::new();
+        use std::io::BufRead;
+        std::io::BufReader::new(File::open(path).map_err(fail)?)
+            .read_line(&mut header)
+            .map_err(fail)?;
+        let header = header.trim_end_matches('\n');
+        if header != columns.join(",") {
             return Err(UnjamError::new(
                 ErrorKind::Io,
                 format!(
@@ -50,7 +54,7 @@ impl CsvLog {
                      resume it with that version",
                     path.display(),
                     columns.len(),
-                    header.split(|&b| b == b',').count()
+                    header.split(',').count()
                 ),
             ));
         }
