@@ -83,6 +83,7 @@ fn of_height_current_follows_the_column_as_it_sinks() {
         }}
         r.sphere(#{{ position: [1e-3, 1e-3, 20e-3], velocity: [0.0, 0.0, -2.0], diameter: 1e-3 }});
         r.sample(#{{ every_steps: 100 }});
+        r.checkpoints(#{{ every: 0.001 }});
         r.extract(#{{ every: 0.002, count: 7, below_fraction: 0.5, of_height: "{of_height}",
                      duration: 0.01 }});
         r.execute()
@@ -119,6 +120,19 @@ fn of_height_current_follows_the_column_as_it_sinks() {
         ev[3..].iter().all(|e| e.1.iter().all(|&i| i < 50)),
         "{ev:?}"
     );
+
+    // Killed at 5 ms (after the checkpoint at 4 ms) and resumed: the rule is not in the
+    // checkpoint but in the plan, so events 3 and 4 must again follow the top.
+    let cut = fresh_dir("extract-current-cut");
+    let path = cut.join("script.rhai");
+    std::fs::write(&path, script("current")).unwrap();
+    let mut e = env(&cut, 1, &[]);
+    e.abort_at_step = Some(500);
+    assert!(run_file(&path, e).is_err(), "aborted");
+    let mut e = env(&cut, 2, &[]);
+    e.resume = true;
+    let _ = run_file(&path, e).unwrap();
+    assert_eq!(rows(&cut), ev, "resumed: the same candidates and removals");
 
     let initial = fresh_dir("extract-initial");
     let _ = run_text(&initial, &script("initial"), &[]).unwrap();
