@@ -144,9 +144,10 @@ fn run_batched(
     // list — cost only their positions and radii.
     const RUN: usize = 256;
     let mut hits = [0u32; RUN];
+    let mut resets = [0u32; RUN];
     for start in (0..states.len()).step_by(RUN) {
         let end = (start + RUN).min(states.len());
-        let mut h = 0;
+        let (mut h, mut r) = (0, 0);
         for o in start..end {
             let k = first + o;
             let (a, b) = (inputs.i[k] as usize, inputs.j[k] as usize);
@@ -158,12 +159,18 @@ fn run_batched(
             let touching = (dist_sq < limit) | dist_sq.is_nan() | limit.is_nan();
             hits[h] = o as u32;
             h += touching as usize;
-            // A contact that opened this step loses its history (rare: one branch, on a
-            // flag array that keeps the 64-byte states of non-touching pairs out of the cache).
-            if !touching & flags[o] {
-                states[o] = ContactState::default();
-                flags[o] = false;
-            }
+            // A contact that opened this step loses its history: noted here, branch-free,
+            // and cleared after the run (rare). The flag array keeps the 64-byte states of
+            // non-touching pairs out of the cache.
+            resets[r] = o as u32;
+            r += (!touching & flags[o]) as usize;
+            flags[o] = touching;
+            // Pass 2 reads the state lines of the touching pairs: ask for them now, a run
+            // ahead (a non-touching pair asks for the run's first line again, no branch).
+            prefetch(&states[if touching { o } else { start }]);
+        }
+        for &o in &resets[..r] {
+            states[o as usize] = ContactState::default();
         }
         for &o in &hits[..h] {
             let o = o as usize;
@@ -193,7 +200,6 @@ fn run_batched(
             }
             lanes.slot[m] = o;
             lanes.rows[m] = (a, b);
-            flags[o] = true;
             m += 1;
             if m == LANES {
                 flush(&mut lanes, LANES, states, force, torque, &mut deepest);
@@ -205,6 +211,22 @@ fn run_batched(
         flush(&mut lanes, m, states, force, torque, &mut deepest);
     }
     deepest
+}
+
+/// Asks the CPU to bring the cache line of `x` into L1 (a hint: no effect on results; a
+/// no-op off x86-64).
+#[inline(always)]
+fn prefetch<T>(x: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch never faults and reads nothing into the program; `x` is a valid
+    // reference anyway.
+    #[allow(unsafe_code)]
+    unsafe {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        _mm_prefetch::<_MM_HINT_T0>((x as *const T).cast::<i8>());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
 }
 
 /// A batch being filled: the lanes, and per lane the pair's offset in the states, its two
