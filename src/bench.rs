@@ -23,6 +23,9 @@ pub struct Variant {
     pub skin_d: f64,
     /// How the contact stage evaluates pairs (default: batched on the widest SIMD).
     pub kernel: ContactKernel,
+    /// Rebuild the neighbour list at every step instead of when the Verlet skin requires it
+    /// (`rebuild=every`: times the rebuild itself, as in a flowing packing).
+    pub rebuild_every_step: bool,
 }
 
 impl Default for Variant {
@@ -31,6 +34,7 @@ impl Default for Variant {
             executor: Executor::SingleThreaded,
             skin_d: 0.1,
             kernel: ContactKernel::default(),
+            rebuild_every_step: false,
         }
     }
 }
@@ -58,6 +62,8 @@ impl Variant {
                     }
                     v.skin_d = s;
                 }
+                "rebuild=every" => v.rebuild_every_step = true,
+                "rebuild=verlet" => v.rebuild_every_step = false,
                 p if p.starts_with("kernel=") => {
                     v.kernel = ContactKernel::parse(&p[7..])
                         .map_err(|e| UnjamError::invalid(format!("--variants: `{p}`: {e}")))?;
@@ -65,7 +71,7 @@ impl Variant {
                 other => {
                     return Err(UnjamError::invalid(format!(
                         "--variants: unknown variant `{other}` (use single, multi, skin=D, \
-                         kernel=K, joined by +)"
+                         kernel=K, rebuild=every|verlet, joined by +)"
                     )));
                 }
             }
@@ -79,7 +85,12 @@ impl Variant {
             Executor::SingleThreaded => "single",
             Executor::MultiThreaded => "multi",
         };
-        format!("{e}+skin={}+{}", self.skin_d, self.kernel.name())
+        let rebuild = if self.rebuild_every_step {
+            "+rebuild=every"
+        } else {
+            ""
+        };
+        format!("{e}+skin={}+{}{rebuild}", self.skin_d, self.kernel.name())
     }
 }
 
@@ -197,6 +208,9 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             sim.set_executor(v.executor)?;
             sim.set_skin(v.skin_d * col.diameter)?;
             sim.set_contact_kernel(v.kernel);
+            sim.world_mut()
+                .resource_mut::<crate::physics::broadphase::NeighborList>()
+                .rebuild_every_step = v.rebuild_every_step;
             // Warm-up: contacts re-form their history, the list is rebuilt with this skin.
             sim.run(200)?;
             sim.reset_profile();
@@ -323,6 +337,10 @@ mod tests {
         let v = Variant::parse("single+kernel=scalar").unwrap();
         assert_eq!(v.kernel, ContactKernel::Scalar);
         assert!(v.label().ends_with("+scalar"), "{}", v.label());
+        let v = Variant::parse("rebuild=every+skin=0.05").unwrap();
+        assert!(v.rebuild_every_step && v.skin_d == 0.05);
+        assert!(v.label().ends_with("+rebuild=every"), "{}", v.label());
+        assert!(!Variant::parse("single").unwrap().rebuild_every_step);
         assert!(
             Variant::parse("kernel=warp")
                 .unwrap_err()

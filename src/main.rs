@@ -104,8 +104,9 @@ enum Command {
         /// Schedule variants to compare, comma-separated: `single` / `multi` (bevy
         /// executor), `skin=D` (Verlet skin in diameters), `kernel=K` (contact kernel:
         /// `scalar`, `batched` = AVX2 where present, `batched-widest`, `batched-baseline`,
-        /// `batched-avx2`, `batched-avx512`), joined by `+`
-        /// (`single,multi,skin=0.05,multi+skin=0.2,kernel=scalar`).
+        /// `batched-avx2`, `batched-avx512`), `rebuild=every` (rebuild the neighbour list at
+        /// every step, to time the rebuild as a flowing packing needs it; `rebuild=verlet` is
+        /// the default), joined by `+` (`single,multi,skin=0.05,multi+skin=0.2,kernel=scalar`).
         #[arg(long, default_value = "single", value_delimiter = ',')]
         variants: Vec<String>,
         /// Timed repetitions per variant (the fastest and the median are reported).

@@ -33,6 +33,10 @@ pub struct NeighborList {
     pub rebuilds: u64,
     /// Rebuild at the next broadphase regardless of displacements.
     pub force_rebuild: bool,
+    /// Rebuild at every step (a benchmark setting: it measures the rebuild itself; the
+    /// results are those of the Verlet policy, since a list built every step holds every
+    /// touching pair too, but the pair order, and so the round-off, differs).
+    pub rebuild_every_step: bool,
     /// Permute particles into cell order at each rebuild (default: on; off only to measure
     /// what the ordering buys).
     pub sort_particles: bool,
@@ -51,6 +55,7 @@ impl NeighborList {
             skin,
             rebuilds: 0,
             force_rebuild: true,
+            rebuild_every_step: false,
             sort_particles: true,
             reference: Vec::new(),
             rows: 0,
@@ -166,6 +171,7 @@ pub fn update_neighbor_list(
     let structural = structural || c.0.len() != list.rows;
     if !structural
         && !list.force_rebuild
+        && !list.rebuild_every_step
         && list.max_displacement(c.0.bypass_change_detection(), &threads) <= 0.5 * list.skin
     {
         return;
@@ -261,19 +267,29 @@ pub(crate) fn rebuild(
             .into_par_iter()
             .map(|c| {
                 let rows = c * ROW_CHUNK..((c + 1) * ROW_CHUNK).min(n);
+                // Branch-free compaction: every candidate s is written at `h`, and `h`
+                // advances only when s is kept (larger id, within the cut-off), so the
+                // unpredictable id test costs no branch. The order is that of a plain filter.
                 let mut is = Vec::with_capacity(rows.len() * 8);
-                let mut js = Vec::with_capacity(rows.len() * 8);
+                let mut js = vec![0u32; rows.len() * 8];
+                let mut h = 0;
                 for r in rows {
-                    cells.for_each_neighbor(r, pos, |s| {
-                        if ids[s].0 > ids[r].0 {
-                            let cut = rad[r].0 + rad[s].0 + skin;
-                            if (pos[s].0 - pos[r].0).length_squared() < cut * cut {
-                                is.push(r as u32);
-                                js.push(s as u32);
-                            }
+                    let (xr, rr, idr) = (pos[r].0, rad[r].0, ids[r].0);
+                    cells.for_each_neighbor_run(r, pos, |run| {
+                        if js.len() < h + run.len() {
+                            js.resize((h + run.len()).max(2 * js.len()), 0);
+                        }
+                        for &s in run {
+                            let t = s as usize;
+                            let cut = rr + rad[t].0 + skin;
+                            let near = (pos[t].0 - xr).length_squared() < cut * cut;
+                            js[h] = s;
+                            h += ((ids[t].0 > idr) & near) as usize;
                         }
                     });
+                    is.resize(h, r as u32);
                 }
+                js.truncate(h);
                 (is, js)
             })
             .collect();
@@ -541,10 +557,10 @@ impl NeighborList {
         (4 * fullest).clamp(MIN_BLOCK_ROWS, BLOCK_ROWS)
     }
 
-    /// Calls `f(s)` for every row s in the 27 cells around row r's cell (r included), in a
-    /// fixed order.
+    /// Calls `f(run)` for each run of rows in the 27 cells around row r's cell (r included):
+    /// nine runs of three consecutive cells along x, in a fixed order.
     #[inline]
-    fn for_each_neighbor(&self, r: usize, pos: &[Position], mut f: impl FnMut(usize)) {
+    fn for_each_neighbor_run(&self, r: usize, pos: &[Position], mut f: impl FnMut(&[u32])) {
         let g = &self.grid;
         let c = g.coords(pos[r].0);
         let lo = |a: usize| a.saturating_sub(1);
@@ -554,9 +570,7 @@ impl NeighborList {
                 let row = (z * g.dims[1] + y) * g.dims[0];
                 let a = self.cell_start[row + lo(c[0])] as usize;
                 let b = self.cell_start[row + hi(c[0], g.dims[0]) + 1] as usize;
-                for &s in &self.cell_rows[a..b] {
-                    f(s as usize);
-                }
+                f(&self.cell_rows[a..b]);
             }
         }
     }
