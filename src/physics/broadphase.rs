@@ -2,9 +2,9 @@
 //! and walls; writes the candidate pairs of [`ContactStore`] and [`WallContactStore`] and moves
 //! each surviving pair's history into the new lists.
 //!
-//! The list is rebuilt only when the largest displacement since the last build exceeds half
-//! the skin (then no pair can have closed the gap R_i + R_j + skin without being listed), or
-//! when particles were added or removed.
+//! The list is rebuilt only when the two largest displacements since the last build add up
+//! to more than the skin (until then no pair can have closed the gap R_i + R_j + skin without
+//! being listed), or when particles were added or removed.
 
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -66,12 +66,25 @@ impl NeighborList {
         }
     }
 
-    /// Largest displacement since the last build, m (0 before the first build).
-    pub fn max_displacement(&self, positions: &[Position], threads: &Threads) -> f64 {
+    /// The two largest displacements since the last build, summed, m (∞ when the rows
+    /// changed). A pair not listed was farther apart than R_i + R_j + skin at the build; it can
+    /// touch only once its two spheres together moved more than the skin, which this sum
+    /// bounds. (Twice the largest displacement, LAMMPS' test, is the same bound made
+    /// looser: it rebuilds about twice as often when a few spheres move fast, such as those
+    /// falling into the holes extraction leaves.)
+    pub fn displacement_bound(&self, positions: &[Position], threads: &Threads) -> f64 {
         if self.reference.len() != positions.len() {
             return f64::INFINITY;
         }
-        threads.0.install(|| {
+        // The two largest of squared displacements, (largest, second).
+        fn merge(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+            if a.0 >= b.0 {
+                (a.0, a.1.max(b.0))
+            } else {
+                (b.0, b.1.max(a.0))
+            }
+        }
+        let (d1, d2) = threads.0.install(|| {
             positions
                 .par_chunks(ROW_CHUNK * 4)
                 .zip(self.reference.par_chunks(ROW_CHUNK * 4))
@@ -79,11 +92,11 @@ impl NeighborList {
                     p.iter()
                         .zip(r)
                         .map(|(p, r)| (p.0 - *r).length_squared())
-                        .fold(0.0f64, f64::max)
+                        .fold((0.0f64, 0.0f64), |t, d| merge(t, (d, 0.0)))
                 })
-                .reduce(|| 0.0, f64::max)
-                .sqrt()
-        })
+                .reduce(|| (0.0, 0.0), merge)
+        });
+        d1.sqrt() + d2.sqrt()
     }
 }
 
@@ -172,7 +185,7 @@ pub fn update_neighbor_list(
     if !structural
         && !list.force_rebuild
         && !list.rebuild_every_step
-        && list.max_displacement(c.0.bypass_change_detection(), &threads) <= 0.5 * list.skin
+        && list.displacement_bound(c.0.bypass_change_detection(), &threads) <= list.skin
     {
         return;
     }
