@@ -2,9 +2,9 @@
 //! and walls; writes the candidate pairs of [`ContactStore`] and [`WallContactStore`] and moves
 //! each surviving pair's history into the new lists.
 //!
-//! The list is rebuilt only when the two largest displacements since the last build add up
-//! to more than the skin (until then no pair can have closed the gap R_i + R_j + skin without
-//! being listed), or when particles were added or removed.
+//! The list is rebuilt only when the largest displacement since the last build exceeds half
+//! the skin (then no pair can have closed the gap R_i + R_j + skin without being listed), or
+//! when particles were added or removed.
 
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -66,25 +66,12 @@ impl NeighborList {
         }
     }
 
-    /// The two largest displacements since the last build, summed, m (∞ when the rows
-    /// changed). A pair not listed was farther apart than R_i + R_j + skin at the build; it can
-    /// touch only once its two spheres together moved more than the skin, which this sum
-    /// bounds. (Twice the largest displacement, LAMMPS' test, is the same bound made
-    /// looser: it rebuilds about twice as often when a few spheres move fast, such as those
-    /// falling into the holes extraction leaves.)
-    pub fn displacement_bound(&self, positions: &[Position], threads: &Threads) -> f64 {
+    /// Largest displacement since the last build, m (0 before the first build).
+    pub fn max_displacement(&self, positions: &[Position], threads: &Threads) -> f64 {
         if self.reference.len() != positions.len() {
             return f64::INFINITY;
         }
-        // The two largest of squared displacements, (largest, second).
-        fn merge(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
-            if a.0 >= b.0 {
-                (a.0, a.1.max(b.0))
-            } else {
-                (b.0, b.1.max(a.0))
-            }
-        }
-        let (d1, d2) = threads.0.install(|| {
+        threads.0.install(|| {
             positions
                 .par_chunks(ROW_CHUNK * 4)
                 .zip(self.reference.par_chunks(ROW_CHUNK * 4))
@@ -92,11 +79,11 @@ impl NeighborList {
                     p.iter()
                         .zip(r)
                         .map(|(p, r)| (p.0 - *r).length_squared())
-                        .fold((0.0f64, 0.0f64), |t, d| merge(t, (d, 0.0)))
+                        .fold(0.0f64, f64::max)
                 })
-                .reduce(|| (0.0, 0.0), merge)
-        });
-        d1.sqrt() + d2.sqrt()
+                .reduce(|| 0.0, f64::max)
+                .sqrt()
+        })
     }
 }
 
@@ -185,7 +172,7 @@ pub fn update_neighbor_list(
     if !structural
         && !list.force_rebuild
         && !list.rebuild_every_step
-        && list.displacement_bound(c.0.bypass_change_detection(), &threads) <= list.skin
+        && list.max_displacement(c.0.bypass_change_detection(), &threads) <= 0.5 * list.skin
     {
         return;
     }
@@ -328,6 +315,10 @@ pub(crate) fn rebuild(
             ids: ids.iter().map(|i| i.0).collect(),
             ..Default::default()
         };
+        // Per block, a stable counting sort of its pairs by group: count, then place.
+        new.i.resize(total, 0);
+        new.j.resize(total, 0);
+        let mut group = Vec::new();
         let mut start = 0;
         for b in 0..blocks.len() - 1 {
             let end = start
@@ -335,21 +326,34 @@ pub(crate) fn rebuild(
                     .iter()
                     .take_while(|&&r| block_of(r) == b)
                     .count();
-            let mut offsets = [new.i.len() as u32; 5];
-            let groups: [&dyn Fn(usize) -> bool; 4] =
-                [&|bj| bj == b, &|bj| bj + 1 == b, &|bj| bj == b + 1, &|bj| {
-                    bj + 1 != b && bj != b && bj != b + 1
-                }];
-            for (g, keep) in groups.iter().enumerate() {
-                offsets[g] = new.i.len() as u32;
-                for k in start..end {
-                    if keep(block_of(pj[k])) {
-                        new.i.push(pi[k]);
-                        new.j.push(pj[k]);
-                    }
+            group.clear();
+            group.extend(pj[start..end].iter().map(|&s| {
+                let bj = block_of(s);
+                if bj == b {
+                    0u8
+                } else if bj + 1 == b {
+                    1
+                } else if bj == b + 1 {
+                    2
+                } else {
+                    3
                 }
+            }));
+            let mut count = [0u32; 4];
+            for &g in &group {
+                count[g as usize] += 1;
             }
-            offsets[4] = new.i.len() as u32;
+            let mut offsets = [start as u32; 5];
+            for g in 0..4 {
+                offsets[g + 1] = offsets[g] + count[g];
+            }
+            let mut fill = offsets;
+            for (k, &g) in (start..end).zip(&group) {
+                let at = fill[g as usize] as usize;
+                new.i[at] = pi[k];
+                new.j[at] = pj[k];
+                fill[g as usize] += 1;
+            }
             new.block_pairs.push(offsets);
             start = end;
         }

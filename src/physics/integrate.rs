@@ -13,8 +13,8 @@ use rayon::prelude::*;
 use crate::error::{ErrorKind, UnjamError};
 use crate::physics::broadphase::ROW_CHUNK;
 use crate::world::{
-    AngularVelocity, Fault, Force, Guards, Inertia, Mass, Particle, ParticleId, Position, SimClock,
-    StepDiagnostics, Threads, Torque, Velocity,
+    AngularVelocity, Fault, FiniteScan, Force, Guards, Inertia, Mass, Particle, ParticleId,
+    Position, SimClock, StepDiagnostics, Threads, Torque, Velocity,
 };
 
 const CHUNK: usize = ROW_CHUNK * 4;
@@ -86,11 +86,28 @@ pub fn kick_and_drift(
     }
 }
 
-/// System: second half-kick of velocity Verlet.
+/// The first row of a chunk whose x, v or ω is not finite.
+#[inline]
+fn first_non_finite(x: &[Position], v: &[Velocity], w: &[AngularVelocity]) -> Option<usize> {
+    // Branch-free over the chunk; the search runs only in a chunk that has a bad row.
+    let all = x.iter().zip(v).zip(w).fold(true, |ok, ((x, v), w)| {
+        ok & x.0.is_finite() & v.0.is_finite() & w.0.is_finite()
+    });
+    if all {
+        return None;
+    }
+    (0..x.len()).find(|&k| !(x[k].0.is_finite() && v[k].0.is_finite() && w[k].0.is_finite()))
+}
+
+/// System: second half-kick of velocity Verlet. It also scans the state it leaves for
+/// non-finite values, chunk by chunk while the chunk is in cache, and records the outcome in
+/// [`StepDiagnostics::finite_scan`] for [`check_finite_state`] (saving that guard a pass over
+/// x, v and ω every step).
 #[allow(clippy::type_complexity)]
 pub fn kick(
     mut particles: Query<
         (
+            &Position,
             &mut Velocity,
             &mut AngularVelocity,
             &Force,
@@ -102,15 +119,19 @@ pub fn kick(
     >,
     clock: Res<SimClock>,
     threads: Res<Threads>,
+    mut diagnostics: ResMut<StepDiagnostics>,
 ) {
     let half = 0.5 * clock.dt;
     let Ok(iter) = particles.contiguous_iter_mut() else {
         return;
     };
-    for (mut v, mut w, f, t, m, i) in iter {
+    let mut scan = FiniteScan::AllFinite;
+    let mut offset = 0;
+    for (x, mut v, mut w, f, t, m, i) in iter {
         let (v, w) = (v.bypass_change_detection(), w.bypass_change_detection());
-        threads.0.install(|| {
+        let bad = threads.0.install(|| {
             (
+                x.par_chunks(CHUNK),
                 v.par_chunks_mut(CHUNK),
                 w.par_chunks_mut(CHUNK),
                 f.par_chunks(CHUNK),
@@ -119,9 +140,19 @@ pub fn kick(
                 i.par_chunks(CHUNK),
             )
                 .into_par_iter()
-                .for_each(|(v, w, f, t, m, i)| half_kick(v, w, f, t, m, i, half));
+                .enumerate()
+                .filter_map(|(c, (x, v, w, f, t, m, i))| {
+                    half_kick(v, w, f, t, m, i, half);
+                    first_non_finite(x, v, w).map(|k| c * CHUNK + k)
+                })
+                .min()
         });
+        if let (FiniteScan::AllFinite, Some(k)) = (scan, bad) {
+            scan = FiniteScan::FirstBad((offset + k) as u32);
+        }
+        offset += x.len();
     }
+    diagnostics.finite_scan = scan;
 }
 
 /// System: advances the clock by one step.
@@ -148,22 +179,26 @@ pub fn check_finite_state(
     let Ok(iter) = particles.contiguous_iter() else {
         return;
     };
+    let mut offset = 0;
     for (x, v, w, id) in iter {
-        // Chunked scan: a per-element parallel search would synchronise on every element.
-        let bad = threads.0.install(|| {
-            x.par_chunks(CHUNK)
-                .zip(v.par_chunks(CHUNK))
-                .zip(w.par_chunks(CHUNK))
-                .enumerate()
-                .filter_map(|(c, ((x, v), w))| {
-                    (0..x.len())
-                        .find(|&k| {
-                            !(x[k].0.is_finite() && v[k].0.is_finite() && w[k].0.is_finite())
-                        })
-                        .map(|k| c * CHUNK + k)
-                })
-                .min()
-        });
+        let bad = match diagnostics.finite_scan {
+            // The kick scanned this step: nothing to do, or the row it found.
+            FiniteScan::AllFinite => None,
+            FiniteScan::FirstBad(row) => {
+                (row as usize).checked_sub(offset).filter(|&k| k < x.len())
+            }
+            // No kick this step (the priming pass): scan here, in fixed chunks (a
+            // per-element parallel search would synchronise on every element).
+            FiniteScan::NotScanned => threads.0.install(|| {
+                x.par_chunks(CHUNK)
+                    .zip(v.par_chunks(CHUNK))
+                    .zip(w.par_chunks(CHUNK))
+                    .enumerate()
+                    .filter_map(|(c, ((x, v), w))| first_non_finite(x, v, w).map(|k| c * CHUNK + k))
+                    .min()
+            }),
+        };
+        offset += x.len();
         if let Some(k) = bad {
             fault.0 = Some(UnjamError::new(
                 ErrorKind::NonFinite,

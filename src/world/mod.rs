@@ -10,5 +10,5 @@ pub use particle::{
     AngularVelocity, Force, Inertia, Mass, MaterialId, Particle, ParticleBundle, ParticleId,
     Position, Radius, Torque, Velocity,
 };
-pub use resources::{Fault, Gravity, Guards, SimClock, StepDiagnostics, Threads};
+pub use resources::{Fault, FiniteScan, Gravity, Guards, SimClock, StepDiagnostics, Threads};
 pub use wall::{Wall, WallIndex};

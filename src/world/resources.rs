@@ -88,4 +88,19 @@ pub struct StepDiagnostics {
     pub max_overlap_fraction: f64,
     /// Particle ids of the pair with that overlap (the second is `u32::MAX` for a wall).
     pub max_overlap_pair: (u32, u32),
+    /// What the second half-kick found scanning positions, velocities and angular
+    /// velocities for non-finite values (the scan is done there, while the data is in cache).
+    pub finite_scan: FiniteScan,
+}
+
+/// The outcome of the finite-state scan of one step.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub enum FiniteScan {
+    /// Not scanned this step (the guard scans by itself).
+    #[default]
+    NotScanned,
+    /// Every x, v and ω is finite.
+    AllFinite,
+    /// The first row with a non-finite x, v or ω.
+    FirstBad(u32),
 }

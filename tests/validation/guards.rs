@@ -2,7 +2,7 @@
 //! and the step — never a panic or silent garbage.
 
 use glam::DVec3;
-use unjam::world::{AngularVelocity, ContactParams, ParticleId, Wall};
+use unjam::world::{AngularVelocity, ContactParams, ParticleId, Velocity, Wall};
 use unjam::{ErrorKind, Simulation, SimulationConfig};
 
 use super::common::*;
@@ -46,6 +46,30 @@ fn non_finite_state_names_the_particle_and_step() {
     let e = s.step().unwrap_err();
     assert_eq!(e.kind, ErrorKind::NonFinite);
     assert!(e.message.contains("particle 1 at step 4"), "{}", e.message);
+}
+
+/// Claim: a non-finite value is caught before any kick too (the priming pass before the
+/// first step, where the guard scans by itself instead of reading the kick's scan).
+#[test]
+fn non_finite_state_before_the_first_step_is_caught_by_the_priming_pass() {
+    let mut s = sim(ContactParams::default(), 1e-5, DVec3::ZERO, 1);
+    s.add_sphere(0, DVec3::ZERO, RADIUS, DENSITY, DVec3::ZERO)
+        .unwrap();
+    let id = s
+        .add_sphere(0, DVec3::X * 0.01, RADIUS, DENSITY, DVec3::ZERO)
+        .unwrap();
+    {
+        let w = s.world_mut();
+        let mut q = w.query::<(&ParticleId, &mut Velocity)>();
+        for (pid, mut v) in q.iter_mut(w) {
+            if *pid == id {
+                v.0 = DVec3::new(0.0, f64::INFINITY, 0.0);
+            }
+        }
+    }
+    let e = s.step().unwrap_err();
+    assert_eq!(e.kind, ErrorKind::NonFinite);
+    assert!(e.message.contains("particle 1 at step 0"), "{}", e.message);
 }
 
 #[test]

@@ -69,7 +69,7 @@ fn verlet_list_equals_brute_force_through_motion_removal_and_insertion() {
 }
 
 #[test]
-fn list_is_rebuilt_only_when_the_two_largest_displacements_exceed_the_skin() {
+fn list_is_rebuilt_only_when_particles_moved_half_the_skin() {
     let column = Column {
         particles: 500,
         width_d: 8.0,
@@ -92,49 +92,4 @@ fn list_is_rebuilt_only_when_the_two_largest_displacements_exceed_the_skin() {
         s.rebuilds() > first,
         "a rebuild once particles moved more than skin/2"
     );
-}
-
-/// Claim: when one sphere alone moves, the list waits until it has moved the whole skin (the
-/// bound is the sum of the two largest displacements, and the second is zero), and a sphere
-/// that then reaches a neighbour at rest still meets it in the list before they touch.
-#[test]
-fn a_lone_moving_sphere_triggers_a_rebuild_after_one_skin_and_is_listed_before_contact() {
-    use crate::common::{self, RADIUS, sim};
-    let params = unjam::world::ContactParams::linear(2032.23, 0.0136);
-    let mut s = sim(params, 1e-5, DVec3::ZERO, 1);
-    let skin = 0.1e-3;
-    let v = 1.0; // m/s along x: 1e-5 m per step, the skin in 10 steps
-    // Sphere 0 moves towards sphere 1, at rest; their gap starts at 3 skins.
-    let gap = 3.0 * skin;
-    s.spawn_spheres(
-        0,
-        RADIUS,
-        common::DENSITY,
-        [
-            (DVec3::ZERO, DVec3::new(v, 0.0, 0.0)),
-            (DVec3::new(2.0 * RADIUS + gap, 0.0, 0.0), DVec3::ZERO),
-        ],
-    )
-    .unwrap();
-    s.step().unwrap();
-    let first = s.rebuilds();
-    // After 9 steps sphere 0 moved 0.9 skin (more than the old half-skin test allowed).
-    s.run(8).unwrap();
-    assert_eq!(s.rebuilds(), first, "no rebuild before one skin of motion");
-    s.run(3).unwrap();
-    assert_eq!(s.rebuilds(), first + 1, "one rebuild after one skin of motion");
-    // Run until they touch: at every step a touching pair must be in the list.
-    let mut touched = false;
-    for _ in 0..40 {
-        s.step().unwrap();
-        let p = s.particles();
-        let dist = (p[0].position - p[1].position).length();
-        if dist < 2.0 * RADIUS {
-            touched = true;
-            let store = s.world().resource::<ContactStore>();
-            assert_eq!(store.touching_count(), 1, "the touching pair is listed");
-            break;
-        }
-    }
-    assert!(touched, "the spheres met");
 }
