@@ -58,7 +58,8 @@
 //! its own slots; per-particle force sums run over the pairs in a fixed order. The same initial
 //! state gives bit-identical trajectories for any number of threads.
 // Denied everywhere; allowed only where the contact stage calls its kernel compiled for a
-// SIMD instruction set the CPU has just reported (`physics::forces`).
+// SIMD instruction set the CPU has just reported, and for its cache-prefetch hint
+// (`physics::forces`).
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 

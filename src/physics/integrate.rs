@@ -1,5 +1,6 @@
 //! Integration stages (velocity Verlet) and the finite-state guard. Reads forces, torques,
-//! masses and inertias; writes positions, velocities, angular velocities and the clock.
+//! masses and inertias; writes positions, velocities, angular velocities, the clock and the
+//! finite-state scan of [`StepDiagnostics`] (done by the second half-kick, read by the guard).
 //!
 //! Step n → n+1: v ← v + F/m Δt/2, ω ← ω + T/I Δt/2, x ← x + v Δt ([`kick_and_drift`]);
 //! forces at the new positions; v ← v + F/m Δt/2, ω ← ω + T/I Δt/2 ([`kick`]). Second order and

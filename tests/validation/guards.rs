@@ -25,25 +25,33 @@ fn time_step_above_the_stability_limit_is_refused_with_both_numbers() {
     assert!(e.message.contains(&format!("{limit:.4e}")), "{}", e.message);
 }
 
-#[test]
-fn non_finite_state_names_the_particle_and_step() {
+/// Two resting spheres apart; after `steps` steps the second one's velocity (or, with
+/// `spin`, its angular velocity) is set to `bad`; returns the error of the next step.
+fn poisoned_step(steps: u64, spin: bool, bad: DVec3) -> unjam::UnjamError {
     let mut s = sim(ContactParams::default(), 1e-5, DVec3::ZERO, 1);
     s.add_sphere(0, DVec3::ZERO, RADIUS, DENSITY, DVec3::ZERO)
         .unwrap();
     let id = s
         .add_sphere(0, DVec3::X * 0.01, RADIUS, DENSITY, DVec3::ZERO)
         .unwrap();
-    s.run(3).unwrap();
-    {
-        let w = s.world_mut();
-        let mut q = w.query::<(&ParticleId, &mut AngularVelocity)>();
-        for (pid, mut ang) in q.iter_mut(w) {
-            if *pid == id {
-                ang.0 = DVec3::new(f64::NAN, 0.0, 0.0);
+    s.run(steps).unwrap();
+    let w = s.world_mut();
+    let mut q = w.query::<(&ParticleId, &mut Velocity, &mut AngularVelocity)>();
+    for (pid, mut v, mut ang) in q.iter_mut(w) {
+        if *pid == id {
+            if spin {
+                ang.0 = bad;
+            } else {
+                v.0 = bad;
             }
         }
     }
-    let e = s.step().unwrap_err();
+    s.step().unwrap_err()
+}
+
+#[test]
+fn non_finite_state_names_the_particle_and_step() {
+    let e = poisoned_step(3, true, DVec3::new(f64::NAN, 0.0, 0.0));
     assert_eq!(e.kind, ErrorKind::NonFinite);
     assert!(e.message.contains("particle 1 at step 4"), "{}", e.message);
 }
@@ -52,22 +60,7 @@ fn non_finite_state_names_the_particle_and_step() {
 /// first step, where the guard scans by itself instead of reading the kick's scan).
 #[test]
 fn non_finite_state_before_the_first_step_is_caught_by_the_priming_pass() {
-    let mut s = sim(ContactParams::default(), 1e-5, DVec3::ZERO, 1);
-    s.add_sphere(0, DVec3::ZERO, RADIUS, DENSITY, DVec3::ZERO)
-        .unwrap();
-    let id = s
-        .add_sphere(0, DVec3::X * 0.01, RADIUS, DENSITY, DVec3::ZERO)
-        .unwrap();
-    {
-        let w = s.world_mut();
-        let mut q = w.query::<(&ParticleId, &mut Velocity)>();
-        for (pid, mut v) in q.iter_mut(w) {
-            if *pid == id {
-                v.0 = DVec3::new(0.0, f64::INFINITY, 0.0);
-            }
-        }
-    }
-    let e = s.step().unwrap_err();
+    let e = poisoned_step(0, false, DVec3::new(0.0, f64::INFINITY, 0.0));
     assert_eq!(e.kind, ErrorKind::NonFinite);
     assert!(e.message.contains("particle 1 at step 0"), "{}", e.message);
 }
