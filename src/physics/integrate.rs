@@ -168,12 +168,15 @@ pub fn advance_clock(mut clock: ResMut<SimClock>) {
 #[allow(clippy::type_complexity)]
 pub fn check_finite_state(
     particles: Query<(&Position, &Velocity, &AngularVelocity, &ParticleId), With<Particle>>,
-    diagnostics: Res<StepDiagnostics>,
+    mut diagnostics: ResMut<StepDiagnostics>,
     guards: Res<Guards>,
     clock: Res<SimClock>,
     threads: Res<Threads>,
     mut fault: ResMut<Fault>,
 ) {
+    // The kick's scan holds for this step only: taken here, so that a later pass without a
+    // kick (the priming pass) scans by itself whatever ran before it.
+    let finite_scan = std::mem::take(&mut diagnostics.finite_scan);
     if fault.0.is_some() {
         return;
     }
@@ -182,7 +185,7 @@ pub fn check_finite_state(
     };
     let mut offset = 0;
     for (x, v, w, id) in iter {
-        let bad = match diagnostics.finite_scan {
+        let bad = match finite_scan {
             // The kick scanned this step: nothing to do, or the row it found.
             FiniteScan::AllFinite => None,
             FiniteScan::FirstBad(row) => {

@@ -89,7 +89,8 @@ pub struct StepDiagnostics {
     /// Particle ids of the pair with that overlap (the second is `u32::MAX` for a wall).
     pub max_overlap_pair: (u32, u32),
     /// What the second half-kick found scanning positions, velocities and angular
-    /// velocities for non-finite values (the scan is done there, while the data is in cache).
+    /// velocities for non-finite values (the scan is done there, while the data is in cache);
+    /// the finite-state guard takes it (leaving `NotScanned`).
     pub finite_scan: FiniteScan,
 }
 
