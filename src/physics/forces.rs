@@ -6,6 +6,8 @@
 //! lists; writes Force and Torque (overwritten each step: the contact stage is also the
 //! clear-forces stage), contact history and per-contact forces, and [`StepDiagnostics`].
 
+use std::sync::Mutex;
+
 use bevy_ecs::prelude::*;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -85,21 +87,157 @@ struct PairInputs<'a> {
     kernel: ContactKernel,
 }
 
+/// Where a run of pairs adds its results: the force F on i goes to row a (and −F to row b),
+/// the torques to a and b, in that order per pair (rows a ≠ b, so no other order is visible).
+trait Sink {
+    fn add(&mut self, a: usize, b: usize, f: DVec3, torques: (DVec3, DVec3));
+}
+
+/// Consecutive particle rows: `force[k]` and `torque[k]` are row `base + k`.
+struct Rows<'a> {
+    force: &'a mut [Force],
+    torque: &'a mut [Torque],
+    base: usize,
+}
+
+impl Sink for Rows<'_> {
+    #[inline(always)]
+    fn add(&mut self, a: usize, b: usize, f: DVec3, (ti, tj): (DVec3, DVec3)) {
+        let (a, b) = (a - self.base, b - self.base);
+        self.force[a].0 += f;
+        self.torque[a].0 += ti;
+        self.force[b].0 -= f;
+        self.torque[b].0 += tj;
+    }
+}
+
+/// Pairs whose row a lies in the first block and row b in the second.
+struct Across<'s, 'a>(&'s mut Rows<'a>, &'s mut Rows<'a>);
+
+impl Sink for Across<'_, '_> {
+    #[inline(always)]
+    fn add(&mut self, a: usize, b: usize, f: DVec3, (ti, tj): (DVec3, DVec3)) {
+        let (a, b) = (a - self.0.base, b - self.1.base);
+        self.0.force[a].0 += f;
+        self.0.torque[a].0 += ti;
+        self.1.force[b].0 -= f;
+        self.1.torque[b].0 += tj;
+    }
+}
+
+/// The pairs of one contact-stage task (see [`accumulate_contact_forces`]).
+#[derive(Default)]
+struct TaskWork<'a> {
+    wall: StateSlice<'a>,
+    inner: StateSlice<'a>,
+    next: StateSlice<'a>,
+    prev: StateSlice<'a>,
+}
+
+/// An odd task's blocks as the even tasks hand them back, and its pairs.
+struct Waiting<'a> {
+    low: Option<Rows<'a>>,
+    high: Option<Rows<'a>>,
+    work: Option<TaskWork<'a>>,
+}
+
+/// (deepest pair contact, deepest wall contact).
+type Deepest2 = (Deepest, Deepest);
+
+/// Pins a task closure's signature to one lifetime of rows and pairs.
+fn task_fn<'a, F>(f: F) -> F
+where
+    F: Fn(
+        usize,
+        Rows<'a>,
+        Option<Rows<'a>>,
+        TaskWork<'a>,
+    ) -> (Deepest2, Rows<'a>, Option<Rows<'a>>),
+{
+    f
+}
+
+/// The contact stage's tasks over `nb` blocks: even tasks start at once; each odd task is
+/// spawned by whichever of its two even neighbours finishes last.
+struct Schedule<'r, 'a, R> {
+    run: &'r R,
+    waiting: Vec<Mutex<Waiting<'a>>>,
+    deepest: Mutex<Deepest2>,
+    nb: usize,
+}
+
+impl<'r, 'a, R> Schedule<'r, 'a, R>
+where
+    R: Fn(
+            usize,
+            Rows<'a>,
+            Option<Rows<'a>>,
+            TaskWork<'a>,
+        ) -> (Deepest2, Rows<'a>, Option<Rows<'a>>)
+        + Sync,
+{
+    fn merge(&self, d: Deepest2) {
+        let mut g = self.deepest.lock().expect("no task panicked");
+        *g = (deeper(g.0, d.0), deeper(g.1, d.1));
+    }
+
+    /// Even task c, then its blocks c and c + 1 go to odd tasks c − 1 and c + 1.
+    fn even<'s>(
+        &'s self,
+        s: &rayon::Scope<'s>,
+        c: usize,
+        low: Rows<'a>,
+        high: Option<Rows<'a>>,
+        w: TaskWork<'a>,
+    ) where
+        'a: 's,
+    {
+        let (d, low, high) = (self.run)(c, low, high, w);
+        self.merge(d);
+        if c > 0 {
+            self.hand(s, c - 1, |slot| slot.high = Some(low));
+        }
+        if let Some(high) = high {
+            self.hand(s, c + 1, |slot| slot.low = Some(high));
+        }
+    }
+
+    /// Gives odd task b one of its blocks; spawns it once it has all it needs.
+    fn hand<'s>(&'s self, s: &rayon::Scope<'s>, b: usize, give: impl FnOnce(&mut Waiting<'a>))
+    where
+        'a: 's,
+    {
+        let ready = {
+            let mut slot = self.waiting[b].lock().expect("no task panicked");
+            give(&mut slot);
+            if slot.low.is_some() && (slot.high.is_some() || b + 1 == self.nb) {
+                Some((slot.low.take(), slot.high.take(), slot.work.take()))
+            } else {
+                None
+            }
+        };
+        if let Some((Some(low), high, Some(w))) = ready {
+            s.spawn(move |_| {
+                let (d, _, _) = (self.run)(b, low, high, w);
+                self.merge(d);
+            });
+        }
+    }
+}
+
 /// `run_batched` compiled for one SIMD instruction set: `$name` with `$feature` enabled.
 macro_rules! run_batched_on {
     ($name:ident, $feature:literal, $doc:literal) => {
         #[doc = $doc]
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $feature)]
-        fn $name(
+        fn $name<S: Sink>(
             inputs: &PairInputs,
             first: usize,
             states: StateSlice,
-            base: usize,
-            force: &mut [Force],
-            torque: &mut [Torque],
+            sink: &mut S,
         ) -> Deepest {
-            run_batched(inputs, first, states, base, force, torque)
+            run_batched(inputs, first, states, sink)
         }
     };
 }
@@ -116,22 +254,19 @@ run_batched_on!(
 /// the particles lane by lane — in pair order, as the scalar loop does, so the sums and the
 /// bits are the same.
 #[inline(always)]
-fn run_batched(
+fn run_batched<S: Sink>(
     inputs: &PairInputs,
     first: usize,
     StateSlice {
         state: states,
         touching: flags,
     }: StateSlice,
-    base: usize,
-    force: &mut [Force],
-    torque: &mut [Torque],
+    sink: &mut S,
 ) -> Deepest {
     let mut deepest: Deepest = (0.0, usize::MAX);
     let mut lanes = Lanes {
         inputs,
         first,
-        base,
         batch: PairBatch::default(),
         slot: [0; LANES],
         rows: [(0, 0); LANES],
@@ -202,13 +337,13 @@ fn run_batched(
             lanes.rows[m] = (a, b);
             m += 1;
             if m == LANES {
-                flush(&mut lanes, LANES, states, force, torque, &mut deepest);
+                flush(&mut lanes, LANES, states, sink, &mut deepest);
                 m = 0;
             }
         }
     }
     if m > 0 {
-        flush(&mut lanes, m, states, force, torque, &mut deepest);
+        flush(&mut lanes, m, states, sink, &mut deepest);
     }
     deepest
 }
@@ -235,7 +370,6 @@ fn prefetch<T>(x: &T) {
 struct Lanes<'a> {
     inputs: &'a PairInputs<'a>,
     first: usize,
-    base: usize,
     batch: PairBatch,
     slot: [usize; LANES],
     rows: [(usize, usize); LANES],
@@ -245,25 +379,20 @@ struct Lanes<'a> {
 /// Evaluates the first `m` lanes and adds their forces and torques into the particles, lane by
 /// lane (pair order); stores each pair's new history and forces.
 #[inline(always)]
-fn flush(
+fn flush<S: Sink>(
     lanes: &mut Lanes,
     m: usize,
     states: &mut [ContactState],
-    force: &mut [Force],
-    torque: &mut [Torque],
+    sink: &mut S,
     deepest: &mut Deepest,
 ) {
     let batch = &mut lanes.batch;
     evaluate_lanes(batch, lanes.inputs.dt);
-    let base = lanes.base;
     let at = |a: &[[f64; LANES]; 3], l: usize| DVec3::new(a[0][l], a[1][l], a[2][l]);
     for l in 0..m {
         let (a, b) = lanes.rows[l];
-        let f = at(&batch.force, l);
-        force[a - base].0 += f;
-        torque[a - base].0 += at(&batch.torque_i, l);
-        force[b - base].0 -= f;
-        torque[b - base].0 += at(&batch.torque_j, l);
+        let torques = (at(&batch.torque_i, l), at(&batch.torque_j, l));
+        sink.add(a, b, at(&batch.force, l), torques);
         let o = lanes.slot[l];
         let st = &mut states[o];
         st.tangential = at(&batch.tangential, l);
@@ -276,45 +405,31 @@ fn flush(
 
 impl PairInputs<'_> {
     /// Evaluates pairs `first..first + states.len()` and adds their forces and torques into
-    /// `force`/`torque`, which hold the rows from `base` on. Returns the deepest overlap.
+    /// the particles through `sink`. Returns the deepest overlap.
     #[inline]
     #[allow(unsafe_code)]
-    fn run(
-        &self,
-        first: usize,
-        states: StateSlice,
-        base: usize,
-        force: &mut [Force],
-        torque: &mut [Torque],
-    ) -> Deepest {
+    fn run<S: Sink>(&self, first: usize, states: StateSlice, sink: &mut S) -> Deepest {
         match self.kernel {
-            ContactKernel::Scalar => self.run_scalar(first, states, base, force, torque),
+            ContactKernel::Scalar => self.run_scalar(first, states, sink),
             #[cfg(target_arch = "x86_64")]
             ContactKernel::Batched(Isa::Avx512)
                 if std::arch::is_x86_feature_detected!("avx512f") =>
             {
                 // SAFETY: the CPU has just reported AVX-512F.
-                unsafe { run_avx512(self, first, states, base, force, torque) }
+                unsafe { run_avx512(self, first, states, sink) }
             }
             #[cfg(target_arch = "x86_64")]
             ContactKernel::Batched(Isa::Avx2) if std::arch::is_x86_feature_detected!("avx2") => {
                 // SAFETY: the CPU has just reported AVX2.
-                unsafe { run_avx2(self, first, states, base, force, torque) }
+                unsafe { run_avx2(self, first, states, sink) }
             }
-            ContactKernel::Batched(_) => run_batched(self, first, states, base, force, torque),
+            ContactKernel::Batched(_) => run_batched(self, first, states, sink),
         }
     }
 
     /// The scalar pair loop (the reference [`ContactKernel::Scalar`]).
     #[inline]
-    fn run_scalar(
-        &self,
-        first: usize,
-        states: StateSlice,
-        base: usize,
-        force: &mut [Force],
-        torque: &mut [Torque],
-    ) -> Deepest {
+    fn run_scalar<S: Sink>(&self, first: usize, states: StateSlice, sink: &mut S) -> Deepest {
         let mut deepest: Deepest = (0.0, usize::MAX);
         let pieces = states.state.iter_mut().zip(states.touching.iter_mut());
         for (o, (st, touching)) in pieces.enumerate() {
@@ -341,10 +456,7 @@ impl PairInputs<'_> {
             };
             let p = &self.table[self.mat[a].0 as usize * self.n_mat + self.mat[b].0 as usize];
             let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, self.dt);
-            force[a - base].0 += out.force;
-            torque[a - base].0 += out.torque_i;
-            force[b - base].0 -= out.force;
-            torque[b - base].0 += out.torque_j;
+            sink.add(a, b, out.force, (out.torque_i, out.torque_j));
             st.normal_force = out.normal_force;
             st.tangential_force_sq = out.tangential_force_sq;
             *touching = true;
@@ -356,12 +468,15 @@ impl PairInputs<'_> {
 
 /// System: evaluates every contact and writes each particle's total contact force and torque.
 ///
-/// Forces go straight into the particles, over the blocks of [`ContactStore`], in two
-/// parallel phases: in phase p the task of every block b ≡ p (mod 2) owns the rows of blocks b
-/// and b + 1 and evaluates b's wall contacts (the particle owns their history), b's inner
-/// pairs and the pairs between b and b + 1. Then the few pairs between blocks farther apart,
-/// serially. Tasks of one phase touch disjoint particles, and the phases and the pairs within
-/// a task run in a fixed order, so the result is bit-identical for any thread count.
+/// Forces go straight into the particles, over the blocks of [`ContactStore`], one task per
+/// block: task b owns the rows of blocks b and b + 1 and evaluates b's wall contacts (the
+/// particle owns their history), b's inner pairs and the pairs between b and b + 1. Even tasks
+/// start at once; odd task b starts as soon as even tasks b − 1 and b + 1 have handed back its
+/// two blocks (no barrier between the even and the odd tasks, so a thread that finishes early
+/// picks up odd tasks while the other still runs even ones). Then the few pairs between
+/// blocks farther apart, serially. Every row thus sums its even task's pairs, then its odd
+/// task's, then the far ones, each in list order, so the result is bit-identical for any
+/// thread count and any interleaving.
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 pub fn accumulate_contact_forces(
     mut pairs: ResMut<ContactStore>,
@@ -455,103 +570,136 @@ pub fn accumulate_contact_forces(
                 .map(Some)
                 .collect();
         let mut take = |b: usize, g: usize| pieces[4 * b + g].take().unwrap_or_default();
-        let mut wall_pieces: Vec<Option<StateSlice>> = StateSlice::split(
+        let mut wall_pieces = StateSlice::split(
             &mut wstore.state,
             &mut wstore.touching,
             blocks[1..].iter().map(|&e| ws[e as usize] as usize),
         )
-        .into_iter()
-        .map(Some)
-        .collect();
+        .into_iter();
         let lo = |b: usize| blocks[b.min(nb)] as usize;
+        // Task b's pairs: b's wall contacts, b's inner pairs, the pairs from b into b + 1 and
+        // those from b + 1 back into b.
+        let mut work: Vec<Option<TaskWork>> = (0..nb)
+            .map(|b| {
+                let wall = wall_pieces.next().unwrap_or_default();
+                let inner = take(b, 0);
+                let (next, prev) = if b + 1 < nb {
+                    (take(b, 2), take(b + 1, 1))
+                } else {
+                    Default::default()
+                };
+                Some(TaskWork {
+                    wall,
+                    inner,
+                    next,
+                    prev,
+                })
+            })
+            .collect();
+        let far: Vec<StateSlice> = (0..nb).map(|b| take(b, 3)).collect();
 
-        // Two phases. In phase p, the task of each block b with b % 2 == p owns the rows of
-        // blocks b and b + 1 and evaluates b's wall contacts, b's inner pairs, the pairs from b
-        // into b + 1 and those from b + 1 back into b. Tasks of one phase own disjoint rows;
-        // phase 0 covers every row once and clears it first.
-        let mut deep_pair: Deepest = (0.0, usize::MAX);
-        let mut deep_wall: Deepest = (0.0, usize::MAX);
-        for parity in [0, 1] {
-            let first = lo(parity);
-            let ends = (parity..nb).step_by(2).map(|b| lo(b + 2) - first);
-            let fpieces = split_at_ends(&mut force[first..], ends.clone());
-            let tpieces = split_at_ends(&mut torque[first..], ends);
-            let tasks: Vec<_> = (parity..nb)
-                .step_by(2)
-                .zip(fpieces.into_iter().zip(tpieces))
-                .map(|(b, (f, t))| {
-                    let (next, prev) = if b + 1 < nb {
-                        (take(b, 2), take(b + 1, 1))
-                    } else {
-                        Default::default()
-                    };
-                    (
-                        b,
-                        f,
-                        t,
-                        wall_pieces[b].take().unwrap_or_default(),
-                        take(b, 0),
-                        next,
-                        prev,
-                    )
-                })
-                .collect();
-            let deep = tasks
-                .into_par_iter()
-                .map(|(b, f, t, wstate, inner, next, prev)| {
-                    let base = lo(b);
-                    if parity == 0 {
-                        // This stage also clears the previous step's forces.
-                        f.iter_mut().for_each(|x| x.0 = DVec3::ZERO);
-                        t.iter_mut().for_each(|x| x.0 = DVec3::ZERO);
-                    }
-                    let mut deep_wall: Deepest = (0.0, usize::MAX);
-                    let wbase = ws[base] as usize;
-                    for r in base..lo(b + 1) {
-                        let o = r - base;
-                        for k in ws[r] as usize..ws[r + 1] as usize {
-                            let st = &mut wstate.state[k - wbase];
-                            let touching = &mut wstate.touching[k - wbase];
-                            let wall = &walls[wwall[k] as usize];
-                            let geometry = ContactGeometry::sphere_wall(
-                                wall, pos[r].0, rad[r].0, vel[r].0, ang[r].0,
-                            );
-                            let Some(g) = geometry else {
-                                if *touching {
-                                    *st = ContactState::default();
-                                    *touching = false;
-                                }
-                                continue;
-                            };
-                            let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
-                            let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, dt);
-                            f[o].0 += out.force;
-                            t[o].0 += out.torque_i;
-                            st.normal_force = out.normal_force;
-                            st.tangential_force_sq = out.tangential_force_sq;
-                            *touching = true;
-                            deep_wall = deeper(deep_wall, (g.overlap / rad[r].0, r));
+        // Task b owns the rows of blocks b and b + 1. An even task clears them first (the
+        // even tasks cover every row once). Odd task b runs once even tasks b − 1 and b + 1
+        // have handed back blocks b and b + 1, so every row sums its contacts in the same
+        // order (its even task's pairs, then its odd task's) whatever the threads do.
+        let run_task = task_fn(|b, mut low, mut high, w| {
+            let TaskWork {
+                wall: wstate,
+                inner,
+                next,
+                prev,
+            } = w;
+            if b % 2 == 0 {
+                // This stage also clears the previous step's forces.
+                for rows in std::iter::once(&mut low).chain(high.as_mut()) {
+                    rows.force.iter_mut().for_each(|x| x.0 = DVec3::ZERO);
+                    rows.torque.iter_mut().for_each(|x| x.0 = DVec3::ZERO);
+                }
+            }
+            let base = low.base;
+            let mut deep_wall: Deepest = (0.0, usize::MAX);
+            let wbase = ws[base] as usize;
+            for r in base..lo(b + 1) {
+                let o = r - base;
+                for k in ws[r] as usize..ws[r + 1] as usize {
+                    let st = &mut wstate.state[k - wbase];
+                    let touching = &mut wstate.touching[k - wbase];
+                    let wall = &walls[wwall[k] as usize];
+                    let geometry =
+                        ContactGeometry::sphere_wall(wall, pos[r].0, rad[r].0, vel[r].0, ang[r].0);
+                    let Some(g) = geometry else {
+                        if *touching {
+                            *st = ContactState::default();
+                            *touching = false;
                         }
-                    }
-                    let mut d = inputs.run(bp[b][0] as usize, inner, base, f, t);
-                    if b + 1 < nb {
-                        d = deeper(d, inputs.run(bp[b][2] as usize, next, base, f, t));
-                        d = deeper(d, inputs.run(bp[b + 1][1] as usize, prev, base, f, t));
-                    }
-                    (d, deep_wall)
+                        continue;
+                    };
+                    let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
+                    let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, dt);
+                    low.force[o].0 += out.force;
+                    low.torque[o].0 += out.torque_i;
+                    st.normal_force = out.normal_force;
+                    st.tangential_force_sq = out.tangential_force_sq;
+                    *touching = true;
+                    deep_wall = deeper(deep_wall, (g.overlap / rad[r].0, r));
+                }
+            }
+            let mut d = inputs.run(bp[b][0] as usize, inner, &mut low);
+            if let Some(high) = high.as_mut() {
+                let (to_next, from_next) = (bp[b][2] as usize, bp[b + 1][1] as usize);
+                d = deeper(d, inputs.run(to_next, next, &mut Across(&mut low, high)));
+                d = deeper(d, inputs.run(from_next, prev, &mut Across(high, &mut low)));
+            }
+            ((d, deep_wall), low, high)
+        });
+
+        // The rows of each block, handed from task to task.
+        let ends = (1..=nb).map(lo);
+        let mut rows: Vec<Option<Rows>> = split_at_ends(&mut force[..], ends.clone())
+            .into_iter()
+            .zip(split_at_ends(&mut torque[..], ends))
+            .enumerate()
+            .map(|(b, (force, torque))| {
+                Some(Rows {
+                    force,
+                    torque,
+                    base: lo(b),
                 })
-                .reduce(
-                    || ((0.0, usize::MAX), (0.0, usize::MAX)),
-                    |a, b| (deeper(a.0, b.0), deeper(a.1, b.1)),
-                );
-            deep_pair = deeper(deep_pair, deep.0);
-            deep_wall = deeper(deep_wall, deep.1);
-        }
+            })
+            .collect();
+        let schedule = Schedule {
+            run: &run_task,
+            waiting: (0..nb)
+                .map(|b| {
+                    Mutex::new(Waiting {
+                        low: None,
+                        high: None,
+                        work: if b % 2 == 1 { work[b].take() } else { None },
+                    })
+                })
+                .collect(),
+            deepest: Mutex::new(((0.0, usize::MAX), (0.0, usize::MAX))),
+            nb,
+        };
+        rayon::scope(|s| {
+            for c in (0..nb).step_by(2) {
+                let low = rows[c].take().expect("block rows");
+                let high = rows.get_mut(c + 1).and_then(Option::take);
+                let w = work[c].take().expect("even task's pairs");
+                let schedule = &schedule;
+                s.spawn(move |s| schedule.even(s, c, low, high, w));
+            }
+        });
+        let (mut deep_pair, deep_wall) = schedule.deepest.into_inner().expect("no task panicked");
 
         // Pairs between blocks that are not neighbours (rare), serially.
-        for (b, offsets) in bp.iter().enumerate() {
-            let d = inputs.run(offsets[3] as usize, take(b, 3), 0, force, torque);
-            deep_pair = deeper(deep_pair, d);
+        let mut all = Rows {
+            force,
+            torque,
+            base: 0,
+        };
+        for (b, states) in far.into_iter().enumerate() {
+            deep_pair = deeper(deep_pair, inputs.run(bp[b][3] as usize, states, &mut all));
         }
         (deep_pair, deep_wall)
     });

@@ -90,10 +90,11 @@ pub const BLOCK_ROWS: usize = 2048;
 /// Particles are sorted in cell order and cut into blocks of at most [`BLOCK_ROWS`] rows. Within the
 /// pairs of each block (those whose i lies in it) come first the pairs whose j lies in the
 /// same block, then those reaching into the previous block, the next block, and anything
-/// farther (`block_pairs`). The contact stage adds forces straight into the particles, in two
-/// parallel phases over even and odd blocks (each task owns blocks b and b + 1), then the far
-/// pairs — no two tasks touch the same particle, and every particle sums its contacts in an
-/// order fixed by the state alone, so the bits do not depend on the thread count.
+/// farther (`block_pairs`). The contact stage adds forces straight into the particles, one task
+/// per block (each owns blocks b and b + 1; an odd task waits for its two even neighbours),
+/// then the far pairs — no two running tasks touch the same particle, and every particle sums
+/// its contacts in an order fixed by the state alone, so the bits do not depend on the thread
+/// count.
 #[derive(Resource, Debug, Default, Clone)]
 pub struct ContactStore {
     /// Row of particle i (the smaller id) per pair.
