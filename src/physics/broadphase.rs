@@ -12,6 +12,7 @@ use rayon::prelude::*;
 
 use crate::error::{ErrorKind, UnjamError};
 use crate::physics::contact::{BLOCK_ROWS, ContactState, ContactStore, WallContactStore};
+use crate::physics::forces::split_at_ends;
 use crate::world::{
     AngularVelocity, Fault, Force, Inertia, Mass, MaterialId, Particle, ParticleId, Position,
     Radius, Threads, Torque, Velocity, Wall, WallIndex,
@@ -315,48 +316,54 @@ pub(crate) fn rebuild(
             ids: ids.iter().map(|i| i.0).collect(),
             ..Default::default()
         };
-        // Per block, a stable counting sort of its pairs by group: count, then place.
+        // Per block (in parallel: a block's pairs keep their range of the list), a stable
+        // counting sort of its pairs by group: count, then place. `pi` ascends, so each
+        // block's pairs are one run of it.
         new.i.resize(total, 0);
         new.j.resize(total, 0);
-        let mut group = Vec::new();
-        let mut start = 0;
-        for b in 0..blocks.len() - 1 {
-            let end = start
-                + pi[start..]
-                    .iter()
-                    .take_while(|&&r| block_of(r) == b)
-                    .count();
-            group.clear();
-            group.extend(pj[start..end].iter().map(|&s| {
-                let bj = block_of(s);
-                if bj == b {
-                    0u8
-                } else if bj + 1 == b {
-                    1
-                } else if bj == b + 1 {
-                    2
-                } else {
-                    3
+        let nb = blocks.len() - 1;
+        let ends: Vec<usize> = (1..=nb)
+            .map(|b| pi.partition_point(|&r| (r as usize) < blocks[b] as usize))
+            .collect();
+        let out_i = split_at_ends(&mut new.i, ends.iter().copied());
+        let out_j = split_at_ends(&mut new.j, ends.iter().copied());
+        new.block_pairs = out_i
+            .into_par_iter()
+            .zip(out_j)
+            .enumerate()
+            .map(|(b, (oi, oj))| {
+                let start = if b == 0 { 0 } else { ends[b - 1] };
+                let (bi, bj) = (&pi[start..ends[b]], &pj[start..ends[b]]);
+                let group = |s: u32| {
+                    let bs = block_of(s);
+                    if bs == b {
+                        0
+                    } else if bs + 1 == b {
+                        1
+                    } else if bs == b + 1 {
+                        2
+                    } else {
+                        3
+                    }
+                };
+                let mut count = [0u32; 4];
+                for &s in bj {
+                    count[group(s)] += 1;
                 }
-            }));
-            let mut count = [0u32; 4];
-            for &g in &group {
-                count[g as usize] += 1;
-            }
-            let mut offsets = [start as u32; 5];
-            for g in 0..4 {
-                offsets[g + 1] = offsets[g] + count[g];
-            }
-            let mut fill = offsets;
-            for (k, &g) in (start..end).zip(&group) {
-                let at = fill[g as usize] as usize;
-                new.i[at] = pi[k];
-                new.j[at] = pj[k];
-                fill[g as usize] += 1;
-            }
-            new.block_pairs.push(offsets);
-            start = end;
-        }
+                let mut offsets = [start as u32; 5];
+                for g in 0..4 {
+                    offsets[g + 1] = offsets[g] + count[g];
+                }
+                let mut fill = offsets.map(|o| o as usize - start);
+                for (&r, &s) in bi.iter().zip(bj) {
+                    let g = group(s);
+                    oi[fill[g]] = r;
+                    oj[fill[g]] = s;
+                    fill[g] += 1;
+                }
+                offsets
+            })
+            .collect();
         new.blocks = blocks;
         let mut owner_start = vec![0u32; n + 1];
         for &i in &new.i {
@@ -406,7 +413,7 @@ pub(crate) fn rebuild(
         new.touching = touching;
         new.effective_radius = new
             .i
-            .iter()
+            .par_iter()
             .zip(&new.j)
             .map(|(&a, &b)| {
                 crate::physics::contact::effective_radius(rad[a as usize].0, rad[b as usize].0)

@@ -36,7 +36,10 @@ fn deeper(a: Deepest, b: Deepest) -> Deepest {
 }
 
 /// Splits `data` into consecutive pieces at `ends` (each the end index of one piece).
-fn split_at_ends<T>(mut data: &mut [T], ends: impl Iterator<Item = usize>) -> Vec<&mut [T]> {
+pub(crate) fn split_at_ends<T>(
+    mut data: &mut [T],
+    ends: impl Iterator<Item = usize>,
+) -> Vec<&mut [T]> {
     let mut out = Vec::new();
     let mut start = 0;
     for end in ends {
