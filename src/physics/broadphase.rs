@@ -12,7 +12,6 @@ use rayon::prelude::*;
 
 use crate::error::{ErrorKind, UnjamError};
 use crate::physics::contact::{BLOCK_ROWS, ContactState, ContactStore, WallContactStore};
-use crate::physics::forces::split_at_ends;
 use crate::world::{
     AngularVelocity, Fault, Force, Inertia, Mass, MaterialId, Particle, ParticleId, Position,
     Radius, Threads, Torque, Velocity, Wall, WallIndex,
@@ -109,6 +108,22 @@ pub(crate) fn single_chunk<T>(
         found = Some(chunk);
     }
     Ok(found)
+}
+
+/// Splits `data` into consecutive pieces at `ends` (each the end index of one piece).
+pub(crate) fn split_at_ends<T>(
+    mut data: &mut [T],
+    ends: impl Iterator<Item = usize>,
+) -> Vec<&mut [T]> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for end in ends {
+        let (head, tail) = std::mem::take(&mut data).split_at_mut(end - start);
+        out.push(head);
+        data = tail;
+        start = end;
+    }
+    out
 }
 
 /// System: rebuilds the neighbour lists when needed (see the module docs). At a rebuild the

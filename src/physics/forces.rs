@@ -13,7 +13,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::error::{ErrorKind, UnjamError};
-use crate::physics::broadphase::{ROW_CHUNK, single_chunk};
+use crate::physics::broadphase::{ROW_CHUNK, single_chunk, split_at_ends};
 use crate::physics::contact::batch::{LANES, PairBatch, evaluate_lanes};
 use crate::physics::contact::{
     ContactGeometry, ContactKernel, ContactState, ContactStore, Isa, WallContactStore, evaluate,
@@ -33,22 +33,6 @@ fn deeper(a: Deepest, b: Deepest) -> Deepest {
     } else {
         a
     }
-}
-
-/// Splits `data` into consecutive pieces at `ends` (each the end index of one piece).
-pub(crate) fn split_at_ends<T>(
-    mut data: &mut [T],
-    ends: impl Iterator<Item = usize>,
-) -> Vec<&mut [T]> {
-    let mut out = Vec::new();
-    let mut start = 0;
-    for end in ends {
-        let (head, tail) = std::mem::take(&mut data).split_at_mut(end - start);
-        out.push(head);
-        data = tail;
-        start = end;
-    }
-    out
 }
 
 /// A run of contacts: their states and their touching flags (kept apart, see
