@@ -8,7 +8,8 @@ use unjam::observe::contact_forces::{coordination_without_rattlers, force_stats}
 use unjam::observe::force_chains::find_chains;
 use unjam::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters};
 use unjam::observe::packing_fraction::{phi_centres, phi_volume};
-use unjam::observe::sample::{CHAIN_ANGLE, Cuboid, sample_world};
+use unjam::observe::region::Cuboid;
+use unjam::observe::sample::{CHAIN_ANGLE, sample_world};
 use unjam::physics::contact::{ContactStore, WallContactStore};
 use unjam::protocol::settle::SettleCriterion;
 

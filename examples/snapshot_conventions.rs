@@ -21,7 +21,7 @@
 use std::path::Path;
 
 use glam::DVec3;
-use unjam::observe::sample::Cuboid;
+use unjam::observe::region::Cuboid;
 use unjam::report::load::{for_each_contact_snapshot, load_run};
 
 /// The ζ averages, in the order of their CSV columns.

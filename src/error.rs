@@ -20,6 +20,9 @@ pub enum ErrorKind {
     Layout,
     /// Reading or writing a file failed.
     Io,
+    /// A checkpoint whose checksum or encoding is wrong: resuming from it would continue
+    /// another trajectory.
+    CorruptCheckpoint,
 }
 
 /// The crate's error: a kind plus a message that names the particle, step, file or value at

@@ -69,11 +69,12 @@ pub mod io;
 pub mod observe;
 pub mod physics;
 pub mod protocol;
-pub mod render;
 pub mod report;
+pub mod run;
 pub mod scenario;
 pub mod schedule;
 pub mod simulation;
+pub mod trigger;
 pub mod units;
 pub mod world;
 

@@ -71,7 +71,7 @@ enum Command {
         time: Option<f64>,
         /// force, active, extraction or height.
         #[arg(long, default_value = "force")]
-        colour: unjam::render::Colouring,
+        colour: unjam::report::render::Colouring,
         /// Leave out the front half of the column to show its inside.
         #[arg(long)]
         cut: bool,
@@ -166,7 +166,7 @@ fn report(runs: &[PathBuf], out: Option<PathBuf>) -> Result<(), String> {
 fn render(
     run: &std::path::Path,
     time: Option<f64>,
-    colour: unjam::render::Colouring,
+    colour: unjam::report::render::Colouring,
     cut: bool,
     width: u32,
     out: Option<PathBuf>,
@@ -175,10 +175,11 @@ fn render(
     if !(16..=8192).contains(&width) {
         return Err(format!("--width {width}: use 16 … 8192 pixels"));
     }
-    let opts = unjam::render::RenderOptions { colour, cut, width };
+    let opts = unjam::report::render::RenderOptions { colour, cut, width };
     let t0 = std::time::Instant::now();
     if let Some(dir) = frames {
-        let files = unjam::render::render_frames(run, &opts, &dir).map_err(|e| e.to_string())?;
+        let files =
+            unjam::report::render::render_frames(run, &opts, &dir).map_err(|e| e.to_string())?;
         eprintln!(
             "unjam render: {} frames → {} in {:.1} s",
             files.len(),
@@ -187,10 +188,10 @@ fn render(
         );
         return Ok(());
     }
-    let (t, _) = unjam::render::pick_snapshot(run, time).map_err(|e| e.to_string())?;
+    let (t, _) = unjam::report::render::pick_snapshot(run, time).map_err(|e| e.to_string())?;
     let name = format!("render_{colour:?}_{t:.3}s.png").to_lowercase();
     let out = out.unwrap_or_else(|| run.join(name));
-    unjam::render::render_run(run, Some(t), &opts, &out).map_err(|e| e.to_string())?;
+    unjam::report::render::render_run(run, Some(t), &opts, &out).map_err(|e| e.to_string())?;
     eprintln!(
         "unjam render: t = {t} s → {} in {:.2} s",
         out.display(),

@@ -55,9 +55,33 @@ impl ReducedUnits {
     }
 }
 
+/// A number for a message: at most 10 significant digits, so that float noise
+/// (`0.060000000000000005`) reads as the value meant (`0.06`).
+pub fn fmt_number(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return format!("{x}");
+    }
+    let rounded: f64 = format!("{x:.9e}").parse().unwrap_or(x);
+    format!("{rounded}")
+}
+
+/// A duration in seconds for a message: [`fmt_number`] and the unit.
+pub fn seconds(t: f64) -> String {
+    format!("{} s", fmt_number(t))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn messages_show_numbers_without_float_noise() {
+        assert_eq!(fmt_number(0.060000000000000005), "0.06");
+        assert_eq!(seconds(3.0 * 0.1), "0.3 s");
+        assert_eq!(fmt_number(1e-5), "0.00001");
+        assert_eq!(fmt_number(2032.23), "2032.23");
+        assert_eq!(fmt_number(f64::NAN), "NaN");
+    }
 
     #[test]
     fn paper_units_match_spec_section_3() {

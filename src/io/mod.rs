@@ -3,4 +3,5 @@
 pub mod atomic;
 pub mod packing;
 pub mod series;
+pub mod snapshot;
 pub mod vtk;

@@ -2,13 +2,15 @@
 
 use glam::DVec3;
 
-/// Mass-weighted mean of the centres, m; zero for an empty set.
-pub fn center_of_mass(x: &[DVec3], m: &[f64]) -> DVec3 {
-    let total: f64 = m.iter().sum();
-    if total == 0.0 {
-        return DVec3::ZERO;
+/// Centre of mass Σ m_i x_i / Σ m_i, m, over (x, m) pairs summed in the order given
+/// (deterministic); None for an empty or massless set.
+pub fn center_of_mass(particles: impl Iterator<Item = (DVec3, f64)>) -> Option<DVec3> {
+    let (mut sum, mut total) = (DVec3::ZERO, 0.0);
+    for (x, m) in particles {
+        sum += x * m;
+        total += m;
     }
-    x.iter().zip(m).map(|(x, m)| *x * *m).sum::<DVec3>() / total
+    (total > 0.0).then(|| sum / total)
 }
 
 #[cfg(test)]
@@ -17,7 +19,8 @@ mod tests {
 
     #[test]
     fn weighted_mean() {
-        let c = center_of_mass(&[DVec3::ZERO, DVec3::Z], &[1.0, 3.0]);
-        assert_eq!(c, DVec3::Z * 0.75);
+        let c = center_of_mass([(DVec3::ZERO, 1.0), (DVec3::Z, 3.0)].into_iter());
+        assert_eq!(c, Some(DVec3::Z * 0.75));
+        assert_eq!(center_of_mass(std::iter::empty()), None);
     }
 }

@@ -26,3 +26,26 @@ pub fn coordination(pairs: &ContactStore, walls: &WallContactStore, n: usize) ->
         with_walls: (2.0 * pp + pw) / n as f64,
     }
 }
+
+/// Contacts per particle row: (touching particle pairs, touching wall contacts) of each row
+/// whose particle id `ids` lists; None when the lists were not built for these rows (before the first force
+/// pass, or right after particles were added or removed).
+pub fn per_particle(
+    pairs: &ContactStore,
+    walls: &WallContactStore,
+    ids: &[u32],
+) -> Option<(Vec<i32>, Vec<i32>)> {
+    if pairs.ids != ids {
+        return None;
+    }
+    let n = ids.len();
+    let (mut z, mut zw) = (vec![0i32; n], vec![0i32; n]);
+    for (k, _) in pairs.touching_states() {
+        z[pairs.i[k] as usize] += 1;
+        z[pairs.j[k] as usize] += 1;
+    }
+    for (k, _) in walls.touching_states() {
+        zw[walls.row[k] as usize] += 1;
+    }
+    Some((z, zw))
+}

@@ -4,6 +4,7 @@
 //! length) of the detail rows.
 
 pub mod center_of_mass;
+pub mod columns;
 pub mod contact_forces;
 pub mod coordination;
 pub mod distributions;
@@ -12,4 +13,5 @@ pub mod force_chains_peters;
 pub mod gini;
 pub mod kinetic_energy;
 pub mod packing_fraction;
+pub mod region;
 pub mod sample;

@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-use crate::observe::sample::Cuboid;
+use crate::observe::region::Cuboid;
 
 /// φ by centre count: Σ (4/3 π R_i³) over spheres whose centres lie in the cuboid, / V.
 /// The paper's definition; it jumps by a whole sphere as a centre crosses a face.

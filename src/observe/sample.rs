@@ -7,38 +7,21 @@ use bevy_ecs::prelude::*;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use crate::observe::center_of_mass::center_of_mass;
 use crate::observe::contact_forces::{coordination_without_rattlers, force_stats, plasticity};
 use crate::observe::coordination::coordination;
 use crate::observe::distributions::{Distributions, distributions};
 use crate::observe::force_chains::{chain_stats, find_chains};
 use crate::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters};
+use crate::observe::kinetic_energy::kinetic_energy;
 use crate::observe::packing_fraction::{phi_centres, phi_volume};
+use crate::observe::region::Cuboid;
 use crate::physics::contact::{ContactStore, WallContactStore};
+use crate::trigger::Periodic;
 use crate::world::{
     AngularVelocity, Gravity, Inertia, Mass, Materials, Particle, Position, Radius, SimClock,
     Velocity,
 };
-
-/// An axis-aligned box, m (the paper's control cuboid for φ: x, y ∈ [2d, 22d], z ∈ [2d, 25d]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Cuboid {
-    /// Lower corner, m.
-    pub lo: DVec3,
-    /// Upper corner, m.
-    pub hi: DVec3,
-}
-
-impl Cuboid {
-    /// Volume, m³.
-    pub fn volume(&self) -> f64 {
-        (self.hi - self.lo).max(DVec3::ZERO).element_product()
-    }
-
-    /// Whether `x` lies inside (closed box).
-    pub fn contains(&self, x: DVec3) -> bool {
-        x.cmpge(self.lo).all() && x.cmple(self.hi).all()
-    }
-}
 
 /// One row of the time series, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -149,18 +132,17 @@ pub fn measure(
     criterion: ChainCriterion,
 ) -> (Sample, Option<Distributions>) {
     let n = x.len();
-    let mut ke = 0.0;
-    let mut mz = 0.0;
-    let mut mass = 0.0;
-    let mut top = f64::NEG_INFINITY;
-    let mut vmax_sq = 0.0f64;
-    for k in 0..n {
-        ke += 0.5 * m[k].0 * v[k].0.length_squared() + 0.5 * inertia[k].0 * w[k].0.length_squared();
-        mz += m[k].0 * x[k].0.z;
-        mass += m[k].0;
-        top = top.max(x[k].0.z + r[k].0);
-        vmax_sq = vmax_sq.max(v[k].0.length_squared());
-    }
+    let ke = kinetic_energy((0..n).map(|k| (v[k].0, w[k].0, m[k].0, inertia[k].0)));
+    let z_cm = center_of_mass(x.iter().zip(m).map(|(x, m)| (x.0, m.0))).map_or(f64::NAN, |c| c.z);
+    let top = x
+        .iter()
+        .zip(r)
+        .map(|(x, r)| x.0.z + r.0)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let vmax_sq = v
+        .iter()
+        .map(|v| v.0.length_squared())
+        .fold(0.0f64, f64::max);
     let z = coordination(pairs, walls, n);
     let forces = force_stats(pairs, friction);
     let (z_nr, rattlers) = if detail {
@@ -201,7 +183,7 @@ pub fn measure(
         kinetic_energy: ke,
         n_k: count_fast(v, m, r, g),
         n_k_peak: 0,
-        z_cm: if mass > 0.0 { mz / mass } else { f64::NAN },
+        z_cm,
         top: if n > 0 { top } else { 0.0 },
         coordination: z.particles,
         coordination_walls: z.with_walls,
@@ -265,12 +247,12 @@ type ParticleSlices = (
 /// The recorder's settings and its output rows.
 #[derive(Resource, Debug, Clone, Default, Serialize, Deserialize)]
 pub struct SampleBuffer {
-    /// Steps between rows (0: recording off).
-    pub every_steps: u64,
-    /// Steps between N_K peak checks (0: no peak tracking).
-    pub peak_every_steps: u64,
-    /// Steps between rows with the costlier observables (0: every row).
-    pub detail_every_steps: u64,
+    /// When a row is recorded (never: recording off).
+    pub rows_at: Periodic,
+    /// When N_K is checked for its peak between rows (never: no peak tracking).
+    pub peaks_at: Periodic,
+    /// Which rows also measure the costlier observables (a row whose step it fires at).
+    pub details_at: Periodic,
     /// Control cuboid for φ.
     pub cuboid: Option<Cuboid>,
     /// Force-chain criterion.
@@ -284,8 +266,9 @@ pub struct SampleBuffer {
     pub distributions: Vec<Distributions>,
 }
 
-/// System (`Observe` slot): at every `every_steps`-th step, pushes a [`Sample`] of the state
-/// after the step; at every `peak_every_steps`-th step, tracks the peak of N_K.
+/// System (`Observe` slot): when `rows_at` fires, pushes a [`Sample`] of the state after the
+/// step (with the costlier observables when `details_at` fires too); when `peaks_at` fires,
+/// tracks the peak of N_K.
 #[allow(clippy::type_complexity)]
 pub fn record_samples(
     clock: Res<SimClock>,
@@ -296,15 +279,14 @@ pub fn record_samples(
     materials: Res<Materials>,
     q: Query<ParticleSlices, With<Particle>>,
 ) {
-    let row = buffer.every_steps > 0 && clock.step.is_multiple_of(buffer.every_steps);
-    let peak = buffer.peak_every_steps > 0 && clock.step.is_multiple_of(buffer.peak_every_steps);
+    let row = buffer.rows_at.fires(clock.step);
+    let peak = buffer.peaks_at.fires(clock.step);
     if !row && !peak {
         return;
     }
     let g = gravity.0.length();
     let friction = materials.pair(0, 0).sliding_friction;
-    let detail =
-        buffer.detail_every_steps == 0 || clock.step.is_multiple_of(buffer.detail_every_steps);
+    let detail = buffer.details_at.fires(clock.step);
     let Ok(mut it) = q.contiguous_iter() else {
         return;
     };

@@ -12,6 +12,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::trigger::Periodic;
 use crate::world::{Particle, ParticleId, Position, Radius, SimClock};
 
 /// The extraction schedule and what it has done. Inactive by default.
@@ -19,10 +20,9 @@ use crate::world::{Particle, ParticleId, Position, Radius, SimClock};
 pub struct Extraction {
     /// Whether events fire.
     pub active: bool,
-    /// Step at which the next event fires (at the start of that step).
-    pub next_step: u64,
-    /// Steps between events, Δt_e / Δt.
-    pub every_steps: u64,
+    /// When events fire: every Δt_e / Δt steps from the first step of the extraction stage,
+    /// at the start of the step (the clock still reads the step before it).
+    pub events_at: Periodic,
     /// Particles removed per event, N_e.
     pub count: usize,
     /// Candidates have centres with z below this, m.
@@ -76,7 +76,7 @@ pub fn extract_particles(world: &mut World) {
     let Some(ex) = world.get_resource::<Extraction>() else {
         return;
     };
-    if !ex.active || step != ex.next_step {
+    if !ex.active || !ex.events_at.fires(step) {
         return;
     }
     let (mut below, count, seed, event) = (ex.below, ex.count, ex.seed, ex.events);
@@ -107,7 +107,6 @@ pub fn extract_particles(world: &mut World) {
     ex.below = below;
     ex.events += 1;
     ex.removed += picked.len() as u64;
-    ex.next_step += ex.every_steps;
     ex.log.push(ExtractionEvent {
         time,
         event,

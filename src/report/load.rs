@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::io::vtk::{PointFile, read_points_vtu, read_pvd};
 use crate::observe::distributions::Histogram;
-use crate::scenario::manifest::{Manifest, Status};
-use crate::scenario::spec::StageSpec;
+use crate::run::manifest::{Manifest, Status};
+use crate::run::plan::StageSpec;
 
 fn err(path: &Path, msg: impl std::fmt::Display) -> UnjamError {
     UnjamError::new(ErrorKind::Io, format!("{}: {msg}", path.display()))
@@ -129,7 +129,7 @@ pub struct RunData {
 
 impl RunData {
     /// The φ cuboid the run sampled in, if it had one.
-    pub fn cuboid(&self) -> Option<crate::observe::sample::Cuboid> {
+    pub fn cuboid(&self) -> Option<crate::observe::region::Cuboid> {
         self.manifest.spec.sample.and_then(|s| s.cuboid)
     }
 

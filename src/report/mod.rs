@@ -10,6 +10,7 @@ pub mod fit;
 pub mod load;
 pub mod paper;
 pub mod plot;
+pub mod render;
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -153,8 +154,8 @@ fn pictures(
     out: &Path,
     files: &mut Vec<PathBuf>,
 ) -> Result<Pictures> {
-    let opts = crate::render::RenderOptions {
-        colour: crate::render::Colouring::Force,
+    let opts = crate::report::render::RenderOptions {
+        colour: crate::report::render::Colouring::Force,
         cut: false,
         width: 260,
     };
@@ -173,7 +174,8 @@ fn pictures(
             }
             let want = (run.t0 + t_star) * run.tau;
             let name = format!("render_mu{:.2}_{what}.png", g.mu);
-            let t = crate::render::render_run(&run.dir, Some(want), &opts, &out.join(&name))?;
+            let t =
+                crate::report::render::render_run(&run.dir, Some(want), &opts, &out.join(&name))?;
             files.push(out.join(&name));
             row.push((format!("{what}: t* = {:.0}", t / run.tau - run.t0), name));
         }
@@ -528,8 +530,8 @@ fn markdown(
          extraction; forces in ρ d³ g (SPEC §3).\n",
         runs.len(),
         groups.len(),
-        crate::scenario::manifest::code_version(),
-        crate::scenario::manifest::now()
+        crate::run::manifest::code_version(),
+        crate::run::manifest::now()
     );
     let _ = writeln!(s, "## Runs\n");
     let _ = writeln!(
@@ -539,9 +541,9 @@ fn markdown(
     for (r, a) in runs.iter().zip(analyses) {
         let v = |k: &str| num(a.values.get(k).copied().unwrap_or(f64::NAN));
         let status = match &r.manifest.status {
-            crate::scenario::manifest::Status::Finished => "finished".to_string(),
-            crate::scenario::manifest::Status::Running => "running".to_string(),
-            crate::scenario::manifest::Status::Failed(w) => format!("failed: {w}"),
+            crate::run::manifest::Status::Finished => "finished".to_string(),
+            crate::run::manifest::Status::Running => "running".to_string(),
+            crate::run::manifest::Status::Failed(w) => format!("failed: {w}"),
         };
         let _ = writeln!(
             s,

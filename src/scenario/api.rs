@@ -1,20 +1,22 @@
 //! The functions a scenario script calls (documented with examples in
 //! `scenarios/README.md`). Each builder call checks its options at once, so a bad value is
-//! reported at its own line; `run.execute()` hands the plan to the [driver](super::driver).
+//! reported at its own line; `run.execute()` hands the plan to the [run layer](crate::run).
 
 use std::sync::{Arc, Mutex};
 
 use glam::DVec3;
 use rhai::{Array, Dynamic, Engine, FnPtr, Map, NativeCallContext};
 
-use crate::observe::sample::{ChainCriterion, Cuboid};
-use crate::scenario::Session;
-use crate::scenario::driver::execute;
-use crate::scenario::options::{Opts, Required, ScriptResult, fail, from_vec3};
-use crate::scenario::spec::{
+use crate::observe::region::Cuboid;
+use crate::observe::sample::ChainCriterion;
+use crate::run::execute;
+use crate::run::plan::{
     Below, ContactChange, FillSpec, MaterialSpec, NormalSpec, OnTimeout, RunSpec, SampleSpec,
     SnapshotSpec, SphereSpec, StageSpec,
 };
+use crate::scenario::Session;
+use crate::scenario::criteria::ScriptCriteria;
+use crate::scenario::options::{Opts, Required, ScriptResult, fail, from_vec3};
 use crate::simulation::ParticleState;
 use crate::world::{RollingArm, Wall};
 
@@ -558,15 +560,12 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             s.check_overrides_declared()
                 .map_err(|e| format!("execute: {e}"))?;
             let params = s.declared();
-            let mut call = |k: usize, observables: Map| -> Result<bool, String> {
-                let v: Dynamic = criteria[k]
-                    .call_within_context(&ctx, (Dynamic::from_map(observables),))
-                    .map_err(|e| e.to_string())?;
-                v.as_bool()
-                    .map_err(|t| format!("the criterion must return true or false, got {t}"))
+            let mut criteria = ScriptCriteria {
+                ctx: &ctx,
+                closures: &criteria,
             };
             let (manifest, particles) =
-                execute(&spec, s.env(), &params, &mut call).map_err(|e| e.message)?;
+                execute(&spec, s.env(), &params, &mut criteria).map_err(|e| e.message)?;
             r.with(|b| {
                 b.executed = true;
                 b.particles = particles;
@@ -598,7 +597,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
     });
 }
 
-fn summary_map(m: &crate::scenario::manifest::Manifest) -> Map {
+fn summary_map(m: &crate::run::manifest::Manifest) -> Map {
     let mut out = Map::new();
     out.insert("name".into(), m.name.clone().into());
     out.insert("status".into(), format!("{:?}", m.status).into());

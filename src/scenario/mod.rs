@@ -3,19 +3,16 @@
 //! stopping criteria. The API is documented in `scenarios/README.md`.
 //!
 //! - [`options`] reads the option maps scripts pass;
-//! - [`spec`] is the plan of a run as plain data;
-//! - [`api`] registers the script functions;
-//! - [`driver`] executes a plan and writes the run folder;
-//! - [`manifest`] is the run folder's `manifest.ron`.
+//! - [`api`] registers the script functions, which build a [`RunSpec`](crate::run::plan::RunSpec)
+//!   and hand it to [`run::execute`](crate::run::execute);
+//! - [`criteria`] gives `run_until` closures the observables.
 //!
 //! A [`Session`] is one invocation of `unjam SCRIPT`: the output root, the `--set`
 //! overrides, the parameters the script declared, and the run names already used.
 
 pub mod api;
-pub mod driver;
-pub mod manifest;
+pub mod criteria;
 pub mod options;
-pub mod spec;
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -25,7 +22,7 @@ use std::sync::{Arc, Mutex};
 use rhai::{Dynamic, Engine, EvalAltResult, Position};
 use serde::{Deserialize, Serialize};
 
-pub use driver::RunEnv;
+pub use crate::run::RunEnv;
 
 use crate::io::atomic::write_atomic;
 
@@ -224,6 +221,7 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
     engine.on_print(|s| println!("{s}"));
     engine.on_debug(move |s, _, pos| eprintln!("{prefix}:{pos}: {s}"));
     api::register(&mut engine, session.clone());
+    criteria::register(&mut engine);
     let ast = engine.compile(text).map_err(|e| {
         let (line, column) = place(e.1);
         ScriptError {
@@ -339,7 +337,7 @@ pub fn start_out_root(
     let rec = SessionRecord {
         script: script.display().to_string(),
         overrides: overrides.to_vec(),
-        started: manifest::now(),
+        started: crate::run::manifest::now(),
     };
     let ron = ron::ser::to_string_pretty(&rec, ron::ser::PrettyConfig::default())
         .map_err(|e| e.to_string())?;

@@ -196,3 +196,33 @@ fn both_chain_criteria_find_chains_in_a_settled_column() {
         assert!(manifest.contains(&format!("chains: {want}")), "{criterion}");
     }
 }
+
+#[test]
+fn a_misspelt_observable_in_a_criterion_is_an_error_naming_it() {
+    // `o.kinetic_enrgy` must not read as `()` (which compares false, so the stage would run
+    // to max_time and the run would go on as if nothing were wrong).
+    let out = fresh_dir("criterion-misspelt");
+    let script = format!(
+        "{TINY_BOX}\nr.run_until(#{{ name: \"pour\", criterion: |o| o.kinetic_enrgy < 1.0, check_every: 0.001, max_time: 0.01 }});\nr.execute()"
+    );
+    let e = run_text(&out, &script, &[]).unwrap_err();
+    assert!(e.message.contains("`kinetic_enrgy`"), "{e}");
+    assert!(
+        e.message.contains("kinetic_energy") && e.message.contains("previous"),
+        "the error lists what a criterion can read: {e}"
+    );
+    // The line of the criterion itself is named.
+    let line = script
+        .lines()
+        .position(|l| l.contains("kinetic_enrgy"))
+        .unwrap()
+        + 1;
+    assert!(e.message.contains(&format!("line {line},")), "{e}");
+    // A criterion that returns no boolean is an error too.
+    let out = fresh_dir("criterion-not-bool");
+    let script = format!(
+        "{TINY_BOX}\nr.run_until(#{{ name: \"pour\", criterion: |o| o.kinetic_energy, check_every: 0.001, max_time: 0.01 }});\nr.execute()"
+    );
+    let e = run_text(&out, &script, &[]).unwrap_err();
+    assert!(e.message.contains("must return true or false"), "{e}");
+}

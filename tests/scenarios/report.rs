@@ -5,7 +5,7 @@
 use std::process::Command;
 
 use crate::common::*;
-use unjam::scenario::manifest::Manifest;
+use unjam::run::manifest::Manifest;
 
 const STEMS: [&str; 19] = [
     "fig2a_nk",

@@ -3,7 +3,7 @@
 //! resumed part runs on another number of threads.
 
 use crate::common::*;
-use unjam::scenario::manifest::{Manifest, Status};
+use unjam::run::manifest::{Manifest, Status};
 
 /// The quick scenario at a tiny scale, with checkpoints every 2 ms.
 const TINY: [&str; 8] = [

@@ -2,7 +2,7 @@
 //! reproduce their analytic results.
 
 use crate::common::*;
-use unjam::scenario::manifest::{Manifest, Status};
+use unjam::run::manifest::{Manifest, Status};
 
 /// Tiny-scale overrides of the column scenarios (paper, quick, sensitivity): 150 spheres in
 /// a 6d × 6d box, about five layers.

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::io::atomic::write_atomic;
-use crate::scenario::spec::RunSpec;
+use crate::run::plan::RunSpec;
 
 /// Where a run stands.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

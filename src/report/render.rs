@@ -13,7 +13,7 @@ use plotters::prelude::*;
 
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::io::vtk::{read_points_vtu, read_pvd};
-use crate::scenario::manifest::Manifest;
+use crate::run::manifest::Manifest;
 
 /// What the colour of a sphere shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

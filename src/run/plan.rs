@@ -6,7 +6,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
-use crate::observe::sample::Cuboid;
+use crate::observe::region::Cuboid;
 use crate::world::{ContactParams, RollingArm, Wall};
 
 /// How the normal spring–dashpot is given.

@@ -1,0 +1,96 @@
+//! Snapshots for ParaView: the particles as a VTU point set (id, radius, diameter, velocity,
+//! angular velocity, force, coordination, wall contacts) and the contact network as VTP lines
+//! (normal and tangential force), in particle-id order. Reads the particle table and the
+//! contact lists; writes `snapshots/particles_NNNNNN.vtu` and `snapshots/contacts_NNNNNN.vtp`.
+
+use std::path::Path;
+
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+
+use crate::error::Result;
+use crate::io::vtk::{Array, write_lines_vtp, write_points_vtu};
+use crate::observe::coordination::per_particle;
+use crate::physics::contact::{ContactStore, WallContactStore};
+use crate::world::{AngularVelocity, Force, Particle, ParticleId, Position, Radius, Velocity};
+
+/// Writes snapshot number `k` of `world` into `dir` (and the contact network with
+/// `contacts`, when the contact lists are current); `force_unit` (N) scales the reduced
+/// normal force. Returns the file names, relative to `dir`.
+pub fn write_snapshot(
+    world: &mut World,
+    dir: &Path,
+    k: u64,
+    contacts: bool,
+    force_unit: f64,
+) -> Result<(String, Option<String>)> {
+    let mut q = world.query_filtered::<(
+        &ParticleId,
+        &Position,
+        &Velocity,
+        &AngularVelocity,
+        &Force,
+        &Radius,
+    ), With<Particle>>();
+    let rows: Vec<_> = q
+        .iter(world)
+        .map(|(id, x, v, a, f, r)| (id.0, x.0, v.0, a.0, f.0, r.0))
+        .collect();
+    let pairs = world.resource::<ContactStore>();
+    let walls = world.resource::<WallContactStore>();
+    let ids: Vec<u32> = rows.iter().map(|r| r.0).collect();
+    let coordination = per_particle(pairs, walls, &ids);
+    let (z, zw) = coordination
+        .clone()
+        .unwrap_or_else(|| (vec![0; rows.len()], vec![0; rows.len()]));
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    order.sort_by_key(|&r| rows[r].0);
+    let flat = |f: &dyn Fn(usize) -> DVec3| -> Vec<f64> {
+        order.iter().flat_map(|&r| f(r).to_array()).collect()
+    };
+    let scalar = |f: &dyn Fn(usize) -> f64| -> Vec<f64> { order.iter().map(|&r| f(r)).collect() };
+    let points = flat(&|r| rows[r].1);
+    let name = format!("snapshots/particles_{k:06}.vtu");
+    write_points_vtu(
+        &dir.join(&name),
+        &points,
+        &[
+            Array::I32("id", 1, order.iter().map(|&r| rows[r].0 as i32).collect()),
+            Array::F64("radius", 1, scalar(&|r| rows[r].5)),
+            Array::F64("diameter", 1, scalar(&|r| 2.0 * rows[r].5)),
+            Array::F64("velocity", 3, flat(&|r| rows[r].2)),
+            Array::F64("angular_velocity", 3, flat(&|r| rows[r].3)),
+            Array::F64("force", 3, flat(&|r| rows[r].4)),
+            Array::I32("coordination", 1, order.iter().map(|&r| z[r]).collect()),
+            Array::I32("wall_contacts", 1, order.iter().map(|&r| zw[r]).collect()),
+        ],
+    )?;
+    if !(contacts && coordination.is_some()) {
+        return Ok((name, None));
+    }
+    // Lines between touching pairs; point indices are positions in id order.
+    let mut place = vec![0u32; rows.len()];
+    for (p, &r) in order.iter().enumerate() {
+        place[r] = p as u32;
+    }
+    let mut lines = Vec::new();
+    let (mut fnorm, mut ftan, mut fstar) = (Vec::new(), Vec::new(), Vec::new());
+    for (k, s) in pairs.touching_states() {
+        lines.push([place[pairs.i[k] as usize], place[pairs.j[k] as usize]]);
+        fnorm.push(s.normal_force);
+        ftan.push(s.tangential_force_sq.sqrt());
+        fstar.push(s.normal_force / force_unit);
+    }
+    let cname = format!("snapshots/contacts_{k:06}.vtp");
+    write_lines_vtp(
+        &dir.join(&cname),
+        &points,
+        &lines,
+        &[
+            Array::F64("normal_force", 1, fnorm),
+            Array::F64("tangential_force", 1, ftan),
+            Array::F64("normal_force_star", 1, fstar),
+        ],
+    )?;
+    Ok((name, Some(cname)))
+}

@@ -1,0 +1,442 @@
+//! The one table of the time series: every observable of a [`Sample`] with its `series.csv`
+//! column, its unit, its reduced-unit form and the name a script criterion reads it by.
+//! Reads a sample and the run's scales; writes nothing. The CSV header
+//! ([`header`]), a row ([`row`]) and the criterion values ([`criterion_values`]) all come from
+//! [`TABLE`], so they cannot drift apart; `report/` reads the columns through the constants
+//! in [`name`].
+//!
+//! *Adding an observable:* compute it in [`Sample`] (its own file under `observe/`), then add
+//! one [`Entry`] here (and, if it is new, one constant in [`name`]).
+
+use crate::observe::sample::Sample;
+use crate::units::ReducedUnits;
+
+/// The column names of `series.csv`, as constants for the readers of the file (`report/`).
+pub mod name {
+    /// Time t, s.
+    pub const TIME_S: &str = "time_s";
+    /// t* = t / √(d/g).
+    pub const TIME_STAR: &str = "time_star";
+    /// Step.
+    pub const STEP: &str = "step";
+    /// Stage index (0, 1, …).
+    pub const STAGE: &str = "stage";
+    /// N.
+    pub const PARTICLES: &str = "particles";
+    /// Particles removed so far.
+    pub const REMOVED: &str = "removed";
+    /// Kinetic energy, J.
+    pub const KINETIC_ENERGY_J: &str = "kinetic_energy_J";
+    /// Kinetic energy per particle in m g d.
+    pub const KINETIC_ENERGY_PER_PARTICLE_MGD: &str = "kinetic_energy_per_particle_mgd";
+    /// N_K.
+    pub const N_K: &str = "n_k";
+    /// Peak N_K since the previous row.
+    pub const N_K_PEAK: &str = "n_k_peak";
+    /// z_cm, m.
+    pub const Z_CM_M: &str = "z_cm_m";
+    /// z_cm / d.
+    pub const Z_CM_D: &str = "z_cm_d";
+    /// Column top, m.
+    pub const TOP_M: &str = "top_m";
+    /// Column top / d.
+    pub const TOP_D: &str = "top_d";
+    /// Z.
+    pub const COORDINATION: &str = "coordination";
+    /// Z with wall contacts.
+    pub const COORDINATION_WALLS: &str = "coordination_walls";
+    /// Touching particle pairs.
+    pub const CONTACTS: &str = "contacts";
+    /// f̄_n, N.
+    pub const MEAN_NORMAL_FORCE_N: &str = "mean_normal_force_N";
+    /// f̄_n / (ρ d³ g).
+    pub const MEAN_NORMAL_FORCE_STAR: &str = "mean_normal_force_star";
+    /// φ by centre count.
+    pub const PHI_CENTRES: &str = "phi_centres";
+    /// φ by intersection volume.
+    pub const PHI_VOLUME: &str = "phi_volume";
+    /// Z without rattlers.
+    pub const COORDINATION_NO_RATTLERS: &str = "coordination_no_rattlers";
+    /// Rattlers.
+    pub const RATTLERS: &str = "rattlers";
+    /// ⟨ζ⟩.
+    pub const ZETA_MEAN: &str = "zeta_mean";
+    /// G^ζ.
+    pub const ZETA_GINI: &str = "zeta_gini";
+    /// Contacts with ζ > 1.
+    pub const ZETA_VIOLATIONS: &str = "zeta_violations";
+    /// Force chains.
+    pub const CHAINS: &str = "chains";
+    /// Mean chain length, particles.
+    pub const CHAIN_MEAN_LENGTH: &str = "chain_mean_length";
+    /// ⟨F⟩, N.
+    pub const CHAIN_MEAN_INTENSITY_N: &str = "chain_mean_intensity_N";
+    /// ⟨F⟩ / (ρ d³ g).
+    pub const CHAIN_MEAN_INTENSITY_STAR: &str = "chain_mean_intensity_star";
+    /// G^F.
+    pub const CHAIN_GINI: &str = "chain_gini";
+    /// Largest speed, m/s.
+    pub const MAX_SPEED_M_S: &str = "max_speed_m_s";
+    /// Largest speed / √(g d).
+    pub const MAX_SPEED_STAR: &str = "max_speed_star";
+    /// f̄_n / (m g).
+    pub const MEAN_NORMAL_FORCE_MG: &str = "mean_normal_force_mg";
+    /// ⟨ζ⟩ over the strong network.
+    pub const ZETA_MEAN_STRONG: &str = "zeta_mean_strong";
+}
+
+/// The scales of a run's reduced units (d is the diameter of the run's first spheres) and its
+/// reference particle mass m (for m g d and m g).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scales {
+    /// d, ρ and g of the reduced units.
+    pub units: ReducedUnits,
+    /// Reference particle mass m, kg.
+    pub mass: f64,
+}
+
+impl Scales {
+    /// m g d, J: the energy unit of the settle criterion.
+    pub fn mgd(&self) -> f64 {
+        self.mass * self.units.gravity * self.units.diameter
+    }
+}
+
+/// What one row is computed from: the sample, the stage it was taken in, the particles
+/// removed so far, and the run's scales.
+#[derive(Debug, Clone, Copy)]
+pub struct Observables<'a> {
+    /// The sample (SI).
+    pub sample: &'a Sample,
+    /// Index of the stage in force.
+    pub stage: usize,
+    /// Particles removed so far.
+    pub removed: u64,
+    /// The run's scales.
+    pub scales: &'a Scales,
+}
+
+/// One observable of the table.
+#[derive(Debug, Clone, Copy)]
+pub struct Entry {
+    /// Its `series.csv` column (None: for criteria only).
+    pub column: Option<&'static str>,
+    /// The name a criterion reads it by, `o.NAME` (None: in the CSV only).
+    pub key: Option<&'static str>,
+    /// Unit, for the docs ("" for a pure number).
+    pub unit: &'static str,
+    /// Integer-valued: criteria see an integer.
+    pub count: bool,
+    /// The value.
+    pub value: fn(&Observables) -> f64,
+}
+
+/// A value as a criterion sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    /// A count.
+    Int(i64),
+    /// A real number.
+    Real(f64),
+}
+
+const fn col(
+    column: &'static str,
+    key: Option<&'static str>,
+    unit: &'static str,
+    value: fn(&Observables) -> f64,
+) -> Entry {
+    Entry {
+        column: Some(column),
+        key,
+        unit,
+        count: false,
+        value,
+    }
+}
+
+const fn count(column: &'static str, value: fn(&Observables) -> f64) -> Entry {
+    Entry {
+        column: Some(column),
+        key: Some(column),
+        unit: "",
+        count: true,
+        value,
+    }
+}
+
+fn per_particle(s: &Sample) -> f64 {
+    s.kinetic_energy / s.particles.max(1) as f64
+}
+
+/// Every observable, in `series.csv` column order (criterion-only entries last).
+pub const TABLE: &[Entry] = {
+    use name::*;
+    &[
+        col(TIME_S, Some("time"), "s", |o| o.sample.time),
+        col(TIME_STAR, Some(TIME_STAR), "", |o| {
+            o.scales.units.time(o.sample.time)
+        }),
+        count(STEP, |o| o.sample.step as f64),
+        count(STAGE, |o| o.stage as f64),
+        count(PARTICLES, |o| o.sample.particles as f64),
+        count(REMOVED, |o| o.removed as f64),
+        col(KINETIC_ENERGY_J, Some("kinetic_energy"), "J", |o| {
+            o.sample.kinetic_energy
+        }),
+        col(
+            KINETIC_ENERGY_PER_PARTICLE_MGD,
+            Some(KINETIC_ENERGY_PER_PARTICLE_MGD),
+            "m g d",
+            |o| per_particle(o.sample) / o.scales.mgd(),
+        ),
+        count(N_K, |o| o.sample.n_k as f64),
+        count(N_K_PEAK, |o| o.sample.n_k_peak as f64),
+        col(Z_CM_M, Some("z_cm"), "m", |o| o.sample.z_cm),
+        col(Z_CM_D, Some(Z_CM_D), "d", |o| {
+            o.scales.units.length(o.sample.z_cm)
+        }),
+        col(TOP_M, Some("top"), "m", |o| o.sample.top),
+        col(TOP_D, Some(TOP_D), "d", |o| {
+            o.scales.units.length(o.sample.top)
+        }),
+        col(COORDINATION, Some(COORDINATION), "", |o| {
+            o.sample.coordination
+        }),
+        col(COORDINATION_WALLS, Some(COORDINATION_WALLS), "", |o| {
+            o.sample.coordination_walls
+        }),
+        count(CONTACTS, |o| o.sample.contacts as f64),
+        col(MEAN_NORMAL_FORCE_N, Some("mean_normal_force"), "N", |o| {
+            o.sample.mean_normal_force
+        }),
+        col(
+            MEAN_NORMAL_FORCE_STAR,
+            Some(MEAN_NORMAL_FORCE_STAR),
+            "ρ d³ g",
+            |o| o.scales.units.force(o.sample.mean_normal_force),
+        ),
+        col(PHI_CENTRES, Some(PHI_CENTRES), "", |o| o.sample.phi_centres),
+        col(PHI_VOLUME, Some(PHI_VOLUME), "", |o| o.sample.phi_volume),
+        col(
+            COORDINATION_NO_RATTLERS,
+            Some(COORDINATION_NO_RATTLERS),
+            "",
+            |o| o.sample.coordination_no_rattlers,
+        ),
+        // Counts of the costly observables: NaN on rows that did not measure them.
+        count(RATTLERS, |o| detail(o, o.sample.rattlers)),
+        col(ZETA_MEAN, Some(ZETA_MEAN), "", |o| o.sample.zeta_mean),
+        col(ZETA_GINI, Some(ZETA_GINI), "", |o| o.sample.zeta_gini),
+        count(ZETA_VIOLATIONS, |o| o.sample.zeta_violations as f64),
+        count(CHAINS, |o| detail(o, o.sample.chains)),
+        col(
+            CHAIN_MEAN_LENGTH,
+            Some(CHAIN_MEAN_LENGTH),
+            "particles",
+            |o| o.sample.chain_mean_length,
+        ),
+        col(
+            CHAIN_MEAN_INTENSITY_N,
+            Some("chain_mean_intensity"),
+            "N",
+            |o| o.sample.chain_mean_intensity,
+        ),
+        col(
+            CHAIN_MEAN_INTENSITY_STAR,
+            Some(CHAIN_MEAN_INTENSITY_STAR),
+            "ρ d³ g",
+            |o| o.scales.units.force(o.sample.chain_mean_intensity),
+        ),
+        col(CHAIN_GINI, Some(CHAIN_GINI), "", |o| o.sample.chain_gini),
+        col(MAX_SPEED_M_S, Some("max_speed"), "m/s", |o| {
+            o.sample.max_speed
+        }),
+        col(MAX_SPEED_STAR, Some(MAX_SPEED_STAR), "√(g d)", |o| {
+            let u = &o.scales.units;
+            o.sample.max_speed / (u.gravity * u.diameter).sqrt()
+        }),
+        col(
+            MEAN_NORMAL_FORCE_MG,
+            Some(MEAN_NORMAL_FORCE_MG),
+            "m g",
+            |o| o.sample.mean_normal_force / (o.scales.mass * o.scales.units.gravity),
+        ),
+        col(ZETA_MEAN_STRONG, Some(ZETA_MEAN_STRONG), "", |o| {
+            o.sample.zeta_mean_strong
+        }),
+        // For criteria only: the energy per particle in J and the energy unit m g d.
+        Entry {
+            column: None,
+            key: Some("kinetic_energy_per_particle"),
+            unit: "J",
+            count: false,
+            value: |o| per_particle(o.sample),
+        },
+        Entry {
+            column: None,
+            key: Some("mgd"),
+            unit: "J",
+            count: false,
+            value: |o| o.scales.mgd(),
+        },
+    ]
+};
+
+fn detail(o: &Observables, n: usize) -> f64 {
+    if o.sample.detail { n as f64 } else { f64::NAN }
+}
+
+/// The `series.csv` header.
+pub fn header() -> Vec<&'static str> {
+    TABLE.iter().filter_map(|e| e.column).collect()
+}
+
+/// One `series.csv` row, in [`header`] order.
+pub fn row(o: &Observables) -> Vec<f64> {
+    TABLE
+        .iter()
+        .filter(|e| e.column.is_some())
+        .map(|e| (e.value)(o))
+        .collect()
+}
+
+/// The values a criterion reads, by name.
+pub fn criterion_values(o: &Observables) -> Vec<(&'static str, Value)> {
+    TABLE
+        .iter()
+        .filter_map(|e| {
+            let key = e.key?;
+            let v = (e.value)(o);
+            Some((
+                key,
+                if e.count && v.is_finite() {
+                    Value::Int(v as i64)
+                } else {
+                    Value::Real(v)
+                },
+            ))
+        })
+        .collect()
+}
+
+/// The names a criterion can read, in table order.
+pub fn criterion_keys() -> Vec<&'static str> {
+    TABLE.iter().filter_map(|e| e.key).collect()
+}
+
+/// Whether `series.csv` has a column `name`.
+pub fn is_column(name: &str) -> bool {
+    TABLE.iter().any(|e| e.column == Some(name))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scales() -> Scales {
+        Scales {
+            units: ReducedUnits::PAPER,
+            mass: 1.309e-6,
+        }
+    }
+
+    fn sample() -> Sample {
+        Sample {
+            time: 0.25,
+            step: 25_000,
+            particles: 1000,
+            kinetic_energy: 2e-6,
+            n_k: 7,
+            n_k_peak: 9,
+            z_cm: 0.01,
+            top: 0.02,
+            coordination: 4.5,
+            rattlers: 11,
+            chains: 3,
+            detail: true,
+            mean_normal_force: 3e-5,
+            max_speed: 0.1,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn header_row_and_criterion_values_agree() {
+        let (s, sc) = (sample(), scales());
+        let o = Observables {
+            sample: &s,
+            stage: 2,
+            removed: 30,
+            scales: &sc,
+        };
+        let (h, r) = (header(), row(&o));
+        assert_eq!(h.len(), r.len());
+        let mut names = h.clone();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), h.len(), "column names are unique");
+        let values = criterion_values(&o);
+        let mut keys: Vec<_> = values.iter().map(|v| v.0).collect();
+        keys.sort_unstable();
+        keys.dedup();
+        assert_eq!(keys.len(), values.len(), "criterion names are unique");
+        // Every entry with both names gives the criterion the CSV's value.
+        for e in TABLE {
+            let (Some(c), Some(k)) = (e.column, e.key) else {
+                continue;
+            };
+            let csv = r[h.iter().position(|x| *x == c).unwrap()];
+            let v = values.iter().find(|v| v.0 == k).unwrap().1;
+            match v {
+                Value::Int(i) => assert_eq!(i as f64, csv, "{c}"),
+                Value::Real(x) => assert!(x == csv || x.is_nan() && csv.is_nan(), "{c}"),
+            }
+        }
+        // Spot checks of the getters against the sample.
+        let at = |name: &str| r[h.iter().position(|x| *x == name).unwrap()];
+        assert_eq!(at(name::STAGE), 2.0);
+        assert_eq!(at(name::REMOVED), 30.0);
+        assert_eq!(at(name::RATTLERS), 11.0);
+        assert_eq!(at(name::Z_CM_D), 10.0);
+        assert!((at(name::TIME_STAR) - 0.25 / ReducedUnits::PAPER.time_unit()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn counts_not_measured_are_nan() {
+        let s = Sample {
+            detail: false,
+            ..sample()
+        };
+        let sc = scales();
+        let o = Observables {
+            sample: &s,
+            stage: 0,
+            removed: 0,
+            scales: &sc,
+        };
+        let (h, r) = (header(), row(&o));
+        for c in [name::RATTLERS, name::CHAINS] {
+            assert!(r[h.iter().position(|x| *x == c).unwrap()].is_nan(), "{c}");
+        }
+    }
+
+    #[test]
+    fn the_historical_columns_are_kept_in_order() {
+        // `series.csv` files already written are read by the report: the first columns keep
+        // their places.
+        assert_eq!(
+            &header()[..6],
+            &[
+                "time_s",
+                "time_star",
+                "step",
+                "stage",
+                "particles",
+                "removed"
+            ]
+        );
+        assert_eq!(header().len(), 35);
+        assert!(is_column("zeta_mean_strong") && !is_column("mgd"));
+    }
+}

@@ -1,0 +1,114 @@
+//! Setting a run up: the [`Simulation`] of a plan (materials, walls, fills, hand-placed
+//! spheres), its derived constants and the time-step check, and the run layer's systems in
+//! their slots. Reads the plan; writes a new world.
+
+use glam::DVec3;
+
+use crate::error::{ErrorKind, Result, UnjamError};
+use crate::observe::sample::{SampleBuffer, record_samples};
+use crate::protocol::extract::{Extraction, extract_particles};
+use crate::protocol::fill::random_positions;
+use crate::run::manifest::{Collision, Derived};
+use crate::run::plan::RunSpec;
+use crate::schedule::StepSystems;
+use crate::simulation::{Simulation, SimulationConfig};
+use crate::world::{AngularVelocity, Guards, Materials, ParticleId, Wall};
+
+/// Builds the simulation of `spec` (walls, fills, spheres) on `threads` threads, with the
+/// run layer's systems installed; `with_particles` false builds one sphere of each size far
+/// away instead (enough for the stability check of a run restored from a checkpoint).
+pub fn build(
+    spec: &RunSpec,
+    threads: usize,
+    with_particles: bool,
+) -> Result<(Simulation, Derived, f64)> {
+    let (material, contact, mass) = spec.contact()?;
+    let dmin = spec.min_diameter().unwrap_or(1e-3);
+    // Walls of their own friction are a second material; otherwise they are the spheres'.
+    let mut materials = Materials::uniform("spheres", contact);
+    let wall_material = match material.wall_contact(mass)? {
+        Some(w) => materials.add("walls", w),
+        None => 0,
+    };
+    let config = SimulationConfig {
+        dt: spec.dt,
+        gravity: spec.gravity,
+        skin: spec.skin.unwrap_or(0.1 * dmin),
+        threads,
+        materials,
+        guards: Guards {
+            max_overlap_fraction: spec.max_overlap_fraction,
+        },
+    };
+    let mut sim = Simulation::new(config)?;
+    for w in &spec.walls {
+        sim.add_wall(Wall {
+            material: wall_material,
+            ..*w
+        })?;
+    }
+    let density = spec.material.map_or(0.0, |m| m.density);
+    if with_particles {
+        for f in &spec.fills {
+            let r = 0.5 * f.diameter;
+            let x = random_positions(f.lo, f.hi, f.count, r, f.seed)?;
+            sim.spawn_spheres(0, r, density, x.into_iter().map(|x| (x, DVec3::ZERO)))?;
+        }
+        let mut spins = Vec::new();
+        for s in &spec.spheres {
+            let id = sim.add_sphere(0, s.position, 0.5 * s.diameter, density, s.velocity)?;
+            spins.push((id, s.angular_velocity));
+        }
+        let w = sim.world_mut();
+        let mut q = w.query::<(&ParticleId, &mut AngularVelocity)>();
+        for (id, mut ang) in q.iter_mut(w) {
+            if let Some((_, s)) = spins.iter().find(|(i, _)| i == id) {
+                ang.0 = *s;
+            }
+        }
+    } else {
+        // One sphere of each size, far apart: enough for the stability check.
+        let mut sizes: Vec<f64> = spec.fills.iter().map(|f| f.diameter).collect();
+        sizes.extend(spec.spheres.iter().map(|s| s.diameter));
+        for (k, d) in sizes.into_iter().enumerate() {
+            let x = DVec3::new(1e3 + k as f64, 1e3, 1e3);
+            sim.add_sphere(0, x, 0.5 * d, density, DVec3::ZERO)?;
+        }
+    }
+    let stability = sim.stability();
+    let collision = |m_eff: f64| {
+        contact.collision(m_eff).map(|c| Collision {
+            effective_mass: c.effective_mass,
+            collision_time: c.collision_time,
+            restitution: c.restitution,
+        })
+    };
+    let derived = Derived {
+        contact,
+        particle_mass: mass,
+        pair: collision(0.5 * mass),
+        wall: collision(mass),
+        stability_limit: stability.limit,
+        stiffest: stability.stiffest,
+    };
+    if spec.dt >= derived.stability_limit {
+        return Err(UnjamError::new(
+            ErrorKind::TimeStepTooLarge,
+            format!(
+                "time step dt = {:e} s is above the stability limit {:.4e} s of the stiffest \
+                 contact ({}); use dt < {:.4e} s",
+                spec.dt, derived.stability_limit, derived.stiffest, derived.stability_limit
+            ),
+        ));
+    }
+    install(&mut sim)?;
+    Ok((sim, derived, mass))
+}
+
+/// Installs the run layer's systems: extraction in `Protocol`, the recorder in `Observe`.
+pub fn install(sim: &mut Simulation) -> Result<()> {
+    sim.world_mut().insert_resource(Extraction::default());
+    sim.world_mut().insert_resource(SampleBuffer::default());
+    sim.add_systems(StepSystems::Protocol, extract_particles)?;
+    sim.add_systems(StepSystems::Observe, record_samples)
+}

@@ -1,0 +1,311 @@
+//! The stage state machine: which stage of the plan is in force, when it ends (a step count,
+//! a criterion on its trigger, or at once) and what starting and ending it does (switch
+//! friction, arm and disarm the extraction). Reads the plan and the world's observables;
+//! writes the materials and the extraction resources, and the stage reports.
+//!
+//! *Adding a stage or action:* one [`StageSpec`] variant in `run/plan.rs`, its `start` and
+//! `ended` arms here, and its script verb in `scenario/api.rs`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Result, UnjamError};
+use crate::observe::columns::{Observables, Scales};
+use crate::observe::sample::{Sample, sample_world};
+use crate::protocol::extract::{Extraction, FollowTop};
+use crate::run::manifest::StageReport;
+use crate::run::plan::{Below, OnTimeout, RunSpec, StageSpec};
+use crate::simulation::Simulation;
+use crate::trigger::Periodic;
+
+/// The script's stopping criteria, as the run layer calls them: criterion `index` of the
+/// plan, with the observables now and at the previous check of the same stage (none at the
+/// first). The scenario layer implements it with the script's closures.
+pub trait Criteria {
+    /// Whether the stage is done; an error stops the run.
+    fn check(
+        &mut self,
+        index: usize,
+        now: &Observables,
+        previous: Option<&Observables>,
+    ) -> std::result::Result<bool, String>;
+}
+
+/// No criteria: a plan without `run_until` stages (tests, Rust users).
+impl Criteria for () {
+    fn check(
+        &mut self,
+        index: usize,
+        _: &Observables,
+        _: Option<&Observables>,
+    ) -> std::result::Result<bool, String> {
+        Err(format!("criterion {index}: this run was given no criteria"))
+    }
+}
+
+/// Where the stages stand (saved in checkpoints).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct Stages {
+    /// Index of the stage in force (= the number of stages when all are done).
+    pub index: usize,
+    /// Whether the stage in force has been started.
+    started: bool,
+    /// Its first step.
+    start_step: u64,
+    /// Its start time, s.
+    start_time: f64,
+    /// The sample and removal count at the previous criterion check of this stage.
+    previous: Option<(Sample, u64)>,
+    /// H0 and the candidate height of the extraction stage in force, m.
+    h0: Option<(f64, f64)>,
+    /// Reports of the finished stages.
+    pub reports: Vec<StageReport>,
+}
+
+/// Something the console and the outputs react to.
+#[derive(Debug, Clone)]
+pub enum StageEvent {
+    /// Extraction started at time `time` (s) on a column of height `top` (m), with
+    /// candidates below `below` (m).
+    ExtractionStarted {
+        /// Time, s.
+        time: f64,
+        /// H0, m.
+        top: f64,
+        /// Candidate height, m.
+        below: f64,
+    },
+    /// A stage ended.
+    Ended {
+        /// Its report.
+        report: StageReport,
+        /// The state at its end.
+        now: Sample,
+        /// The steps it could have run at most.
+        max_steps: u64,
+    },
+}
+
+/// A sample of the state now (outside the schedule), with the peak set to N_K now.
+pub fn sample_now(sim: &mut Simulation, plan: &RunSpec) -> Sample {
+    let g = sim.gravity().length();
+    let cuboid = plan.sample.and_then(|s| s.cuboid);
+    let mut s = sample_world(sim.world_mut(), g, cuboid.as_ref());
+    s.n_k_peak = s.n_k;
+    s
+}
+
+fn removed(sim: &Simulation) -> u64 {
+    sim.world()
+        .get_resource::<Extraction>()
+        .map_or(0, |e| e.removed)
+}
+
+impl Stages {
+    /// Whether every stage is done.
+    pub fn done(&self, plan: &RunSpec) -> bool {
+        self.index >= plan.stages.len()
+    }
+
+    /// The name of the stage in force ("done" after the last).
+    pub fn name<'a>(&self, plan: &'a RunSpec) -> &'a str {
+        plan.stages.get(self.index).map_or("done", |s| s.name())
+    }
+
+    /// Ends the stage(s) that are over at the state now and starts the next; returns what
+    /// happened, in order.
+    pub fn advance(
+        &mut self,
+        plan: &RunSpec,
+        sim: &mut Simulation,
+        scales: &Scales,
+        criteria: &mut dyn Criteria,
+    ) -> Result<Vec<StageEvent>> {
+        let mut events = Vec::new();
+        while let Some(stage) = plan.stages.get(self.index) {
+            if !self.started {
+                self.started = true;
+                self.start_step = sim.steps();
+                self.start_time = sim.time();
+                self.previous = None;
+                self.start(plan, sim, stage, &mut events)?;
+            }
+            let Some(converged) = self.ended(plan, sim, scales, stage, criteria)? else {
+                break;
+            };
+            events.push(self.end(plan, sim, stage, converged));
+        }
+        Ok(events)
+    }
+
+    /// `None` while the stage goes on; `Some(converged)` when it is over (`converged` is
+    /// whether a criterion was met, `None` for stages without one).
+    fn ended(
+        &mut self,
+        plan: &RunSpec,
+        sim: &mut Simulation,
+        scales: &Scales,
+        stage: &StageSpec,
+        criteria: &mut dyn Criteria,
+    ) -> Result<Option<Option<bool>>> {
+        let elapsed = sim.steps() - self.start_step;
+        Ok(match stage {
+            StageSpec::Run { steps, .. } | StageSpec::Extract { steps, .. } => {
+                (elapsed >= *steps).then_some(None)
+            }
+            StageSpec::SetContact { .. } => Some(None),
+            StageSpec::Until {
+                every_steps,
+                max_steps,
+                criterion,
+                on_timeout,
+                name,
+                ..
+            } => {
+                let checks = Periodic::from_step(*every_steps, self.start_step);
+                if checks.fires_after_phase(sim.steps()) {
+                    let now = (sample_now(sim, plan), removed(sim));
+                    let stage = self.index;
+                    fn view<'s>(
+                        (sample, removed): &'s (Sample, u64),
+                        stage: usize,
+                        scales: &'s Scales,
+                    ) -> Observables<'s> {
+                        Observables {
+                            sample,
+                            stage,
+                            removed: *removed,
+                            scales,
+                        }
+                    }
+                    let previous = self.previous.as_ref().map(|p| view(p, stage, scales));
+                    let ok = criteria
+                        .check(*criterion, &view(&now, stage, scales), previous.as_ref())
+                        .map_err(|e| {
+                            UnjamError::invalid(format!("criterion of stage `{name}`: {e}"))
+                        })?;
+                    self.previous = Some(now);
+                    if ok {
+                        return Ok(Some(Some(true)));
+                    }
+                }
+                if elapsed >= *max_steps {
+                    if *on_timeout == OnTimeout::Fail {
+                        return Err(UnjamError::invalid(format!(
+                            "stage `{name}`: criterion not met within max_time = {} s",
+                            crate::units::seconds(*max_steps as f64 * plan.dt)
+                        )));
+                    }
+                    Some(Some(false))
+                } else {
+                    None
+                }
+            }
+        })
+    }
+
+    fn start(
+        &mut self,
+        plan: &RunSpec,
+        sim: &mut Simulation,
+        stage: &StageSpec,
+        events: &mut Vec<StageEvent>,
+    ) -> Result<()> {
+        match stage {
+            StageSpec::Extract {
+                every_steps,
+                count,
+                below,
+                ..
+            } => {
+                let top = sample_now(sim, plan).top;
+                let z = match below {
+                    Below::FractionOfHeight(f) | Below::FractionOfCurrentHeight(f) => f * top,
+                    Below::Height(h) => *h,
+                };
+                if let Below::FractionOfCurrentHeight(f) = below {
+                    sim.world_mut().insert_resource(FollowTop(*f));
+                }
+                self.h0 = Some((top, z));
+                sim.world_mut().insert_resource(Extraction {
+                    active: true,
+                    events_at: Periodic::from_step(*every_steps, self.start_step),
+                    count: *count,
+                    below: z,
+                    seed: plan.seed,
+                    ..Default::default()
+                });
+                events.push(StageEvent::ExtractionStarted {
+                    time: sim.time(),
+                    top,
+                    below: z,
+                });
+            }
+            StageSpec::SetContact { change, .. } => {
+                // The spheres' self-contact (and the walls', when they are the spheres'
+                // material); walls of their own friction keep it.
+                let mut m = sim.materials().clone();
+                let mut p = *m.pair(0, 0);
+                if let Some(f) = change.friction {
+                    p.sliding_friction = f;
+                }
+                if let Some(f) = change.rolling_friction {
+                    p.rolling_friction = f;
+                }
+                m.set_pair(0, 0, p)?;
+                sim.set_materials(m)?;
+            }
+            StageSpec::Run { .. } | StageSpec::Until { .. } => {}
+        }
+        Ok(())
+    }
+
+    fn end(
+        &mut self,
+        plan: &RunSpec,
+        sim: &mut Simulation,
+        stage: &StageSpec,
+        converged: Option<bool>,
+    ) -> StageEvent {
+        let now = sample_now(sim, plan);
+        let mut extraction = None;
+        if matches!(stage, StageSpec::Extract { .. }) {
+            let (h0, z) = self.h0.unwrap_or((f64::NAN, f64::NAN));
+            if let Some(mut ex) = sim.resource_mut::<Extraction>() {
+                extraction = Some((h0, z, ex.removed));
+                ex.active = false;
+            }
+            sim.world_mut().remove_resource::<FollowTop>();
+        }
+        let report = StageReport {
+            name: stage.name().to_string(),
+            start_time: self.start_time,
+            duration: sim.time() - self.start_time,
+            steps: sim.steps() - self.start_step,
+            converged,
+            particles: now.particles,
+            top: now.top,
+            extraction,
+        };
+        self.reports.push(report.clone());
+        self.index += 1;
+        self.started = false;
+        StageEvent::Ended {
+            report,
+            now,
+            max_steps: stage.max_steps(),
+        }
+    }
+
+    /// After a restore: re-inserts what the plan's stage in force keeps outside the
+    /// checkpoint (the candidate height that follows the column).
+    pub fn reinstall(&self, plan: &RunSpec, sim: &mut Simulation) {
+        if let Some(StageSpec::Extract {
+            below: Below::FractionOfCurrentHeight(f),
+            ..
+        }) = plan.stages.get(self.index)
+            && self.started
+        {
+            sim.world_mut().insert_resource(FollowTop(*f));
+        }
+    }
+}

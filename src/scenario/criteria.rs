@@ -1,0 +1,121 @@
+//! The Rhai side of `run_until` criteria: the observables a criterion closure receives, as a
+//! script value `o` whose fields are the names of
+//! [`observe::columns`](crate::observe::columns) (`o.kinetic_energy`, `o.n_k`, …, and
+//! `o.previous`, the same at the previous check of the stage or `()` at the first). Reading
+//! a name that is not there is an error that lists the names that are — a misspelt name never
+//! reads as `()`. Reads the observables; writes nothing.
+
+use std::collections::BTreeMap;
+
+use rhai::{Dynamic, Engine, EvalAltResult, FnPtr, NativeCallContext, Position};
+
+use crate::observe::columns::{Observables, Value, criterion_keys, criterion_values};
+use crate::run::Criteria;
+
+/// The observables of one criterion check, as a script sees them.
+#[derive(Debug, Clone)]
+pub struct ObservableMap {
+    values: BTreeMap<&'static str, Dynamic>,
+    previous: Option<Box<ObservableMap>>,
+}
+
+impl ObservableMap {
+    fn of(o: &Observables) -> Self {
+        let values = criterion_values(o)
+            .into_iter()
+            .map(|(k, v)| {
+                let d = match v {
+                    Value::Int(i) => Dynamic::from(i),
+                    Value::Real(x) => Dynamic::from(x),
+                };
+                (k, d)
+            })
+            .collect();
+        Self {
+            values,
+            previous: None,
+        }
+    }
+
+    fn get(&mut self, key: &str) -> Result<Dynamic, Box<EvalAltResult>> {
+        if key == "previous" {
+            return Ok(self
+                .previous
+                .as_ref()
+                .map_or(Dynamic::UNIT, |p| Dynamic::from((**p).clone())));
+        }
+        self.values.get(key).cloned().ok_or_else(|| {
+            EvalAltResult::ErrorRuntime(
+                format!(
+                    "the observables have no `{key}`; a criterion can read: previous, {}",
+                    criterion_keys().join(", ")
+                )
+                .into(),
+                Position::NONE,
+            )
+            .into()
+        })
+    }
+}
+
+/// Registers the observables type (its fields and `o["name"]`) on `engine`.
+pub fn register(engine: &mut Engine) {
+    engine
+        .register_type_with_name::<ObservableMap>("Observables")
+        .register_indexer_get(|o: &mut ObservableMap, key: &str| o.get(key))
+        .register_fn("to_string", |o: &mut ObservableMap| {
+            let fields: Vec<String> = o.values.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+            format!("#{{{}}}", fields.join(", "))
+        });
+}
+
+/// The script's criteria: closures called within the script's context.
+pub struct ScriptCriteria<'a> {
+    /// The context of the `execute()` call.
+    pub ctx: &'a NativeCallContext<'a>,
+    /// The closures, by criterion index.
+    pub closures: &'a [FnPtr],
+}
+
+impl Criteria for ScriptCriteria<'_> {
+    fn check(
+        &mut self,
+        index: usize,
+        now: &Observables,
+        previous: Option<&Observables>,
+    ) -> Result<bool, String> {
+        let mut o = ObservableMap::of(now);
+        o.previous = previous.map(|p| Box::new(ObservableMap::of(p)));
+        let closure = self
+            .closures
+            .get(index)
+            .ok_or_else(|| format!("no criterion {index}"))?;
+        let v: Dynamic = closure
+            .call_within_context(self.ctx, (Dynamic::from(o),))
+            .map_err(|e| innermost(&e))?;
+        v.as_bool()
+            .map_err(|t| format!("the criterion must return true or false, got {t}"))
+    }
+}
+
+/// The error inside the closure call, with the line and column where it arose.
+fn innermost(e: &EvalAltResult) -> String {
+    match e {
+        EvalAltResult::ErrorInFunctionCall(_, _, inner, _) => innermost(inner),
+        EvalAltResult::ErrorRuntime(v, pos) => at(pos, &v.to_string()),
+        other => {
+            let mut m = other.to_string();
+            if let Some(k) = m.rfind(" (line ") {
+                m.truncate(k);
+            }
+            at(&other.position(), &m)
+        }
+    }
+}
+
+fn at(pos: &Position, message: &str) -> String {
+    match (pos.line(), pos.position()) {
+        (Some(l), Some(c)) => format!("line {l}, column {c}: {message}"),
+        _ => message.to_string(),
+    }
+}
