@@ -67,14 +67,14 @@ fn respawn_contacts(world: &mut World, store: &ContactStore) {
         .map(|k| {
             let key = store.key(k);
             let rows = PairRows {
-                i: store.i[k],
-                j: store.j[k],
+                i: store.rows(k).0,
+                j: store.rows(k).1,
                 key,
-                r_eff: store.effective_radius[k],
+                r_eff: store.effective_radius(k),
             };
             let fresh = Springs {
-                tangential: store.state[k].tangential,
-                rolling: store.state[k].rolling,
+                tangential: store.state(k).tangential,
+                rolling: store.state(k).rolling,
             };
             (
                 ContactMarker,
@@ -96,20 +96,22 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("contact_storage_n30000_t1");
     g.sample_size(20);
 
-    let mut tangential: Vec<DVec3> = store.state.iter().map(|s| s.tangential).collect();
-    let mut rolling: Vec<DVec3> = store.state.iter().map(|s| s.rolling).collect();
+    let mut tangential: Vec<DVec3> = (0..store.len())
+        .map(|k| store.state(k).tangential)
+        .collect();
+    let mut rolling: Vec<DVec3> = (0..store.len()).map(|k| store.state(k).rolling).collect();
     let mut force = vec![DVec3::ZERO; n];
     g.bench_function("resource_force_loop", |b| {
         b.iter(|| {
             force.iter_mut().for_each(|f| *f = DVec3::ZERO);
             for k in 0..store.len() {
-                let (a, bb) = (store.i[k] as usize, store.j[k] as usize);
+                let (a, bb) = (store.rows(k).0 as usize, store.rows(k).1 as usize);
                 if let Some(geo) = ContactGeometry::spheres(
                     x[a],
                     x[bb],
                     r[a],
                     r[bb],
-                    store.effective_radius[k],
+                    store.effective_radius(k),
                     v[a],
                     v[bb],
                     w[a],

@@ -67,8 +67,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         coordination_without_rattlers(pairs, walls, n, 2)
     });
     let touching: Vec<(u32, u32, f64)> = pairs
-        .touching_states()
-        .map(|(k, s)| (pairs.i[k], pairs.j[k], s.normal_force))
+        .touching_pairs()
+        .map(|(i, j, s)| (i, j, s.normal_force))
         .collect();
     let chains = time("force chains", 20, || {
         find_chains(&x, &touching, CHAIN_ANGLE)

@@ -75,8 +75,8 @@ pub fn write_snapshot(
     }
     let mut lines = Vec::new();
     let (mut fnorm, mut ftan, mut fstar) = (Vec::new(), Vec::new(), Vec::new());
-    for (k, s) in pairs.touching_states() {
-        lines.push([place[pairs.i[k] as usize], place[pairs.j[k] as usize]]);
+    for (i, j, s) in pairs.touching_pairs() {
+        lines.push([place[i as usize], place[j as usize]]);
         fnorm.push(s.normal_force);
         ftan.push(s.tangential_force_sq.sqrt());
         fstar.push(s.normal_force / force_unit);

@@ -88,7 +88,7 @@ pub fn coordination_without_rattlers(
 ) -> (f64, usize) {
     let touching: Vec<(usize, usize)> = pairs
         .touching_states()
-        .map(|(k, _)| (pairs.i[k] as usize, pairs.j[k] as usize))
+        .map(|(k, _)| (pairs.rows(k).0 as usize, pairs.rows(k).1 as usize))
         .filter(|&(i, j)| i < rows && j < rows)
         .collect();
     let mut count = vec![0usize; rows];
@@ -97,8 +97,8 @@ pub fn coordination_without_rattlers(
         count[j] += 1;
     }
     for (k, _) in walls.touching_states() {
-        if (walls.row[k] as usize) < rows {
-            count[walls.row[k] as usize] += 1;
+        if (walls.row(k) as usize) < rows {
+            count[walls.row(k) as usize] += 1;
         }
     }
     let mut alive = vec![true; rows];
@@ -121,7 +121,7 @@ pub fn coordination_without_rattlers(
             }
         }
         for (k, _) in walls.touching_states() {
-            let r = walls.row[k] as usize;
+            let r = walls.row(k) as usize;
             if r < rows && alive[r] {
                 count[r] += 1;
             }

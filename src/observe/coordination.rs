@@ -35,17 +35,17 @@ pub fn per_particle(
     walls: &WallContactStore,
     ids: &[u32],
 ) -> Option<(Vec<i32>, Vec<i32>)> {
-    if pairs.ids != ids {
+    if pairs.row_ids() != ids {
         return None;
     }
     let n = ids.len();
     let (mut z, mut zw) = (vec![0i32; n], vec![0i32; n]);
-    for (k, _) in pairs.touching_states() {
-        z[pairs.i[k] as usize] += 1;
-        z[pairs.j[k] as usize] += 1;
+    for (i, j, _) in pairs.touching_pairs() {
+        z[i as usize] += 1;
+        z[j as usize] += 1;
     }
     for (k, _) in walls.touching_states() {
-        zw[walls.row[k] as usize] += 1;
+        zw[walls.row(k) as usize] += 1;
     }
     Some((z, zw))
 }

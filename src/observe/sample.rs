@@ -151,11 +151,11 @@ pub fn measure(
         (f64::NAN, 0)
     };
     let spheres = || x.iter().zip(r).map(|(x, r)| (x.0, r.0));
-    let found = if detail && pairs.ids.len() == n {
+    let found = if detail && pairs.is_built_for(n) {
         let centres: Vec<DVec3> = x.iter().map(|p| p.0).collect();
         let touching: Vec<(u32, u32, f64)> = pairs
-            .touching_states()
-            .map(|(k, s)| (pairs.i[k], pairs.j[k], s.normal_force))
+            .touching_pairs()
+            .map(|(i, j, s)| (i, j, s.normal_force))
             .collect();
         match criterion {
             ChainCriterion::Paper => find_chains(&centres, &touching, CHAIN_ANGLE),

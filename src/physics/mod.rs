@@ -8,3 +8,4 @@ pub mod broadphase;
 pub mod contact;
 pub mod forces;
 pub mod integrate;
+pub mod tasks;

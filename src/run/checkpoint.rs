@@ -121,23 +121,27 @@ impl SimulationState {
         let row_order: Vec<u32> = particles.iter().map(|p| p.id).collect();
         let store = world.resource::<ContactStore>();
         let walls_store = world.resource::<WallContactStore>();
-        let pairs: Vec<(u32, u32, ContactRecord)> = if store.ids.len() == row_order.len() {
+        let pairs: Vec<(u32, u32, ContactRecord)> = if store.is_built_for(row_order.len()) {
             (0..store.len())
                 .map(|k| {
                     let (a, b) = store.key(k);
-                    (a, b, ContactRecord::new(store.state[k], store.touching[k]))
+                    (
+                        a,
+                        b,
+                        ContactRecord::new(*store.state(k), store.is_touching(k)),
+                    )
                 })
                 .collect()
         } else {
             Vec::new()
         };
-        let wall_pairs: Vec<(u32, u16, ContactRecord)> = if store.ids.len() == row_order.len() {
+        let wall_pairs: Vec<(u32, u16, ContactRecord)> = if store.is_built_for(row_order.len()) {
             (0..walls_store.len())
                 .map(|k| {
                     (
-                        store.ids[walls_store.row[k] as usize],
-                        walls_store.wall[k],
-                        ContactRecord::new(walls_store.state[k], walls_store.touching[k]),
+                        store.row_ids()[walls_store.row(k) as usize],
+                        walls_store.wall(k),
+                        ContactRecord::new(*walls_store.state(k), walls_store.is_touching(k)),
                     )
                 })
                 .collect()

@@ -165,9 +165,7 @@ impl<'a> Run<'a> {
                 dir,
                 sim,
                 scales,
-                Stages::default(),
-                outputs,
-                clock,
+                (Stages::default(), outputs, clock),
                 &derived,
             ),
             derived,
@@ -194,22 +192,26 @@ impl<'a> Run<'a> {
         clock.resumed += 1;
         Ok((
             Self::assemble(
-                plan, env, dir, sim, scales, c.stages, outputs, clock, &derived,
+                plan,
+                env,
+                dir,
+                sim,
+                scales,
+                (c.stages, outputs, clock),
+                &derived,
             ),
             derived,
         ))
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// The run from its parts; `(stages, outputs, clock)` is where it stands.
     fn assemble(
         plan: &'a RunSpec,
         env: &'a RunEnv,
         dir: PathBuf,
         mut sim: Simulation,
         scales: Scales,
-        stages: Stages,
-        outputs: Outputs,
-        clock: RunClock,
+        (stages, outputs, clock): (Stages, Outputs, RunClock),
         derived: &Derived,
     ) -> Self {
         let manifest = Manifest {

@@ -79,7 +79,7 @@ pub enum StageEvent {
         /// Its report.
         report: StageReport,
         /// The state at its end.
-        now: Sample,
+        now: Box<Sample>,
         /// The steps it could have run at most.
         max_steps: u64,
     },
@@ -291,7 +291,7 @@ impl Stages {
         self.started = false;
         StageEvent::Ended {
             report,
-            now,
+            now: Box::new(now),
             max_steps: stage.max_steps(),
         }
     }

@@ -5,7 +5,10 @@ pub mod particle;
 pub mod resources;
 pub mod wall;
 
-pub use material::{CollisionReport, ContactParams, Materials, RollingArm};
+pub use material::{
+    CollisionReport, ContactParams, Materials, NormalParams, RollingArm, RollingParams,
+    TangentialParams,
+};
 pub use particle::{
     AngularVelocity, Force, Inertia, Mass, MaterialId, Particle, ParticleBundle, ParticleId,
     Position, Radius, Torque, Velocity,

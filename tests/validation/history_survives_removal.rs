@@ -21,10 +21,10 @@ fn removing_particles_keeps_every_other_contacts_history() {
     let walls_before = s.world().resource::<WallContactStore>().clone();
     let mut history: FxHashMap<(u32, u32), _> = FxHashMap::default();
     for k in 0..before.len() {
-        if before.touching[k] {
+        if before.is_touching(k) {
             history.insert(
                 before.key(k),
-                (before.state[k].tangential, before.state[k].rolling),
+                (before.state(k).tangential, before.state(k).rolling),
             );
         }
     }
@@ -56,7 +56,7 @@ fn removing_particles_keeps_every_other_contacts_history() {
         let key = after.key(k);
         if let Some(h) = history.get(&key) {
             assert_eq!(
-                (after.state[k].tangential, after.state[k].rolling),
+                (after.state(k).tangential, after.state(k).rolling),
                 *h,
                 "pair {key:?} lost its history"
             );
@@ -73,21 +73,21 @@ fn removing_particles_keeps_every_other_contacts_history() {
     );
 
     // Wall contacts likewise, keyed by (particle id, wall).
-    let ids = &before.ids;
+    let ids = before.row_ids();
     let mut wall_history = FxHashMap::default();
     for (r, &id) in ids.iter().enumerate() {
-        for k in walls_before.row_start[r] as usize..walls_before.row_start[r + 1] as usize {
-            if walls_before.touching[k] {
-                wall_history.insert((id, walls_before.wall[k]), walls_before.state[k].tangential);
+        for k in walls_before.pairs_of_row(r) {
+            if walls_before.is_touching(k) {
+                wall_history.insert((id, walls_before.wall(k)), walls_before.state(k).tangential);
             }
         }
     }
     let walls_after = s.world().resource::<WallContactStore>();
     let mut wall_kept = 0;
-    for r in 0..after.ids.len() {
-        for k in walls_after.row_start[r] as usize..walls_after.row_start[r + 1] as usize {
-            if let Some(h) = wall_history.get(&(after.ids[r], walls_after.wall[k])) {
-                assert_eq!(walls_after.state[k].tangential, *h);
+    for r in 0..after.row_ids().len() {
+        for k in walls_after.pairs_of_row(r) {
+            if let Some(h) = wall_history.get(&(after.row_ids()[r], walls_after.wall(k))) {
+                assert_eq!(walls_after.state(k).tangential, *h);
                 wall_kept += 1;
             }
         }

@@ -15,7 +15,7 @@
 
 use bevy_ecs::prelude::*;
 
-use crate::world::ContactParams;
+use crate::world::{ContactParams, TangentialParams};
 
 /// Pairs per batch: one AVX-512 register of f64.
 pub const LANES: usize = 8;
@@ -45,10 +45,8 @@ pub struct PairBatch {
     pub tangential: [Lane; 3],
     /// Rolling history spring ξ_r, m (read, then overwritten).
     pub rolling: [Lane; 3],
-    /// k, γ_n, k_t, γ_t, μ_p, k_r, γ_r, μ_r, the rolling arm per R_eff (a = this × R_eff),
-    /// 1.0 where the normal force is clipped at zero (0.0 elsewhere), −1/k_t and −1/k_r (the
-    /// quotients the scalar law takes per sliding contact, taken once): see [`ContactParams`].
-    pub params: [Lane; 12],
+    /// The contact constants of each lane's material pair.
+    pub params: LaneParams,
     /// Force on i, N.
     pub force: [Lane; 3],
     /// Torque on i, N m.
@@ -61,6 +59,65 @@ pub struct PairBatch {
     pub tangential_force_sq: Lane,
     /// δ / min(R_i, R_j).
     pub overlap_fraction: Lane,
+}
+
+/// One capped spring–dashpot's constants per lane (the sliding or the rolling spring).
+#[derive(Debug, Clone, Default)]
+pub struct LaneSpring {
+    /// Stiffness k_t or k_r, N/m.
+    pub stiffness: Lane,
+    /// −1/k (the quotient the scalar law takes per sliding contact, taken once), m/N.
+    pub back: Lane,
+    /// Damping γ_t or γ_r, N s/m.
+    pub damping: Lane,
+    /// Friction μ_p or μ_r.
+    pub friction: Lane,
+}
+
+/// The constants of [`ContactParams`] per lane, in the form the lanes use them.
+#[derive(Debug, Clone, Default)]
+pub struct LaneParams {
+    /// k, N/m.
+    pub normal_stiffness: Lane,
+    /// γ_n, N s/m.
+    pub normal_damping: Lane,
+    /// 1.0 where the normal force is clipped at zero, 0.0 elsewhere.
+    pub clip: Lane,
+    /// The sliding spring.
+    pub tangential: LaneSpring,
+    /// The rolling spring.
+    pub rolling: LaneSpring,
+    /// The rolling arm per R_eff (a = this × R_eff).
+    pub arm: Lane,
+}
+
+impl LaneSpring {
+    #[inline(always)]
+    fn set(&mut self, l: usize, p: &TangentialParams) {
+        self.stiffness[l] = p.stiffness;
+        self.back[l] = -1.0 / p.stiffness;
+        self.damping[l] = p.damping;
+        self.friction[l] = p.friction;
+    }
+
+    #[inline(always)]
+    fn at(&self, l: usize) -> Spring {
+        Spring {
+            k: self.stiffness[l],
+            back: self.back[l],
+            g: self.damping[l],
+            mu: self.friction[l],
+        }
+    }
+}
+
+/// One lane's spring constants: k, −1/k, γ, μ.
+#[derive(Clone, Copy)]
+struct Spring {
+    k: f64,
+    back: f64,
+    g: f64,
+    mu: f64,
 }
 
 /// A SIMD instruction set the batched contact stage is compiled for (chosen at run time).
@@ -168,58 +225,33 @@ impl ContactKernel {
     }
 }
 
-const KN: usize = 0;
-const GN: usize = 1;
-const KT: usize = 2;
-const GT: usize = 3;
-const MU: usize = 4;
-const KR: usize = 5;
-const GR: usize = 6;
-const MUR: usize = 7;
-const ARM: usize = 8;
-const CLIP: usize = 9;
-const BACK_T: usize = 10;
-const BACK_R: usize = 11;
-
 impl PairBatch {
-    /// Writes the constants of `p` into lane `l`.
+    /// Writes the constants of `p` into lane `l`, from its typed parts.
     #[inline(always)]
     pub fn set_params(&mut self, l: usize, p: &ContactParams) {
-        let values = [
-            p.normal_stiffness,
-            p.normal_damping,
-            p.tangential_stiffness,
-            p.tangential_damping,
-            p.sliding_friction,
-            p.rolling_stiffness,
-            p.rolling_damping,
-            p.rolling_friction,
-            p.rolling_arm.arm(1.0),
-            if p.clip_normal_force { 1.0 } else { 0.0 },
-            -1.0 / p.tangential_stiffness,
-            -1.0 / p.rolling_stiffness,
-        ];
-        for (q, v) in values.into_iter().enumerate() {
-            self.params[q][l] = v;
-        }
+        let (normal, rolling) = (p.normal(), p.rolling());
+        let q = &mut self.params;
+        q.normal_stiffness[l] = normal.stiffness;
+        q.normal_damping[l] = normal.damping;
+        q.clip[l] = if normal.clip { 1.0 } else { 0.0 };
+        q.tangential.set(l, &p.tangential());
+        q.rolling.set(l, &rolling.spring());
+        q.arm[l] = rolling.arm.arm(1.0);
     }
 }
 
 /// One capped spring–dashpot, as [`tangential_force`](super::tangential_spring::tangential_force):
-/// returns (F, new ξ) for spring `s`, normal `n`, velocity `v`, stiffness `k` (and
-/// `back` = −1/k), damping `g`, friction `mu`, |f_n| `f_abs`.
+/// returns (F, new ξ) for spring `s`, normal `n`, velocity `v`, constants `c`, |f_n| `f_abs`.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn capped_spring(
     s: [f64; 3],
     n: [f64; 3],
     v: [f64; 3],
-    (k, back): (f64, f64),
-    g: f64,
-    mu: f64,
+    c: Spring,
     f_abs: f64,
     dt: f64,
 ) -> ([f64; 3], [f64; 3]) {
+    let Spring { k, back, g, mu } = c;
     let s_n = (s[0] * n[0]) + (s[1] * n[1]) + (s[2] * n[2]);
     let mut xi = [0.0; 3];
     let mut f = [0.0; 3];
@@ -275,40 +307,22 @@ pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
         let spin = cross(lever, n);
         let vc = [v[0] + spin[0], v[1] + spin[1], v[2] + spin[2]];
         let v_n = (vc[0] * n[0]) + (vc[1] * n[1]) + (vc[2] * n[2]);
-        let p = |q: usize| b.params[q][l];
-        let f_lin = p(KN) * overlap + p(GN) * v_n;
-        let f_n = if p(CLIP) != 0.0 {
+        let q = &b.params;
+        let f_lin = q.normal_stiffness[l] * overlap + q.normal_damping[l] * v_n;
+        let f_n = if q.clip[l] != 0.0 {
             f_lin.max(0.0)
         } else {
             f_lin
         };
         let f_abs = f_n.abs();
         let v_t = [vc[0] - v_n * n[0], vc[1] - v_n * n[1], vc[2] - v_n * n[2]];
-        let (f_t, xi_t) = capped_spring(
-            at(&b.tangential),
-            n,
-            v_t,
-            (p(KT), p(BACK_T)),
-            p(GT),
-            p(MU),
-            f_abs,
-            dt,
-        );
+        let (f_t, xi_t) = capped_spring(at(&b.tangential), n, v_t, q.tangential.at(l), f_abs, dt);
         // `RollingArm::arm` multiplies R_eff by 2 or 1: the same product, bit for bit.
-        let arm = p(ARM) * b.r_eff[l];
+        let arm = q.arm[l] * b.r_eff[l];
         let w_rel = [wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]];
         let roll = cross(w_rel, n);
         let v_r = [arm * roll[0], arm * roll[1], arm * roll[2]];
-        let (f_r, xi_r) = capped_spring(
-            at(&b.rolling),
-            n,
-            v_r,
-            (p(KR), p(BACK_R)),
-            p(GR),
-            p(MUR),
-            f_abs,
-            dt,
-        );
+        let (f_r, xi_r) = capped_spring(at(&b.rolling), n, v_r, q.rolling.at(l), f_abs, dt);
         let nfr = cross(n, f_r);
         let nft = cross(n, f_t);
         for c in 0..3 {

@@ -1,49 +1,53 @@
 //! Normal contact law `linear_spring_dashpot`: reads overlap and normal approach speed, returns
 //! the normal force magnitude.
 
+use crate::world::NormalParams;
+
 /// Linear spring–dashpot normal force (SPEC §1; MercuryDPM `LinearViscoelasticNormalSpecies`):
 ///
 /// f_n = k δ + γ_n v_n
 ///
 /// - δ (`overlap`, m): R_i + R_j − |x_j − x_i| (sphere) or R − distance (wall), > 0 in contact;
 /// - v_n (`normal_speed`, m/s): approach speed (v_i − v_j)·n with n from i to j, > 0 approaching;
-/// - k (`stiffness`, N/m), γ_n (`damping`, N s/m).
+/// - k (`p.stiffness`, N/m), γ_n (`p.damping`, N s/m).
 ///
 /// The force is repulsive for f_n > 0. It is *not* clipped at zero by default: at the end of a
 /// damped collision f_n turns slightly attractive, which is what gives the analytic
-/// t_col = π/ω and e = exp(−γ t_col / 2m_eff). With `clip` the force is max(f_n, 0) instead
-/// (no attraction; contact then ends earlier and e is a little higher).
+/// t_col = π/ω and e = exp(−γ t_col / 2m_eff). Clipped, the force is max(f_n, 0) instead
+/// (no attraction; contact then ends earlier and e is a little higher) when `p.clip` is set.
 ///
 /// Stable for Δt < 2/ω₀ (√(1 + ζ²) − ζ), see
 /// [`ContactParams::stability_limit`](crate::world::ContactParams::stability_limit).
 #[inline(always)]
-pub fn normal_force(
-    stiffness: f64,
-    damping: f64,
-    overlap: f64,
-    normal_speed: f64,
-    clip: bool,
-) -> f64 {
-    let f = stiffness * overlap + damping * normal_speed;
-    if clip { f.max(0.0) } else { f }
+pub fn normal_force(p: &NormalParams, overlap: f64, normal_speed: f64) -> f64 {
+    let f = p.stiffness * overlap + p.damping * normal_speed;
+    if p.clip { f.max(0.0) } else { f }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn law(stiffness: f64, damping: f64, clip: bool) -> NormalParams {
+        NormalParams {
+            stiffness,
+            damping,
+            clip,
+        }
+    }
+
     #[test]
     fn spring_plus_dashpot() {
         assert_eq!(
-            normal_force(2000.0, 0.01, 1e-6, 0.1, false),
+            normal_force(&law(2000.0, 0.01, false), 1e-6, 0.1),
             2000.0 * 1e-6 + 0.01 * 0.1
         );
     }
 
     #[test]
     fn separating_contact_attracts_unless_clipped() {
-        let f = normal_force(2000.0, 0.01, 1e-9, -0.1, false);
+        let f = normal_force(&law(2000.0, 0.01, false), 1e-9, -0.1);
         assert!(f < 0.0);
-        assert_eq!(normal_force(2000.0, 0.01, 1e-9, -0.1, true), 0.0);
+        assert_eq!(normal_force(&law(2000.0, 0.01, true), 1e-9, -0.1), 0.0);
     }
 }

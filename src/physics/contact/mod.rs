@@ -6,6 +6,7 @@
 //! particle–wall contacts go through the same [`evaluate`].
 
 pub mod batch;
+pub mod kernel;
 pub mod linear_spring_dashpot;
 pub mod rolling_resistance;
 pub mod store;
@@ -141,33 +142,16 @@ pub fn evaluate(
     let n = g.normal;
     let v_contact = g.relative_velocity + (g.arm_i * g.angular_i + g.arm_j * g.angular_j).cross(n);
     let v_n = v_contact.dot(n);
-    let f_n = linear_spring_dashpot::normal_force(
-        p.normal_stiffness,
-        p.normal_damping,
-        g.overlap,
-        v_n,
-        p.clip_normal_force,
-    );
+    let f_n = linear_spring_dashpot::normal_force(&p.normal(), g.overlap, v_n);
     let f_abs = f_n.abs();
     let v_t = v_contact - v_n * n;
-    let f_t = tangential_spring::tangential_force(
-        tangential,
-        n,
-        v_t,
-        p.tangential_stiffness,
-        p.tangential_damping,
-        p.sliding_friction,
-        f_abs,
-        dt,
-    );
+    let f_t = tangential_spring::tangential_force(tangential, n, v_t, &p.tangential(), f_abs, dt);
     let m_r = rolling_resistance::rolling_torque(
         rolling,
         n,
         g.angular_i - g.angular_j,
-        p.rolling_arm.arm(g.effective_radius),
-        p.rolling_stiffness,
-        p.rolling_damping,
-        p.rolling_friction,
+        g.effective_radius,
+        &p.rolling(),
         f_abs,
         dt,
     );

@@ -4,6 +4,7 @@
 use glam::DVec3;
 
 use super::tangential_spring::tangential_force;
+use crate::world::RollingParams;
 
 /// Rolling resistance as a spring–dashpot on the relative rolling displacement with a Coulomb
 /// -type cap (SPEC §1; MercuryDPM `FrictionInteraction`, after Luding 2008):
@@ -12,51 +13,59 @@ use super::tangential_spring::tangential_force;
 /// if |F_r| > μ_r |f_n|: F_r ← μ_r |f_n| F_r/|F_r|, ξ_r ← −(F_r + γ_r v_r)/k_r,
 /// torque on i: M_r = a n × F_r, on j: −M_r.
 ///
-/// - a (`arm`, m): the lever arm, 2 R_eff with MercuryDPM's convention (the default) or R_eff
+/// - a (m): the lever arm `p.arm` of R_eff (`effective_radius`, m): 2 R_eff with MercuryDPM's convention (the default) or R_eff
 ///   with LAMMPS's `rolling sds`; see [`RollingArm`](crate::world::RollingArm). The largest
 ///   torque is μ_r a |f_n| — the paper's "μ_r R_eff |f_n|" with the MercuryDPM arm is
 ///   μ_r · 2R_eff · |f_n|;
-/// - ξ_r (`spring`, m), k_r (N/m), γ_r (N s/m), μ_r (–), |f_n| (N), Δt (s).
+/// - ξ_r (`spring`, m), k_r, γ_r, μ_r (`p`: N/m, N s/m, –), |f_n| (N), Δt (s).
 ///
 /// The same arm enters v_r and M_r so that the spring stores energy ½ k_r ξ_r² and the
 /// dashpot only dissipates (power M_r·(ω_i − ω_j) = F_r·v_r). Returns M_r (torque on i).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub fn rolling_torque(
     spring: &mut DVec3,
     n: DVec3,
     relative_angular_velocity: DVec3,
-    arm: f64,
-    stiffness: f64,
-    damping: f64,
-    friction: f64,
+    effective_radius: f64,
+    p: &RollingParams,
     normal_force_abs: f64,
     dt: f64,
 ) -> DVec3 {
+    let arm = p.arm.arm(effective_radius);
     // The same capped spring–dashpot as the sliding spring, on the rolling displacement.
     let v_r = arm * relative_angular_velocity.cross(n);
-    let f = tangential_force(
-        spring,
-        n,
-        v_r,
-        stiffness,
-        damping,
-        friction,
-        normal_force_abs,
-        dt,
-    );
+    let f = tangential_force(spring, n, v_r, &p.spring(), normal_force_abs, dt);
     arm * n.cross(f)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::world::RollingArm;
+
+    /// The LAMMPS arm a = R_eff, so the tests' R_eff is the arm.
+    fn law(stiffness: f64, damping: f64, friction: f64) -> RollingParams {
+        RollingParams {
+            stiffness,
+            damping,
+            friction,
+            arm: RollingArm::Lammps,
+        }
+    }
 
     #[test]
     fn resists_relative_rolling() {
         let mut xi = DVec3::ZERO;
         let w = DVec3::new(0.0, 10.0, 0.0);
-        let m = rolling_torque(&mut xi, DVec3::Z, w, 1e-3, 100.0, 1e-3, 0.05, 1.0, 1e-5);
+        let m = rolling_torque(
+            &mut xi,
+            DVec3::Z,
+            w,
+            1e-3,
+            &law(100.0, 1e-3, 0.05),
+            1.0,
+            1e-5,
+        );
         assert!(m.dot(w) < 0.0, "torque opposes the relative rotation");
         assert!(m.z.abs() < 1e-20, "no twisting torque");
     }
@@ -69,9 +78,7 @@ mod tests {
             DVec3::Z,
             DVec3::ZERO,
             1e-3,
-            100.0,
-            0.0,
-            0.05,
+            &law(100.0, 0.0, 0.05),
             2.0,
             1e-5,
         );

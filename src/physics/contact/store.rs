@@ -98,27 +98,27 @@ pub const BLOCK_ROWS: usize = 2048;
 #[derive(Resource, Debug, Default, Clone)]
 pub struct ContactStore {
     /// Row of particle i (the smaller id) per pair.
-    pub i: Vec<u32>,
+    pub(crate) i: Vec<u32>,
     /// Row of particle j per pair.
-    pub j: Vec<u32>,
+    pub(crate) j: Vec<u32>,
     /// History and forces per pair.
-    pub state: Vec<ContactState>,
+    pub(crate) state: Vec<ContactState>,
     /// Whether each pair overlapped this step.
-    pub touching: Vec<bool>,
+    pub(crate) touching: Vec<bool>,
     /// R_eff = R_i R_j/(R_i + R_j) per pair, m (radii never change: computed at the build).
-    pub effective_radius: Vec<f64>,
+    pub(crate) effective_radius: Vec<f64>,
     /// Particle id of each row when the list was built.
-    pub ids: Vec<u32>,
+    pub(crate) ids: Vec<u32>,
     /// First row of each block, then the row count. Length blocks + 1.
-    pub blocks: Vec<u32>,
+    pub(crate) blocks: Vec<u32>,
     /// Per block: offsets of its [inner, to previous block, to next block, far] pairs and
     /// the end.
-    pub block_pairs: Vec<[u32; 5]>,
+    pub(crate) block_pairs: Vec<[u32; 5]>,
     /// CSR by row of i: `owner_pairs[owner_start[r]..owner_start[r + 1]]` are the pairs with
     /// i = r (used to carry history over at the next build).
-    pub owner_start: Vec<u32>,
+    pub(crate) owner_start: Vec<u32>,
     /// See `owner_start`.
-    pub owner_pairs: Vec<u32>,
+    pub(crate) owner_pairs: Vec<u32>,
 }
 
 impl ContactStore {
@@ -140,6 +140,43 @@ impl ContactStore {
     /// (pair index, state) of every pair touching this step.
     pub fn touching_states(&self) -> impl Iterator<Item = (usize, &ContactState)> {
         touching_states(&self.state, &self.touching)
+    }
+
+    /// Whether the lists were built for the `rows` particle rows there are now (false before
+    /// the first force pass and between a removal or insertion and the next rebuild).
+    pub fn is_built_for(&self, rows: usize) -> bool {
+        self.ids.len() == rows
+    }
+
+    /// The particle id of each row when the lists were built.
+    pub fn row_ids(&self) -> &[u32] {
+        &self.ids
+    }
+
+    /// The particle rows (i, j) of pair `k`.
+    pub fn rows(&self, k: usize) -> (u32, u32) {
+        (self.i[k], self.j[k])
+    }
+
+    /// The history and forces of pair `k`.
+    pub fn state(&self, k: usize) -> &ContactState {
+        &self.state[k]
+    }
+
+    /// Whether pair `k` touched this step.
+    pub fn is_touching(&self, k: usize) -> bool {
+        self.touching[k]
+    }
+
+    /// R_eff of pair `k`, m.
+    pub fn effective_radius(&self, k: usize) -> f64 {
+        self.effective_radius[k]
+    }
+
+    /// (row i, row j, state) of every pair touching this step.
+    pub fn touching_pairs(&self) -> impl Iterator<Item = (u32, u32, &ContactState)> {
+        self.touching_states()
+            .map(|(k, s)| (self.i[k], self.j[k], s))
     }
 
     /// The (smaller id, larger id) key of pair `k`.
@@ -183,15 +220,15 @@ impl ContactStore {
 #[derive(Resource, Debug, Default, Clone)]
 pub struct WallContactStore {
     /// CSR offsets per particle row. Length rows + 1.
-    pub row_start: Vec<u32>,
+    pub(crate) row_start: Vec<u32>,
     /// Particle row per pair.
-    pub row: Vec<u32>,
+    pub(crate) row: Vec<u32>,
     /// Wall index per pair.
-    pub wall: Vec<u16>,
+    pub(crate) wall: Vec<u16>,
     /// History and forces per pair.
-    pub state: Vec<ContactState>,
+    pub(crate) state: Vec<ContactState>,
     /// Whether each pair overlapped this step.
-    pub touching: Vec<bool>,
+    pub(crate) touching: Vec<bool>,
 }
 
 impl WallContactStore {
@@ -213,6 +250,31 @@ impl WallContactStore {
     /// Number of particle–wall pairs touching this step.
     pub fn touching_count(&self) -> usize {
         self.touching.iter().filter(|&&t| t).count()
+    }
+
+    /// The wall pairs of particle row `r`.
+    pub fn pairs_of_row(&self, r: usize) -> std::ops::Range<usize> {
+        self.row_start[r] as usize..self.row_start[r + 1] as usize
+    }
+
+    /// Particle row of pair `k`.
+    pub fn row(&self, k: usize) -> u32 {
+        self.row[k]
+    }
+
+    /// Wall index of pair `k`.
+    pub fn wall(&self, k: usize) -> u16 {
+        self.wall[k]
+    }
+
+    /// The history and forces of pair `k`.
+    pub fn state(&self, k: usize) -> &ContactState {
+        &self.state[k]
+    }
+
+    /// Whether pair `k` touched this step.
+    pub fn is_touching(&self, k: usize) -> bool {
+        self.touching[k]
     }
 
     /// The history-only counterpart of [`ContactStore::from_history`]: `pairs` are

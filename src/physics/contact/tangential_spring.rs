@@ -3,6 +3,8 @@
 
 use glam::DVec3;
 
+use crate::world::TangentialParams;
+
 /// Keeps a history spring in the current tangent plane (normal `n`) by removing its normal
 /// part, ξ ← ξ − (ξ·n) n, as MercuryDPM does, so that a pair that rolls or turns as a whole
 /// carries its spring along. The length is not restored: between two steps n turns by
@@ -23,22 +25,24 @@ pub fn rotate_into_tangent_plane(spring: DVec3, n: DVec3) -> DVec3 {
 /// - ξ (`spring`, m): accumulated tangential displacement, the contact's history;
 /// - v_t (`tangential_velocity`, m/s): velocity of i's contact point relative to j's, minus its
 ///   normal part;
-/// - k_t (N/m), γ_t (N s/m), μ_p (–), |f_n| (`normal_force_abs`, N), Δt (`dt`, s).
+/// - k_t, γ_t, μ_p (`p`: N/m, N s/m, –), |f_n| (`normal_force_abs`, N), Δt (`dt`, s).
 ///
 /// Returns F_t, the force on i (the force on j is −F_t). With μ_p = 0 there is no tangential
 /// force and the spring stays at zero.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub fn tangential_force(
     spring: &mut DVec3,
     n: DVec3,
     tangential_velocity: DVec3,
-    stiffness: f64,
-    damping: f64,
-    friction: f64,
+    p: &TangentialParams,
     normal_force_abs: f64,
     dt: f64,
 ) -> DVec3 {
+    let TangentialParams {
+        stiffness,
+        damping,
+        friction,
+    } = *p;
     if friction == 0.0 {
         *spring = DVec3::ZERO;
         return DVec3::ZERO;
@@ -59,6 +63,14 @@ pub fn tangential_force(
 mod tests {
     use super::*;
 
+    fn spring(stiffness: f64, damping: f64, friction: f64) -> TangentialParams {
+        TangentialParams {
+            stiffness,
+            damping,
+            friction,
+        }
+    }
+
     #[test]
     fn sticking_contact_is_a_spring_plus_dashpot() {
         let mut xi = DVec3::ZERO;
@@ -66,9 +78,7 @@ mod tests {
             &mut xi,
             DVec3::Z,
             DVec3::X * 1e-3,
-            100.0,
-            0.01,
-            0.5,
+            &spring(100.0, 0.01, 0.5),
             1.0,
             1e-5,
         );
@@ -79,7 +89,14 @@ mod tests {
     #[test]
     fn coulomb_cap_limits_force_and_resets_spring() {
         let mut xi = DVec3::X * 1.0; // a huge spring: trial force 100 N
-        let f = tangential_force(&mut xi, DVec3::Z, DVec3::ZERO, 100.0, 0.0, 0.5, 2.0, 1e-5);
+        let f = tangential_force(
+            &mut xi,
+            DVec3::Z,
+            DVec3::ZERO,
+            &spring(100.0, 0.0, 0.5),
+            2.0,
+            1e-5,
+        );
         assert!((f.length() - 1.0).abs() < 1e-12, "|F_t| = μ|f_n| = 1 N");
         assert!((xi.x - 0.01).abs() < 1e-12, "ξ = −F_t/k_t");
     }

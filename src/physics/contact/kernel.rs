@@ -1,0 +1,316 @@
+//! The contact kernels: the loop over a run of candidate pairs that tests each for contact,
+//! evaluates the contact law on the touching ones and adds their forces and torques into the
+//! particles through a [`Sink`] — the scalar reference loop, and the batched loop that
+//! evaluates [`LANES`] pairs at once with [`evaluate_lanes`], compiled for AVX2 and AVX-512F
+//! and picked at run time ([`ContactKernel`]). Both add in pair order, so they give the same
+//! sums and the same bits. Reads positions, velocities, radii, materials and the pair lists;
+//! writes the pairs' history and forces.
+//!
+//! The contact stage ([`accumulate_contact_forces`](crate::physics::forces::accumulate_contact_forces))
+//! calls [`PairInputs::run`] once per run of pairs of a block task.
+
+use glam::DVec3;
+
+use crate::physics::broadphase::split_at_ends;
+use crate::physics::contact::batch::{LANES, PairBatch, evaluate_lanes};
+use crate::physics::contact::{ContactGeometry, ContactKernel, ContactState, Isa, evaluate};
+use crate::world::{AngularVelocity, ContactParams, MaterialId, Position, Radius, Velocity};
+
+/// (overlap fraction, pair index) of the deepest contact; ties go to the lower index so the
+/// reduction is deterministic.
+pub(crate) type Deepest = (f64, usize);
+
+pub(crate) fn deeper(a: Deepest, b: Deepest) -> Deepest {
+    if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) {
+        b
+    } else {
+        a
+    }
+}
+
+/// A run of contacts: their states and their touching flags (kept apart, see
+/// [`ContactStore::touching`]).
+#[derive(Default)]
+pub(crate) struct StateSlice<'a> {
+    pub(crate) state: &'a mut [ContactState],
+    pub(crate) touching: &'a mut [bool],
+}
+
+impl<'a> StateSlice<'a> {
+    /// Both arrays cut at the same `ends`.
+    pub(crate) fn split(
+        state: &'a mut [ContactState],
+        touching: &'a mut [bool],
+        ends: impl Iterator<Item = usize> + Clone,
+    ) -> Vec<Self> {
+        split_at_ends(state, ends.clone())
+            .into_iter()
+            .zip(split_at_ends(touching, ends))
+            .map(|(state, touching)| Self { state, touching })
+            .collect()
+    }
+}
+
+/// Read-only inputs of the pair loop.
+pub(crate) struct PairInputs<'a> {
+    pub(crate) i: &'a [u32],
+    pub(crate) j: &'a [u32],
+    pub(crate) r_eff: &'a [f64],
+    pub(crate) pos: &'a [Position],
+    pub(crate) vel: &'a [Velocity],
+    pub(crate) ang: &'a [AngularVelocity],
+    pub(crate) rad: &'a [Radius],
+    pub(crate) mat: &'a [MaterialId],
+    pub(crate) table: &'a [ContactParams],
+    pub(crate) n_mat: usize,
+    pub(crate) dt: f64,
+    pub(crate) kernel: ContactKernel,
+}
+
+/// Where a run of pairs adds its results: the force F on i goes to row a (and −F to row b),
+/// the torques to a and b, in that order per pair (rows a ≠ b, so no other order is visible).
+pub(crate) trait Sink {
+    /// Adds F to row a and −F to row b, and the torques to a and b.
+    fn add(&mut self, a: usize, b: usize, f: DVec3, torques: (DVec3, DVec3));
+}
+
+/// `run_batched` compiled for one SIMD instruction set: `$name` with `$feature` enabled.
+macro_rules! run_batched_on {
+    ($name:ident, $feature:literal, $doc:literal) => {
+        #[doc = $doc]
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $feature)]
+        fn $name<S: Sink>(
+            inputs: &PairInputs,
+            first: usize,
+            states: StateSlice,
+            sink: &mut S,
+        ) -> Deepest {
+            run_batched(inputs, first, states, sink)
+        }
+    };
+}
+
+run_batched_on!(run_avx2, "avx2", "[`run_batched`] compiled for AVX2.");
+run_batched_on!(
+    run_avx512,
+    "avx512f",
+    "[`run_batched`] compiled for AVX-512F."
+);
+
+/// The batched pair loop: tests every pair for contact, gathers the touching ones into a
+/// [`PairBatch`], evaluates full batches with [`evaluate_lanes`] and adds the results into
+/// the particles lane by lane — in pair order, as the scalar loop does, so the sums and the
+/// bits are the same.
+#[inline(always)]
+fn run_batched<S: Sink>(
+    inputs: &PairInputs,
+    first: usize,
+    StateSlice {
+        state: states,
+        touching: flags,
+    }: StateSlice,
+    sink: &mut S,
+) -> Deepest {
+    let mut deepest: Deepest = (0.0, usize::MAX);
+    let mut lanes = Lanes {
+        inputs,
+        first,
+        batch: PairBatch::default(),
+        slot: [0; LANES],
+        rows: [(0, 0); LANES],
+        loaded: [usize::MAX; LANES],
+    };
+    let mut m = 0;
+    // Pass 1 over a run of pairs: the contact test alone, compacting the touching pairs'
+    // offsets into `hits` (branch-free: every offset is written, the count advances only on
+    // contact). Pass 2 gathers just those into lanes. Non-touching pairs — about 40 % of the
+    // list — cost only their positions and radii.
+    const RUN: usize = 256;
+    let mut hits = [0u32; RUN];
+    let mut resets = [0u32; RUN];
+    for start in (0..states.len()).step_by(RUN) {
+        let end = (start + RUN).min(states.len());
+        let (mut h, mut r) = (0, 0);
+        for o in start..end {
+            let k = first + o;
+            let (a, b) = (inputs.i[k] as usize, inputs.j[k] as usize);
+            let dist_sq = (inputs.pos[b].0 - inputs.pos[a].0).length_squared();
+            let sum = inputs.rad[a].0 + inputs.rad[b].0;
+            // As in `ContactGeometry::spheres` (a NaN distance counts as touching, so that
+            // it reaches the finite-state check).
+            let limit = sum * sum;
+            let touching = (dist_sq < limit) | dist_sq.is_nan() | limit.is_nan();
+            hits[h] = o as u32;
+            h += touching as usize;
+            // A contact that opened this step loses its history: noted here, branch-free,
+            // and cleared after the run (rare). The flag array keeps the 64-byte states of
+            // non-touching pairs out of the cache.
+            resets[r] = o as u32;
+            r += (!touching & flags[o]) as usize;
+            flags[o] = touching;
+            // Pass 2 reads the state lines of the touching pairs: ask for them now, a run
+            // ahead (a non-touching pair asks for the run's first line again, no branch).
+            prefetch(&states[if touching { o } else { start }]);
+        }
+        for &o in &resets[..r] {
+            states[o as usize] = ContactState::default();
+        }
+        for &o in &hits[..h] {
+            let o = o as usize;
+            let k = first + o;
+            let (a, b) = (inputs.i[k] as usize, inputs.j[k] as usize);
+            let d = inputs.pos[b].0 - inputs.pos[a].0;
+            let st = &states[o];
+            let batch = &mut lanes.batch;
+            let v = inputs.vel[a].0 - inputs.vel[b].0;
+            let (wa, wb) = (inputs.ang[a].0, inputs.ang[b].0);
+            for c in 0..3 {
+                batch.d[c][m] = d[c];
+                batch.v[c][m] = v[c];
+                batch.wi[c][m] = wa[c];
+                batch.wj[c][m] = wb[c];
+                batch.tangential[c][m] = st.tangential[c];
+                batch.rolling[c][m] = st.rolling[c];
+            }
+            batch.dist_sq[m] = d.length_squared();
+            batch.ri[m] = inputs.rad[a].0;
+            batch.rj[m] = inputs.rad[b].0;
+            batch.r_eff[m] = inputs.r_eff[k];
+            let entry = inputs.mat[a].0 as usize * inputs.n_mat + inputs.mat[b].0 as usize;
+            if lanes.loaded[m] != entry {
+                batch.set_params(m, &inputs.table[entry]);
+                lanes.loaded[m] = entry;
+            }
+            lanes.slot[m] = o;
+            lanes.rows[m] = (a, b);
+            m += 1;
+            if m == LANES {
+                flush(&mut lanes, LANES, states, sink, &mut deepest);
+                m = 0;
+            }
+        }
+    }
+    if m > 0 {
+        flush(&mut lanes, m, states, sink, &mut deepest);
+    }
+    deepest
+}
+
+/// Asks the CPU to bring the cache line of `x` into L1 (a hint: no effect on results; a
+/// no-op off x86-64).
+#[inline(always)]
+fn prefetch<T>(x: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch never faults and reads nothing into the program; `x` is a valid
+    // reference anyway.
+    #[allow(unsafe_code)]
+    unsafe {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        _mm_prefetch::<_MM_HINT_T0>((x as *const T).cast::<i8>());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
+}
+
+/// A batch being filled: the lanes, and per lane the pair's offset in the states, its two
+/// rows and the material-table entry whose constants the lane holds (constants are rewritten
+/// only when that changes).
+struct Lanes<'a> {
+    inputs: &'a PairInputs<'a>,
+    first: usize,
+    batch: PairBatch,
+    slot: [usize; LANES],
+    rows: [(usize, usize); LANES],
+    loaded: [usize; LANES],
+}
+
+/// Evaluates the first `m` lanes and adds their forces and torques into the particles, lane by
+/// lane (pair order); stores each pair's new history and forces.
+#[inline(always)]
+fn flush<S: Sink>(
+    lanes: &mut Lanes,
+    m: usize,
+    states: &mut [ContactState],
+    sink: &mut S,
+    deepest: &mut Deepest,
+) {
+    let batch = &mut lanes.batch;
+    evaluate_lanes(batch, lanes.inputs.dt);
+    let at = |a: &[[f64; LANES]; 3], l: usize| DVec3::new(a[0][l], a[1][l], a[2][l]);
+    for l in 0..m {
+        let (a, b) = lanes.rows[l];
+        let torques = (at(&batch.torque_i, l), at(&batch.torque_j, l));
+        sink.add(a, b, at(&batch.force, l), torques);
+        let o = lanes.slot[l];
+        let st = &mut states[o];
+        st.tangential = at(&batch.tangential, l);
+        st.rolling = at(&batch.rolling, l);
+        st.normal_force = batch.normal_force[l];
+        st.tangential_force_sq = batch.tangential_force_sq[l];
+        *deepest = deeper(*deepest, (batch.overlap_fraction[l], lanes.first + o));
+    }
+}
+
+impl PairInputs<'_> {
+    /// Evaluates pairs `first..first + states.len()` and adds their forces and torques into
+    /// the particles through `sink`. Returns the deepest overlap.
+    #[inline]
+    #[allow(unsafe_code)]
+    pub(crate) fn run<S: Sink>(&self, first: usize, states: StateSlice, sink: &mut S) -> Deepest {
+        match self.kernel {
+            ContactKernel::Scalar => self.run_scalar(first, states, sink),
+            #[cfg(target_arch = "x86_64")]
+            ContactKernel::Batched(Isa::Avx512)
+                if std::arch::is_x86_feature_detected!("avx512f") =>
+            {
+                // SAFETY: the CPU has just reported AVX-512F.
+                unsafe { run_avx512(self, first, states, sink) }
+            }
+            #[cfg(target_arch = "x86_64")]
+            ContactKernel::Batched(Isa::Avx2) if std::arch::is_x86_feature_detected!("avx2") => {
+                // SAFETY: the CPU has just reported AVX2.
+                unsafe { run_avx2(self, first, states, sink) }
+            }
+            ContactKernel::Batched(_) => run_batched(self, first, states, sink),
+        }
+    }
+
+    /// The scalar pair loop (the reference [`ContactKernel::Scalar`]).
+    #[inline]
+    fn run_scalar<S: Sink>(&self, first: usize, states: StateSlice, sink: &mut S) -> Deepest {
+        let mut deepest: Deepest = (0.0, usize::MAX);
+        let pieces = states.state.iter_mut().zip(states.touching.iter_mut());
+        for (o, (st, touching)) in pieces.enumerate() {
+            let k = first + o;
+            let (a, b) = (self.i[k] as usize, self.j[k] as usize);
+            let (ra, rb) = (self.rad[a].0, self.rad[b].0);
+            let geometry = ContactGeometry::spheres(
+                self.pos[a].0,
+                self.pos[b].0,
+                ra,
+                rb,
+                self.r_eff[k],
+                self.vel[a].0,
+                self.vel[b].0,
+                self.ang[a].0,
+                self.ang[b].0,
+            );
+            let Some(g) = geometry else {
+                if *touching {
+                    *st = ContactState::default();
+                    *touching = false;
+                }
+                continue;
+            };
+            let p = &self.table[self.mat[a].0 as usize * self.n_mat + self.mat[b].0 as usize];
+            let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, self.dt);
+            sink.add(a, b, out.force, (out.torque_i, out.torque_j));
+            st.normal_force = out.normal_force;
+            st.tangential_force_sq = out.tangential_force_sq;
+            *touching = true;
+            deepest = deeper(deepest, (g.overlap / ra.min(rb), k));
+        }
+        deepest
+    }
+}
