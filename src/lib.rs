@@ -63,6 +63,8 @@
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+#[cfg(test)]
+mod architecture_test;
 pub mod bench;
 pub mod error;
 pub mod io;

@@ -1,5 +1,6 @@
-//! A packing file: the particles' states and the column they sit in (postcard, compact binary),
-//! used to cache the settled packing that benchmarks and examples start from.
+//! A packing file: the particles' states, the walls they sit in and a description of how they
+//! were made (postcard, compact binary), used to cache the settled packing that benchmarks and
+//! examples start from. Plain data: nothing here knows how a packing is built.
 
 use std::path::Path;
 
@@ -7,19 +8,22 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::io::atomic::write_atomic;
-use crate::protocol::column::Column;
 use crate::simulation::ParticleState;
+use crate::world::Wall;
 
 /// Format version, bumped when the layout changes (old caches are then rebuilt).
-pub const PACKING_VERSION: u32 = 1;
+pub const PACKING_VERSION: u32 = 2;
 
-/// Particle states plus the column they were made in.
+/// Particle states plus the walls they sit in.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Packing {
     /// [`PACKING_VERSION`] at writing.
     pub version: u32,
-    /// The column (box, material, fill) the packing was made in.
-    pub column: Column,
+    /// What made it (the builder's parameters, as text): a cache is used only by a builder
+    /// that describes itself the same way.
+    pub made_by: String,
+    /// The walls, in index order.
+    pub walls: Vec<Wall>,
     /// Physical time of the state, s.
     pub time: f64,
     /// The particles, in id order.

@@ -140,22 +140,28 @@ impl Column {
         criterion: &crate::protocol::settle::SettleCriterion,
     ) -> Result<Simulation> {
         use crate::io::packing::{PACKING_VERSION, Packing};
-        if let Ok(p) = Packing::load(path) {
-            let same = Column {
-                threads: self.threads,
-                ..p.column.clone()
-            };
-            if format!("{same:?}") == format!("{self:?}") {
-                return self.restore(&p);
+        // The description leaves out the thread count: it changes no bit.
+        let made_by = format!(
+            "{:?}",
+            Column {
+                threads: 1,
+                ..self.clone()
             }
+        );
+        if let Ok(p) = Packing::load(path)
+            && p.made_by == made_by
+        {
+            return self.restore(&p);
         }
         let mut sim = self.build()?;
         let m = self.density * std::f64::consts::PI * self.diameter.powi(3) / 6.0;
         crate::protocol::settle::settle(&mut sim, criterion, m * crate::units::G * self.diameter)?;
         let particles = sim.particles();
+        let l = self.width_d * self.diameter;
         Packing {
             version: PACKING_VERSION,
-            column: self.clone(),
+            made_by,
+            walls: Wall::open_box(l, l, 0).to_vec(),
             time: sim.time(),
             particles,
         }

@@ -55,21 +55,7 @@ pub struct Report {
     pub rows: Vec<Row>,
 }
 
-/// A number with 4 significant digits (exponent form outside [1e-3, 1e5)); `–` for NaN.
-pub fn num(v: f64) -> String {
-    if !v.is_finite() {
-        return "–".into();
-    }
-    if v == 0.0 {
-        return "0".into();
-    }
-    let a = v.abs();
-    if !(1e-3..1e5).contains(&a) {
-        return format!("{v:.3e}");
-    }
-    let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
-    format!("{v:.decimals$}")
-}
+pub use plot::num;
 
 fn mu_str(mu: f64) -> String {
     format!("{mu:.2}")

@@ -341,8 +341,8 @@ pub fn colour_spheres(
                 c,
                 format!(
                     "colour: {what} / m g, log scale {} (dark) … {} (light)",
-                    crate::report::num(10f64.powf(lo)),
-                    crate::report::num(10f64.powf(hi))
+                    crate::report::plot::num(10f64.powf(lo)),
+                    crate::report::plot::num(10f64.powf(hi))
                 ),
             )
         }
