@@ -25,6 +25,23 @@ pub enum ErrorKind {
     CorruptCheckpoint,
 }
 
+impl ErrorKind {
+    /// The exit code of the `unjam` command for this kind (documented in
+    /// `docs/architecture.md`): 1 bad input, 3 time step above the stability limit, 4 a run
+    /// that blew up, 5 a file that could not be read or written, 6 a damaged checkpoint, 7 an
+    /// internal layout error. (2 is the command line's own parse error.)
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            ErrorKind::InvalidParameter => 1,
+            ErrorKind::TimeStepTooLarge => 3,
+            ErrorKind::NonFinite | ErrorKind::ExcessiveOverlap => 4,
+            ErrorKind::Io => 5,
+            ErrorKind::CorruptCheckpoint => 6,
+            ErrorKind::Layout => 7,
+        }
+    }
+}
+
 /// The crate's error: a kind plus a message that names the particle, step, file or value at
 /// fault.
 #[derive(Debug, Clone, PartialEq)]

@@ -16,8 +16,8 @@
 //!   `bypass_change_detection`). Walls are entities with a [`Wall`](world::Wall) (an infinite
 //!   plane). Contact constants are per material pair in [`Materials`](world::Materials).
 //! - [`schedule`] — the one place that orders a step:
-//!   `Protocol → KickDrift → Broadphase → Contacts → BodyForces → Kick → Check → Observe →
-//!   Write` ([`StepSystems`](schedule::StepSystems)), single-threaded executor, ambiguity
+//!   `Protocol → KickDrift → Broadphase → Contacts → BodyForces → Kick → Check → Observe`
+//!   ([`StepSystems`](schedule::StepSystems)), single-threaded executor, ambiguity
 //!   detection as an error. Parallelism is inside systems (rayon, fixed chunking).
 //! - [`physics`] — the systems: [`broadphase`](physics::broadphase) (cell list + Verlet skin),
 //!   [`contact`](physics::contact) (the contact law, one file per part, and the pair-keyed
@@ -28,8 +28,10 @@
 //! - [`observe`] — read-only observables (SPEC §4) and the time-series recorder
 //!   ([`record_samples`](observe::sample::record_samples), in the `Observe` slot).
 //! - [`io`] — files: atomic writes, append-only CSV logs, VTU/VTP/PVD snapshots, packing caches.
-//! - [`scenario`] — Rhai scripts: the API, run plans, and the driver that executes a plan into
-//!   a run folder (manifest, series, snapshots, checkpoints) and resumes it bit-identically.
+//! - [`run`] — the run layer, no Rhai: executes a [`RunSpec`](run::plan::RunSpec) into a run
+//!   folder (manifest, series, snapshots, checkpoints) and resumes it bit-identically;
+//!   [`trigger`] is the one periodic trigger it and the systems use.
+//! - [`scenario`] — Rhai scripts: the API that builds run plans, and the criteria.
 //! - [`Simulation`] — the checked API: build a system, step it, get errors instead of panics.
 //!
 //! ## Contacts: a pair-keyed resource, not entities (measured)

@@ -144,16 +144,53 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(msg) => {
-            eprintln!("error: {msg}");
-            ExitCode::FAILURE
+        Err(f) => {
+            eprintln!("error: {}", f.message);
+            ExitCode::from(f.code)
         }
     }
 }
 
-fn report(runs: &[PathBuf], out: Option<PathBuf>) -> Result<(), String> {
+/// A failed command: the message, and the exit code of its kind (`ErrorKind::exit_code`, the
+/// table in docs/architecture.md).
+struct Failure {
+    message: String,
+    code: u8,
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Self {
+        Self { message, code: 1 }
+    }
+}
+
+impl From<&str> for Failure {
+    fn from(message: &str) -> Self {
+        message.to_string().into()
+    }
+}
+
+impl From<unjam::UnjamError> for Failure {
+    fn from(e: unjam::UnjamError) -> Self {
+        Self {
+            code: e.kind.exit_code(),
+            message: e.message,
+        }
+    }
+}
+
+impl From<unjam::scenario::ScriptError> for Failure {
+    fn from(e: unjam::scenario::ScriptError) -> Self {
+        Self {
+            code: e.kind.exit_code(),
+            message: e.to_string(),
+        }
+    }
+}
+
+fn report(runs: &[PathBuf], out: Option<PathBuf>) -> Result<(), Failure> {
     let out = out.unwrap_or_else(|| runs[0].join("report"));
-    let r = unjam::report::report(runs, &out).map_err(|e| e.to_string())?;
+    let r = unjam::report::report(runs, &out)?;
     eprintln!(
         "unjam report: {} runs → {} ({} files; open report.md)",
         r.runs,
@@ -171,15 +208,14 @@ fn render(
     width: u32,
     out: Option<PathBuf>,
     frames: Option<PathBuf>,
-) -> Result<(), String> {
+) -> Result<(), Failure> {
     if !(16..=8192).contains(&width) {
-        return Err(format!("--width {width}: use 16 … 8192 pixels"));
+        return Err(format!("--width {width}: use 16 … 8192 pixels").into());
     }
     let opts = unjam::report::render::RenderOptions { colour, cut, width };
     let t0 = std::time::Instant::now();
     if let Some(dir) = frames {
-        let files =
-            unjam::report::render::render_frames(run, &opts, &dir).map_err(|e| e.to_string())?;
+        let files = unjam::report::render::render_frames(run, &opts, &dir)?;
         eprintln!(
             "unjam render: {} frames → {} in {:.1} s",
             files.len(),
@@ -188,10 +224,10 @@ fn render(
         );
         return Ok(());
     }
-    let (t, _) = unjam::report::render::pick_snapshot(run, time).map_err(|e| e.to_string())?;
+    let (t, _) = unjam::report::render::pick_snapshot(run, time)?;
     let name = format!("render_{colour:?}_{t:.3}s.png").to_lowercase();
     let out = out.unwrap_or_else(|| run.join(name));
-    unjam::report::render::render_run(run, Some(t), &opts, &out).map_err(|e| e.to_string())?;
+    unjam::report::render::render_run(run, Some(t), &opts, &out)?;
     eprintln!(
         "unjam render: t = {t} s → {} in {:.2} s",
         out.display(),
@@ -201,12 +237,18 @@ fn render(
 }
 
 fn thread_count(threads: Option<usize>) -> Result<usize, String> {
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
     match threads {
         Some(0) => Err("--threads 0: need at least one thread".into()),
+        // More threads than cores only wait on each other (the results do not change).
+        Some(n) if n > 4 * cores => Err(format!(
+            "--threads {n}: this machine has {cores} cores; use at most {} threads",
+            4 * cores
+        )),
         Some(n) => Ok(n),
-        None => Ok(std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)),
+        None => Ok(cores),
     }
 }
 
@@ -219,7 +261,7 @@ fn bench(
     variants: &[String],
     repeat: usize,
     cache: PathBuf,
-) -> Result<(), String> {
+) -> Result<(), Failure> {
     let opts = unjam::bench::BenchOptions {
         particles,
         steps,
@@ -228,18 +270,16 @@ fn bench(
         variants: variants
             .iter()
             .map(|v| unjam::bench::Variant::parse(v))
-            .collect::<Result<_, _>>()
-            .map_err(|e| e.to_string())?,
+            .collect::<Result<_, _>>()?,
         cache,
         repeat,
     };
-    let results = unjam::bench::bench(&opts, &mut |line| eprintln!("unjam bench: {line}"))
-        .map_err(|e| e.to_string())?;
+    let results = unjam::bench::bench(&opts, &mut |line| eprintln!("unjam bench: {line}"))?;
     print!("{}", unjam::bench::format_results(&opts, &results));
     Ok(())
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+fn run(cli: Cli) -> Result<(), Failure> {
     let threads = thread_count(cli.threads)?;
     let abort_at_step = std::env::var("UNJAM_ABORT_AT_STEP")
         .ok()
@@ -298,7 +338,7 @@ fn run(cli: Cli) -> Result<(), String> {
     let session = Session::new(env)?;
     let result = run_script(&script, &text, session)
         .map(|_| ())
-        .map_err(|e| e.to_string());
+        .map_err(Failure::from);
     if result.is_err() && !resume {
         remove_if_no_runs(&out_root);
     }

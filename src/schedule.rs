@@ -2,11 +2,13 @@
 //! [`physics`](crate::physics) into [`StepSchedule`] in the order of [`StepSystems`].
 //!
 //! ```text
-//! Protocol → KickDrift → Broadphase → Contacts → BodyForces → Kick → Check → Observe → Write
+//! Protocol → KickDrift → Broadphase → Contacts → BodyForces → Kick → Check → Observe
 //! ```
 //!
-//! `Protocol`, `Observe` and `Write` are the slots where scenario actions (fill, extract,
-//! stop), observables and writers plug in; the core stages cannot be reordered or removed.
+//! `Protocol` and `Observe` are the slots where actions (extraction) and observables (the
+//! time-series recorder) plug in; the core stages cannot be reordered or removed. Writers are
+//! not systems: the run layer writes files between steps (`run::outputs`), since writing can
+//! fail and its position belongs in the checkpoint.
 //! Ambiguity detection is an error on this schedule: two systems in one slot that touch the
 //! same data must be ordered explicitly.
 
@@ -51,13 +53,11 @@ pub enum StepSystems {
     Check,
     /// Slot: observables (read-only).
     Observe,
-    /// Slot: writers (read-only, write files).
-    Write,
 }
 
 impl StepSystems {
     /// Every stage, in step order.
-    pub const ALL: [StepSystems; 9] = [
+    pub const ALL: [StepSystems; 8] = [
         StepSystems::Protocol,
         StepSystems::KickDrift,
         StepSystems::Broadphase,
@@ -66,7 +66,6 @@ impl StepSystems {
         StepSystems::Kick,
         StepSystems::Check,
         StepSystems::Observe,
-        StepSystems::Write,
     ];
 
     /// Lower-case name for reports.
@@ -80,7 +79,6 @@ impl StepSystems {
             StepSystems::Kick => "kick",
             StepSystems::Check => "finite-state check",
             StepSystems::Observe => "observables",
-            StepSystems::Write => "writers",
         }
     }
 }
@@ -96,7 +94,7 @@ pub struct StageStamp(pub Option<StepSystems>);
 pub struct StageTimes {
     last: Option<Instant>,
     /// Per stage, in [`StepSystems::ALL`] order.
-    pub totals: [Duration; 9],
+    pub totals: [Duration; 8],
     /// Steps measured.
     pub steps: u64,
 }
@@ -160,7 +158,7 @@ pub fn build_step_schedule() -> Schedule {
     strict(&mut schedule);
     schedule.configure_sets(
         (
-            Protocol, KickDrift, Broadphase, Contacts, BodyForces, Kick, Check, Observe, Write,
+            Protocol, KickDrift, Broadphase, Contacts, BodyForces, Kick, Check, Observe,
         )
             .chain(),
     );

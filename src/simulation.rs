@@ -172,18 +172,15 @@ impl Simulation {
         self.world.get_resource_mut::<R>()
     }
 
-    /// Adds systems to one of the open slots (`Protocol`, `Observe`, `Write`) of the step.
+    /// Adds systems to one of the open slots (`Protocol`, `Observe`) of the step.
     pub fn add_systems<M>(
         &mut self,
         slot: StepSystems,
         systems: impl IntoScheduleConfigs<ScheduleSystem, M>,
     ) -> Result<()> {
-        if !matches!(
-            slot,
-            StepSystems::Protocol | StepSystems::Observe | StepSystems::Write
-        ) {
+        if !matches!(slot, StepSystems::Protocol | StepSystems::Observe) {
             return Err(UnjamError::invalid(format!(
-                "{slot:?} is a core stage: systems may only be added to Protocol, Observe or Write"
+                "{slot:?} is a core stage: systems may only be added to Protocol or Observe"
             )));
         }
         self.schedule.add_systems(systems.in_set(slot));

@@ -21,8 +21,9 @@ fn at_rest(o, fraction) {
         && o.kinetic_energy < o.previous.kinetic_energy
 }
 
-// Builds and executes one run; returns its summary map.
-fn run_column(p, mu, seed) {
+// Builds the run of one (μ_p, seed) without executing it (the Rust fixture
+// `protocol::column::Column` builds the same initial state: tests/scenarios/protocol_once.rs).
+fn build_column(p, mu, seed) {
     let d = p.diameter;
     let w = p.width_d * d;
     let r = new_run(`mu${mu}-seed${seed}`, #{ dt: p.dt, seed: seed });
@@ -103,6 +104,12 @@ fn run_column(p, mu, seed) {
     // event instead.
     r.extract(#{ every: 0.02, count: p.extract_count, below_fraction: p.extract_below_fraction,
                  of_height: p.extract_of_height, duration: p.extract_time });
+    r
+}
+
+// Builds and executes one run; returns its summary map.
+fn run_column(p, mu, seed) {
+    let r = build_column(p, mu, seed);
     r.execute()
 }
 

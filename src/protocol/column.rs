@@ -5,7 +5,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
-use crate::protocol::fill::random_positions;
+use crate::protocol::fill::{fill_height, random_positions};
 use crate::simulation::{Simulation, SimulationConfig};
 use crate::world::{ContactParams, Materials, Wall};
 
@@ -54,14 +54,11 @@ impl Default for Column {
 }
 
 impl Column {
-    /// Height of the fill region, m: N π d³/6 / (φ_fill L²), and at least 4 d (so that a few
-    /// hundred spheres in the paper's wide box still have room to be placed).
+    /// Height of the fill region, m: [`fill_height`] (N π d³/6 / (φ_fill L²), at least 2 d),
+    /// the rule the scripts' `fill` uses.
     pub fn fill_height(&self) -> f64 {
         let l = self.width_d * self.diameter;
-        let h = self.particles as f64 * std::f64::consts::PI * self.diameter.powi(3)
-            / 6.0
-            / (self.fill_fraction * l * l);
-        h.max(4.0 * self.diameter)
+        fill_height(self.particles, self.diameter, l, l, self.fill_fraction)
     }
 
     /// Builds the box, fills it, and returns the simulation (nothing stepped yet).

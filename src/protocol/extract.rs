@@ -39,7 +39,7 @@ pub struct Extraction {
 
 /// Present when the candidate height follows the column: before each event the height
 /// becomes this fraction of max(z + R) over the particles. Not part of [`Extraction`] (and so
-/// not of checkpoints): the driver re-inserts it from the run's plan.
+/// not of checkpoints): the run layer re-inserts it from the run's plan.
 #[derive(Resource, Debug, Clone, Copy, PartialEq)]
 pub struct FollowTop(pub f64);
 

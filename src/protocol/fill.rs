@@ -8,6 +8,16 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::error::{Result, UnjamError};
 
+/// Height of a fill region over a `lx` × `ly` floor (m) that `count` spheres of diameter
+/// `diameter` (m) fill to the packing fraction `fill_fraction`: N π d³/6 / (φ_fill l_x l_y),
+/// and at least 2 d, so that a few spheres fit too. The one rule for the scripts' `fill` and
+/// the Rust column fixture ([`Column`](crate::protocol::column::Column)).
+pub fn fill_height(count: usize, diameter: f64, lx: f64, ly: f64, fill_fraction: f64) -> f64 {
+    let h =
+        count as f64 * std::f64::consts::PI * diameter.powi(3) / 6.0 / (fill_fraction * lx * ly);
+    h.max(2.0 * diameter)
+}
+
 /// Random sequential addition of `n` spheres of radius `radius` (m) with centres in the box
 /// `[lo + R, hi − R]` (so spheres stay inside `[lo, hi]`), none overlapping another, from
 /// `seed` (ChaCha8: the same seed gives the same packing on every machine).

@@ -229,10 +229,11 @@ pub fn find_runs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
             found.extend(dirs.into_iter().filter(|d| d.join("manifest.ron").exists()));
         }
         if found.len() == before {
-            return Err(err(
-                input,
-                "holds no run folder (no manifest.ron one or two levels down)",
-            ));
+            // The user named the wrong folder: bad input, not a failed read.
+            return Err(UnjamError::invalid(format!(
+                "{}: holds no run folder (no manifest.ron one or two levels down)",
+                input.display()
+            )));
         }
     }
     Ok(found)

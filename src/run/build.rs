@@ -112,3 +112,35 @@ pub fn install(sim: &mut Simulation) -> Result<()> {
     sim.add_systems(StepSystems::Protocol, extract_particles)?;
     sim.add_systems(StepSystems::Observe, record_samples)
 }
+
+/// Memory a particle costs at most, bytes: its components, its share of the contact lists
+/// and neighbour grid, and the random fill's cell grid (up to 64 cells per sphere).
+pub const BYTES_PER_PARTICLE: u64 = 4096;
+
+/// The memory this machine has available now, bytes (`MemAvailable` of `/proc/meminfo`);
+/// None where that cannot be read.
+pub fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+/// Refuses `particles` spheres when they would need more memory than is available, before
+/// anything is allocated (a huge count would otherwise abort the process).
+pub fn check_memory(particles: usize) -> Result<()> {
+    let need = (particles as u64).saturating_mul(BYTES_PER_PARTICLE);
+    if let Some(have) = available_memory()
+        && need > have
+    {
+        let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
+        return Err(UnjamError::invalid(format!(
+            "{particles} spheres need about {:.1} GiB of memory ({} KiB each), more than the \
+             {:.1} GiB available on this machine",
+            gib(need),
+            BYTES_PER_PARTICLE / 1024,
+            gib(have)
+        )));
+    }
+    Ok(())
+}

@@ -1,6 +1,6 @@
 //! The plan of one run, as a scenario script builds it: system, set-up, outputs and the list
-//! of stages. Plain data (serialised into the run's manifest and checkpoints); the driver
-//! executes it.
+//! of stages. Plain data (serialised into the run's manifest and checkpoints);
+//! [`run::execute`](crate::run::execute) executes it.
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};

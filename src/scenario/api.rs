@@ -5,18 +5,17 @@
 use std::sync::{Arc, Mutex};
 
 use glam::DVec3;
-use rhai::{Array, Dynamic, Engine, FnPtr, Map, NativeCallContext};
+use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext};
 
 use crate::observe::region::Cuboid;
 use crate::observe::sample::ChainCriterion;
-use crate::run::execute;
+use crate::protocol::fill::fill_height;
 use crate::run::plan::{
     Below, ContactChange, FillSpec, MaterialSpec, NormalSpec, OnTimeout, RunSpec, SampleSpec,
     SnapshotSpec, SphereSpec, StageSpec,
 };
-use crate::scenario::Session;
-use crate::scenario::criteria::ScriptCriteria;
-use crate::scenario::options::{Opts, Required, ScriptResult, fail, from_vec3};
+use crate::scenario::options::{Opts, Required, ScriptResult, fail};
+use crate::scenario::{Session, results};
 use crate::simulation::ParticleState;
 use crate::world::{RollingArm, Wall};
 
@@ -26,14 +25,17 @@ pub struct RunHandle(Arc<Mutex<RunBuilder>>);
 
 /// The plan being built, and what execution left behind.
 pub struct RunBuilder {
-    spec: RunSpec,
-    criteria: Vec<FnPtr>,
-    executed: bool,
-    particles: Vec<ParticleState>,
+    pub(crate) spec: RunSpec,
+    pub(crate) criteria: Vec<FnPtr>,
+    pub(crate) executed: bool,
+    pub(crate) particles: Vec<ParticleState>,
 }
 
 impl RunHandle {
-    fn with<T>(&self, f: impl FnOnce(&mut RunBuilder) -> ScriptResult<T>) -> ScriptResult<T> {
+    pub(crate) fn with<T>(
+        &self,
+        f: impl FnOnce(&mut RunBuilder) -> ScriptResult<T>,
+    ) -> ScriptResult<T> {
         let mut b = self
             .0
             .lock()
@@ -41,7 +43,7 @@ impl RunHandle {
         f(&mut b)
     }
 
-    fn building<T>(
+    pub(crate) fn building<T>(
         &self,
         function: &str,
         f: impl FnOnce(&mut RunBuilder) -> ScriptResult<T>,
@@ -237,6 +239,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
     engine.register_fn("fill", |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
         let o = Opts::new("fill", options, &["count", "diameter", "lo", "hi", "seed", "fill_fraction"])?;
         let count = o.count("count")?.or_missing("fill", "missing `count`")? as usize;
+        crate::run::build::check_memory(count).map_err(|e| format!("fill: {}", e.message))?;
         let d = o.positive("diameter", "m")?.or_missing("fill", "missing `diameter` (m)")?;
         r.building("fill", |b| {
             // Default region: the box footprint (from its walls), height from fill_fraction.
@@ -256,9 +259,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     if phi >= 0.38 {
                         return fail("fill", format!("`fill_fraction` = {phi}: random addition jams near 0.38"));
                     }
-                    // At least two diameters tall, so that a few spheres fit too.
-                    let h = (count as f64 * std::f64::consts::PI * d.powi(3) / 6.0 / (phi * lx * ly)).max(2.0 * d);
-                    DVec3::new(lx, ly, h)
+                    DVec3::new(lx, ly, fill_height(count, d, lx, ly, phi))
                 }
             };
             if (hi - lo).cmple(DVec3::splat(d)).any() {
@@ -542,100 +543,5 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
         },
     );
 
-    let s = session.clone();
-    engine.register_fn(
-        "execute",
-        move |ctx: NativeCallContext, r: &mut RunHandle| -> ScriptResult<Map> {
-            let (spec, criteria) =
-                r.building("execute", |b| Ok((b.spec.clone(), b.criteria.clone())))?;
-            if spec.stages.is_empty() {
-                return fail(
-                    "execute",
-                    format!(
-                        "run `{}` has no stages: add run_for, run_until or extract",
-                        spec.name
-                    ),
-                );
-            }
-            s.check_overrides_declared()
-                .map_err(|e| format!("execute: {e}"))?;
-            let params = s.declared();
-            let mut criteria = ScriptCriteria {
-                ctx: &ctx,
-                closures: &criteria,
-            };
-            let (manifest, particles) =
-                execute(&spec, s.env(), &params, &mut criteria).map_err(|e| e.message)?;
-            r.with(|b| {
-                b.executed = true;
-                b.particles = particles;
-                Ok(())
-            })?;
-            Ok(summary_map(&manifest))
-        },
-    );
-
-    engine.register_fn("particles", |r: &mut RunHandle| -> ScriptResult<Array> {
-        r.with(|b| {
-            if !b.executed {
-                return fail("particles", "call execute() first");
-            }
-            Ok(b.particles
-                .iter()
-                .map(|p| {
-                    let mut m = Map::new();
-                    m.insert("id".into(), (p.id as i64).into());
-                    m.insert("position".into(), from_vec3(p.position));
-                    m.insert("velocity".into(), from_vec3(p.velocity));
-                    m.insert("angular_velocity".into(), from_vec3(p.angular_velocity));
-                    m.insert("radius".into(), p.radius.into());
-                    m.insert("mass".into(), p.mass.into());
-                    Dynamic::from_map(m)
-                })
-                .collect())
-        })
-    });
-}
-
-fn summary_map(m: &crate::run::manifest::Manifest) -> Map {
-    let mut out = Map::new();
-    out.insert("name".into(), m.name.clone().into());
-    out.insert("status".into(), format!("{:?}", m.status).into());
-    out.insert("steps".into(), (m.steps as i64).into());
-    out.insert("time".into(), m.time.into());
-    out.insert("wall_time".into(), m.wall_time_s.into());
-    out.insert("particles".into(), (m.particles as i64).into());
-    out.insert("rebuilds".into(), (m.rebuilds as i64).into());
-    if let Some(p) = m.derived.pair {
-        out.insert("pair_collision_time".into(), p.collision_time.into());
-        out.insert("pair_restitution".into(), p.restitution.into());
-    }
-    if let Some(w) = m.derived.wall {
-        out.insert("wall_collision_time".into(), w.collision_time.into());
-        out.insert("wall_restitution".into(), w.restitution.into());
-    }
-    let stages: Array = m
-        .stages
-        .iter()
-        .map(|s| {
-            let mut x = Map::new();
-            x.insert("name".into(), s.name.clone().into());
-            x.insert("duration".into(), s.duration.into());
-            x.insert("steps".into(), (s.steps as i64).into());
-            x.insert(
-                "converged".into(),
-                s.converged.map_or(Dynamic::UNIT, Dynamic::from),
-            );
-            x.insert("particles".into(), (s.particles as i64).into());
-            x.insert("top".into(), s.top.into());
-            if let Some((h0, z, n)) = s.extraction {
-                x.insert("h0".into(), h0.into());
-                x.insert("below".into(), z.into());
-                x.insert("removed".into(), (n as i64).into());
-            }
-            Dynamic::from_map(x)
-        })
-        .collect();
-    out.insert("stages".into(), stages.into());
-    out
+    results::register(engine, session);
 }

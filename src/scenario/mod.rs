@@ -5,6 +5,7 @@
 //! - [`options`] reads the option maps scripts pass;
 //! - [`api`] registers the script functions, which build a [`RunSpec`](crate::run::plan::RunSpec)
 //!   and hand it to [`run::execute`](crate::run::execute);
+//! - [`results`] runs a plan (`run.execute()`) and reads what it left;
 //! - [`criteria`] gives `run_until` closures the observables.
 //!
 //! A [`Session`] is one invocation of `unjam SCRIPT`: the output root, the `--set`
@@ -13,6 +14,7 @@
 pub mod api;
 pub mod criteria;
 pub mod options;
+pub mod results;
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -24,6 +26,7 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::run::RunEnv;
 
+use crate::error::{ErrorKind, UnjamError};
 use crate::io::atomic::write_atomic;
 
 /// A script error with its place: `file:line:column: message`.
@@ -37,6 +40,8 @@ pub struct ScriptError {
     pub column: Option<usize>,
     /// What and why.
     pub message: String,
+    /// What kind of failure (a script's own errors are bad input).
+    pub kind: ErrorKind,
 }
 
 impl fmt::Display for ScriptError {
@@ -229,6 +234,7 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
             line,
             column,
             message: e.0.to_string(),
+            kind: ErrorKind::InvalidParameter,
         }
     })?;
     let value = engine
@@ -241,6 +247,7 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
             line: None,
             column: None,
             message,
+            kind: ErrorKind::InvalidParameter,
         })?;
     Ok(value)
 }
@@ -250,11 +257,18 @@ fn place(p: Position) -> (Option<usize>, Option<usize>) {
 }
 
 /// The innermost error and its place (a runtime error inside a script function reports the
-/// line inside it, and names the function).
+/// line inside it, and names the function; inside a function of an imported module, the file
+/// is the module's).
 fn describe(file: &str, e: &EvalAltResult) -> ScriptError {
     match e {
-        EvalAltResult::ErrorInFunctionCall(name, _, inner, pos) => {
-            let mut d = describe(file, inner);
+        EvalAltResult::ErrorInFunctionCall(name, source, inner, pos) => {
+            // A module's source is its import path (`lib/column`): name its file.
+            let module = match source.as_str() {
+                "" => file.to_string(),
+                s if s.ends_with(".rhai") => s.to_string(),
+                s => format!("{s}.rhai"),
+            };
+            let mut d = describe(&module, inner);
             if d.line.is_none() {
                 (d.line, d.column) = place(*pos);
             }
@@ -265,11 +279,17 @@ fn describe(file: &str, e: &EvalAltResult) -> ScriptError {
         }
         EvalAltResult::ErrorRuntime(v, pos) => {
             let (line, column) = place(*pos);
+            // A run's own error keeps its kind (see `api::carry`).
+            let (message, kind) = match v.clone().try_cast::<UnjamError>() {
+                Some(u) => (u.message, u.kind),
+                None => (v.to_string(), ErrorKind::InvalidParameter),
+            };
             ScriptError {
                 file: file.to_string(),
                 line,
                 column,
-                message: v.to_string(),
+                message,
+                kind,
             }
         }
         other => {
@@ -283,6 +303,7 @@ fn describe(file: &str, e: &EvalAltResult) -> ScriptError {
                 line,
                 column,
                 message,
+                kind: ErrorKind::InvalidParameter,
             }
         }
     }

@@ -154,3 +154,88 @@ fn bench_times_each_variant_and_prints_the_stage_profile() {
     assert_eq!(code, 1);
     assert!(err.contains("unknown variant `fastest`"), "{err}");
 }
+
+#[test]
+fn exit_codes_say_what_failed_and_module_errors_name_the_module() {
+    let dir = fresh_dir("cli-codes");
+    // A time step above the stability limit: exit code 3.
+    let tiny = TINY_BOX.replace("dt: 1e-5", "dt: 1e-3");
+    std::fs::write(
+        dir.join("dt.rhai"),
+        format!("{tiny}\nr.run_for(#{{ time: 0.01 }});\nr.execute();\n"),
+    )
+    .unwrap();
+    let (code, _, err) = unjam(&["dt.rhai", "-q"], &dir);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("stability limit"), "{err}");
+    // An error inside a function of an imported module names the module's file and line.
+    std::fs::create_dir_all(dir.join("lib")).unwrap();
+    std::fs::write(
+        dir.join("lib/m.rhai"),
+        "fn bad() {\n    let r = new_run(\"x\");\n    r.sphere(#{ position: [0, 0, 0], diameter: -1.0 });\n}\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("main.rhai"), "import \"lib/m\" as m;\nm::bad();\n").unwrap();
+    let (code, _, err) = unjam(&["main.rhai", "-q"], &dir);
+    assert_eq!(code, 1, "{err}");
+    let line = err.lines().find(|l| l.starts_with("error:")).unwrap();
+    assert!(line.contains("m.rhai:3:"), "{line}");
+    assert!(!line.contains("main.rhai"), "{line}");
+}
+
+#[test]
+fn a_damaged_checkpoint_is_refused_with_exit_code_6() {
+    let dir = fresh_dir("cli-corrupt");
+    let quick = scenario("quick.rhai");
+    let sets = [
+        "particles=200",
+        "mu=0.5",
+        "pour_max_time=0.02",
+        "settle_max_time=0.01",
+        "extract_time=0.02",
+        "checkpoint_every=0.002",
+    ];
+    let mut args = vec![quick.to_str().unwrap(), "-q", "--out", "out"];
+    for s in &sets {
+        args.extend(["--set", s]);
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
+        .args(&args)
+        .current_dir(&dir)
+        .env("UNJAM_ABORT_AT_STEP", "500")
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let cp = dir.join("out/mu0.5-seed1/checkpoint.bin");
+    let mut bytes = std::fs::read(&cp).unwrap();
+    let k = bytes.len() / 2;
+    bytes[k] ^= 0x10;
+    std::fs::write(&cp, &bytes).unwrap();
+    let (code, _, err) = unjam(&["--resume", "out", "-q"], &dir);
+    assert_eq!(code, 6, "{err}");
+    assert!(err.contains("checksum"), "{err}");
+}
+
+#[test]
+fn a_count_beyond_the_machines_memory_is_refused_before_allocating() {
+    let dir = fresh_dir("cli-huge");
+    let quick = scenario("quick.rhai");
+    let (code, _, err) = unjam(
+        &[
+            quick.to_str().unwrap(),
+            "-q",
+            "--out",
+            "out",
+            "--set",
+            "particles=99999999999",
+        ],
+        &dir,
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("need about") && err.contains("GiB"), "{err}");
+    assert!(
+        err.contains("column.rhai:"),
+        "named at the fill's line: {err}"
+    );
+    assert!(!dir.join("out").exists(), "nothing left behind");
+}
