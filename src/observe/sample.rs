@@ -214,7 +214,7 @@ pub fn measure(
 /// table as contiguous slices: for use between steps.
 pub fn sample_world(world: &mut World, g: f64, cuboid: Option<&Cuboid>) -> Sample {
     let clock = *world.resource::<SimClock>();
-    let friction = world.resource::<Materials>().pair(0, 0).sliding_friction;
+    let friction = world.resource::<Materials>().spheres().sliding_friction;
     let criterion = world
         .get_resource::<SampleBuffer>()
         .map_or(ChainCriterion::Paper, |b| b.chains);
@@ -285,7 +285,7 @@ pub fn record_samples(
         return;
     }
     let g = gravity.0.length();
-    let friction = materials.pair(0, 0).sliding_friction;
+    let friction = materials.spheres().sliding_friction;
     let detail = buffer.details_at.fires(clock.step);
     let Ok(mut it) = q.contiguous_iter() else {
         return;

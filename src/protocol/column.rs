@@ -73,7 +73,12 @@ impl Column {
             r,
             self.seed,
         )?;
-        sim.spawn_spheres(0, r, self.density, x.into_iter().map(|x| (x, DVec3::ZERO)))?;
+        sim.spawn_spheres(
+            Materials::SPHERES,
+            r,
+            self.density,
+            x.into_iter().map(|x| (x, DVec3::ZERO)),
+        )?;
         Ok(sim)
     }
 

@@ -5,6 +5,7 @@
 
 use std::collections::BTreeMap;
 
+use crate::observe::columns::name;
 use crate::report::fit::{ExponentialLog, PhiFit, fit, fit_phi, fit_tail, line};
 use crate::report::load::RunData;
 
@@ -222,7 +223,7 @@ pub fn summary(v: &[f64]) -> (f64, f64) {
 /// Analyses one run.
 pub fn analyse(run: &RunData) -> RunAnalysis {
     let mut v: BTreeMap<&'static str, f64> = BTreeMap::new();
-    let (t_phi, phi) = run.during("phi_centres");
+    let (t_phi, phi) = run.during(name::PHI_CENTRES);
     let phi_fit = fit_phi(&t_phi, &phi);
     let end = run.duration();
     // The plateau window: after t_c, or the last third where φ(t) could not be fitted.
@@ -242,12 +243,12 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
             .collect();
         mean_std(&after)
     };
-    v.insert("n0", run.at_start("particles"));
+    v.insert("n0", run.at_start(name::PARTICLES));
     v.insert("h0", run.h0);
     v.insert("prep_time", run.t0 * run.tau);
-    v.insert("phi0_centres", run.at_start("phi_centres"));
-    v.insert("phi0_volume", run.at_start("phi_volume"));
-    v.insert("z0", run.at_start("coordination"));
+    v.insert("phi0_centres", run.at_start(name::PHI_CENTRES));
+    v.insert("phi0_volume", run.at_start(name::PHI_VOLUME));
+    v.insert("z0", run.at_start(name::COORDINATION));
     if let Some(f) = phi_fit {
         v.insert("phi0", f.phi0);
         v.insert("alpha", f.alpha);
@@ -272,25 +273,25 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
         v.insert("phi_c_volume", f.phi_c);
     }
     for (key, col) in [
-        ("z_c", "coordination"),
-        ("z_c_walls", "coordination_walls"),
-        ("z_c_no_rattlers", "coordination_no_rattlers"),
-        ("zeta_c", "zeta_mean"),
-        ("zeta_c_strong", "zeta_mean_strong"),
-        ("zeta_gini_c", "zeta_gini"),
-        ("chain_gini_c", "chain_gini"),
-        ("chains_c", "chains"),
-        ("chain_intensity_c", "chain_mean_intensity_star"),
-        ("nk_c", "n_k_peak"),
+        ("z_c", name::COORDINATION),
+        ("z_c_walls", name::COORDINATION_WALLS),
+        ("z_c_no_rattlers", name::COORDINATION_NO_RATTLERS),
+        ("zeta_c", name::ZETA_MEAN),
+        ("zeta_c_strong", name::ZETA_MEAN_STRONG),
+        ("zeta_gini_c", name::ZETA_GINI),
+        ("chain_gini_c", name::CHAIN_GINI),
+        ("chains_c", name::CHAINS),
+        ("chain_intensity_c", name::CHAIN_MEAN_INTENSITY_STAR),
+        ("nk_c", name::N_K_PEAK),
     ] {
         v.insert(key, plateau(col).0);
     }
     for (key, col) in [
-        ("zeta_gini_0", "zeta_gini"),
-        ("chain_gini_0", "chain_gini"),
-        ("chains_0", "chains"),
-        ("chain_intensity_0", "chain_mean_intensity_star"),
-        ("zcm_0", "z_cm_d"),
+        ("zeta_gini_0", name::ZETA_GINI),
+        ("chain_gini_0", name::CHAIN_GINI),
+        ("chains_0", name::CHAINS),
+        ("chain_intensity_0", name::CHAIN_MEAN_INTENSITY_STAR),
+        ("zcm_0", name::Z_CM_D),
     ] {
         v.insert(key, run.at_start(col));
     }
@@ -306,7 +307,7 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
     v.insert("nk_0", mean_std(&first).0);
 
     // z_cm: the rise to its maximum, then the late fall after max(t_max, t_c).
-    let (tz, z) = run.during("z_cm_d");
+    let (tz, z) = run.during(name::Z_CM_D);
     if let Some(kmax) = (0..z.len()).max_by(|&a, &b| z[a].total_cmp(&z[b])) {
         let t_max = tz[kmax];
         v.insert("t_zcm_max", t_max);
@@ -326,10 +327,10 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
             v.insert("zcm_late_slope", b);
         }
     }
-    let n0 = run.at_start("particles");
+    let n0 = run.at_start(name::PARTICLES);
     v.insert(
         "zcm_predicted_slope",
-        -run.at_start("z_cm_d") * run.n_e as f64 / (n0 * run.dt_e),
+        -run.at_start(name::Z_CM_D) * run.n_e as f64 / (n0 * run.dt_e),
     );
 
     // c(t) from every normal-force histogram.

@@ -6,6 +6,7 @@
 //!
 //! [`plot::save`]: crate::report::plot::save
 
+use crate::observe::columns::name;
 use crate::report::analysis::{Group, RunAnalysis};
 use crate::report::fit::{Model, PhiOfTime, Rational, Reciprocal};
 use crate::report::load::RunData;
@@ -140,14 +141,14 @@ pub fn pdf_times(duration: f64) -> [f64; 3] {
 pub fn nk(inp: &Inputs) -> Figure {
     let mut f = inp.time_panel(
         "Fig. 2a: particles with K > m g d / 5",
-        "n_k_peak",
+        name::N_K_PEAK,
         "N_K",
         1.0,
     );
     for c in &mut f.curves {
         c.label = None;
     }
-    for (mu, pts) in inp.series("n_k_peak", 10.0) {
+    for (mu, pts) in inp.series(name::N_K_PEAK, 10.0) {
         f.curves.push(Curve {
             label: Some(mu_label(mu)),
             colour: friction_colour(mu),
@@ -160,14 +161,14 @@ pub fn nk(inp: &Inputs) -> Figure {
 
 /// Fig. 2b: z_cm(t), with the paper's late-slope prediction from each μ_p's z_cm⁰.
 pub fn zcm(inp: &Inputs) -> Figure {
-    inp.time_panel("Fig. 2b: centre of mass", "z_cm_d", "z_cm / d", 1.0)
+    inp.time_panel("Fig. 2b: centre of mass", name::Z_CM_D, "z_cm / d", 1.0)
 }
 
 /// Fig. 3a: Z(t).
 pub fn coordination(inp: &Inputs) -> Figure {
     inp.time_panel(
         "Fig. 3a: coordination number (particle contacts)",
-        "coordination",
+        name::COORDINATION,
         "Z",
         1.0,
     )
@@ -182,7 +183,7 @@ pub fn z_c(inp: &Inputs) -> Figure {
 pub fn phi(inp: &Inputs) -> Figure {
     let mut f = inp.time_panel(
         "Fig. 3c: packing fraction in the control cuboid",
-        "phi_centres",
+        name::PHI_CENTRES,
         "φ (centre count)",
         1.0,
     );
@@ -377,7 +378,12 @@ pub fn zeta_pdf(inp: &Inputs) -> Figure {
 
 /// Fig. 5b: ⟨ζ⟩(t).
 pub fn zeta_mean(inp: &Inputs) -> Figure {
-    inp.time_panel("Fig. 5b: mean plasticity index", "zeta_mean", "⟨ζ⟩", 1.0)
+    inp.time_panel(
+        "Fig. 5b: mean plasticity index",
+        name::ZETA_MEAN,
+        "⟨ζ⟩",
+        1.0,
+    )
 }
 
 /// Fig. 5c: ζ_c(μ_p) with our fit p0/(μ + q0) and the paper's; in black, ζ_c over the strong
@@ -418,7 +424,7 @@ pub fn zeta_c(inp: &Inputs) -> Figure {
 
 /// Fig. 6a: G^ζ(t).
 pub fn zeta_gini(inp: &Inputs) -> Figure {
-    inp.time_panel("Fig. 6: Gini coefficient of ζ", "zeta_gini", "G^ζ", 1.0)
+    inp.time_panel("Fig. 6: Gini coefficient of ζ", name::ZETA_GINI, "G^ζ", 1.0)
 }
 
 /// Fig. 6b: the plateau G^ζ_c(μ_p).
@@ -469,7 +475,7 @@ pub fn chain_gini_c(inp: &Inputs) -> Figure {
 
 /// Number of force chains against time.
 pub fn chain_count(inp: &Inputs) -> Figure {
-    inp.time_panel("Number of force chains", "chains", "chains", 1.0)
+    inp.time_panel("Number of force chains", name::CHAINS, "chains", 1.0)
 }
 
 /// The chain-length distribution P(L) after t_c per μ_p (summed over times and seeds).

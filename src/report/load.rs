@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::io::vtk::{PointFile, read_points_vtu, read_pvd};
+use crate::observe::columns::name;
 use crate::observe::distributions::Histogram;
 use crate::run::manifest::{Manifest, Status};
 use crate::run::plan::StageSpec;
@@ -32,13 +33,13 @@ fn mask_unmeasured_counts(series: &mut Table) {
     let Some(k) = series
         .columns
         .iter()
-        .position(|c| c == "coordination_no_rattlers")
+        .position(|c| c == name::COORDINATION_NO_RATTLERS)
     else {
         return;
     };
     let measured: Vec<bool> = series.data[k].iter().map(|v| !v.is_nan()).collect();
-    for name in ["chains", "rattlers"] {
-        if let Some(c) = series.columns.iter().position(|c| c == name) {
+    for column in [name::CHAINS, name::RATTLERS] {
+        if let Some(c) = series.columns.iter().position(|c| c == column) {
             for (v, &m) in series.data[c].iter_mut().zip(&measured) {
                 if !m {
                     *v = f64::NAN;
@@ -310,7 +311,7 @@ pub fn load_run(dir: &Path) -> Result<RunData> {
     mask_unmeasured_counts(&mut series);
     let t0 = units.time(t0_s);
     let t: Vec<f64> = series
-        .col("time_s")
+        .col(name::TIME_S)
         .ok_or_else(|| err(&dir.join("series.csv"), "no time_s column"))?
         .iter()
         .map(|&s| units.time(s) - t0)
@@ -318,7 +319,7 @@ pub fn load_run(dir: &Path) -> Result<RunData> {
     let h0 = match h0 {
         Some(h) => units.length(h),
         None => {
-            let top = series.col("top_d").unwrap_or(&[]);
+            let top = series.col(name::TOP_D).unwrap_or(&[]);
             t.iter()
                 .zip(top)
                 .filter(|(t, _)| **t <= 1e-9)
@@ -411,12 +412,12 @@ mod tests {
             ],
         };
         mask_unmeasured_counts(&mut t);
-        let chains = t.col("chains").unwrap();
+        let chains = t.col(name::CHAINS).unwrap();
         assert_eq!(chains[0], 4000.0);
         assert_eq!(chains[3], 0.0, "a measured 0 is kept");
         assert!(chains[1].is_nan() && chains[2].is_nan() && chains[4].is_nan());
         let finite: Vec<f64> = t
-            .col("rattlers")
+            .col(name::RATTLERS)
             .unwrap()
             .iter()
             .copied()

@@ -52,11 +52,22 @@ pub fn build(
         for f in &spec.fills {
             let r = 0.5 * f.diameter;
             let x = random_positions(f.lo, f.hi, f.count, r, f.seed)?;
-            sim.spawn_spheres(0, r, density, x.into_iter().map(|x| (x, DVec3::ZERO)))?;
+            sim.spawn_spheres(
+                Materials::SPHERES,
+                r,
+                density,
+                x.into_iter().map(|x| (x, DVec3::ZERO)),
+            )?;
         }
         let mut spins = Vec::new();
         for s in &spec.spheres {
-            let id = sim.add_sphere(0, s.position, 0.5 * s.diameter, density, s.velocity)?;
+            let id = sim.add_sphere(
+                Materials::SPHERES,
+                s.position,
+                0.5 * s.diameter,
+                density,
+                s.velocity,
+            )?;
             spins.push((id, s.angular_velocity));
         }
         let w = sim.world_mut();
@@ -72,7 +83,7 @@ pub fn build(
         sizes.extend(spec.spheres.iter().map(|s| s.diameter));
         for (k, d) in sizes.into_iter().enumerate() {
             let x = DVec3::new(1e3 + k as f64, 1e3, 1e3);
-            sim.add_sphere(0, x, 0.5 * d, density, DVec3::ZERO)?;
+            sim.add_sphere(Materials::SPHERES, x, 0.5 * d, density, DVec3::ZERO)?;
         }
     }
     let stability = sim.stability();

@@ -222,7 +222,7 @@ impl<'a> Run<'a> {
             overrides: env.overrides.clone(),
             spec: plan.clone(),
             derived: derived.clone(),
-            contact_now: *sim.materials().pair(0, 0),
+            contact_now: *sim.materials().spheres(),
             threads: env.threads,
             code_version: code_version(),
             started: clock.started.clone(),
@@ -326,7 +326,7 @@ impl<'a> Run<'a> {
         m.particles = self.sim.particle_count();
         m.rebuilds = self.sim.rebuilds();
         m.stages = self.stages.reports.clone();
-        m.contact_now = *self.sim.materials().pair(0, 0);
+        m.contact_now = *self.sim.materials().spheres();
         m.updated = now();
     }
 

@@ -16,6 +16,7 @@ use crate::run::manifest::StageReport;
 use crate::run::plan::{Below, OnTimeout, RunSpec, StageSpec};
 use crate::simulation::Simulation;
 use crate::trigger::Periodic;
+use crate::world::Materials;
 
 /// The script's stopping criteria, as the run layer calls them: criterion `index` of the
 /// plan, with the observables now and at the previous check of the same stage (none at the
@@ -244,14 +245,14 @@ impl Stages {
                 // The spheres' self-contact (and the walls', when they are the spheres'
                 // material); walls of their own friction keep it.
                 let mut m = sim.materials().clone();
-                let mut p = *m.pair(0, 0);
+                let mut p = *m.spheres();
                 if let Some(f) = change.friction {
                     p.sliding_friction = f;
                 }
                 if let Some(f) = change.rolling_friction {
                     p.rolling_friction = f;
                 }
-                m.set_pair(0, 0, p)?;
+                m.set_pair(Materials::SPHERES, Materials::SPHERES, p)?;
                 sim.set_materials(m)?;
             }
             StageSpec::Run { .. } | StageSpec::Until { .. } => {}

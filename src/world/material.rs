@@ -363,6 +363,11 @@ impl Default for Materials {
 }
 
 impl Materials {
+    /// Index of the spheres' material. A run has one sphere material (species are a later
+    /// extension); walls with a friction of their own are a second material, 1. Every place
+    /// that means "the spheres' material" says `Materials::SPHERES`.
+    pub const SPHERES: u16 = 0;
+
     /// A single material whose self-contact (and wall contact) uses `params`.
     pub fn uniform(name: &str, params: ContactParams) -> Self {
         Self {
@@ -423,6 +428,11 @@ impl Materials {
     #[inline]
     pub fn pair(&self, a: u16, b: u16) -> &ContactParams {
         &self.table[a as usize * self.names.len() + b as usize]
+    }
+
+    /// Parameters of the spheres with themselves.
+    pub fn spheres(&self) -> &ContactParams {
+        self.pair(Self::SPHERES, Self::SPHERES)
     }
 
     /// The dense table, row-major `[a * len + b]`, for the hot loops.
