@@ -44,6 +44,10 @@ struct Cli {
     /// Print the wall time per schedule stage at the end of each run.
     #[arg(long)]
     profile: bool,
+    /// Script operations allowed before the script is stopped as runaway (an endless loop at
+    /// top level or in a criterion); 0: no limit.
+    #[arg(long, value_name = "N", default_value_t = unjam::scenario::DEFAULT_MAX_OPERATIONS)]
+    max_operations: u64,
 }
 
 #[derive(Subcommand, Debug)]
@@ -335,7 +339,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         overrides: overrides.clone(),
     };
     let out_root = env.out_root.clone();
-    let session = Session::new(env)?;
+    let session = Session::new(env)?.with_max_operations(cli.max_operations);
     let result = run_script(&script, &text, session)
         .map(|_| ())
         .map_err(Failure::from);

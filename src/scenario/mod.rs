@@ -68,9 +68,15 @@ pub struct SessionRecord {
     pub started: String,
 }
 
+/// Script operations allowed by default before a script is stopped as runaway (an endless
+/// `loop {}` at top level or in a criterion): about 10–60 s of pure script work; a whole
+/// paper sweep takes well under a million.
+pub const DEFAULT_MAX_OPERATIONS: u64 = 200_000_000;
+
 /// One invocation of a script.
 pub struct Session {
     env: RunEnv,
+    max_operations: u64,
     overrides: BTreeMap<String, Dynamic>,
     declared: Mutex<BTreeMap<String, String>>,
     names: Mutex<Vec<String>>,
@@ -97,10 +103,17 @@ impl Session {
         }
         Ok(Self {
             env,
+            max_operations: DEFAULT_MAX_OPERATIONS,
             overrides,
             declared: Mutex::new(BTreeMap::new()),
             names: Mutex::new(Vec::new()),
         })
+    }
+
+    /// Allows `n` script operations (0: no limit) instead of [`DEFAULT_MAX_OPERATIONS`].
+    pub fn with_max_operations(mut self, n: u64) -> Self {
+        self.max_operations = n;
+        self
     }
 
     /// The run environment.
@@ -213,6 +226,9 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
     let file = path.display().to_string();
     let mut engine = Engine::new();
     engine.set_max_expr_depths(256, 256);
+    engine.set_max_operations(session.max_operations);
+    engine.set_max_call_levels(64);
+    let limit = session.max_operations;
     // `import "lib/column" as column;` resolves next to the script.
     let base = path
         .parent()
@@ -239,7 +255,7 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
     })?;
     let value = engine
         .eval_ast::<Dynamic>(&ast)
-        .map_err(|e| describe(&file, &e))?;
+        .map_err(|e| describe(&file, &e, limit))?;
     session
         .check_overrides_declared()
         .map_err(|message| ScriptError {
@@ -259,7 +275,7 @@ fn place(p: Position) -> (Option<usize>, Option<usize>) {
 /// The innermost error and its place (a runtime error inside a script function reports the
 /// line inside it, and names the function; inside a function of an imported module, the file
 /// is the module's).
-fn describe(file: &str, e: &EvalAltResult) -> ScriptError {
+fn describe(file: &str, e: &EvalAltResult, limit: u64) -> ScriptError {
     match e {
         EvalAltResult::ErrorInFunctionCall(name, source, inner, pos) => {
             // A module's source is its import path (`lib/column`): name its file.
@@ -268,7 +284,7 @@ fn describe(file: &str, e: &EvalAltResult) -> ScriptError {
                 s if s.ends_with(".rhai") => s.to_string(),
                 s => format!("{s}.rhai"),
             };
-            let mut d = describe(&module, inner);
+            let mut d = describe(&module, inner, limit);
             if d.line.is_none() {
                 (d.line, d.column) = place(*pos);
             }
@@ -297,6 +313,15 @@ fn describe(file: &str, e: &EvalAltResult) -> ScriptError {
             let mut message = other.to_string();
             if let Some(k) = message.rfind(" (line ") {
                 message.truncate(k);
+            }
+            if matches!(other, EvalAltResult::ErrorTooManyOperations(_)) {
+                message = format!(
+                    "the script ran more than {limit} operations and was stopped (an endless \
+                     loop?); allow more with --max-operations N"
+                );
+            }
+            if matches!(other, EvalAltResult::ErrorStackOverflow(_)) {
+                message = "functions call each other more than 64 deep (endless recursion?)".into();
             }
             ScriptError {
                 file: file.to_string(),

@@ -239,3 +239,25 @@ fn a_count_beyond_the_machines_memory_is_refused_before_allocating() {
     );
     assert!(!dir.join("out").exists(), "nothing left behind");
 }
+
+#[test]
+fn an_endless_loop_is_stopped_with_a_clear_error() {
+    let dir = fresh_dir("cli-loop");
+    std::fs::write(dir.join("top.rhai"), "let x = 0;\nloop { x += 1; }\n").unwrap();
+    std::fs::write(
+        dir.join("criterion.rhai"),
+        format!(
+            "{TINY_BOX}\nr.run_until(#{{ criterion: |o| {{ loop {{}} }}, check_every: 0.001, max_time: 0.01 }});\nr.execute();\n"
+        ),
+    )
+    .unwrap();
+    for script in ["top.rhai", "criterion.rhai"] {
+        let (code, _, err) = unjam(&[script, "-q", "--max-operations", "100000"], &dir);
+        assert_eq!(code, 1, "{script}: {err}");
+        assert!(
+            err.contains("more than 100000 operations") || err.contains("Too many operations"),
+            "{script}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
