@@ -1,4 +1,4 @@
-// Sensitivity check (SPEC §1): the paper's protocol with the collision time its text states,
+// Sensitivity check (protocol §1): the paper's protocol with the collision time its text states,
 // t_col = 5e-4 s and e = 0.5 (MercuryDPM's rule gives k = 27.1 N/m, γ_n = 1.815e-3 N s/m for
 // the real particle mass), instead of the k and γ it lists. Ten times softer contacts:
 // overlaps are ~75× larger under the same load, so compare φ, Z and t_c with paper.rhai.

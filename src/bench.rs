@@ -1,5 +1,5 @@
 //! `unjam bench`: times S steps on a settled packing of N spheres with the paper's parameters
-//! (SPEC §1; built once by filling the 24 d × 24 d box and settling it to KE < 1e-5 N m g d,
+//! (protocol §1; built once by filling the 24 d × 24 d box and settling it to KE < 1e-5 N m g d,
 //! then cached), for one or several schedule variants side by side, and reports
 //! particle-steps/s, ns per particle-step, rebuilds and the wall time per schedule stage.
 //! Reads the cache folder; writes the packing there when it is missing.
@@ -147,7 +147,7 @@ impl BenchResult {
     }
 }
 
-/// The paper's column of `particles` spheres with μ_p = `mu` (SPEC §1).
+/// The paper's column of `particles` spheres with μ_p = `mu` (protocol §1).
 pub fn column(particles: usize, mu: f64, threads: usize) -> Column {
     Column {
         particles,

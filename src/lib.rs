@@ -25,7 +25,7 @@
 //!   and the finite-state guard).
 //! - [`protocol`] — actions that change the state: fill, settle, and the extraction system
 //!   ([`extract_particles`](protocol::extract::extract_particles), in the `Protocol` slot).
-//! - [`observe`] — read-only observables (SPEC §4) and the time-series recorder
+//! - [`observe`] — read-only observables (protocol §4) and the time-series recorder
 //!   ([`record_samples`](observe::sample::record_samples), in the `Observe` slot).
 //! - [`io`] — files: atomic writes, append-only CSV logs, VTU/VTP/PVD snapshots, packing caches.
 //! - [`run`] — the run layer, no Rhai: executes a [`RunSpec`](run::plan::RunSpec) into a run

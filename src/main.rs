@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use unjam::scenario::{
     RunEnv, Session, choose_out_root, open_out_root, run_script, start_out_root,
 };
@@ -53,7 +53,7 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// The paper's analysis of finished (or running) runs: fits, every figure panel as PNG
-    /// and SVG, report.md and report.csv with every number of SPEC §5 beside the paper's.
+    /// and SVG, report.md and report.csv with every number of docs/protocol.md §5 beside the paper's.
     Report {
         /// Run folders, output folders of runs (runs/paper), or folders of those (a job
         /// array's outputs); runs at the same μ_p are averaged over seeds.
@@ -71,7 +71,7 @@ enum Command {
         #[arg(value_name = "RUN_DIR")]
         run: PathBuf,
         /// Physical time of the snapshot, s (the nearest snapshot is drawn; default: the last).
-        #[arg(long, value_name = "T")]
+        #[arg(long, value_name = "T", allow_negative_numbers = true)]
         time: Option<f64>,
         /// force, active, extraction or height.
         #[arg(long, default_value = "force")]
@@ -123,7 +123,21 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // `-V` names the commit the binary was built from, as run manifests do.
+    let version: &'static str = Box::leak(
+        unjam::run::manifest::code_version()
+            .trim_start_matches("unjam ")
+            .to_string()
+            .into_boxed_str(),
+    );
+    let cli = match Cli::command()
+        .version(version)
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m))
+    {
+        Ok(cli) => cli,
+        Err(e) => e.exit(),
+    };
     let result = match cli.command {
         Some(Command::Report { runs, out }) => report(&runs, out),
         Some(Command::Render {
@@ -215,6 +229,11 @@ fn render(
 ) -> Result<(), Failure> {
     if !(16..=8192).contains(&width) {
         return Err(format!("--width {width}: use 16 … 8192 pixels").into());
+    }
+    if let Some(t) = time
+        && !(t.is_finite() && t >= 0.0)
+    {
+        return Err(format!("--time {t}: give the time of a snapshot, s (≥ 0)").into());
     }
     let opts = unjam::report::render::RenderOptions { colour, cut, width };
     let t0 = std::time::Instant::now();

@@ -124,7 +124,7 @@ fn stamp_stage_end(index: usize) -> impl FnMut(ResMut<StageTimes>) {
 /// Which bevy executor runs the step schedule. The stages are chained, so neither runs two
 /// core systems at once; the hot systems parallelise inside themselves on the rayon pool.
 /// The single-threaded executor is the default (≈ 0.2 µs per step against 10–15 µs for the
-/// multi-threaded one, `../shared/notes/rust-stack.md`); `unjam bench --variants single,multi`
+/// multi-threaded one, measured on this project's VM); `unjam bench --variants single,multi`
 /// measures the difference on a real step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Executor {

@@ -1,4 +1,4 @@
-//! Units: SI inside, and the paper's reduced units for output (SPEC §3).
+//! Units: SI inside, and the paper's reduced units for output (protocol §3).
 //!
 //! Reads nothing, writes nothing: pure conversions.
 
@@ -8,8 +8,8 @@ pub const G: f64 = 9.81;
 /// The paper's reduced units for a sphere diameter `d` (m), density `rho` (kg/m³) and gravity
 /// `g` (m/s²).
 ///
-/// - time: t* = t / √(d/g) (SPEC §3; √(d/g) = 0.010096 s for d = 1 mm, so 4 s ≈ 396);
-/// - force: f* = f / (ρ d³ g) (SPEC §3; ρ d³ g = 2.4525e-5 N for the paper — not m g);
+/// - time: t* = t / √(d/g) (protocol §3; √(d/g) = 0.010096 s for d = 1 mm, so 4 s ≈ 396);
+/// - force: f* = f / (ρ d³ g) (protocol §3; ρ d³ g = 2.4525e-5 N for the paper — not m g);
 /// - length: z / d.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReducedUnits {
@@ -86,7 +86,7 @@ mod tests {
     #[test]
     fn paper_units_match_spec_section_3() {
         let u = ReducedUnits::PAPER;
-        // SPEC §3 quotes √(d/g) = 0.010096 s and ρd³g = 2.4525e-5 N (5 significant digits).
+        // protocol §3 quotes √(d/g) = 0.010096 s and ρd³g = 2.4525e-5 N (5 significant digits).
         assert!((u.time_unit() - 0.010096).abs() < 5e-7);
         assert!((u.force_unit() - 2.4525e-5).abs() < 5e-9);
         // 4 s of extraction ≈ 396 time units.

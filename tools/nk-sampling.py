@@ -2,7 +2,7 @@
 """N_K (particles with K > m g d / 5) by how it is sampled, from committed series.csv files:
 the peak over the 0.1 ms checks of each 1 ms row (what the report plots), the instantaneous
 value at each 1 ms row, and the value only at the rows just before each extraction event
-(every 0.02 s: what a sampler tied to the extraction would see, SPEC §4). Means over the first
+(every 0.02 s: what a sampler tied to the extraction would see, protocol §4). Means over the first
 20 t* of extraction and after t_c (t_c from `unjam report`'s report.csv), seeds pooled.
 
     python3 tools/nk-sampling.py results/paper/report/report.csv results/paper/mu*/series.csv

@@ -1,4 +1,4 @@
-// The paper's protocol (SPEC §1–2) for one (μ_p, seed), shared by paper.rhai, quick.rhai
+// The paper's protocol (protocol §1–2) for one (μ_p, seed), shared by paper.rhai, quick.rhai
 // and the sensitivity scenarios: fill a 24d × 24d box (or p.width_d), pour with the
 // preparation friction, switch to the study's friction and settle to rest, then extract
 // p.extract_count particles every 0.02 s from the bottom half for p.extract_time seconds.
@@ -13,7 +13,7 @@ fn parameters(defaults) {
     p
 }
 
-// The settle criterion (SPEC §2): total kinetic energy below p.energy_fraction · N m g d
+// The settle criterion (protocol §2): total kinetic energy below p.energy_fraction · N m g d
 // at a check, and lower than at the previous check (still falling, so not a momentary
 // minimum of a creeping column).
 fn at_rest(o, fraction) {
@@ -31,12 +31,12 @@ fn build_column(p, mu, seed) {
     // Contact constants. The paper states t_col = 5e-4 s and e = 0.5 and that these give
     // k = 2032.23 N/m, γ = 0.0136 N s/m; they do not (MercuryDPM's rule gives k = 27.1 N/m
     // for t_col = 5e-4 s). The stated k and γ follow from t_col = 5e-5 s with m = ρπd³/8,
-    // so they are what the paper most likely ran with (SPEC §1). For the real mass they mean
+    // so they are what the paper most likely ran with (protocol §1). For the real mass they mean
     // t_col = 5.74e-5 s, e = 0.551 (pair) and 8.04e-5 s, e = 0.658 (wall): printed at start.
     // Set p.collision_time > 0 to use (t_col, e) instead (sensitivity-tcol.rhai).
     let material = #{
         density: p.density,
-        // MercuryDPM driver convention (SPEC §1): k_t = 2/7 k, γ_t = 2/7 γ_n,
+        // MercuryDPM driver convention (protocol §1): k_t = 2/7 k, γ_t = 2/7 γ_n,
         // k_r = 2/5 k, γ_r = 2/5 γ_n; rolling arm 2 R_eff. Parameters, for the sensitivity
         // runs (scenarios/sensitivity.rhai).
         tangential_stiffness_ratio: p.tangential_stiffness_ratio,
@@ -67,7 +67,7 @@ fn build_column(p, mu, seed) {
     r.open_box(#{ width: w, depth: w });
     r.fill(#{ count: p.particles, diameter: d, seed: seed, fill_fraction: p.fill_fraction });
 
-    // Outputs: every cheap observable each p.sample_every (N_K peaks every 0.1 ms, SPEC §4),
+    // Outputs: every cheap observable each p.sample_every (N_K peaks every 0.1 ms, protocol §4),
     // φ in the paper's cuboid 2d from the walls and the floor, up to 25 d. The costlier ones
     // (φ by volume, Z without rattlers, G^ζ, force chains) every 0.01 s: that includes the
     // instant just before each extraction, as extraction starts on a criterion check.
@@ -80,11 +80,11 @@ fn build_column(p, mu, seed) {
     r.snapshots(#{ every: p.snapshot_every, contacts: true });
     r.checkpoints(#{ every: p.checkpoint_every });
 
-    // Preparation (SPEC §2: an explicit, scripted choice): pour with p.prep_friction and
+    // Preparation (protocol §2: an explicit, scripted choice): pour with p.prep_friction and
     // p.prep_rolling_friction until at rest; then the study's μ_p and μ_r, and rest again.
     // A frictionless column never comes fully to rest (it keeps rearranging at
     // KE ≈ 1e-4 N m g d), so the pour has its own, looser threshold; the strict one
-    // (SPEC §2) applies once the study's friction is on.
+    // (protocol §2) applies once the study's friction is on.
     let pour_fraction = p.pour_energy_fraction;
     let fraction = p.energy_fraction;
     r.run_until(#{ name: "pour", criterion: |o| at_rest(o, pour_fraction), check_every: 0.01,
@@ -93,12 +93,12 @@ fn build_column(p, mu, seed) {
     r.run_until(#{ name: "settle", criterion: |o| at_rest(o, fraction), check_every: 0.01,
                    max_time: p.settle_max_time });
     // Optionally rest longer before extracting (a column still creeping would compact
-    // during the rest: the settle-duration check of SPEC §2).
+    // during the rest: the settle-duration check of protocol §2).
     if p.rest_time > 0.0 {
         r.run_for(#{ name: "rest", time: p.rest_time });
     }
 
-    // Extraction (SPEC §2 step 3): every 0.02 s, p.extract_count particles chosen at random
+    // Extraction (protocol §2 step 3): every 0.02 s, p.extract_count particles chosen at random
     // among those with centres below H0/2 (H0 measured now), for p.extract_time seconds.
     // p.extract_of_height = "current" reads "bottom half" as half the column's height at each
     // event instead.

@@ -1,4 +1,4 @@
-//! z_cm (SPEC §4): reads positions and masses.
+//! z_cm (protocol §4): reads positions and masses.
 
 use glam::DVec3;
 

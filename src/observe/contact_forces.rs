@@ -1,4 +1,4 @@
-//! Contact-force statistics (SPEC §4): the mean normal force, the plasticity index
+//! Contact-force statistics (protocol §4): the mean normal force, the plasticity index
 //! ζ = |f_t| / (μ_p f_n) per contact with its mean (over all contacts and over the strong
 //! network), its Gini coefficient G^ζ and the count of ζ > 1 (the Coulomb cap makes ζ ≤ 1: any
 //! violation is a bug), and the coordination number without rattlers. Reads the

@@ -1,11 +1,11 @@
-//! Coordination number Z (SPEC §4): reads the contact lists' per-pair normal forces.
+//! Coordination number Z (protocol §4): reads the contact lists' per-pair normal forces.
 
 use crate::physics::contact::{ContactStore, WallContactStore};
 
 /// Mean coordination number.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Coordination {
-    /// Z = 2 × (touching particle pairs) / N — the default of SPEC §4.
+    /// Z = 2 × (touching particle pairs) / N — the default of protocol §4.
     pub particles: f64,
     /// Z including particle–wall contacts (each counted once, for the particle).
     pub with_walls: f64,

@@ -1,4 +1,4 @@
-//! Distributions at one instant (SPEC §4): the normal-force PDF in units of the mean normal
+//! Distributions at one instant (protocol §4): the normal-force PDF in units of the mean normal
 //! force, the PDF of the plasticity index ζ and the force-chain length distribution, as
 //! fixed-bin histograms. Reads the contact list's forces and the chains found by
 //! [`crate::observe::force_chains`]; the recorder writes them to the run's

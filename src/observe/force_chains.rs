@@ -1,4 +1,4 @@
-//! Force chains by the paper's criterion (SPEC §4, after Peters et al. 2005 as the paper
+//! Force chains by the paper's criterion (protocol §4, after Peters et al. 2005 as the paper
 //! applies it): contacts carrying more than the mean normal force f̄_n are *strong*; a triad
 //! (i, j, k) of two strong contacts i–j and j–k whose branch vectors i→j and j→k turn by at
 //! most 30° links the two contacts; linked contacts form chains. Reads particle centres and

@@ -1,4 +1,4 @@
-//! The Gini coefficient of a sample (SPEC §4), used for G^ζ over contacts and G^F over force
+//! The Gini coefficient of a sample (protocol §4), used for G^ζ over contacts and G^F over force
 //! chains. Reads nothing but its argument.
 
 /// G = (1/n) (n + 1 − 2 Σ_i (n + 1 − i) x_i / Σ_i x_i) for x_1 ≤ … ≤ x_n (i from 1): 0 when

@@ -1,4 +1,4 @@
-//! Kinetic energy and N_K (SPEC §4): reads velocities, angular velocities, masses, inertias.
+//! Kinetic energy and N_K (protocol §4): reads velocities, angular velocities, masses, inertias.
 
 use glam::DVec3;
 

@@ -1,4 +1,4 @@
-//! Observables: read-only measurements of the state (SPEC §4), one file each, each a pure
+//! Observables: read-only measurements of the state (protocol §4), one file each, each a pure
 //! function over plain data. [`sample`] gathers the cheap ones into one time-series row and
 //! holds the recording system; [`distributions`] holds the histograms (normal force, ζ, chain
 //! length) of the detail rows.

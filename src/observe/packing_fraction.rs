@@ -1,4 +1,4 @@
-//! Packing fraction φ in a control cuboid (SPEC §4; the paper's is x, y ∈ [2d, 22d],
+//! Packing fraction φ in a control cuboid (protocol §4; the paper's is x, y ∈ [2d, 22d],
 //! z ∈ [2d, 25d]), two ways: the paper's centre count, and the exact volume of the spheres
 //! inside the cuboid. Reads centres and radii.
 

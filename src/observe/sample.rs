@@ -1,4 +1,4 @@
-//! The time-series sample: every cheap observable of SPEC §4 at one instant, computed from
+//! The time-series sample: every cheap observable of protocol §4 at one instant, computed from
 //! plain slices (positions, velocities, masses, radii, the contact lists). Reads the particle
 //! table and the contact stores; the recording system [`record_samples`] pushes rows into
 //! [`SampleBuffer`] on its trigger, for the writers to drain.
@@ -37,7 +37,7 @@ pub struct Sample {
     /// N_K: particles with translational K = ½ m v² > K_c = m g d / 5 (each particle its own
     /// m and d), now.
     pub n_k: usize,
-    /// Largest N_K seen at the peak checks since the previous row (SPEC §4: N_K is a
+    /// Largest N_K seen at the peak checks since the previous row (protocol §4: N_K is a
     /// transient shorter than an extraction interval; see `peak_every_steps`).
     pub n_k_peak: usize,
     /// Height of the centre of mass, m.
@@ -87,7 +87,7 @@ pub struct Sample {
 /// The force-chain criterion of the chain observables.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum ChainCriterion {
-    /// The paper's (SPEC §4): contacts above the mean normal force, branch vectors within
+    /// The paper's (protocol §4): contacts above the mean normal force, branch vectors within
     /// 30° ([`crate::observe::force_chains`]).
     #[default]
     Paper,
@@ -97,7 +97,7 @@ pub enum ChainCriterion {
     Peters,
 }
 
-/// Largest turn between branch vectors along a force chain (SPEC §4: 30°).
+/// Largest turn between branch vectors along a force chain (protocol §4: 30°).
 pub const CHAIN_ANGLE: f64 = std::f64::consts::PI / 6.0;
 
 /// N_K over slices: ½ m v² > m g d / 5 with d = 2R.
@@ -370,7 +370,7 @@ mod tests {
 
     #[test]
     fn n_k_uses_each_particles_fall_energy() {
-        // K_c = m g d / 5 ↔ v_c = √(2 g d / 5) = √(2·9.81·1e-3/5) = 0.0626 m/s (SPEC §4: 6.3 cm/s).
+        // K_c = m g d / 5 ↔ v_c = √(2 g d / 5) = √(2·9.81·1e-3/5) = 0.0626 m/s (protocol §4: 6.3 cm/s).
         let v = [Velocity(DVec3::X * 0.060), Velocity(DVec3::X * 0.065)];
         let m = [Mass(1.0); 2];
         let r = [Radius(5e-4); 2];

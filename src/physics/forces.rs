@@ -315,7 +315,7 @@ pub fn accumulate_contact_forces(
     }
 }
 
-/// System: adds the weight m g to every particle's force (SPEC §1: g = 9.81 m/s² along −z).
+/// System: adds the weight m g to every particle's force (protocol §1: g = 9.81 m/s² along −z).
 pub fn apply_gravity(
     mut particles: Query<(&Mass, &mut Force), With<Particle>>,
     gravity: Res<Gravity>,

@@ -1,4 +1,4 @@
-//! The paper's column (SPEC §1–2): a 24 d × 24 d box with a floor, open top, filled with
+//! The paper's column (protocol §1–2): a 24 d × 24 d box with a floor, open top, filled with
 //! monodisperse spheres at random non-overlapping positions. Builds a ready [`Simulation`].
 
 use glam::DVec3;

@@ -1,4 +1,4 @@
-//! Extraction (SPEC §2 step 3): every Δt_e, remove N_e particles chosen uniformly at random
+//! Extraction (protocol §2 step 3): every Δt_e, remove N_e particles chosen uniformly at random
 //! among those whose centres lie below a height (the paper: the bottom half, z < H0/2 with H0
 //! measured when extraction starts; with [`FollowTop`], a fraction of the column's height at
 //! each event instead). Reads positions, radii and ids; despawns particles.
@@ -12,8 +12,9 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::error::UnjamError;
 use crate::trigger::Periodic;
-use crate::world::{Particle, ParticleId, Position, Radius, SimClock};
+use crate::world::{Fault, Particle, ParticleId, Position, Radius, SimClock};
 
 /// The extraction schedule and what it has done. Inactive by default.
 #[derive(Resource, Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -25,6 +26,10 @@ pub struct Extraction {
     pub events_at: Periodic,
     /// Particles removed per event, N_e.
     pub count: usize,
+    /// At an event with fewer candidates than `count`, remove them all; otherwise that event
+    /// stops the run with an error (through [`Fault`]).
+    #[serde(default)]
+    pub take_all_when_short: bool,
     /// Candidates have centres with z below this, m.
     pub below: f64,
     /// Seed of the choice.
@@ -98,6 +103,16 @@ pub fn extract_particles(world: &mut World) {
         .collect();
     candidates.sort_unstable_by_key(|c| c.0);
     let ids: Vec<u32> = candidates.iter().map(|c| c.0).collect();
+    if ids.len() < count && !world.resource::<Extraction>().take_all_when_short {
+        world.resource_mut::<Fault>().0 = Some(UnjamError::invalid(format!(
+            "extraction event {event} at t = {}: only {} spheres have their centre below \
+             z = {below:.4e} m, fewer than the {count} to remove; extract fewer per event, or \
+             pass when_short: \"take_all\" to remove what there is",
+            crate::units::seconds(time),
+            ids.len()
+        )));
+        return;
+    }
     let picked = choose(&ids, count, seed, event);
     for id in &picked {
         let k = ids.binary_search(id).expect("picked from the candidates");

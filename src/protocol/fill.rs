@@ -1,4 +1,4 @@
-//! Fill: random, non-overlapping sphere centres in a box region (SPEC §2 step 1). Reads
+//! Fill: random, non-overlapping sphere centres in a box region (protocol §2 step 1). Reads
 //! nothing from the world; returns positions for
 //! [`Simulation::spawn_spheres`](crate::Simulation::spawn_spheres).
 

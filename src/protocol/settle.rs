@@ -1,4 +1,4 @@
-//! Settle: run under gravity until the packing is mechanically stable (SPEC §2 step 2). Reads
+//! Settle: run under gravity until the packing is mechanically stable (protocol §2 step 2). Reads
 //! velocities and masses; advances the simulation.
 
 use bevy_ecs::prelude::With;
@@ -11,11 +11,11 @@ use crate::world::{AngularVelocity, Inertia, Mass, Particle, Velocity};
 
 /// Stop criterion for settling: checked every `check_every` steps, the run stops when the total
 /// kinetic energy is below `energy_fraction` · N m g d **and** lower than at the previous check
-/// (still falling, so not a momentary minimum of a creeping column; SPEC §2 warns that these
+/// (still falling, so not a momentary minimum of a creeping column; protocol §2 warns that these
 /// constants creep long after the column looks settled), or after `max_time`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SettleCriterion {
-    /// Threshold as a fraction of N m g d (SPEC §2: 1e-5).
+    /// Threshold as a fraction of N m g d (protocol §2: 1e-5).
     pub energy_fraction: f64,
     /// Steps between checks.
     pub check_every: u64,

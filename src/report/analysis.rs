@@ -1,4 +1,4 @@
-//! The numbers of the paper's analysis (SPEC §4–5) for one run and for a group of runs at
+//! The numbers of the paper's analysis (protocol §4–5) for one run and for a group of runs at
 //! one μ_p: the φ(t) fit, the plateau values after t_c, the tail exponent c(t), the z_cm
 //! slopes against the paper's prediction, N_K, the chain-length scale. Reads [`RunData`];
 //! writes plain numbers, by name, so that seeds average the same way for every quantity.

@@ -1,4 +1,4 @@
-//! The fits of the paper's analysis (SPEC §4–5), each a least-squares problem solved by the
+//! The fits of the paper's analysis (protocol §4–5), each a least-squares problem solved by the
 //! `levenberg-marquardt` crate: the piecewise-linear φ(t), the rational φ_c(μ_p) and
 //! ζ_c(μ_p), the stretched-exponential tail of the normal-force PDF and the exponential
 //! chain-length distribution. Straight lines (α for t* < 60, the late z_cm slope) are
@@ -125,7 +125,7 @@ pub fn r_squared(x: &[f64], y: &[f64], f: impl Fn(f64) -> f64) -> f64 {
 
 /// φ(t) = max(φ0 (1 − α t), φ_c): the linear decrease of the first regime from the start of
 /// extraction, then the plateau; parameters (φ0, α, φ_c). The kink is at
-/// t_c = (1 − φ_c/φ0)/α, so that φ_c = φ0 (1 − α t_c) (SPEC §5 reads the paper's formula this
+/// t_c = (1 − φ_c/φ0)/α, so that φ_c = φ0 (1 − α t_c) (protocol §5 reads the paper's formula this
 /// way: φ0 is the initial packing fraction).
 pub struct PhiOfTime;
 
@@ -218,7 +218,7 @@ impl Model for Reciprocal {
 }
 
 /// ln P = ln A − x^c: the stretched-exponential tail of the normal-force PDF with
-/// x = f_n/f̄_n (SPEC §4); parameters (ln A, c).
+/// x = f_n/f̄_n (protocol §4); parameters (ln A, c).
 pub struct StretchedTail;
 
 impl Model for StretchedTail {

@@ -1,18 +1,19 @@
 //! `unjam report`: the paper's analysis from run folders. Reads one or many runs (a μ_p
 //! sweep, several seeds per μ_p, folders from a cluster job array), fits and averages them
 //! ([`analysis`], [`mod@fit`]), and writes into the output folder: one PNG and one SVG per
-//! figure panel of the paper ([`figures`]), `report.md` with every number of SPEC §5 beside
+//! figure panel of the paper ([`figures`]), `report.md` with every number of protocol §5 beside
 //! the paper's, and `report.csv` with the same numbers as the same strings.
 
 pub mod analysis;
 pub mod figures;
 pub mod fit;
 pub mod load;
+pub mod markdown;
 pub mod paper;
 pub mod plot;
 pub mod render;
+pub mod table;
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::error::{ErrorKind, Result, UnjamError};
@@ -20,27 +21,10 @@ use crate::io::atomic::write_atomic;
 use analysis::{Group, QUANTITIES, RunAnalysis, analyse, group};
 use fit::{Fit, Rational, Reciprocal, fit};
 use load::{RunData, find_runs, load_run};
-
-/// One number of the report, as written to both `report.md` and `report.csv`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Row {
-    /// `paper` (side by side with SPEC §5) or `per_mu` (every quantity per μ_p).
-    pub section: &'static str,
-    /// What it is.
-    pub quantity: String,
-    /// μ_p, or `all`.
-    pub mu: String,
-    /// Our value (mean over seeds).
-    pub ours: String,
-    /// Standard deviation over seeds (0 with one seed; empty for fits over μ_p).
-    pub spread: String,
-    /// Runs behind the value.
-    pub n: usize,
-    /// The paper's value or statement.
-    pub paper: String,
-    /// Ours − paper, where both are numbers.
-    pub difference: String,
-}
+use markdown::{Pictures, markdown};
+use plot::mu_str;
+pub use table::Row;
+use table::csv_text;
 
 /// What `unjam report` wrote.
 #[derive(Debug, Clone)]
@@ -56,10 +40,6 @@ pub struct Report {
 }
 
 pub use plot::num;
-
-fn mu_str(mu: f64) -> String {
-    format!("{mu:.2}")
-}
 
 /// The cross-μ_p fits.
 struct MuFits {
@@ -92,8 +72,34 @@ fn fit_over_mu(groups: &[Group]) -> MuFits {
 
 /// Runs the whole report: reads `inputs`, writes into `out`.
 pub fn report(inputs: &[PathBuf], out: &Path) -> Result<Report> {
-    let dirs = find_runs(inputs)?;
-    let mut runs: Vec<RunData> = dirs.iter().map(|d| load_run(d)).collect::<Result<_>>()?;
+    let mut dirs = find_runs(inputs)?;
+    // The same folder given twice (or through two paths) is one run, not two seeds.
+    let mut seen = std::collections::BTreeSet::new();
+    dirs.retain(|d| seen.insert(std::fs::canonicalize(d).unwrap_or_else(|_| d.clone())));
+    // A sweep in progress has runs that have not reached extraction: report the others and
+    // say which were left out and why.
+    let mut runs: Vec<RunData> = Vec::new();
+    let mut skipped: Vec<(PathBuf, String)> = Vec::new();
+    for d in &dirs {
+        match load_run(d) {
+            Ok(r) => runs.push(r),
+            Err(e) => skipped.push((d.clone(), e.message)),
+        }
+    }
+    if runs.is_empty() {
+        let (d, why) = &skipped[0];
+        return Err(UnjamError::invalid(format!(
+            "no run to report: {why}{}",
+            if skipped.len() > 1 {
+                format!(" (and {} more like {})", skipped.len() - 1, d.display())
+            } else {
+                String::new()
+            }
+        )));
+    }
+    for (d, why) in &skipped {
+        eprintln!("unjam report: left out {}: {why}", d.display());
+    }
     runs.sort_by(|a, b| a.mu.total_cmp(&b.mu).then(a.seed.cmp(&b.seed)));
     let analyses: Vec<RunAnalysis> = runs.iter().map(analyse).collect();
     let groups = group(&analyses);
@@ -115,7 +121,15 @@ pub fn report(inputs: &[PathBuf], out: &Path) -> Result<Report> {
     }
     let pictures = pictures(&runs, &analyses, &groups, out, &mut files)?;
     let rows = rows(&runs, &groups, &fits);
-    let md = markdown(&runs, &analyses, &groups, &rows, &figure_list, &pictures);
+    let md = markdown(
+        &runs,
+        &analyses,
+        &groups,
+        &rows,
+        &figure_list,
+        &pictures,
+        &skipped,
+    );
     write_atomic(&out.join("report.md"), md.as_bytes())?;
     files.push(out.join("report.md"));
     write_atomic(&out.join("report.csv"), csv_text(&rows).as_bytes())?;
@@ -127,11 +141,6 @@ pub fn report(inputs: &[PathBuf], out: &Path) -> Result<Report> {
         rows,
     })
 }
-
-/// Pictures of the packing (force-coloured, `unjam render`) at the start of extraction, at
-/// the unjamming point t_c and at the end, for the first run of each μ_p that wrote
-/// snapshots: (μ_p, [(caption, file name)]).
-type Pictures = Vec<(f64, Vec<(String, String)>)>;
 
 fn pictures(
     runs: &[RunData],
@@ -469,180 +478,4 @@ fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
         }
     }
     out
-}
-
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-fn csv_text(rows: &[Row]) -> String {
-    let mut s = String::from("section,quantity,mu,ours,spread,n,paper,difference\n");
-    for r in rows {
-        let f = [
-            r.section.to_string(),
-            r.quantity.clone(),
-            r.mu.clone(),
-            r.ours.clone(),
-            r.spread.clone(),
-            r.n.to_string(),
-            r.paper.clone(),
-            r.difference.clone(),
-        ];
-        let line: Vec<String> = f.iter().map(|v| csv_field(v)).collect();
-        s.push_str(&line.join(","));
-        s.push('\n');
-    }
-    s
-}
-
-fn markdown(
-    runs: &[RunData],
-    analyses: &[RunAnalysis],
-    groups: &[Group],
-    rows: &[Row],
-    figures: &[(&str, String)],
-    pictures: &Pictures,
-) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "# unjam report\n");
-    let _ = writeln!(
-        s,
-        "{} runs at {} values of μ_p, written by {} on {}. Every number below is also in \
-         `report.csv`, as the same string. Times t* are in units of √(d/g) since the start of \
-         extraction; forces in ρ d³ g (SPEC §3).\n",
-        runs.len(),
-        groups.len(),
-        crate::run::manifest::code_version(),
-        crate::run::manifest::now()
-    );
-    let _ = writeln!(s, "## Runs\n");
-    let _ = writeln!(
-        s,
-        "| run | μ_p | seed | status | N0 | H0 (d) | φ0 centres | φ0 volume | Z0 | preparation (s) | folder |\n|---|---|---|---|---|---|---|---|---|---|---|"
-    );
-    for (r, a) in runs.iter().zip(analyses) {
-        let v = |k: &str| num(a.values.get(k).copied().unwrap_or(f64::NAN));
-        let status = match &r.manifest.status {
-            crate::run::manifest::Status::Finished => "finished".to_string(),
-            crate::run::manifest::Status::Running => "running".to_string(),
-            crate::run::manifest::Status::Failed(w) => format!("failed: {w}"),
-        };
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {status} | {} | {} | {} | {} | {} | {} | `{}` |",
-            r.name,
-            mu_str(r.mu),
-            r.seed,
-            v("n0"),
-            v("h0"),
-            v("phi0_centres"),
-            v("phi0_volume"),
-            v("z0"),
-            v("prep_time"),
-            r.dir.display()
-        );
-    }
-    let _ = writeln!(s, "\n## t_c beside the paper's Table 1\n");
-    let _ = writeln!(
-        s,
-        "| μ_p | ours | ± | runs | paper | ours − paper |\n|---|---|---|---|---|---|"
-    );
-    for r in rows
-        .iter()
-        .filter(|r| r.section == "paper" && r.quantity == "t_c (Table 1)")
-    {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} | {} |",
-            r.mu, r.ours, r.spread, r.n, r.paper, r.difference
-        );
-    }
-    let _ = writeln!(s, "\n## Every number of SPEC §5 beside the paper\n");
-    let _ = writeln!(
-        s,
-        "± is the standard deviation over seeds (0 with one seed).\n"
-    );
-    let _ = writeln!(
-        s,
-        "| quantity | μ_p | ours | ± | runs | paper | ours − paper |\n|---|---|---|---|---|---|---|"
-    );
-    for r in rows.iter().filter(|r| r.section == "paper") {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} | {} | {} |",
-            r.quantity, r.mu, r.ours, r.spread, r.n, r.paper, r.difference
-        );
-    }
-    let _ = writeln!(s, "\n## Every quantity per μ_p\n");
-    let _ = writeln!(
-        s,
-        "| quantity | μ_p | mean | ± | runs |\n|---|---|---|---|---|"
-    );
-    for r in rows.iter().filter(|r| r.section == "per_mu") {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} |",
-            r.quantity, r.mu, r.ours, r.spread, r.n
-        );
-    }
-    if !pictures.is_empty() {
-        let _ = writeln!(
-            s,
-            "\n## The packing at the start, at t_c and at the end\n\nSpheres coloured by \
-             the sum of their contact-force magnitudes over m g, logarithmic from 0.1 (dark) to \
-             100 (light) — `unjam render RUN_DIR --colour force`; the nearest snapshot to each \
-             time is drawn (snapshots are every `snapshot_every`).\n"
-        );
-        for (mu, row) in pictures {
-            let cells: Vec<String> = row
-                .iter()
-                .map(|(cap, file)| format!("![{cap}]({file})<br>{cap}"))
-                .collect();
-            let _ = writeln!(
-                s,
-                "**μ_p = {mu:.2}**\n\n| {} |\n|{}\n",
-                cells.join(" | "),
-                "---|".repeat(cells.len())
-            );
-        }
-    }
-    let _ = writeln!(s, "\n## Figures\n");
-    for (stem, title) in figures {
-        let _ = writeln!(
-            s,
-            "### {title}\n\n![{title}]({stem}.png)\n\n([SVG]({stem}.svg))\n"
-        );
-    }
-    let _ = writeln!(s, "## How the numbers are computed\n");
-    let _ = writeln!(
-        s,
-        "- **φ(t) fit:** φ(t) = max(φ0 (1 − α t), φ_c) over every row during extraction (φ by \
-         centre count, the paper's definition), by Levenberg–Marquardt; t_c = (1 − φ_c/φ0)/α is \
-         where the line meets the plateau. SPEC §5 reads the paper's formula this way (its φ0 is \
-         the initial packing fraction).\n\
-         - **Plateaus** (Z_c, ζ_c, G^ζ_c, G^F_c, c, N_K): the mean over all rows after t_c (after \
-         the last third of the run when φ(t) could not be fitted).\n\
-         - **Z** counts particle–particle contacts over all particles; with wall contacts and \
-         without rattlers (fewer than 2 contacts, peeled iteratively) are in the per-μ_p table. \
-         Song et al.'s line is compared with Z_c without rattlers, as their theory counts \
-         mechanically active contacts.\n\
-         - **c(t):** ln P(f_n/f̄_n) = ln A − (f_n/f̄_n)^c fitted to the normal-force histogram \
-         (bins of 0.05 f̄_n) above f̄_n, bins with at least {} contacts, weighted by √count.\n\
-         - **Chains** follow SPEC §4 (both contacts above the mean normal force, branch vectors \
-         within 30°, the mutually straightest continuation at a branch). λ is fitted to ln P(L) \
-         for chain lengths with at least 5 chains after t_c.\n\
-         - **Late z_cm slope:** a straight line through z_cm(t) after both its maximum and t_c; \
-         the prediction is −z_cm⁰ N_e/(N0 Δt_e).\n\
-         - **α predicted:** the fraction of the bottom half removed per t*, N_e/(N_below Δt_e), \
-         with N_below the candidates at the first extraction (the paper's N*_e/(Δt_e N*_0) \
-         counts the cuboid instead).\n\
-         - Fits over μ_p use the mean per μ_p; with as many μ_p values as parameters the fit is \
-         exact and its R² says nothing (see the degrees of freedom).",
-        analysis::TAIL_MIN_COUNT
-    );
-    s
 }

@@ -1,4 +1,4 @@
-//! The paper's reported values (SPEC §5; Salinas et al., Table 1 and the fits of Figs. 3d
+//! The paper's reported values (protocol §5; Salinas et al., Table 1 and the fits of Figs. 3d
 //! and 5c), for the side-by-side columns of the report. Reads nothing.
 
 /// μ_p of the paper's sweep.
@@ -48,7 +48,7 @@ pub fn zeta_c(mu: f64) -> f64 {
     ZETA_C_FIT[0] / (mu + ZETA_C_FIT[1])
 }
 
-/// φ0 implied by the paper's fit at `mu` (SPEC §5): φ_c/(1 − α t_c).
+/// φ0 implied by the paper's fit at `mu` (protocol §5): φ_c/(1 − α t_c).
 pub fn phi0(mu: f64) -> Option<f64> {
     t_c(mu).map(|t| phi_c(mu) / (1.0 - ALPHA * t))
 }
@@ -64,8 +64,8 @@ mod tests {
 
     #[test]
     fn spec_values_follow_from_the_fits() {
-        // SPEC §5: φ_c 0.573 at μ_p = 0.2 and 0.537 at 0.9; ζ_c 0.740 and 0.354; φ0 0.648,
-        // 0.633, 0.626 at 0.2, 0.5, 0.9 (to the three digits SPEC gives).
+        // protocol §5: φ_c 0.573 at μ_p = 0.2 and 0.537 at 0.9; ζ_c 0.740 and 0.354; φ0 0.648,
+        // 0.633, 0.626 at 0.2, 0.5, 0.9 (to the three digits docs/protocol.md gives).
         assert!((phi_c(0.2) - 0.573).abs() < 1e-3 && (phi_c(0.9) - 0.537).abs() < 1e-3);
         assert!((zeta_c(0.2) - 0.740).abs() < 1e-3 && (zeta_c(0.9) - 0.354).abs() < 1e-3);
         for (mu, want) in [(0.2, 0.648), (0.5, 0.633), (0.9, 0.626)] {

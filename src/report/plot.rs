@@ -284,6 +284,11 @@ pub fn num(v: f64) -> String {
     format!("{v:.decimals$}")
 }
 
+/// μ_p as a label, two decimals.
+pub fn mu_str(mu: f64) -> String {
+    format!("{mu:.2}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -20,7 +20,7 @@ use crate::run::manifest::Manifest;
 pub enum Colouring {
     /// |total contact force| (the snapshot's force minus the weight), logarithmic.
     Force,
-    /// Particles with translational K > K_c = m g d / 5 in red (SPEC §4).
+    /// Particles with translational K > K_c = m g d / 5 in red (protocol §4).
     Active,
     /// Particles eligible for extraction (centre below the extraction height) in blue.
     Extraction,

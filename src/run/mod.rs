@@ -9,7 +9,8 @@
 //!   snapshots;
 //! - [`checkpoint`] — the one home of save and restore;
 //! - [`manifest`] — `manifest.ron`, what a run is and where it stands;
-//! - [`console`] — the progress bar and the messages.
+//! - [`console`] — the progress bar and the messages;
+//! - [`lock`] — one process per run folder.
 //!
 //! One step of a run, in order: the schedule runs ([`Simulation::step`]: extraction in
 //! `Protocol`, the recorder in `Observe`); the writers write the step's rows; the stages
@@ -19,6 +20,7 @@
 pub mod build;
 pub mod checkpoint;
 pub mod console;
+pub mod lock;
 pub mod manifest;
 pub mod outputs;
 pub mod plan;
@@ -128,7 +130,26 @@ fn look(dir: &Path, plan_text: &str, env: &RunEnv) -> Result<Found> {
             dir, plan_text,
         )?)));
     }
-    // Killed before its first checkpoint: start it again from scratch.
+    if m.steps > 0 {
+        // The manifest was last written at a checkpoint: that checkpoint is gone.
+        return Err(io(
+            dir,
+            format!(
+                "{CHECKPOINT_FILE} is missing, but manifest.ron says the run had reached step \
+                 {} (t = {}); it cannot continue from there. Delete the run folder to start it \
+                 again from t = 0",
+                m.steps,
+                crate::units::seconds(m.time)
+            ),
+        ));
+    }
+    // Killed before its first checkpoint: nothing to continue from, start it again.
+    if !env.quiet {
+        eprintln!(
+            "[{}] killed before its first checkpoint: starting it again from t = 0",
+            m.name
+        );
+    }
     std::fs::remove_dir_all(dir).map_err(|e| io(dir, e))?;
     Ok(Found::Nothing)
 }
@@ -380,22 +401,31 @@ fn plan_text(plan: &RunSpec) -> Result<String> {
 }
 
 /// Executes `plan` in `env`, calling `criteria` for its `run_until` stages; `parameters` are
-/// the script's declared parameters, for the manifest. Returns the final manifest and, for
-/// small systems (≤ 10 000 particles), the final particle states in id order (none for a run
-/// that had finished earlier and was skipped).
+/// the script's declared parameters, for the manifest. Returns the final manifest and the
+/// final particle states in id order, or why there are none: a run that had finished in an
+/// earlier session (it is skipped, and its final state is not kept) or one of more than
+/// 10 000 particles (read its last snapshot instead).
 pub fn execute(
     plan: &RunSpec,
     env: &RunEnv,
     parameters: &BTreeMap<String, String>,
     criteria: &mut dyn Criteria,
-) -> Result<(Manifest, Vec<ParticleState>)> {
+) -> Result<(Manifest, std::result::Result<Vec<ParticleState>, String>)> {
     let dir = env.out_root.join(&plan.name);
+    std::fs::create_dir_all(&env.out_root).map_err(|e| io(&env.out_root, e))?;
+    let _lock = lock::RunLock::take(&env.out_root, &plan.name)?;
     let (mut run, resumed) = match look(&dir, &plan_text(plan)?, env)? {
         Found::Finished(m) => {
             if !env.quiet {
                 eprintln!("[{}] finished earlier: skipped", plan.name);
             }
-            return Ok((*m, Vec::new()));
+            let why = format!(
+                "run `{}` finished in an earlier session and was skipped; its final particles \
+                 are in its last snapshot ({}/particles.pvd)",
+                plan.name,
+                dir.display()
+            );
+            return Ok((*m, Err(why)));
         }
         Found::Checkpoint(c) => {
             let (run, _) = Run::resume(plan, env, dir, *c)?;
@@ -430,9 +460,13 @@ pub fn execute(
         );
     }
     let particles = if run.manifest.particles <= 10_000 {
-        run.sim.particles()
+        Ok(run.sim.particles())
     } else {
-        Vec::new()
+        Err(format!(
+            "run `{}` has {} particles; particles() returns at most 10 000 (read the last \
+             snapshot instead)",
+            plan.name, run.manifest.particles
+        ))
     };
     Ok((run.manifest, particles))
 }

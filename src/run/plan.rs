@@ -227,6 +227,10 @@ pub enum StageSpec {
         below: Below,
         /// Duration, steps.
         steps: u64,
+        /// Remove all candidates at an event that has fewer than `count` (otherwise the
+        /// run stops there with an error).
+        #[serde(default)]
+        take_all_when_short: bool,
     },
     /// Change friction, instantly.
     SetContact {

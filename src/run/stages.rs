@@ -216,6 +216,7 @@ impl Stages {
                 every_steps,
                 count,
                 below,
+                take_all_when_short,
                 ..
             } => {
                 let top = sample_now(sim, plan).top;
@@ -231,6 +232,7 @@ impl Stages {
                     active: true,
                     events_at: Periodic::from_step(*every_steps, self.start_step),
                     count: *count,
+                    take_all_when_short: *take_all_when_short,
                     below: z,
                     seed: plan.seed,
                     ..Default::default()

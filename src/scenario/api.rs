@@ -28,7 +28,8 @@ pub struct RunBuilder {
     pub(crate) spec: RunSpec,
     pub(crate) criteria: Vec<FnPtr>,
     pub(crate) executed: bool,
-    pub(crate) particles: Vec<ParticleState>,
+    /// The final particles, or why there are none.
+    pub(crate) particles: Result<Vec<ParticleState>, String>,
 }
 
 impl RunHandle {
@@ -118,7 +119,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 spec,
                 criteria: Vec::new(),
                 executed: false,
-                particles: Vec::new(),
+                particles: Ok(Vec::new()),
             }))))
         }
     };
@@ -324,7 +325,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     Some(other) => {
                         return fail(
                             "sample",
-                            format!("`chains` = \"{other}\": use \"paper\" (SPEC §4) or \"peters\" (Peters et al. 2005)"),
+                            format!("`chains` = \"{other}\": use \"paper\" (protocol §4) or \"peters\" (Peters et al. 2005)"),
                         );
                     }
                 };
@@ -459,6 +460,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     "of_height",
                     "below",
                     "duration",
+                    "when_short",
                 ],
             )?;
             r.building("extract", |b| {
@@ -506,12 +508,27 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     .positive("duration", "s")?
                     .or_missing("extract", "missing `duration` (s)")?;
                 let name = o.string("name")?.unwrap_or_else(|| "extract".to_string());
+                let take_all_when_short = match o.string("when_short")?.as_deref() {
+                    None | Some("fail") => false,
+                    Some("take_all") => true,
+                    Some(other) => {
+                        return fail(
+                            "extract",
+                            format!(
+                                "`when_short` = \"{other}\": expected \"fail\" (stop the run when an \
+                                 event finds fewer candidates than `count`, the default) or \
+                                 \"take_all\" (remove them all, recorded in removals.csv)"
+                            ),
+                        );
+                    }
+                };
                 b.spec.stages.push(StageSpec::Extract {
                     name,
                     every_steps: every,
                     count,
                     below,
                     steps: (duration / dt).round() as u64,
+                    take_all_when_short,
                 });
                 Ok(())
             })

@@ -344,6 +344,12 @@ pub fn choose_out_root(script: &Path, out: Option<&Path>) -> Result<PathBuf, Str
                 .unwrap_or(true)
     };
     if let Some(o) = out {
+        if o.exists() && !o.is_dir() {
+            return Err(format!(
+                "--out {}: that is a file, not a folder; give a folder for the run folders",
+                o.display()
+            ));
+        }
         if busy(o) {
             return Err(format!(
                 "{}: the output folder exists and is not empty; use --resume {} to continue it, or another --out",

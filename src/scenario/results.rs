@@ -62,7 +62,11 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             if !b.executed {
                 return fail("particles", "call execute() first");
             }
-            Ok(b.particles
+            let particles = match &b.particles {
+                Ok(p) => p,
+                Err(why) => return fail("particles", why),
+            };
+            Ok(particles
                 .iter()
                 .map(|p| {
                     let mut m = Map::new();

@@ -36,7 +36,7 @@ impl RollingArm {
     }
 }
 
-/// The contact constants of one material pair (SPEC §1), all SI and absolute (not per mass).
+/// The contact constants of one material pair (protocol §1), all SI and absolute (not per mass).
 ///
 /// | field | symbol | unit |
 /// |---|---|---|
@@ -73,7 +73,7 @@ pub struct ContactParams {
     pub clip_normal_force: bool,
 }
 
-/// The paper's contact constants (SPEC §1) with μ_p = 0.5: k = 2032.23 N/m,
+/// The paper's contact constants (protocol §1) with μ_p = 0.5: k = 2032.23 N/m,
 /// γ_n = 0.0136 N s/m, k_t = 2/7 k, γ_t = 2/7 γ_n, k_r = 2/5 k, γ_r = 2/5 γ_n, μ_r = 0.05,
 /// MercuryDPM rolling arm.
 impl Default for ContactParams {
@@ -191,7 +191,7 @@ impl ContactParams {
 
     /// MercuryDPM's rule for a collision of duration `collision_time` (s) and restitution
     /// `restitution` between two particles of mass `mass` (kg), m_eff = m/2:
-    /// k = m_eff (π² + ln² e) / t_c², γ_n = −2 m_eff ln e / t_c (SPEC §1:
+    /// k = m_eff (π² + ln² e) / t_c², γ_n = −2 m_eff ln e / t_c (protocol §1:
     /// k = ½ m (π² + ln² e)/t_c², γ = −m ln e / t_c).
     pub fn from_collision_time(collision_time: f64, restitution: f64, mass: f64) -> Result<Self> {
         if !(collision_time.is_finite() && collision_time > 0.0) {
@@ -217,7 +217,7 @@ impl ContactParams {
     }
 
     /// The MercuryDPM driver convention for equal normal and tangential restitution
-    /// (SPEC §1): k_t = 2/7 k, γ_t = 2/7 γ_n, k_r = 2/5 k, γ_r = 2/5 γ_n, with friction
+    /// (protocol §1): k_t = 2/7 k, γ_t = 2/7 γ_n, k_r = 2/5 k, γ_r = 2/5 γ_n, with friction
     /// coefficients μ_p and μ_r.
     pub fn with_mercury_ratios(mut self, sliding_friction: f64, rolling_friction: f64) -> Self {
         self.tangential_stiffness = 2.0 / 7.0 * self.normal_stiffness;
@@ -292,7 +292,7 @@ impl ContactParams {
     /// normal (M = m_eff), tangential (1/M = Σ 1/m + R²/I, the sphere's 2/7 factor) and
     /// rolling (1/M = a² Σ 1/I). For the central-difference / velocity-Verlet scheme the
     /// limit is Δt < 2/ω₀ (√(1 + ζ²) − ζ), ω₀ = √(k/M), ζ = γ/(2√(kM)) (Belytschko et al.,
-    /// *Nonlinear Finite Elements*, §6.3), which reduces to 2/ω₀ without damping (SPEC §1).
+    /// *Nonlinear Finite Elements*, §6.3), which reduces to 2/ω₀ without damping (protocol §1).
     /// Returns the limit (s) and the name of the mode that sets it.
     pub fn stability_limit(
         &self,
@@ -464,9 +464,9 @@ mod tests {
 
     #[test]
     fn mercury_rule_reproduces_the_papers_constants_from_five_times_shorter_t_col() {
-        // SPEC §1: the stated k, γ come from t_c = 5e-5 s and m = ρπd³/8 (5 digits).
+        // protocol §1: the stated k, γ come from t_c = 5e-5 s and m = ρπd³/8 (5 digits).
         let m = 2500.0 * std::f64::consts::PI * 1e-9 / 8.0;
-        // from_collision_time takes the particle mass m and uses m_eff = m/2, which is SPEC's
+        // from_collision_time takes the particle mass m and uses m_eff = m/2, which is docs/protocol.md's
         // k = ½ m (π² + ln² e)/t_c², γ = −m ln e / t_c.
         let p = ContactParams::from_collision_time(5e-5, 0.5, m).unwrap();
         assert!(
@@ -483,7 +483,7 @@ mod tests {
 
     #[test]
     fn text_t_col_gives_spec_constants() {
-        // SPEC §1: t_c = 5e-4 s, e = 0.5, m = 1.309e-6 kg → k = 27.10 N/m, γ = 1.815e-3 N s/m.
+        // protocol §1: t_c = 5e-4 s, e = 0.5, m = 1.309e-6 kg → k = 27.10 N/m, γ = 1.815e-3 N s/m.
         let p = ContactParams::from_collision_time(5e-4, 0.5, PAPER_MASS).unwrap();
         assert!((p.normal_stiffness - 27.10).abs() < 5e-3);
         assert!((p.normal_damping - 1.815e-3).abs() < 5e-7);
@@ -494,7 +494,7 @@ mod tests {
         let p = ContactParams::default();
         let pp = p.collision(PAPER_MASS / 2.0).unwrap();
         let pw = p.collision(PAPER_MASS).unwrap();
-        // SPEC §1 table (3 significant digits).
+        // protocol §1 table (3 significant digits).
         assert!((pp.collision_time - 5.74e-5).abs() < 5e-8);
         assert!((pp.restitution - 0.551).abs() < 5e-4);
         assert!((pw.collision_time - 8.04e-5).abs() < 5e-8);
@@ -507,7 +507,7 @@ mod tests {
         p.rolling_arm = RollingArm::MercuryDpm;
         let i = 0.4 * PAPER_MASS * 0.25e-6;
         let (limit, mode) = p.stability_limit(PAPER_MASS, 5e-4, i, Some((PAPER_MASS, 5e-4, i)));
-        // SPEC §1: 2/ω₀ = 3.6e-5 s for the pair.
+        // protocol §1: 2/ω₀ = 3.6e-5 s for the pair.
         assert_eq!(mode, "normal");
         assert!((limit - 3.59e-5).abs() < 1e-7, "{limit}");
     }

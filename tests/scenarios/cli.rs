@@ -261,3 +261,129 @@ fn an_endless_loop_is_stopped_with_a_clear_error() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn resume_refuses_what_it_cannot_continue_and_says_why() {
+    let dir = fresh_dir("cli-resume-refusals");
+    let quick = scenario("quick.rhai");
+    let sets = [
+        "particles=200",
+        "mu=0.5",
+        "pour_max_time=0.02",
+        "settle_max_time=0.01",
+        "extract_time=0.02",
+        "checkpoint_every=0.002",
+    ];
+    let mut args = vec![quick.to_str().unwrap(), "-q", "--out", "out"];
+    for s in &sets {
+        args.extend(["--set", s]);
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
+        .args(&args)
+        .current_dir(&dir)
+        .env("UNJAM_ABORT_AT_STEP", "500")
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    // A deleted checkpoint does not silently restart the run from t = 0.
+    std::fs::remove_file(dir.join("out/mu0.5-seed1/checkpoint.bin")).unwrap();
+    let (code, _, err) = unjam(&["--resume", "out", "-q"], &dir);
+    assert_ne!(code, 0, "{err}");
+    assert!(
+        err.contains("checkpoint.bin is missing") && err.contains("step 400"),
+        "{err}"
+    );
+    assert!(
+        dir.join("out/mu0.5-seed1/series.csv").exists(),
+        "nothing was deleted"
+    );
+    // A run folder that another live process holds is refused, naming the holder. (The lock
+    // names this test's own process, which is alive.)
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname").unwrap_or_default();
+    std::fs::write(
+        dir.join("out/.mu0.5-seed1.lock"),
+        format!("{} {}", std::process::id(), host.trim()),
+    )
+    .unwrap();
+    let (code, _, err) = unjam(&["--resume", "out", "-q"], &dir);
+    assert_eq!(code, 5, "{err}");
+    assert!(
+        err.contains("in use by process") && err.contains(&std::process::id().to_string()),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_finished_run_skipped_on_resume_explains_why_it_has_no_particles() {
+    let dir = fresh_dir("cli-finished-particles");
+    let script = format!(
+        "{TINY_BOX}\nr.run_for(#{{ steps: 5 }});\nr.execute();\nlet p = r.particles();\nprint(`n=${{p.len()}}`);"
+    );
+    std::fs::write(dir.join("s.rhai"), &script).unwrap();
+    let (code, out, err) = unjam(&["s.rhai", "--out", "o", "-q"], &dir);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("n=60"), "{out}");
+    let (code, _, err) = unjam(&["--resume", "o", "-q"], &dir);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("finished in an earlier session"), "{err}");
+}
+
+#[test]
+fn an_extraction_event_short_of_candidates_stops_unless_told_to_take_all() {
+    let dir = fresh_dir("cli-extract-short");
+    // 60 spheres, 100 to remove per event: the first event is short.
+    for (name, extra, ok) in [
+        ("fail", "", false),
+        ("take", ", when_short: \"take_all\"", true),
+    ] {
+        let script = format!(
+            "{TINY_BOX}\nr.run_for(#{{ steps: 10 }});\nr.extract(#{{ every_steps: 5, count: 100, below: 1.0, duration: 1e-4{extra} }});\nr.execute();"
+        );
+        std::fs::write(dir.join(format!("{name}.rhai")), &script).unwrap();
+        let out = format!("o-{name}");
+        let (code, _, err) = unjam(&[&format!("{name}.rhai"), "--out", &out, "-q"], &dir);
+        if ok {
+            assert_eq!(code, 0, "{err}");
+            let log = std::fs::read_to_string(dir.join(&out).join("tiny/removals.csv")).unwrap();
+            let first = log.lines().nth(1).unwrap();
+            assert!(
+                first.contains(",60,60,"),
+                "all 60 candidates removed: {first}"
+            );
+        } else {
+            assert_eq!(code, 1, "{err}");
+            assert!(
+                err.contains("only 60 spheres") && err.contains("fewer than the 100"),
+                "{err}"
+            );
+        }
+    }
+}
+
+#[test]
+fn small_command_line_mistakes_get_clear_errors() {
+    let dir = fresh_dir("cli-polish");
+    std::fs::write(dir.join("afile"), "").unwrap();
+    let quick = scenario("quick.rhai");
+    let (code, _, err) = unjam(&[quick.to_str().unwrap(), "--out", "afile", "-q"], &dir);
+    assert_eq!(code, 1);
+    assert!(err.contains("is a file, not a folder"), "{err}");
+    let (code, _, err) = unjam(&["render", ".", "--time", "NaN"], &dir);
+    assert_eq!(code, 1);
+    assert!(err.contains("--time NaN"), "{err}");
+    let (code, _, err) = unjam(&["render", ".", "--time", "-1"], &dir);
+    assert_eq!(code, 1, "a negative number parses as a value: {err}");
+    let (code, _, err) = unjam(
+        &[quick.to_str().unwrap(), "--threads", "100000", "-q"],
+        &dir,
+    );
+    assert_eq!(code, 1);
+    assert!(err.contains("cores"), "{err}");
+    // -V names the commit (or says it is unknown), as the manifests do.
+    let (code, out, _) = unjam(&["-V"], &dir);
+    assert_eq!(code, 0);
+    assert!(
+        out.starts_with(&format!("unjam {} (", env!("CARGO_PKG_VERSION"))),
+        "{out}"
+    );
+}

@@ -98,6 +98,37 @@ fn report_on_quick_writes_every_figure_and_numbers_that_match_the_csv() {
             "report.md does not show {stem}"
         );
     }
+    // A sweep in progress: a run that has not reached extraction is left out and named, and
+    // a folder given twice counts once.
+    let pending = out.join("pending");
+    std::fs::create_dir_all(&pending).unwrap();
+    let script = format!("{TINY_BOX}\nr.run_for(#{{ steps: 5 }});\nr.execute()");
+    let _ = run_text(&pending, &script, &[]).unwrap();
+    let partial = out.join("report-partial");
+    let seed1 = runs.join("mu0.2-seed1");
+    let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
+        .args([
+            "report",
+            runs.to_str().unwrap(),
+            pending.join("tiny").to_str().unwrap(),
+            seed1.to_str().unwrap(),
+            "--out",
+            partial.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("left out") && err.contains("tiny"), "{err}");
+    let md2 = std::fs::read_to_string(partial.join("report.md")).unwrap();
+    assert!(
+        md2.starts_with("# unjam report\n\n6 runs at 3 values"),
+        "{md2}"
+    );
+    assert!(
+        md2.contains("Left out") && md2.contains("tiny"),
+        "named in report.md"
+    );
     // The numbers are the runs': N0 and H0 (in d) per μ_p, averaged over the two seeds.
     for mu in [0.2, 0.5, 0.9] {
         let (mut n0, mut h0) = (0.0, 0.0);

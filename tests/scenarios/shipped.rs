@@ -90,7 +90,7 @@ fn collision_scenario_reproduces_the_analytic_restitution() {
     let out = fresh_dir("shipped-collision");
     let d = run_file(&scenario("validation/collision.rhai"), env(&out, 1, &[])).unwrap();
     let (e, exact) = (float(&d, "measured"), float(&d, "analytic"));
-    // e = exp(−η π/ω) = 0.551 (SPEC §1). At Δt = 2.5e-7 s (230 steps per collision) the
+    // e = exp(−η π/ω) = 0.551 (protocol §1). At Δt = 2.5e-7 s (230 steps per collision) the
     // contact is entered and left between steps, a first-order error of about Δt/t_col = 0.4 %
     // per crossing; measured here: −0.47 %. 1.5 % is well below the +10 % of Δt = 1e-5 s.
     assert!(

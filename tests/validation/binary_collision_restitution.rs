@@ -1,6 +1,6 @@
 //! Claim: a head-on collision under the linear spring–dashpot lasts t_col = π/ω and rebounds
 //! with e = exp(−η t_col) (η = γ/2m_eff, ω² = k/m_eff − η²), for a particle pair (m_eff = m/2)
-//! and a particle against a wall (m_eff = m): SPEC §1's table.
+//! and a particle against a wall (m_eff = m): protocol §1's table.
 
 use glam::DVec3;
 use unjam::world::{ContactParams, Wall};
@@ -91,7 +91,7 @@ fn pair_and_wall_collisions_match_the_linear_model_at_a_fine_step() {
             "wall={wall}: e {e} vs {e_exact}"
         );
     }
-    // And the analytic values are SPEC §1's table.
+    // And the analytic values are protocol §1's table.
     let (tp, ep) = analytic(&params, false);
     let (tw, ew) = analytic(&params, true);
     assert!((tp - 5.74e-5).abs() < 5e-8 && (ep - 0.551).abs() < 5e-4);
@@ -100,7 +100,7 @@ fn pair_and_wall_collisions_match_the_linear_model_at_a_fine_step() {
 
 #[test]
 fn papers_time_step_resolves_a_collision_coarsely_but_boundedly() {
-    // Δt = 1e-5 s resolves the pair collision in only 5.7 steps (SPEC §1). Measured with this
+    // Δt = 1e-5 s resolves the pair collision in only 5.7 steps (protocol §1). Measured with this
     // code: pair e = 0.6065 vs 0.5509 analytic (+10 %), t_col = 5.38e-5 s vs 5.74e-5 s (−6 %);
     // wall e = 0.7211 vs 0.6585 (+10 %), t_col = 7.78e-5 s vs 8.04e-5 s (−3 %). The damping
     // sees half-step velocities and the contact is entered and left between steps, so a coarse

@@ -3,7 +3,7 @@
 
 use crate::world::NormalParams;
 
-/// Linear spring–dashpot normal force (SPEC §1; MercuryDPM `LinearViscoelasticNormalSpecies`):
+/// Linear spring–dashpot normal force (protocol §1; MercuryDPM `LinearViscoelasticNormalSpecies`):
 ///
 /// f_n = k δ + γ_n v_n
 ///

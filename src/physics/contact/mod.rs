@@ -122,7 +122,7 @@ pub fn effective_radius(ri: f64, rj: f64) -> f64 {
     ri * rj / (ri + rj)
 }
 
-/// The paper's contact law (SPEC §1, MercuryDPM conventions), one step:
+/// The paper's contact law (protocol §1, MercuryDPM conventions), one step:
 /// [`normal_force`](linear_spring_dashpot::normal_force) f_n = kδ + γ_n v_n along −n on i;
 /// [`tangential_force`](tangential_spring::tangential_force) from the history spring ξ_t with
 /// |F_t| ≤ μ_p |f_n| at the contact point; [`rolling_torque`](rolling_resistance::rolling_torque)

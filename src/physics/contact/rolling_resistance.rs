@@ -7,7 +7,7 @@ use super::tangential_spring::tangential_force;
 use crate::world::RollingParams;
 
 /// Rolling resistance as a spring–dashpot on the relative rolling displacement with a Coulomb
-/// -type cap (SPEC §1; MercuryDPM `FrictionInteraction`, after Luding 2008):
+/// -type cap (protocol §1; MercuryDPM `FrictionInteraction`, after Luding 2008):
 ///
 /// v_r = a (ω_i − ω_j) × n,  ξ_r ← rot(ξ_r) + v_r Δt,  F_r = −k_r ξ_r − γ_r v_r,
 /// if |F_r| > μ_r |f_n|: F_r ← μ_r |f_n| F_r/|F_r|, ξ_r ← −(F_r + γ_r v_r)/k_r,

@@ -16,7 +16,7 @@ pub fn rotate_into_tangent_plane(spring: DVec3, n: DVec3) -> DVec3 {
     spring - spring.dot(n) * n
 }
 
-/// Tangential spring–dashpot with a Coulomb cap (SPEC §1; MercuryDPM
+/// Tangential spring–dashpot with a Coulomb cap (protocol §1; MercuryDPM
 /// `SlidingFrictionInteraction`, Cundall & Strack 1979):
 ///
 /// ξ ← rot(ξ) + v_t Δt,  F_t = −k_t ξ − γ_t v_t,
