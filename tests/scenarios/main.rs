@@ -6,6 +6,7 @@ mod api;
 mod cli;
 mod common;
 mod extraction;
+mod full_disk;
 mod kill_soak;
 mod protocol_once;
 mod report;
