@@ -82,57 +82,6 @@ impl Default for ContactParams {
     }
 }
 
-/// The normal part of [`ContactParams`]: f_n = k δ + γ_n v_n, optionally clipped at zero
-/// ([`linear_spring_dashpot`](crate::physics::contact::linear_spring_dashpot)).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct NormalParams {
-    /// k, N/m.
-    pub stiffness: f64,
-    /// γ_n, N s/m.
-    pub damping: f64,
-    /// Clip f_n at zero.
-    pub clip: bool,
-}
-
-/// The sliding part of [`ContactParams`]: the history spring k_t, its dashpot γ_t and the
-/// Coulomb cap μ_p ([`tangential_spring`](crate::physics::contact::tangential_spring)).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TangentialParams {
-    /// k_t, N/m.
-    pub stiffness: f64,
-    /// γ_t, N s/m.
-    pub damping: f64,
-    /// μ_p.
-    pub friction: f64,
-}
-
-/// The rolling part of [`ContactParams`]: the rolling spring k_r, its dashpot γ_r, the cap μ_r
-/// and the lever-arm convention
-/// ([`rolling_resistance`](crate::physics::contact::rolling_resistance)).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RollingParams {
-    /// k_r, N/m.
-    pub stiffness: f64,
-    /// γ_r, N s/m.
-    pub damping: f64,
-    /// μ_r.
-    pub friction: f64,
-    /// Lever arm a as a function of R_eff.
-    pub arm: RollingArm,
-}
-
-impl RollingParams {
-    /// The capped spring–dashpot of the rolling displacement, which has the sliding spring's
-    /// form.
-    pub fn spring(&self) -> TangentialParams {
-        TangentialParams {
-            stiffness: self.stiffness,
-            damping: self.damping,
-            friction: self.friction,
-        }
-    }
-}
-
 /// Period and restitution of a linear spring–dashpot collision.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CollisionReport {
@@ -145,34 +94,6 @@ pub struct CollisionReport {
 }
 
 impl ContactParams {
-    /// The normal part.
-    pub fn normal(&self) -> NormalParams {
-        NormalParams {
-            stiffness: self.normal_stiffness,
-            damping: self.normal_damping,
-            clip: self.clip_normal_force,
-        }
-    }
-
-    /// The sliding part.
-    pub fn tangential(&self) -> TangentialParams {
-        TangentialParams {
-            stiffness: self.tangential_stiffness,
-            damping: self.tangential_damping,
-            friction: self.sliding_friction,
-        }
-    }
-
-    /// The rolling part.
-    pub fn rolling(&self) -> RollingParams {
-        RollingParams {
-            stiffness: self.rolling_stiffness,
-            damping: self.rolling_damping,
-            friction: self.rolling_friction,
-            arm: self.rolling_arm,
-        }
-    }
-
     /// Normal spring–dashpot only (no friction, no rolling resistance).
     pub fn linear(normal_stiffness: f64, normal_damping: f64) -> Self {
         Self {

@@ -5,10 +5,7 @@ pub mod particle;
 pub mod resources;
 pub mod wall;
 
-pub use material::{
-    CollisionReport, ContactParams, Materials, NormalParams, RollingArm, RollingParams,
-    TangentialParams,
-};
+pub use material::{CollisionReport, ContactParams, Materials, RollingArm};
 pub use particle::{
     AngularVelocity, Force, Inertia, Mass, MaterialId, Particle, ParticleBundle, ParticleId,
     Position, Radius, Torque, Velocity,

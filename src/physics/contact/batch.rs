@@ -15,7 +15,10 @@
 
 use bevy_ecs::prelude::*;
 
-use crate::world::{ContactParams, TangentialParams};
+use crate::physics::contact::linear_spring_dashpot::NormalParams;
+use crate::physics::contact::rolling_resistance::RollingParams;
+use crate::physics::contact::tangential_spring::TangentialParams;
+use crate::world::ContactParams;
 
 /// Pairs per batch: one AVX-512 register of f64.
 pub const LANES: usize = 8;
@@ -229,12 +232,12 @@ impl PairBatch {
     /// Writes the constants of `p` into lane `l`, from its typed parts.
     #[inline(always)]
     pub fn set_params(&mut self, l: usize, p: &ContactParams) {
-        let (normal, rolling) = (p.normal(), p.rolling());
+        let (normal, rolling) = (NormalParams::of(p), RollingParams::of(p));
         let q = &mut self.params;
         q.normal_stiffness[l] = normal.stiffness;
         q.normal_damping[l] = normal.damping;
         q.clip[l] = if normal.clip { 1.0 } else { 0.0 };
-        q.tangential.set(l, &p.tangential());
+        q.tangential.set(l, &TangentialParams::of(p));
         q.rolling.set(l, &rolling.spring());
         q.arm[l] = rolling.arm.arm(1.0);
     }

@@ -1,7 +1,30 @@
 //! Normal contact law `linear_spring_dashpot`: reads overlap and normal approach speed, returns
 //! the normal force magnitude.
 
-use crate::world::NormalParams;
+use crate::world::ContactParams;
+
+/// The constants of this law, from the normal part of a [`ContactParams`]: k, γ_n and
+/// whether f_n is clipped at zero.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NormalParams {
+    /// k, N/m.
+    pub stiffness: f64,
+    /// γ_n, N s/m.
+    pub damping: f64,
+    /// Clip f_n at zero.
+    pub clip: bool,
+}
+
+impl NormalParams {
+    /// The normal part of `p`.
+    pub fn of(p: &ContactParams) -> Self {
+        Self {
+            stiffness: p.normal_stiffness,
+            damping: p.normal_damping,
+            clip: p.clip_normal_force,
+        }
+    }
+}
 
 /// Linear spring–dashpot normal force (protocol §1; MercuryDPM `LinearViscoelasticNormalSpecies`):
 ///

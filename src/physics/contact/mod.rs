@@ -12,6 +12,10 @@ pub mod rolling_resistance;
 pub mod store;
 pub mod tangential_spring;
 
+pub use linear_spring_dashpot::NormalParams;
+pub use rolling_resistance::RollingParams;
+pub use tangential_spring::TangentialParams;
+
 use glam::DVec3;
 
 use crate::world::{ContactParams, Wall};
@@ -142,16 +146,23 @@ pub fn evaluate(
     let n = g.normal;
     let v_contact = g.relative_velocity + (g.arm_i * g.angular_i + g.arm_j * g.angular_j).cross(n);
     let v_n = v_contact.dot(n);
-    let f_n = linear_spring_dashpot::normal_force(&p.normal(), g.overlap, v_n);
+    let f_n = linear_spring_dashpot::normal_force(&NormalParams::of(p), g.overlap, v_n);
     let f_abs = f_n.abs();
     let v_t = v_contact - v_n * n;
-    let f_t = tangential_spring::tangential_force(tangential, n, v_t, &p.tangential(), f_abs, dt);
+    let f_t = tangential_spring::tangential_force(
+        tangential,
+        n,
+        v_t,
+        &TangentialParams::of(p),
+        f_abs,
+        dt,
+    );
     let m_r = rolling_resistance::rolling_torque(
         rolling,
         n,
         g.angular_i - g.angular_j,
         g.effective_radius,
-        &p.rolling(),
+        &RollingParams::of(p),
         f_abs,
         dt,
     );

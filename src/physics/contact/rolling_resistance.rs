@@ -3,8 +3,44 @@
 
 use glam::DVec3;
 
-use super::tangential_spring::tangential_force;
-use crate::world::RollingParams;
+use super::tangential_spring::{TangentialParams, tangential_force};
+use crate::world::{ContactParams, RollingArm};
+
+/// The constants of this law, from the rolling part of a [`ContactParams`]: the rolling
+/// spring k_r, its dashpot γ_r, the cap μ_r and the lever-arm convention.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RollingParams {
+    /// k_r, N/m.
+    pub stiffness: f64,
+    /// γ_r, N s/m.
+    pub damping: f64,
+    /// μ_r.
+    pub friction: f64,
+    /// Lever arm a as a function of R_eff.
+    pub arm: RollingArm,
+}
+
+impl RollingParams {
+    /// The rolling part of `p`.
+    pub fn of(p: &ContactParams) -> Self {
+        Self {
+            stiffness: p.rolling_stiffness,
+            damping: p.rolling_damping,
+            friction: p.rolling_friction,
+            arm: p.rolling_arm,
+        }
+    }
+
+    /// The capped spring–dashpot of the rolling displacement, which has the sliding spring's
+    /// form.
+    pub fn spring(&self) -> TangentialParams {
+        TangentialParams {
+            stiffness: self.stiffness,
+            damping: self.damping,
+            friction: self.friction,
+        }
+    }
+}
 
 /// Rolling resistance as a spring–dashpot on the relative rolling displacement with a Coulomb
 /// -type cap (protocol §1; MercuryDPM `FrictionInteraction`, after Luding 2008):
@@ -41,7 +77,6 @@ pub fn rolling_torque(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::RollingArm;
 
     /// The LAMMPS arm a = R_eff, so the tests' R_eff is the arm.
     fn law(stiffness: f64, damping: f64, friction: f64) -> RollingParams {

@@ -3,7 +3,30 @@
 
 use glam::DVec3;
 
-use crate::world::TangentialParams;
+use crate::world::ContactParams;
+
+/// The constants of this law, from the sliding part of a [`ContactParams`]: the history
+/// spring k_t, its dashpot γ_t and the Coulomb cap μ_p.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TangentialParams {
+    /// k_t, N/m.
+    pub stiffness: f64,
+    /// γ_t, N s/m.
+    pub damping: f64,
+    /// μ_p.
+    pub friction: f64,
+}
+
+impl TangentialParams {
+    /// The sliding part of `p`.
+    pub fn of(p: &ContactParams) -> Self {
+        Self {
+            stiffness: p.tangential_stiffness,
+            damping: p.tangential_damping,
+            friction: p.sliding_friction,
+        }
+    }
+}
 
 /// Keeps a history spring in the current tangent plane (normal `n`) by removing its normal
 /// part, ξ ← ξ − (ξ·n) n, as MercuryDPM does, so that a pair that rolls or turns as a whole
