@@ -20,9 +20,11 @@
 //!   ([`StepSystems`](schedule::StepSystems)), single-threaded executor, ambiguity
 //!   detection as an error. Parallelism is inside systems (rayon, fixed chunking).
 //! - [`physics`] — the systems: [`broadphase`](physics::broadphase) (cell list + Verlet skin),
-//!   [`contact`](physics::contact) (the contact law, one file per part, and the pair-keyed
-//!   stores), [`forces`](physics::forces), [`integrate`](physics::integrate) (velocity Verlet
-//!   and the finite-state guard).
+//!   [`contact`](physics::contact) (the contact law, one file per part with its typed
+//!   parameters; the pair loops in [`kernel`](physics::contact::kernel); the pair-keyed
+//!   stores), [`tasks`](physics::tasks) (the contact stage's block tasks),
+//!   [`forces`](physics::forces), [`integrate`](physics::integrate) (velocity Verlet and the
+//!   finite-state guard).
 //! - [`protocol`] — actions that change the state: fill, settle, and the extraction system
 //!   ([`extract_particles`](protocol::extract::extract_particles), in the `Protocol` slot).
 //! - [`observe`] — read-only observables (protocol §4) and the time-series recorder

@@ -50,7 +50,7 @@ impl RollingParams {
 /// torque on i: M_r = a n × F_r, on j: −M_r.
 ///
 /// - a (m): the lever arm `p.arm` of R_eff (`effective_radius`, m): 2 R_eff with MercuryDPM's convention (the default) or R_eff
-///   with LAMMPS's `rolling sds`; see [`RollingArm`](crate::world::RollingArm). The largest
+///   with LAMMPS's `rolling sds`; see [`RollingArm`]. The largest
 ///   torque is μ_r a |f_n| — the paper's "μ_r R_eff |f_n|" with the MercuryDPM arm is
 ///   μ_r · 2R_eff · |f_n|;
 /// - ξ_r (`spring`, m), k_r, γ_r, μ_r (`p`: N/m, N s/m, –), |f_n| (N), Δt (s).
