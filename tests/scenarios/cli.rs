@@ -1,22 +1,7 @@
 //! The `unjam` command: one clear error line and a non-zero exit for bad input, nothing
 //! half-written; `--set` and `--resume` through the command line.
 
-use std::process::Command;
-
 use crate::common::*;
-
-fn unjam(args: &[&str], cwd: &std::path::Path) -> (i32, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
 
 #[test]
 fn bad_input_gives_one_error_line_and_a_non_zero_exit() {
@@ -186,26 +171,7 @@ fn exit_codes_say_what_failed_and_module_errors_name_the_module() {
 #[test]
 fn a_damaged_checkpoint_is_refused_with_exit_code_6() {
     let dir = fresh_dir("cli-corrupt");
-    let quick = scenario("quick.rhai");
-    let sets = [
-        "particles=200",
-        "mu=0.5",
-        "pour_max_time=0.02",
-        "settle_max_time=0.01",
-        "extract_time=0.02",
-        "checkpoint_every=0.002",
-    ];
-    let mut args = vec![quick.to_str().unwrap(), "-q", "--out", "out"];
-    for s in &sets {
-        args.extend(["--set", s]);
-    }
-    let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
-        .args(&args)
-        .current_dir(&dir)
-        .env("UNJAM_ABORT_AT_STEP", "500")
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
+    killed_tiny_quick(&dir);
     let cp = dir.join("out/mu0.5-seed1/checkpoint.bin");
     let mut bytes = std::fs::read(&cp).unwrap();
     let k = bytes.len() / 2;
@@ -265,26 +231,7 @@ fn an_endless_loop_is_stopped_with_a_clear_error() {
 #[test]
 fn resume_refuses_what_it_cannot_continue_and_says_why() {
     let dir = fresh_dir("cli-resume-refusals");
-    let quick = scenario("quick.rhai");
-    let sets = [
-        "particles=200",
-        "mu=0.5",
-        "pour_max_time=0.02",
-        "settle_max_time=0.01",
-        "extract_time=0.02",
-        "checkpoint_every=0.002",
-    ];
-    let mut args = vec![quick.to_str().unwrap(), "-q", "--out", "out"];
-    for s in &sets {
-        args.extend(["--set", s]);
-    }
-    let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
-        .args(&args)
-        .current_dir(&dir)
-        .env("UNJAM_ABORT_AT_STEP", "500")
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
+    killed_tiny_quick(&dir);
     // A deleted checkpoint does not silently restart the run from t = 0.
     std::fs::remove_file(dir.join("out/mu0.5-seed1/checkpoint.bin")).unwrap();
     let (code, _, err) = unjam(&["--resume", "out", "-q"], &dir);

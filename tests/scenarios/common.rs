@@ -79,3 +79,78 @@ r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.
 r.open_box(#{ width: 6e-3 });
 r.fill(#{ count: 60, diameter: 1e-3, seed: 3 });
 "#;
+
+/// Runs the `unjam` command in `cwd`: (exit code, stdout, stderr).
+pub fn unjam(args: &[&str], cwd: &Path) -> (i32, String, String) {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_unjam"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+/// Starts the quick scenario at a tiny scale (200 spheres, μ_p = 0.5, checkpoints every
+/// 200 steps) into `cwd/out` and stops it as a kill would after step 500 (last checkpoint at
+/// step 400); returns the run's folder.
+pub fn killed_tiny_quick(cwd: &Path) -> PathBuf {
+    let quick = scenario("quick.rhai");
+    let mut args = vec![quick.to_str().unwrap(), "-q", "--out", "out"];
+    for s in [
+        "particles=200",
+        "mu=0.5",
+        "pour_max_time=0.02",
+        "settle_max_time=0.01",
+        "extract_time=0.02",
+        "checkpoint_every=0.002",
+    ] {
+        args.extend(["--set", s]);
+    }
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_unjam"))
+        .args(&args)
+        .current_dir(cwd)
+        .env("UNJAM_ABORT_AT_STEP", "500")
+        .output()
+        .unwrap();
+    assert!(!o.status.success(), "the testing hook stops the run");
+    cwd.join("out/mu0.5-seed1")
+}
+
+/// Asserts that run folder `run` holds what `reference` holds: the same final state hash and
+/// byte-identical CSV files, snapshot collections and snapshots; `context` names the case.
+pub fn assert_same_run(reference: &Path, run: &Path, context: &str) {
+    let a = unjam::run::manifest::Manifest::load(reference).unwrap();
+    let b = unjam::run::manifest::Manifest::load(run).unwrap();
+    assert_eq!(a.state_hash, b.state_hash, "final state, {context}");
+    let mut files: Vec<PathBuf> = [
+        "series.csv",
+        "distributions.csv",
+        "removals.csv",
+        "particles.pvd",
+        "contacts.pvd",
+    ]
+    .iter()
+    .map(PathBuf::from)
+    .filter(|f| reference.join(f).exists())
+    .collect();
+    if let Ok(rd) = std::fs::read_dir(reference.join("snapshots")) {
+        let mut snaps: Vec<PathBuf> = rd
+            .map(|e| Path::new("snapshots").join(e.unwrap().file_name()))
+            .collect();
+        snaps.sort();
+        files.extend(snaps);
+    }
+    assert!(files.len() > 4, "the reference wrote its files");
+    for f in files {
+        assert_eq!(
+            std::fs::read(reference.join(&f)).unwrap(),
+            std::fs::read(run.join(&f)).unwrap_or_default(),
+            "{}, {context}",
+            f.display()
+        );
+    }
+}

@@ -27,18 +27,6 @@ impl Drop for Mount {
     }
 }
 
-fn unjam(args: &[&str], cwd: &std::path::Path) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_unjam"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
-
 #[test]
 fn a_full_disk_stops_the_run_cleanly_and_resume_finishes_it() {
     let whole = fresh_dir("full-whole");
@@ -61,7 +49,7 @@ fn a_full_disk_stops_the_run_cleanly_and_resume_finishes_it() {
     for s in &SETS {
         args.extend(["--set", s]);
     }
-    let (code, err) = unjam(&args, &disk);
+    let (code, _, err) = unjam(&args, &disk);
     assert_eq!(code, 5, "a full disk is a file error: {err}");
     assert!(
         err.contains("No space left") || err.contains("space"),
@@ -80,21 +68,7 @@ fn a_full_disk_stops_the_run_cleanly_and_resume_finishes_it() {
         .status()
         .unwrap();
     assert!(grown.success());
-    let (code, err) = unjam(&["--resume", "out", "-q"], &disk);
+    let (code, _, err) = unjam(&["--resume", "out", "-q"], &disk);
     assert_eq!(code, 0, "{err}");
-    let a = unjam::run::manifest::Manifest::load(&reference).unwrap();
-    let b = unjam::run::manifest::Manifest::load(&run).unwrap();
-    assert_eq!(a.state_hash, b.state_hash);
-    for f in [
-        "series.csv",
-        "distributions.csv",
-        "removals.csv",
-        "particles.pvd",
-    ] {
-        assert_eq!(
-            std::fs::read(reference.join(f)).unwrap(),
-            std::fs::read(run.join(f)).unwrap(),
-            "{f}"
-        );
-    }
+    assert_same_run(&reference, &run, "after a full disk and a resume");
 }

@@ -135,43 +135,11 @@ fn kill_soak_resumed_runs_end_bit_identical() {
         resume = dir.join("out/session.ron").exists();
     }
     let run = dir.join("out/mu0.5-seed1");
-    let a = unjam::run::manifest::Manifest::load(&reference).unwrap();
-    let b = unjam::run::manifest::Manifest::load(&run).unwrap();
-    assert_eq!(
-        a.state_hash, b.state_hash,
-        "state after {killed} kills (resumed {} times)",
-        b.resumed
+    let resumed = unjam::run::manifest::Manifest::load(&run).unwrap().resumed;
+    assert_same_run(
+        &reference,
+        &run,
+        &format!("after {killed} kills and {resumed} resumes"),
     );
-    for f in [
-        "series.csv",
-        "distributions.csv",
-        "removals.csv",
-        "particles.pvd",
-        "contacts.pvd",
-    ] {
-        assert_eq!(
-            std::fs::read(reference.join(f)).unwrap(),
-            std::fs::read(run.join(f)).unwrap(),
-            "{f} after {killed} kills"
-        );
-    }
-    let mut snapshots: Vec<_> = std::fs::read_dir(reference.join("snapshots"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
-    snapshots.sort();
-    assert!(!snapshots.is_empty());
-    for f in &snapshots {
-        let f = std::path::Path::new("snapshots").join(f);
-        assert_eq!(
-            std::fs::read(reference.join(&f)).unwrap(),
-            std::fs::read(run.join(&f)).unwrap(),
-            "{} after {killed} kills",
-            f.display()
-        );
-    }
-    eprintln!(
-        "kill soak: {killed} kills, resumed {} times, bit-identical",
-        b.resumed
-    );
+    eprintln!("kill soak: {killed} kills, resumed {resumed} times, bit-identical");
 }
