@@ -102,11 +102,12 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             if let Some(dt) = o.positive("dt", "s")? {
                 spec.dt = dt;
             }
-            if o.has("gravity") {
-                spec.gravity = match o.vec3("gravity") {
-                    Ok(Some(g)) => g,
-                    _ => DVec3::new(0.0, 0.0, -o.non_negative("gravity", "m/s²")?.unwrap_or(0.0)),
-                };
+            if o.is_array("gravity") {
+                // A vector, m/s²: a wrong one is named as a vector, not as a number.
+                spec.gravity = o.vec3("gravity")?.unwrap_or(spec.gravity);
+            } else if o.has("gravity") {
+                spec.gravity =
+                    DVec3::new(0.0, 0.0, -o.non_negative("gravity", "m/s²")?.unwrap_or(0.0));
             }
             spec.skin = o.positive("skin", "m")?;
             if let Some(seed) = o.count("seed")? {

@@ -143,6 +143,11 @@ impl Opts {
         }
     }
 
+    /// Whether `key` was given as an array.
+    pub fn is_array(&self, key: &str) -> bool {
+        self.map.get(key).is_some_and(|v| v.is_array())
+    }
+
     /// An optional vector `[x, y, z]`.
     pub fn vec3(&self, key: &str) -> ScriptResult<Option<DVec3>> {
         match self.map.get(key) {

@@ -226,3 +226,25 @@ fn a_misspelt_observable_in_a_criterion_is_an_error_naming_it() {
     let e = run_text(&out, &script, &[]).unwrap_err();
     assert!(e.message.contains("must return true or false"), "{e}");
 }
+
+#[test]
+fn a_two_component_gravity_is_named_as_a_wrong_vector() {
+    let out = fresh_dir("gravity-2d");
+    let e = run_text(
+        &out,
+        r#"let r = new_run("g", #{ gravity: [0, -9.81] });"#,
+        &[],
+    )
+    .unwrap_err();
+    assert!(
+        e.message
+            .contains("`gravity` must be an array of three numbers"),
+        "{e}"
+    );
+    assert_eq!(e.line, Some(1), "{e}");
+    // A number is the size of g along −z, and three numbers are the vector.
+    for ok in ["9.81", "[0.0, 0.0, -9.81]"] {
+        let script = format!(r#"let r = new_run("g", #{{ gravity: {ok} }}); 1"#);
+        let _ = run_text(&out, &script, &[]).unwrap_or_else(|e| panic!("{ok}: {e}"));
+    }
+}
