@@ -1,5 +1,5 @@
 //! The settled 30 000-sphere packing every bench starts from (paper parameters, μ_p = 0.5),
-//! built once and cached under `target/unjam-cache/` — the same packing and cache as
+//! built once and cached in `unjam::bench::default_cache()` — the same packing and cache as
 //! `unjam bench` (`unjam::bench::column`, `unjam::bench::packing_path`).
 
 use unjam::Simulation;
@@ -7,8 +7,7 @@ use unjam::protocol::settle::SettleCriterion;
 
 pub fn settled(particles: usize, threads: usize) -> Simulation {
     let column = unjam::bench::column(particles, 0.5, threads);
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let path = unjam::bench::packing_path(&root.join("target/unjam-cache"), particles, 0.5);
+    let path = unjam::bench::packing_path(&unjam::bench::default_cache(), particles, 0.5);
     let criterion = SettleCriterion {
         max_time: 1.0,
         ..Default::default()

@@ -29,7 +29,7 @@ fn time<T>(what: &str, reps: u32, mut f: impl FnMut() -> T) -> T {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The packing of `unjam bench` and the criterion benches (same cache file).
     let column = unjam::bench::column(30_000, 0.5, 2);
-    let path = unjam::bench::packing_path(std::path::Path::new("target/unjam-cache"), 30_000, 0.5);
+    let path = unjam::bench::packing_path(&unjam::bench::default_cache(), 30_000, 0.5);
     let criterion = SettleCriterion {
         max_time: 1.0,
         ..Default::default()

@@ -157,6 +157,21 @@ pub fn column(particles: usize, mu: f64, threads: usize) -> Column {
     }
 }
 
+/// Where settled packings are cached unless told otherwise: `$UNJAM_CACHE`, else
+/// `$XDG_CACHE_HOME/unjam`, else `~/.cache/unjam` — the same folder from any working
+/// directory, shared by `unjam bench`, the criterion benches and the examples.
+pub fn default_cache() -> PathBuf {
+    let var = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
+    var("UNJAM_CACHE")
+        .or_else(|| var("XDG_CACHE_HOME").map(|p| p.join("unjam")))
+        .or_else(|| var("HOME").map(|p| p.join(".cache/unjam")))
+        .unwrap_or_else(|| std::env::temp_dir().join("unjam-cache"))
+}
+
 /// The cache file of the settled packing.
 pub fn packing_path(cache: &Path, particles: usize, mu: f64) -> PathBuf {
     cache.join(format!("packing-{particles}-mu{mu}.bin"))
@@ -194,7 +209,20 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         ));
     }
     let t = Instant::now();
-    drop(col.settled_cached(&path, &criterion)?);
+    // While it builds: a line every 0.05 s of settling (about every 20 s of wall time).
+    let mut next = 0.05;
+    drop(
+        col.settled_cached_reporting(&path, &criterion, &mut |time, ratio| {
+            if time >= next - 1e-9 {
+                progress(&format!(
+                    "  settling: t = {time:.2} s, kinetic energy {ratio:.3e} × the threshold \
+                 ({:.0} s so far)",
+                    t.elapsed().as_secs_f64()
+                ));
+                next += 0.05;
+            }
+        })?,
+    );
     progress(&format!(
         "packing ready in {:.1} s",
         t.elapsed().as_secs_f64()

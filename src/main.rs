@@ -116,9 +116,10 @@ enum Command {
         /// Timed repetitions per variant (the fastest and the median are reported).
         #[arg(long, default_value_t = 1)]
         repeat: usize,
-        /// Folder of the cached settled packings.
-        #[arg(long, default_value = "target/unjam-cache")]
-        cache: PathBuf,
+        /// Folder of the cached settled packings (default: $UNJAM_CACHE, else
+        /// $XDG_CACHE_HOME/unjam, else ~/.cache/unjam).
+        #[arg(long, value_name = "DIR")]
+        cache: Option<PathBuf>,
     },
 }
 
@@ -283,8 +284,9 @@ fn bench(
     mu: f64,
     variants: &[String],
     repeat: usize,
-    cache: PathBuf,
+    cache: Option<PathBuf>,
 ) -> Result<(), Failure> {
+    let cache = cache.unwrap_or_else(unjam::bench::default_cache);
     let opts = unjam::bench::BenchOptions {
         particles,
         steps,

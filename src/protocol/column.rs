@@ -141,6 +141,17 @@ impl Column {
         path: &std::path::Path,
         criterion: &crate::protocol::settle::SettleCriterion,
     ) -> Result<Simulation> {
+        self.settled_cached_reporting(path, criterion, &mut |_, _| {})
+    }
+
+    /// [`settled_cached`](Self::settled_cached), with the settle's `progress` (see
+    /// [`settle_reporting`](crate::protocol::settle::settle_reporting)) while it builds.
+    pub fn settled_cached_reporting(
+        &self,
+        path: &std::path::Path,
+        criterion: &crate::protocol::settle::SettleCriterion,
+        progress: &mut dyn FnMut(f64, f64),
+    ) -> Result<Simulation> {
         use crate::io::packing::{PACKING_VERSION, Packing};
         // The description leaves out the thread count: it changes no bit.
         let made_by = format!(
@@ -157,7 +168,12 @@ impl Column {
         }
         let mut sim = self.build()?;
         let m = self.density * std::f64::consts::PI * self.diameter.powi(3) / 6.0;
-        crate::protocol::settle::settle(&mut sim, criterion, m * crate::units::G * self.diameter)?;
+        crate::protocol::settle::settle_reporting(
+            &mut sim,
+            criterion,
+            m * crate::units::G * self.diameter,
+            progress,
+        )?;
         let particles = sim.particles();
         let l = self.width_d * self.diameter;
         Packing {

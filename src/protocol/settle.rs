@@ -69,6 +69,17 @@ pub fn settle(
     criterion: &SettleCriterion,
     weight_scale: f64,
 ) -> Result<SettleReport> {
+    settle_reporting(sim, criterion, weight_scale, &mut |_, _| {})
+}
+
+/// [`settle`], calling `progress(t, e)` at every check with the time settled so far (s) and
+/// the kinetic energy over the threshold (below 1 and falling: done).
+pub fn settle_reporting(
+    sim: &mut Simulation,
+    criterion: &SettleCriterion,
+    weight_scale: f64,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<SettleReport> {
     let n = sim.particle_count() as f64;
     let threshold = criterion.energy_fraction * n * weight_scale;
     let t0 = sim.time();
@@ -77,6 +88,7 @@ pub fn settle(
     loop {
         sim.run(criterion.check_every)?;
         let e = total_kinetic_energy(sim);
+        progress(sim.time() - t0, e / threshold);
         let converged = e < threshold && e < previous;
         if converged || sim.time() - t0 >= criterion.max_time {
             return Ok(SettleReport {

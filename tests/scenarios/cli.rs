@@ -334,3 +334,39 @@ fn small_command_line_mistakes_get_clear_errors() {
         "{out}"
     );
 }
+
+#[test]
+fn the_bench_cache_does_not_depend_on_the_working_folder_and_its_build_shows_progress() {
+    let dir = fresh_dir("cli-bench-cache");
+    let cache = dir.join("cache");
+    let elsewhere = dir.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_unjam"))
+        .args([
+            "bench",
+            "--particles",
+            "60",
+            "--steps",
+            "5",
+            "--threads",
+            "1",
+        ])
+        .current_dir(&elsewhere)
+        .env("UNJAM_CACHE", &cache)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        cache.join("packing-60-mu0.5.bin").exists(),
+        "cached where UNJAM_CACHE says"
+    );
+    assert!(
+        !elsewhere.join("target").exists(),
+        "nothing under the working folder"
+    );
+    assert!(
+        err.contains("settling: t = "),
+        "progress while it builds: {err}"
+    );
+}
