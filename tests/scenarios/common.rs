@@ -154,3 +154,19 @@ pub fn assert_same_run(reference: &Path, run: &Path, context: &str) {
         );
     }
 }
+
+/// The quick scenario at a tiny scale (200 spheres, μ_p = 0.5, a few thousand steps of each
+/// stage, checkpoints every 200 steps), with snapshots every `snapshot_every` (s, as written
+/// after `snapshot_every=`): the `--set` values of the resume, kill and full-disk tests.
+pub fn tiny_quick(snapshot_every: &'static str) -> [&'static str; 8] {
+    [
+        "particles=200",
+        "mu=0.5",
+        "pour_max_time=0.05",
+        "settle_max_time=0.02",
+        "extract_time=0.06",
+        "checkpoint_every=0.002",
+        snapshot_every,
+        "sample_every=5e-4",
+    ]
+}

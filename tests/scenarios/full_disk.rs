@@ -8,16 +8,10 @@ use std::process::Command;
 
 use crate::common::*;
 
-const SETS: [&str; 8] = [
-    "particles=200",
-    "mu=0.5",
-    "pour_max_time=0.05",
-    "settle_max_time=0.02",
-    "extract_time=0.06",
-    "checkpoint_every=0.002",
-    "snapshot_every=0.002",
-    "sample_every=5e-4",
-];
+/// The `--set` values of these runs.
+fn sets() -> [&'static str; 8] {
+    tiny_quick("snapshot_every=0.002")
+}
 
 struct Mount(std::path::PathBuf);
 
@@ -30,7 +24,7 @@ impl Drop for Mount {
 #[test]
 fn a_full_disk_stops_the_run_cleanly_and_resume_finishes_it() {
     let whole = fresh_dir("full-whole");
-    let _ = run_file(&scenario("quick.rhai"), env(&whole, 2, &SETS)).unwrap();
+    let _ = run_file(&scenario("quick.rhai"), env(&whole, 2, &sets())).unwrap();
     let reference = whole.join("mu0.5-seed1");
 
     let disk = fresh_dir("full-disk");
@@ -46,7 +40,7 @@ fn a_full_disk_stops_the_run_cleanly_and_resume_finishes_it() {
     let _mount = Mount(disk.clone());
     let quick = scenario("quick.rhai");
     let mut args = vec![quick.to_str().unwrap(), "-q", "--out", "out"];
-    for s in &SETS {
+    for s in &sets() {
         args.extend(["--set", s]);
     }
     let (code, _, err) = unjam(&args, &disk);

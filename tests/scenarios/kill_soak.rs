@@ -9,16 +9,10 @@ use std::time::{Duration, Instant};
 
 use crate::common::*;
 
-const SETS: [&str; 8] = [
-    "particles=200",
-    "mu=0.5",
-    "pour_max_time=0.05",
-    "settle_max_time=0.02",
-    "extract_time=0.06",
-    "checkpoint_every=0.002",
-    "snapshot_every=0.01",
-    "sample_every=5e-4",
-];
+/// The `--set` values of these runs.
+fn sets() -> [&'static str; 8] {
+    tiny_quick("snapshot_every=0.01")
+}
 
 fn start(dir: &std::path::Path, resume: bool, threads: usize) -> Child {
     let quick = scenario("quick.rhai");
@@ -30,7 +24,7 @@ fn start(dir: &std::path::Path, resume: bool, threads: usize) -> Child {
             "--out".into(),
             "out".into(),
         ];
-        for s in SETS {
+        for s in sets() {
             a.extend(["--set".into(), s.into()]);
         }
         a
@@ -85,7 +79,7 @@ fn kill_soak_resumed_runs_end_bit_identical() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(8);
     let whole = fresh_dir("soak-whole");
-    let _ = run_file(&scenario("quick.rhai"), env(&whole, 2, &SETS)).unwrap();
+    let _ = run_file(&scenario("quick.rhai"), env(&whole, 2, &sets())).unwrap();
     let reference = whole.join("mu0.5-seed1");
     // An uninterrupted run's wall time sets the range of the kill moments.
     let dir = fresh_dir("soak-cut");

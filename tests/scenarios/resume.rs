@@ -6,16 +6,9 @@ use crate::common::*;
 use unjam::run::manifest::{Manifest, Status};
 
 /// The quick scenario at a tiny scale, with checkpoints every 2 ms.
-const TINY: [&str; 8] = [
-    "particles=200",
-    "mu=0.5",
-    "pour_max_time=0.05",
-    "settle_max_time=0.02",
-    "extract_time=0.06",
-    "checkpoint_every=0.002",
-    "snapshot_every=0.02",
-    "sample_every=5e-4",
-];
+fn tiny() -> [&'static str; 8] {
+    tiny_quick("snapshot_every=0.02")
+}
 
 fn files(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
     let mut out = Vec::new();
@@ -41,14 +34,14 @@ fn files(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
 fn killed_and_resumed_run_is_bit_identical() {
     let quick = scenario("quick.rhai");
     let whole = fresh_dir("resume-whole");
-    let _ = run_file(&quick, env(&whole, 2, &TINY)).unwrap();
+    let _ = run_file(&quick, env(&whole, 2, &tiny())).unwrap();
     let a = Manifest::load(&whole.join("mu0.5-seed1")).unwrap();
     assert_eq!(a.status, Status::Finished);
     // The kill comes during extraction (pour ≤ 5000 + settle ≤ 2000 steps), between two
     // checkpoints, after rows were appended past the last one.
     let kill = a.steps - 2300;
     let cut = fresh_dir("resume-cut");
-    let mut e = env(&cut, 1, &TINY);
+    let mut e = env(&cut, 1, &tiny());
     e.abort_at_step = Some(kill);
     let err = run_file(&quick, e).unwrap_err();
     assert!(err.message.contains("aborted"), "{err}");
@@ -62,7 +55,7 @@ fn killed_and_resumed_run_is_bit_identical() {
         m.steps < kill && m.steps > 0,
         "the manifest says where the last checkpoint was"
     );
-    let mut e = env(&cut, 3, &TINY);
+    let mut e = env(&cut, 3, &tiny());
     e.resume = true;
     let _ = run_file(&quick, e).unwrap();
     let b = Manifest::load(&cut.join("mu0.5-seed1")).unwrap();
@@ -83,7 +76,7 @@ fn killed_and_resumed_run_is_bit_identical() {
         assert!(x.1 == y.1, "{} differs after resume", x.0);
     }
     // Resuming a finished run does nothing and keeps it.
-    let mut e = env(&cut, 2, &TINY);
+    let mut e = env(&cut, 2, &tiny());
     e.resume = true;
     let _ = run_file(&quick, e).unwrap();
     assert_eq!(Manifest::load(&cut.join("mu0.5-seed1")).unwrap(), b);
@@ -111,10 +104,10 @@ fn a_second_run_into_the_same_folder_is_refused() {
 fn resuming_with_other_parameters_is_refused() {
     let quick = scenario("quick.rhai");
     let out = fresh_dir("resume-changed");
-    let mut e = env(&out, 2, &TINY);
+    let mut e = env(&out, 2, &tiny());
     e.abort_at_step = Some(3000);
     run_file(&quick, e).unwrap_err();
-    let mut changed: Vec<&str> = TINY.to_vec();
+    let mut changed: Vec<&str> = tiny().to_vec();
     changed[1] = "mu=[0.5]";
     changed.push("extract_count=3");
     let mut e = env(&out, 2, &changed);
