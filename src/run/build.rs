@@ -23,6 +23,11 @@ pub fn build(
     with_particles: bool,
 ) -> Result<(Simulation, Derived, f64)> {
     let (material, contact, mass) = spec.contact()?;
+    // Each `fill` checks its own count at its line; several fills together are checked here.
+    if with_particles {
+        let total = spec.fills.iter().map(|f| f.count).sum::<usize>() + spec.spheres.len();
+        check_memory(total)?;
+    }
     let dmin = spec.min_diameter().unwrap_or(1e-3);
     // Walls of their own friction are a second material; otherwise they are the spheres'.
     let mut materials = Materials::uniform("spheres", contact);

@@ -20,7 +20,6 @@ pub struct Console {
     bar: ProgressBar,
     wall0: Instant,
     steps0: u64,
-    start_step: u64,
 }
 
 impl Console {
@@ -35,7 +34,6 @@ impl Console {
             bar,
             wall0: Instant::now(),
             steps0: steps,
-            start_step: 0,
         }
     }
 
@@ -48,12 +46,11 @@ impl Console {
 
     /// Moves the bar after a step (every 64 steps).
     pub fn progress(&self, steps: u64, time: f64, stage: &str, particles: usize) {
-        let done = steps - self.start_step;
-        if !done.is_multiple_of(64) {
+        if !steps.is_multiple_of(64) {
             return;
         }
         self.bar
-            .set_position(done.min(self.bar.length().unwrap_or(done)));
+            .set_position(steps.min(self.bar.length().unwrap_or(steps)));
         let rate = (steps - self.steps0) as f64 / self.wall0.elapsed().as_secs_f64().max(1e-9);
         self.bar.set_message(format!(
             "t = {time:.4} s | {stage} | N = {particles} | {rate:.0} steps/s"

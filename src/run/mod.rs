@@ -194,12 +194,7 @@ impl<'a> Run<'a> {
     }
 
     /// A killed run: restores the checkpoint and reopens the files where it left them.
-    fn resume(
-        plan: &'a RunSpec,
-        env: &'a RunEnv,
-        dir: PathBuf,
-        c: Checkpoint,
-    ) -> Result<(Self, Derived)> {
+    fn resume(plan: &'a RunSpec, env: &'a RunEnv, dir: PathBuf, c: Checkpoint) -> Result<Self> {
         // The plan's constants and stability check, on a system of one sphere per size.
         let (_, derived, mass) = build::build(plan, env.threads, false)?;
         let scales = scales(plan, mass);
@@ -211,17 +206,14 @@ impl<'a> Run<'a> {
         let outputs = Outputs::resume(&dir, plan, scales, &c.outputs)?;
         let mut clock = c.clock;
         clock.resumed += 1;
-        Ok((
-            Self::assemble(
-                plan,
-                env,
-                dir,
-                sim,
-                scales,
-                (c.stages, outputs, clock),
-                &derived,
-            ),
-            derived,
+        Ok(Self::assemble(
+            plan,
+            env,
+            dir,
+            sim,
+            scales,
+            (c.stages, outputs, clock),
+            &derived,
         ))
     }
 
@@ -428,7 +420,7 @@ pub fn execute(
             return Ok((*m, Err(why)));
         }
         Found::Checkpoint(c) => {
-            let (run, _) = Run::resume(plan, env, dir, *c)?;
+            let run = Run::resume(plan, env, dir, *c)?;
             run.console.say(&format!(
                 "resuming from the checkpoint at t = {:.4} s (step {})",
                 run.sim.time(),
