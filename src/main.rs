@@ -360,10 +360,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
         overrides: overrides.clone(),
     };
     let out_root = env.out_root.clone();
-    let session = Session::new(env)?.with_max_operations(cli.max_operations);
-    let result = run_script(&script, &text, session)
-        .map(|_| ())
-        .map_err(Failure::from);
+    let result = Session::new(env)
+        .map_err(Failure::from)
+        .and_then(|session| {
+            let session = session.with_max_operations(cli.max_operations);
+            run_script(&script, &text, session)
+                .map(|_| ())
+                .map_err(Failure::from)
+        });
     if result.is_err() && !resume {
         remove_if_no_runs(&out_root);
     }

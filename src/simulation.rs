@@ -83,8 +83,8 @@ impl Simulation {
         }
         if !config.gravity.is_finite() {
             return Err(UnjamError::invalid(format!(
-                "gravity {:?} m/s² must be finite",
-                config.gravity
+                "gravity {} m/s² must be finite",
+                crate::units::fmt_vec(config.gravity)
             )));
         }
         if !(config.skin.is_finite() && config.skin > 0.0) {
@@ -191,8 +191,9 @@ impl Simulation {
     pub fn add_wall(&mut self, wall: Wall) -> Result<Entity> {
         if !(wall.point.is_finite() && wall.normal.is_finite()) || wall.normal.length() < 0.5 {
             return Err(UnjamError::invalid(format!(
-                "wall through {:?} with normal {:?}: point and unit normal must be finite",
-                wall.point, wall.normal
+                "wall through {} with normal {}: point and unit normal must be finite",
+                crate::units::fmt_vec(wall.point),
+                crate::units::fmt_vec(wall.normal)
             )));
         }
         let n = self.world.resource::<Materials>().len();
@@ -251,7 +252,9 @@ impl Simulation {
         for (x, v) in states {
             if !(x.is_finite() && v.is_finite()) {
                 return Err(UnjamError::invalid(format!(
-                    "sphere at {x:?} m with velocity {v:?} m/s: state must be finite"
+                    "sphere at {} m with velocity {} m/s: state must be finite",
+                    crate::units::fmt_vec(x),
+                    crate::units::fmt_vec(v)
                 )));
             }
             let id = self.next_id;

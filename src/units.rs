@@ -65,6 +65,16 @@ pub fn fmt_number(x: f64) -> String {
     format!("{rounded}")
 }
 
+/// A vector for a message: `[x, y, z]` with [`fmt_number`] components (not `DVec3(..)`).
+pub fn fmt_vec(v: glam::DVec3) -> String {
+    format!(
+        "[{}, {}, {}]",
+        fmt_number(v.x),
+        fmt_number(v.y),
+        fmt_number(v.z)
+    )
+}
+
 /// A duration in seconds for a message: [`fmt_number`] and the unit.
 pub fn seconds(t: f64) -> String {
     format!("{} s", fmt_number(t))
@@ -81,6 +91,10 @@ mod tests {
         assert_eq!(fmt_number(1e-5), "0.00001");
         assert_eq!(fmt_number(2032.23), "2032.23");
         assert_eq!(fmt_number(f64::NAN), "NaN");
+        assert_eq!(
+            fmt_vec(glam::DVec3::new(0.1 + 0.2, -1.0, 0.0)),
+            "[0.3, -1, 0]"
+        );
     }
 
     #[test]

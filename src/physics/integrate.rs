@@ -207,9 +207,14 @@ pub fn check_finite_state(
             fault.0 = Some(UnjamError::new(
                 ErrorKind::NonFinite,
                 format!(
-                    "non-finite state of particle {} at step {} (t = {:.6e} s): x = {:?} m, \
-                     v = {:?} m/s, ω = {:?} rad/s",
-                    id[k].0, clock.step, clock.time, x[k].0, v[k].0, w[k].0
+                    "non-finite state of particle {} at step {} (t = {:.6e} s): x = {} m, \
+                     v = {} m/s, ω = {} rad/s",
+                    id[k].0,
+                    clock.step,
+                    clock.time,
+                    crate::units::fmt_vec(x[k].0),
+                    crate::units::fmt_vec(v[k].0),
+                    crate::units::fmt_vec(w[k].0)
                 ),
             ));
             return;

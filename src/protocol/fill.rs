@@ -1,5 +1,5 @@
-//! Fill: random, non-overlapping sphere centres in a box region (protocol §2 step 1). Reads
-//! nothing from the world; returns positions for
+//! Fill: random, non-overlapping sphere centres in a box region (protocol §2 step 1), among
+//! spheres and walls already there. Reads nothing from the world; returns positions for
 //! [`Simulation::spawn_spheres`](crate::Simulation::spawn_spheres).
 
 use glam::DVec3;
@@ -7,6 +7,8 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::{Result, UnjamError};
+use crate::units::{fmt_number, fmt_vec};
+use crate::world::Wall;
 
 /// Height of a fill region over a `lx` × `ly` floor (m) that `count` spheres of diameter
 /// `diameter` (m) fill to the packing fraction `fill_fraction`: N π d³/6 / (φ_fill l_x l_y),
@@ -20,11 +22,8 @@ pub fn fill_height(count: usize, diameter: f64, lx: f64, ly: f64, fill_fraction:
 
 /// Random sequential addition of `n` spheres of radius `radius` (m) with centres in the box
 /// `[lo + R, hi − R]` (so spheres stay inside `[lo, hi]`), none overlapping another, from
-/// `seed` (ChaCha8: the same seed gives the same packing on every machine).
-///
-/// Each sphere gets up to `max_attempts` random tries; if one cannot be placed the region is
-/// too small for `n` spheres and an error says so, with the packing fraction asked for (random
-/// sequential addition jams near φ ≈ 0.38). Cost O(n · attempts) with a cell grid.
+/// `seed` (ChaCha8: the same seed gives the same packing on every machine). Nothing else is
+/// in the way: [`random_positions_among`] also avoids spheres and walls already there.
 pub fn random_positions(
     lo: DVec3,
     hi: DVec3,
@@ -32,17 +31,43 @@ pub fn random_positions(
     radius: f64,
     seed: u64,
 ) -> Result<Vec<DVec3>> {
+    random_positions_among(lo, hi, n, radius, seed, &[], &[])
+}
+
+/// [`random_positions`] among `obstacles` (centre, radius; m) and in front of `walls`: a
+/// candidate that overlaps an obstacle, or whose centre is nearer a wall than its radius, is
+/// drawn again. Obstacles and walls that do not reach the region cost nothing; a candidate
+/// that meets none of them is kept, so with none in the way the positions are those of
+/// [`random_positions`] without obstacles, draw for draw.
+///
+/// Each sphere gets up to 10 000 random tries; if one cannot be placed the region is too
+/// small for `n` spheres (among what is already there) and an error says so, with the
+/// packing fraction asked for (random sequential addition jams near φ ≈ 0.38). Cost
+/// O(n · attempts) with a cell grid.
+pub fn random_positions_among(
+    lo: DVec3,
+    hi: DVec3,
+    n: usize,
+    radius: f64,
+    seed: u64,
+    obstacles: &[(DVec3, f64)],
+    walls: &[Wall],
+) -> Result<Vec<DVec3>> {
     const MAX_ATTEMPTS: usize = 10_000;
     if !(radius.is_finite() && radius > 0.0) {
         return Err(UnjamError::invalid(format!(
-            "fill: radius {radius} m must be positive"
+            "fill: radius {} m must be positive",
+            fmt_number(radius)
         )));
     }
+    let region = || format!("{}–{} m", fmt_vec(lo), fmt_vec(hi));
     let a = lo + DVec3::splat(radius);
     let b = hi - DVec3::splat(radius);
     if !(a.is_finite() && b.is_finite()) || a.cmpgt(b).any() {
         return Err(UnjamError::invalid(format!(
-            "fill: region {lo:?}–{hi:?} m is smaller than one sphere of radius {radius} m"
+            "fill: region {} is smaller than one sphere of radius {} m",
+            region(),
+            fmt_number(radius)
         )));
     }
     let volume = (hi - lo).element_product();
@@ -52,18 +77,86 @@ pub fn random_positions(
     let ncell = dims.x as usize * dims.y as usize * dims.z as usize;
     if ncell > 64 * n.max(1) + 1_000_000 {
         return Err(UnjamError::invalid(format!(
-            "fill: region {lo:?}–{hi:?} m is too large for {n} spheres (φ = {phi:.2e})"
+            "fill: region {} is too large for {n} spheres (φ = {phi:.2e})",
+            region()
         )));
     }
     let index = |x: DVec3| -> [usize; 3] {
-        let c = ((x - a) / cell).floor().as_uvec3().min(dims - 1);
+        // Clamped: a sphere outside the region sits in the nearest boundary cell, which is
+        // never further (in cells) from a candidate than its own cell would be.
+        let c = ((x - a) / cell)
+            .floor()
+            .max(DVec3::ZERO)
+            .as_uvec3()
+            .min(dims - 1);
         [c.x as usize, c.y as usize, c.z as usize]
     };
     let flat = |c: [usize; 3]| (c[2] * dims.y as usize + c[1]) * dims.x as usize + c[0];
+    // Obstacles that reach the candidates' box [a, b] (an overlap needs |x − c| < R + r).
+    // Those no larger than the fill's spheres go in the grid (a neighbour cell then holds
+    // every one that can overlap); larger ones are few and are checked one by one.
+    let reaches = |c: DVec3, r: f64| {
+        let gap = (a - c).max(c - b).max(DVec3::ZERO);
+        gap.length() < radius + r
+    };
+    let mut big: Vec<(DVec3, f64)> = Vec::new();
+    let mut small: Vec<(DVec3, f64)> = Vec::new();
+    for &(c, r) in obstacles.iter().filter(|(c, r)| reaches(*c, *r)) {
+        if r <= radius {
+            small.push((c, r))
+        } else {
+            big.push((c, r))
+        }
+    }
+    // Walls that reach the box [a, b]: a distance is linear, so its least is at a corner.
+    let walls: Vec<&Wall> = walls
+        .iter()
+        .filter(|w| {
+            (0..8).any(|k| {
+                let corner = DVec3::new(
+                    if k & 1 == 0 { a.x } else { b.x },
+                    if k & 2 == 0 { a.y } else { b.y },
+                    if k & 4 == 0 { a.z } else { b.z },
+                );
+                w.distance(corner) < radius
+            })
+        })
+        .collect();
+    // Grid entries: k < n_small is obstacle k, otherwise placed sphere k − n_small.
     let mut grid: Vec<Vec<u32>> = vec![Vec::new(); ncell];
+    for (k, (c, _)) in small.iter().enumerate() {
+        grid[flat(index(*c))].push(k as u32);
+    }
+    let n_small = small.len();
     let mut out: Vec<DVec3> = Vec::with_capacity(n);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let min_sq = (2.0 * radius) * (2.0 * radius);
+    // Touching is allowed; so is an overlap of float noise (a relative 1e-9 of the contact
+    // distance), so that spheres set exactly touching a wall are not refused.
+    const SLACK: f64 = 1.0 - 1e-9;
+    let free = |x: DVec3, c: [usize; 3], out: &[DVec3], grid: &[Vec<u32>]| -> bool {
+        for z in c[2].saturating_sub(1)..=(c[2] + 1).min(dims.z as usize - 1) {
+            for y in c[1].saturating_sub(1)..=(c[1] + 1).min(dims.y as usize - 1) {
+                for xx in c[0].saturating_sub(1)..=(c[0] + 1).min(dims.x as usize - 1) {
+                    for &k in &grid[flat([xx, y, z])] {
+                        let k = k as usize;
+                        let (centre, r) = if k < n_small {
+                            small[k]
+                        } else {
+                            (out[k - n_small], radius)
+                        };
+                        let reach = (radius + r) * SLACK;
+                        if (centre - x).length_squared() < reach * reach {
+                            return false;
+                        }
+                    }
+                }
+            }
+        }
+        big.iter().all(|(centre, r)| {
+            let reach = (radius + r) * SLACK;
+            (*centre - x).length_squared() >= reach * reach
+        }) && walls.iter().all(|w| w.distance(x) >= radius * SLACK)
+    };
     for placed in 0..n {
         let mut ok = None;
         for _ in 0..MAX_ATTEMPTS {
@@ -73,33 +166,37 @@ pub fn random_positions(
                 rng.random_range(a.z..=b.z),
             );
             let c = index(x);
-            let mut free = true;
-            'search: for z in c[2].saturating_sub(1)..=(c[2] + 1).min(dims.z as usize - 1) {
-                for y in c[1].saturating_sub(1)..=(c[1] + 1).min(dims.y as usize - 1) {
-                    for xx in c[0].saturating_sub(1)..=(c[0] + 1).min(dims.x as usize - 1) {
-                        for &k in &grid[flat([xx, y, z])] {
-                            if (out[k as usize] - x).length_squared() < min_sq {
-                                free = false;
-                                break 'search;
-                            }
-                        }
-                    }
-                }
-            }
-            if free {
+            if free(x, c, &out, &grid) {
                 ok = Some((x, c));
                 break;
             }
         }
         let Some((x, c)) = ok else {
+            // The volume of what was there already, counted by centres in the region.
+            let there: f64 = obstacles
+                .iter()
+                .filter(|(c, _)| c.cmpge(lo).all() && c.cmple(hi).all())
+                .map(|(_, r)| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3))
+                .sum::<f64>()
+                / volume;
+            let among = if obstacles.is_empty() && walls.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " among the spheres and walls already there (φ = {:.3} with them)",
+                    phi + there
+                )
+            };
             return Err(UnjamError::invalid(format!(
-                "fill: could not place sphere {} of {n} (radius {radius} m) in {lo:?}–{hi:?} m \
-                 after {MAX_ATTEMPTS} tries: the region is too small (φ = {phi:.3} asked; random \
+                "fill: could not place sphere {} of {n} (radius {} m) in {}{among} after \
+                 {MAX_ATTEMPTS} tries: the region is too small (φ = {phi:.3} asked; random \
                  addition jams near 0.38)",
-                placed + 1
+                placed + 1,
+                fmt_number(radius),
+                region()
             )));
         };
-        grid[flat(c)].push(out.len() as u32);
+        grid[flat(c)].push((n_small + out.len()) as u32);
         out.push(x);
     }
     Ok(out)

@@ -4,4 +4,5 @@
 pub mod column;
 pub mod extract;
 pub mod fill;
+pub mod place;
 pub mod settle;

@@ -7,7 +7,7 @@ use glam::DVec3;
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::observe::sample::{SampleBuffer, record_samples};
 use crate::protocol::extract::{Extraction, extract_particles};
-use crate::protocol::fill::random_positions;
+use crate::protocol::place::Placed;
 use crate::run::manifest::{Collision, Derived};
 use crate::run::plan::RunSpec;
 use crate::schedule::StepSystems;
@@ -54,12 +54,24 @@ pub fn build(
     }
     let density = spec.material.map_or(0.0, |m| m.density);
     if with_particles {
+        // Walls, then the hand-placed spheres, then the fills in order, each among all
+        // that came before: the script checked each at its line in its own order, and that
+        // gives the same positions (see `protocol::place`).
+        let mut placed = Placed::new();
+        for w in &spec.walls {
+            placed.add_wall(*w)?;
+        }
+        for s in &spec.spheres {
+            placed.add_sphere(s.position, 0.5 * s.diameter)?;
+        }
+        let mut fills = Vec::with_capacity(spec.fills.len());
         for f in &spec.fills {
-            let r = 0.5 * f.diameter;
-            let x = random_positions(f.lo, f.hi, f.count, r, f.seed)?;
+            fills.push(placed.add_fill(f.lo, f.hi, f.count, 0.5 * f.diameter, f.seed)?);
+        }
+        for (f, x) in spec.fills.iter().zip(fills) {
             sim.spawn_spheres(
                 Materials::SPHERES,
-                r,
+                0.5 * f.diameter,
                 density,
                 x.into_iter().map(|x| (x, DVec3::ZERO)),
             )?;

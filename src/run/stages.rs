@@ -160,7 +160,7 @@ impl Stages {
                 criterion,
                 on_timeout,
                 name,
-                ..
+                criterion_at,
             } => {
                 let checks = Periodic::from_step(*every_steps, self.start_step);
                 if checks.fires_after_phase(sim.steps()) {
@@ -182,7 +182,9 @@ impl Stages {
                     let ok = criteria
                         .check(*criterion, &view(&now, stage, scales), previous.as_ref())
                         .map_err(|e| {
-                            UnjamError::invalid(format!("criterion of stage `{name}`: {e}"))
+                            UnjamError::invalid(format!(
+                                "criterion of stage `{name}` (given at {criterion_at}): {e}"
+                            ))
                         })?;
                     self.previous = Some(now);
                     if ok {
@@ -192,7 +194,8 @@ impl Stages {
                 if elapsed >= *max_steps {
                     if *on_timeout == OnTimeout::Fail {
                         return Err(UnjamError::invalid(format!(
-                            "stage `{name}`: criterion not met within max_time = {} s",
+                            "stage `{name}`: criterion (given at {criterion_at}) not met within \
+                             max_time = {}",
                             crate::units::seconds(*max_steps as f64 * plan.dt)
                         )));
                     }

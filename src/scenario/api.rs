@@ -10,6 +10,7 @@ use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext};
 use crate::observe::region::Cuboid;
 use crate::observe::sample::ChainCriterion;
 use crate::protocol::fill::fill_height;
+use crate::protocol::place::Placed;
 use crate::run::plan::{
     Below, ContactChange, FillSpec, MaterialSpec, NormalSpec, OnTimeout, RunSpec, SampleSpec,
     SnapshotSpec, SphereSpec, StageSpec,
@@ -17,6 +18,7 @@ use crate::run::plan::{
 use crate::scenario::options::{Opts, Required, ScriptResult, fail};
 use crate::scenario::{Session, results};
 use crate::simulation::ParticleState;
+use crate::units::{fmt_number, fmt_vec};
 use crate::world::{RollingArm, Wall};
 
 /// What a script holds as `let run = new_run("name")`.
@@ -30,6 +32,8 @@ pub struct RunBuilder {
     pub(crate) executed: bool,
     /// The final particles, or why there are none.
     pub(crate) particles: Result<Vec<ParticleState>, String>,
+    /// The walls and spheres declared so far, so that each placement is checked at its line.
+    pub(crate) placed: Placed,
 }
 
 impl RunHandle {
@@ -121,6 +125,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 criteria: Vec::new(),
                 executed: false,
                 particles: Ok(Vec::new()),
+                placed: Placed::new(),
             }))))
         }
     };
@@ -208,7 +213,12 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 .or_missing("open_box", "missing `width` (m)")?;
             let d = o.positive("depth", "m")?.unwrap_or(w);
             r.building("open_box", |b| {
-                b.spec.walls.extend(Wall::open_box(w, d, 0));
+                for wall in Wall::open_box(w, d, 0) {
+                    b.placed
+                        .add_wall(wall)
+                        .map_err(|e| format!("open_box: {}", e.message))?;
+                    b.spec.walls.push(wall);
+                }
                 Ok(())
             })
         },
@@ -228,11 +238,11 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 return fail("wall", "`normal` must not be zero");
             }
             r.building("wall", |b| {
-                b.spec.walls.push(Wall {
-                    point,
-                    normal: normal.normalize(),
-                    material: 0,
-                });
+                let wall = Wall::plane(point, normal, 0);
+                b.placed
+                    .add_wall(wall)
+                    .map_err(|e| format!("wall: {}", e.message))?;
+                b.spec.walls.push(wall);
                 Ok(())
             })
         },
@@ -264,14 +274,18 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     DVec3::new(lx, ly, fill_height(count, d, lx, ly, phi))
                 }
             };
+            let region = format!("{}–{} m", fmt_vec(lo), fmt_vec(hi));
             if (hi - lo).cmple(DVec3::splat(d)).any() {
-                return fail("fill", format!("region {lo:?}–{hi:?} m is smaller than one sphere of diameter {d} m"));
+                return fail("fill", format!("region {region} is smaller than one sphere of diameter {} m", fmt_number(d)));
             }
             let phi = count as f64 * std::f64::consts::PI * d.powi(3) / 6.0 / (hi - lo).element_product();
             if phi > 0.38 {
-                return fail("fill", format!("{count} spheres of diameter {d} m fill {phi:.3} of the region {lo:?}–{hi:?} m; random addition jams near 0.38: enlarge the region"));
+                return fail("fill", format!("{count} spheres of diameter {} m fill {phi:.3} of the region {region}; random addition jams near 0.38: enlarge the region", fmt_number(d)));
             }
             let seed = o.count("seed")?.unwrap_or(b.spec.seed);
+            // Placed now (and again, identically, when the run is built), so that a fill
+            // with no room left among the walls and spheres already there fails here.
+            b.placed.add_fill(lo, hi, count, 0.5 * d, seed).map_err(|e| e.message)?;
             b.spec.fills.push(FillSpec { count, diameter: d, lo, hi, seed });
             Ok(())
         })
@@ -296,6 +310,9 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     .or_missing("sphere", "missing `diameter` (m)")?,
             };
             r.building("sphere", |b| {
+                b.placed
+                    .add_sphere(s.position, 0.5 * s.diameter)
+                    .map_err(|e| format!("sphere: {}", e.message))?;
                 b.spec.spheres.push(s);
                 Ok(())
             })
@@ -351,7 +368,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                         if hi.cmple(lo).any() {
                             return fail(
                                 "sample",
-                                format!("phi_region: hi {hi:?} must exceed lo {lo:?}"),
+                                format!("phi_region: hi {} must exceed lo {}", fmt_vec(hi), fmt_vec(lo)),
                             );
                         }
                         Some(Cuboid { lo, hi })
@@ -473,6 +490,23 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     .count("count")?
                     .or_missing("extract", "missing `count` (particles per event)")?
                     as usize;
+                // `of_height` is checked whether or not `below_fraction` is given (the
+                // default fraction is 1/2), and refused beside a height in metres.
+                let current = match o.string("of_height")?.as_deref() {
+                    None => None,
+                    Some("initial") => Some(false),
+                    Some("current") => Some(true),
+                    Some(other) => {
+                        return fail(
+                            "extract",
+                            format!(
+                                "`of_height` = \"{other}\": expected \"initial\" (H0, \
+                                 measured when extraction starts) or \"current\" \
+                                 (re-measured at every event)"
+                            ),
+                        );
+                    }
+                };
                 let below = match (o.f64("below_fraction")?, o.positive("below", "m")?) {
                     (Some(_), Some(_)) => {
                         return fail(
@@ -480,30 +514,27 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                             "give `below_fraction` (of H0) or `below` (m), not both",
                         );
                     }
-                    (Some(f), None) if f > 0.0 && f <= 1.0 => {
-                        match o.string("of_height")?.as_deref() {
-                            None | Some("initial") => Below::FractionOfHeight(f),
-                            Some("current") => Below::FractionOfCurrentHeight(f),
-                            Some(other) => {
-                                return fail(
-                                    "extract",
-                                    format!(
-                                        "`of_height` = \"{other}\": expected \"initial\" (H0, \
-                                         measured when extraction starts) or \"current\" \
-                                         (re-measured at every event)"
-                                    ),
-                                );
-                            }
-                        }
+                    (None, Some(_)) if current.is_some() => {
+                        return fail(
+                            "extract",
+                            "`of_height` applies to `below_fraction`, not to `below` (m)",
+                        );
                     }
-                    (Some(f), None) => {
+                    (Some(f), None) if !(f > 0.0 && f <= 1.0) => {
                         return fail(
                             "extract",
                             format!("`below_fraction` = {f} must lie in (0, 1]"),
                         );
                     }
                     (None, Some(h)) => Below::Height(h),
-                    (None, None) => Below::FractionOfHeight(0.5),
+                    (f, None) => {
+                        let f = f.unwrap_or(0.5);
+                        if current == Some(true) {
+                            Below::FractionOfCurrentHeight(f)
+                        } else {
+                            Below::FractionOfHeight(f)
+                        }
+                    }
                 };
                 let duration = o
                     .positive("duration", "s")?

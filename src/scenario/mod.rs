@@ -96,9 +96,21 @@ impl Session {
             if k.is_empty() {
                 return Err(format!("--set {o}: empty name"));
             }
-            let value = engine
-                .eval_expression::<Dynamic>(v.trim())
-                .unwrap_or_else(|_| Dynamic::from(v.trim().to_string()));
+            let v = v.trim();
+            let value = match engine.eval_expression::<Dynamic>(v) {
+                Ok(value) => value,
+                // A bare word (`quick`, `paper-2`) is a string; anything else that does not
+                // parse (`[1,`, `0.5.`, `"a`) is a typo, named with Rhai's reason.
+                Err(_) if is_bare_word(v) => Dynamic::from(v.to_string()),
+                Err(e) => {
+                    let why = e.to_string();
+                    let why = why.split(" (line").next().unwrap_or(&why);
+                    return Err(format!(
+                        "--set {k}={v}: `{v}` is not a value ({why}); give a number (0.5), an \
+                         array ([0.2, 0.9]), a quoted string (\"a b\") or a bare word"
+                    ));
+                }
+            };
             overrides.insert(k.to_string(), value);
         }
         Ok(Self {
@@ -176,14 +188,42 @@ impl Session {
     }
 }
 
+/// What a value is, in a user's words.
+fn kind(v: &Dynamic) -> &'static str {
+    if v.is_int() {
+        "an integer"
+    } else if v.is_float() {
+        "a number"
+    } else if v.is_string() {
+        "a string"
+    } else if v.is_array() {
+        "an array"
+    } else if v.is_bool() {
+        "true or false"
+    } else if v.is_map() {
+        "a map"
+    } else {
+        "a value of another type"
+    }
+}
+
+/// A word that `--set` takes as a string without quotes: letters, digits, `_`, `-`, `.` and
+/// `/`, starting with a letter, `_`, `.` or `/` (so `0.5.` or `-x` are not words).
+fn is_bare_word(v: &str) -> bool {
+    v.chars()
+        .next()
+        .is_some_and(|c| c.is_alphabetic() || "_./".contains(c))
+        && v.chars().all(|c| c.is_alphanumeric() || "_-./".contains(c))
+}
+
 fn coerce(name: &str, v: Dynamic, default: &Dynamic) -> options::ScriptResult<Dynamic> {
     let bad = |v: &Dynamic| -> options::ScriptResult<Dynamic> {
         options::fail(
             "param",
             format!(
                 "--set {name}={v}: expected {} like the default `{default}`, got {}",
-                default.type_name(),
-                v.type_name()
+                kind(default),
+                kind(v)
             ),
         )
     };
@@ -193,7 +233,12 @@ fn coerce(name: &str, v: Dynamic, default: &Dynamic) -> options::ScriptResult<Dy
             .map_or_else(|| bad(&v), Ok);
     }
     if default.is_int() {
-        return if v.is_int() { Ok(v) } else { bad(&v) };
+        // 1e3 is an integer too (a float with no fraction, in range).
+        return match v.as_float() {
+            Ok(f) if f.fract() == 0.0 && f.abs() < 9.0e15 => Ok(Dynamic::from(f as i64)),
+            _ if v.is_int() => Ok(v),
+            _ => bad(&v),
+        };
     }
     if default.is_array() {
         let arr = if v.is_array() {

@@ -3,6 +3,7 @@
 //! of bad input.
 
 mod api;
+mod bad_input;
 mod cli;
 mod common;
 mod extraction;

@@ -1,0 +1,268 @@
+//! Placement: where a run's spheres start, checked as they are declared. Hand-placed spheres,
+//! fills and walls exclude one another: a hand-placed sphere may not overlap another sphere
+//! or cross a wall, a fill draws its positions among everything already there, and a wall may
+//! not cut a sphere already placed. Reads the declarations; writes nothing (the positions go
+//! to [`Simulation::spawn_spheres`](crate::Simulation::spawn_spheres)).
+//!
+//! A scenario script checks each declaration at its own line through [`Placed`], so that a
+//! placement error names the line that caused it instead of surfacing as a runaway overlap
+//! once the run starts.
+
+use glam::DVec3;
+
+use crate::error::{Result, UnjamError};
+use crate::protocol::fill::random_positions_among;
+use crate::units::{fmt_number, fmt_vec};
+use crate::world::Wall;
+
+/// Overlap allowed between two declared bodies, as a fraction of their contact distance:
+/// float noise only (a sphere set exactly touching another or a wall is accepted). Anything
+/// larger starts with a spring force the user did not ask for, and a large one blows up.
+const SLACK: f64 = 1e-9;
+
+/// Where a placed sphere came from, for messages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// The k-th hand-placed sphere (1-based, in the order declared).
+    Sphere(usize),
+    /// Sphere `index` (1-based) of the k-th fill (1-based).
+    Fill {
+        /// Which fill, 1-based.
+        fill: usize,
+        /// Which sphere of it, 1-based.
+        index: usize,
+    },
+}
+
+impl std::fmt::Display for Source {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Source::Sphere(k) => write!(f, "sphere #{k}"),
+            Source::Fill { fill, index } => write!(f, "sphere {index} of fill #{fill}"),
+        }
+    }
+}
+
+/// The spheres placed so far and the walls declared so far.
+#[derive(Debug, Clone, Default)]
+pub struct Placed {
+    spheres: Vec<(DVec3, f64)>,
+    sources: Vec<Source>,
+    walls: Vec<Wall>,
+    hand_placed: usize,
+    fills: usize,
+}
+
+fn wall_text(k: usize, w: &Wall) -> String {
+    format!(
+        "wall #{} (the plane through {} m with normal {})",
+        k + 1,
+        fmt_vec(w.point),
+        fmt_vec(w.normal)
+    )
+}
+
+impl Placed {
+    /// Nothing placed, no walls.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The spheres placed so far: (centre m, radius m).
+    pub fn spheres(&self) -> &[(DVec3, f64)] {
+        &self.spheres
+    }
+
+    /// Declares a wall; refused if it cuts or hides a sphere already placed.
+    pub fn add_wall(&mut self, wall: Wall) -> Result<()> {
+        let k = self.walls.len();
+        for (s, &(x, r)) in self.sources.iter().zip(&self.spheres) {
+            let gap = wall.distance(x);
+            if gap < r * (1.0 - SLACK) {
+                return Err(UnjamError::invalid(format!(
+                    "{} cuts {s} (centre {} m, radius {} m): the centre is {} m {} it; \
+                     declare the walls first, or move the wall",
+                    wall_text(k, &wall),
+                    fmt_vec(x),
+                    fmt_number(r),
+                    fmt_number(gap.abs()),
+                    if gap < 0.0 { "behind" } else { "in front of" },
+                )));
+            }
+        }
+        self.walls.push(wall);
+        Ok(())
+    }
+
+    /// Declares a hand-placed sphere at `x` (m) of radius `r` (m); refused if it crosses a
+    /// wall or overlaps a sphere already placed.
+    pub fn add_sphere(&mut self, x: DVec3, r: f64) -> Result<()> {
+        let me = Source::Sphere(self.hand_placed + 1);
+        for (k, w) in self.walls.iter().enumerate() {
+            let gap = w.distance(x);
+            if gap < r * (1.0 - SLACK) {
+                let place = if gap < 0.0 {
+                    format!("lies behind {}", wall_text(k, w))
+                } else {
+                    format!("crosses {}", wall_text(k, w))
+                };
+                return Err(UnjamError::invalid(format!(
+                    "{me} at {} m (radius {} m) {place}: its centre is {} m from the plane, \
+                     less than its radius",
+                    fmt_vec(x),
+                    fmt_number(r),
+                    fmt_number(gap),
+                )));
+            }
+        }
+        for (s, &(y, q)) in self.sources.iter().zip(&self.spheres) {
+            let reach = (r + q) * (1.0 - SLACK);
+            let d = (x - y).length();
+            if d < reach {
+                return Err(UnjamError::invalid(format!(
+                    "{me} at {} m (radius {} m) overlaps {s} at {} m (radius {} m) by {} m; \
+                     hand-placed spheres must not overlap (declare a sphere before a fill, \
+                     and the fill avoids it)",
+                    fmt_vec(x),
+                    fmt_number(r),
+                    fmt_vec(y),
+                    fmt_number(q),
+                    fmt_number(r + q - d),
+                )));
+            }
+        }
+        self.hand_placed += 1;
+        self.spheres.push((x, r));
+        self.sources.push(me);
+        Ok(())
+    }
+
+    /// Places a fill of `count` spheres of radius `r` (m) at random in `[lo, hi]` among what
+    /// is already there ([`random_positions_among`]), and returns their centres.
+    pub fn add_fill(
+        &mut self,
+        lo: DVec3,
+        hi: DVec3,
+        count: usize,
+        r: f64,
+        seed: u64,
+    ) -> Result<Vec<DVec3>> {
+        let x = random_positions_among(lo, hi, count, r, seed, &self.spheres, &self.walls)
+            .map_err(|e| {
+                UnjamError::invalid(e.message.replacen(
+                    "fill:",
+                    &format!("fill #{}:", self.fills + 1),
+                    1,
+                ))
+            })?;
+        self.fills += 1;
+        let fill = self.fills;
+        self.spheres.extend(x.iter().map(|&c| (c, r)));
+        self.sources
+            .extend((1..=x.len()).map(|index| Source::Fill { fill, index }));
+        Ok(x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const R: f64 = 5e-4;
+
+    fn boxed() -> Placed {
+        let mut p = Placed::new();
+        for w in Wall::open_box(0.01, 0.01, 0) {
+            p.add_wall(w).unwrap();
+        }
+        p
+    }
+
+    #[test]
+    fn overlapping_hand_placed_spheres_are_refused_naming_both() {
+        let mut p = boxed();
+        p.add_sphere(DVec3::new(0.005, 0.005, 0.005), R).unwrap();
+        // Exactly touching is allowed.
+        p.add_sphere(DVec3::new(0.005, 0.005, 0.006), R).unwrap();
+        let e = p
+            .add_sphere(DVec3::new(0.005, 0.0055, 0.005), R)
+            .unwrap_err();
+        assert!(
+            e.message.contains("sphere #3") && e.message.contains("sphere #1"),
+            "{}",
+            e.message
+        );
+        assert!(e.message.contains("overlaps"), "{}", e.message);
+    }
+
+    #[test]
+    fn a_sphere_behind_or_across_a_wall_is_refused() {
+        let mut p = boxed();
+        let e = p
+            .add_sphere(DVec3::new(0.005, 0.005, -0.002), R)
+            .unwrap_err();
+        assert!(e.message.contains("behind wall #1"), "{}", e.message);
+        let e = p
+            .add_sphere(DVec3::new(0.0098, 0.005, 0.005), R)
+            .unwrap_err();
+        assert!(e.message.contains("crosses wall #3"), "{}", e.message);
+        // Resting on the floor is fine.
+        p.add_sphere(DVec3::new(0.005, 0.005, R), R).unwrap();
+    }
+
+    #[test]
+    fn a_wall_that_cuts_a_placed_sphere_is_refused() {
+        let mut p = Placed::new();
+        p.add_sphere(DVec3::new(0.0, 0.0, 0.0), R).unwrap();
+        let e = p
+            .add_wall(Wall::plane(DVec3::new(0.0, 0.0, 2e-4), DVec3::Z, 0))
+            .unwrap_err();
+        assert!(e.message.contains("cuts sphere #1"), "{}", e.message);
+    }
+
+    #[test]
+    fn fills_avoid_each_other_the_spheres_and_the_walls() {
+        let mut p = boxed();
+        // A wall across the region: the fills must stay in front of it (z > 4 mm).
+        p.add_wall(Wall::plane(DVec3::new(0.0, 0.0, 0.004), DVec3::Z, 0))
+            .unwrap();
+        p.add_sphere(DVec3::new(0.005, 0.005, 0.008), 2.0 * R)
+            .unwrap();
+        let (lo, hi) = (DVec3::ZERO, DVec3::new(0.01, 0.01, 0.02));
+        p.add_fill(lo, hi, 300, R, 1).unwrap();
+        p.add_fill(lo, hi, 300, 0.5 * R, 2).unwrap();
+        let s = p.spheres();
+        assert_eq!(s.len(), 601);
+        for (i, &(a, ra)) in s.iter().enumerate() {
+            assert!(
+                a.z - ra >= 0.004 * (1.0 - 1e-9),
+                "sphere {i} behind the wall: {a}"
+            );
+            for &(b, rb) in &s[i + 1..] {
+                assert!((a - b).length() >= (ra + rb) * (1.0 - 1e-9), "{a} {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn nothing_in_the_way_gives_the_plain_fill_draw_for_draw() {
+        // The paper's fill in its open box: the walls bound the region and reject nothing.
+        let (lo, hi) = (DVec3::ZERO, DVec3::new(0.01, 0.01, 0.02));
+        let mut p = boxed();
+        let among = p.add_fill(lo, hi, 400, R, 9).unwrap();
+        let plain = crate::protocol::fill::random_positions(lo, hi, 400, R, 9).unwrap();
+        assert_eq!(among, plain);
+    }
+
+    #[test]
+    fn a_fill_with_no_room_left_names_itself_and_what_is_in_the_way() {
+        let mut p = boxed();
+        let (lo, hi) = (DVec3::ZERO, DVec3::new(0.01, 0.01, 0.004));
+        // 120 spheres fit alone (φ = 0.16), but not after 100 others (φ = 0.29 together).
+        boxed().add_fill(lo, hi, 120, R, 2).unwrap();
+        p.add_fill(lo, hi, 100, R, 1).unwrap();
+        let e = p.add_fill(lo, hi, 120, R, 2).unwrap_err();
+        assert!(e.message.starts_with("fill #2:"), "{}", e.message);
+        assert!(e.message.contains("already there"), "{}", e.message);
+    }
+}

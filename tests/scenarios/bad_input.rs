@@ -1,0 +1,337 @@
+//! The bad-input corpus: what a new user gets wrong, each case run through the `unjam`
+//! command. Every case must give exactly one `error:` line, at its place (`file:line:` for a
+//! script, the option for a command line), saying what it must say, with the right exit
+//! code, no panic, and nothing half-written: no run folder for an error found before the run
+//! starts, and a failed run's `manifest.ron` and complete CSV rows for one found while it runs.
+//!
+//! The harness prints the cases and their count (`cargo test bad_input -- --nocapture`);
+//! the README's reliability section quotes the count.
+
+use std::path::Path;
+
+use crate::common::*;
+
+/// The script every script case edits: line `line` is replaced by the case's text (line 0:
+/// the script is used as it is, with the case's command line).
+const TEMPLATE: [&str; 8] = [
+    r#"let r = new_run("c", #{ dt: 1e-5, seed: 1 });"#,
+    r#"r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });"#,
+    r#"r.open_box(#{ width: 0.006 });"#,
+    r#"r.fill(#{ count: 60, diameter: 0.001 });"#,
+    r#"r.sample(#{ every: 1e-4 });"#,
+    r#"r.run_until(#{ name: "pour", criterion: |o| o.kinetic_energy < 0.0, check_every: 1e-4, max_time: 2e-4 });"#,
+    r#"r.run_for(#{ time: 2e-4 });"#,
+    r#"r.execute();"#,
+];
+
+/// When a case's error is found.
+#[derive(Clone, Copy, PartialEq)]
+enum When {
+    /// Before any run starts: no run folder may be left.
+    Before,
+    /// While a run executes: the run's folder holds a failed manifest and whole rows.
+    During,
+    /// After a run finished: its folder is complete and says so.
+    After,
+}
+
+struct Case {
+    name: &'static str,
+    /// Template line replaced (1-based), or 0.
+    line: usize,
+    /// Its replacement (several lines allowed), or extra text appended when `line` is 0.
+    text: &'static str,
+    /// Command-line arguments after the script (or instead of it, when they start with
+    /// `!`: then the script is not passed).
+    args: &'static [&'static str],
+    code: i32,
+    /// Where the error must be placed: `None` means `c.rhai:LINE:` of the replaced line.
+    place: Option<&'static str>,
+    says: &'static [&'static str],
+    when: When,
+}
+
+const fn at(
+    name: &'static str,
+    line: usize,
+    text: &'static str,
+    says: &'static [&'static str],
+) -> Case {
+    Case {
+        name,
+        line,
+        text,
+        args: &[],
+        code: 1,
+        place: None,
+        says,
+        when: When::Before,
+    }
+}
+
+const fn cli(
+    name: &'static str,
+    args: &'static [&'static str],
+    code: i32,
+    says: &'static [&'static str],
+) -> Case {
+    Case {
+        name,
+        line: 0,
+        text: "",
+        args,
+        code,
+        place: Some(""),
+        says,
+        when: When::Before,
+    }
+}
+
+fn cases() -> Vec<Case> {
+    vec![
+        // --- Syntax and names.
+        at("syntax error", 2, "r.material(#{ density: 2500.0,, });", &["Expecting name of a property"]),
+        at("unknown function", 5, "r.sampel(#{ every: 1e-4 });", &["Function not found: sampel"]),
+        at("unknown variable", 4, "r.fill(#{ count: n, diameter: 0.001 });", &["Variable not found: n"]),
+        at("duplicate run name", 2, "let q = new_run(\"c\");", &["a run named `c` exists already"]),
+        at("run name with a slash", 1, "let r = new_run(\"a/b\");", &["run name `a/b`", "names a folder"]),
+        at("empty run name", 1, "let r = new_run(\"\");", &["run name ``"]),
+        // --- new_run.
+        at("negative dt", 1, "let r = new_run(\"c\", #{ dt: -1e-5 });", &["`dt` = -0.00001 s must be positive"]),
+        at("dt as a string", 1, "let r = new_run(\"c\", #{ dt: \"small\" });", &["`dt`", "number"]),
+        at("two-component gravity", 1, "let r = new_run(\"c\", #{ gravity: [0, -9.81] });", &["`gravity`", "three numbers"]),
+        at("NaN gravity", 1, "let r = new_run(\"c\", #{ gravity: 0.0/0.0 });", &["`gravity`"]),
+        at("unknown new_run option", 1, "let r = new_run(\"c\", #{ timestep: 1e-5 });", &["unknown option `timestep`", "known: dt"]),
+        at("negative seed", 1, "let r = new_run(\"c\", #{ seed: -3 });", &["`seed`"]),
+        at("negative skin", 1, "let r = new_run(\"c\", #{ skin: -1e-4 });", &["`skin`", "must be positive"]),
+        // --- material.
+        at("no density", 2, "r.material(#{ stiffness: 2032.23, damping: 0.0136, friction: 0.5 });", &["missing `density`"]),
+        at("zero density", 2, "r.material(#{ density: 0.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });", &["`density` = 0 kg/m³ must be positive"]),
+        at("negative friction", 2, "r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: -0.1 });", &["`friction` = -0.1 must be ≥ 0"]),
+        at("no friction", 2, "r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136 });", &["missing `friction`"]),
+        at("negative stiffness", 2, "r.material(#{ density: 2500.0, stiffness: -5.0, damping: 0.0136, friction: 0.5 });", &["`stiffness` = -5 N/m must be positive"]),
+        at("stiffness and collision time", 2, "r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, collision_time: 5e-5, restitution: 0.5, friction: 0.5 });", &["not both"]),
+        at("restitution above one", 2, "r.material(#{ density: 2500.0, collision_time: 5e-5, restitution: 1.5, friction: 0.5 });", &["`restitution` = 1.5 must lie in (0, 1]"]),
+        at("negative collision time", 2, "r.material(#{ density: 2500.0, collision_time: -5e-5, restitution: 0.5, friction: 0.5 });", &["`collision_time`", "must be positive"]),
+        at("unknown rolling arm", 2, "r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5, rolling_arm: \"yade\" });", &["`rolling_arm` = \"yade\""]),
+        at("misspelt material option", 2, "r.material(#{ density: 2500.0, stiffnes: 2032.23, damping: 0.0136, friction: 0.5 });", &["unknown option `stiffnes`"]),
+        at("two materials", 3, "r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });", &["a run has one material"]),
+        at("bool as a number", 2, "r.material(#{ density: true, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });", &["`density`"]),
+        // --- walls.
+        at("open box without width", 3, "r.open_box(#{ depth: 0.006 });", &["missing `width`"]),
+        at("negative box width", 3, "r.open_box(#{ width: -0.006 });", &["`width` = -0.006 m must be positive"]),
+        at("zero wall normal", 3, "r.wall(#{ point: [0, 0, 0], normal: [0, 0, 0] });", &["`normal` must not be zero"]),
+        at("wall without point", 3, "r.wall(#{ normal: [0, 0, 1] });", &["missing `point`"]),
+        // --- fills and hand-placed spheres.
+        at("negative count", 4, "r.fill(#{ count: -5, diameter: 0.001 });", &["`count` = -5 must be ≥ 0"]),
+        at("count as a string", 4, "r.fill(#{ count: \"ten\", diameter: 0.001 });", &["`count` must be a non-negative integer"]),
+        at("count beyond the memory", 4, "r.fill(#{ count: 999999999999, diameter: 0.001 });", &["need about", "GiB"]),
+        at("negative diameter", 4, "r.fill(#{ count: 60, diameter: -0.001 });", &["`diameter` = -0.001 m must be positive"]),
+        at("misspelt fill option", 4, "r.fill(#{ count: 60, diametre: 0.001 });", &["unknown option `diametre`"]),
+        at("fill before the box", 3, "r.fill(#{ count: 60, diameter: 0.001 });", &["call open_box first"]),
+        at("fill fraction too high", 4, "r.fill(#{ count: 60, diameter: 0.001, fill_fraction: 0.5 });", &["`fill_fraction` = 0.5", "0.38"]),
+        at("fill region too dense", 4, "r.fill(#{ count: 100000, diameter: 0.001, lo: [0, 0, 0], hi: [0.006, 0.006, 0.006] });", &["random addition jams near 0.38"]),
+        at("fill region smaller than a sphere", 4, "r.fill(#{ count: 1, diameter: 0.001, lo: [0, 0, 0], hi: [0.006, 0.006, 0.0005] });", &["smaller than one sphere"]),
+        at("second fill with no room left", 4, "r.fill(#{ count: 60, diameter: 0.001 });\nr.fill(#{ count: 60, diameter: 0.001, lo: [0, 0, 0], hi: [0.006, 0.006, 0.0035] });", &["fill #2", "already there"]).placed("c.rhai:5:"),
+        at("overlapping hand-placed spheres", 4, "r.sphere(#{ position: [0.003, 0.003, 0.003], diameter: 0.001 });\nr.sphere(#{ position: [0.003, 0.003, 0.0035], diameter: 0.001 });", &["sphere #2", "overlaps sphere #1", "by 0.0005 m"]).placed("c.rhai:5:"),
+        at("sphere behind a wall", 4, "r.sphere(#{ position: [0.003, 0.003, -0.002], diameter: 0.001 });", &["lies behind wall #1", "[0, 0, 1]"]),
+        at("sphere across a wall", 4, "r.sphere(#{ position: [0.0058, 0.003, 0.003], diameter: 0.001 });", &["crosses wall #3"]),
+        at("sphere on a fill's sphere", 5, "r.sphere(#{ position: [0.003, 0.003, 0.003], diameter: 0.002 });", &["sphere #1", "overlaps sphere", "of fill #1"]),
+        at("wall through a placed sphere", 5, "r.wall(#{ point: [0, 0, 0.001], normal: [0, 0, 1] });", &["wall #6", "cuts sphere", "of fill #1"]),
+        at("two-component position", 4, "r.sphere(#{ position: [0, 0], diameter: 0.001 });", &["`position` must be an array of three numbers"]),
+        // --- outputs.
+        at("sample without every", 5, "r.sample(#{ peak_every: 1e-4 });", &["give `every` (s) or `every_steps`"]),
+        at("negative sample interval", 5, "r.sample(#{ every: -1e-4 });", &["`every`", "must be positive"]),
+        at("unknown chain criterion", 5, "r.sample(#{ every: 1e-4, chains: \"longest\" });", &["`chains` = \"longest\""]),
+        at("inverted phi region", 5, "r.sample(#{ every: 1e-4, phi_region: #{ lo: [1, 1, 1], hi: [0, 0, 0] } });", &["phi_region: hi [0, 0, 0] must exceed lo [1, 1, 1]"]),
+        at("checkpoints without every", 5, "r.checkpoints(#{});", &["give `every` (s) or `every_steps`"]),
+        at("snapshots option typo", 5, "r.snapshots(#{ evry: 1e-3 });", &["unknown option `evry`"]),
+        // --- stages.
+        at("run_for without time", 7, "r.run_for(#{ name: \"rest\" });", &["give `time` (s) or `steps`"]),
+        at("run_until without criterion", 6, "r.run_until(#{ check_every: 1e-4, max_time: 2e-4 });", &["missing `criterion`"]),
+        at("run_until without max_time", 6, "r.run_until(#{ criterion: |o| true, check_every: 1e-4 });", &["missing `max_time`"]),
+        at("criterion not a function", 6, "r.run_until(#{ criterion: 3, check_every: 1e-4, max_time: 2e-4 });", &["`criterion`"]),
+        at("unknown on_timeout", 6, "r.run_until(#{ criterion: |o| true, check_every: 1e-4, max_time: 2e-4, on_timeout: \"stop\" });", &["`on_timeout` = \"stop\""]),
+        at("set_contact before material", 2, "r.set_contact(#{ friction: 0.3 });", &["call material first"]),
+        at("negative set_contact friction", 7, "r.set_contact(#{ friction: -0.3 });", &["`friction` = -0.3 must be ≥ 0"]),
+        at("extraction fraction above one", 7, "r.extract(#{ every: 1e-4, count: 3, below_fraction: 1.5, duration: 1e-3 });", &["`below_fraction` = 1.5 must lie in (0, 1]"]),
+        at("extraction without duration", 7, "r.extract(#{ every: 1e-4, count: 3 });", &["missing `duration`"]),
+        at("extraction by fraction and height", 7, "r.extract(#{ every: 1e-4, count: 3, below_fraction: 0.5, below: 0.002, duration: 1e-3 });", &["not both"]),
+        at("unknown of_height", 7, "r.extract(#{ every: 1e-4, count: 3, of_height: \"top\", duration: 1e-3 });", &["`of_height` = \"top\""]),
+        at("unknown when_short", 7, "r.extract(#{ every: 1e-4, count: 3, duration: 1e-3, when_short: \"skip\" });", &["`when_short` = \"skip\""]),
+        at("builder call after execute", 8, "r.execute();\nr.run_for(#{ time: 1e-4 });", &["was executed already"]).placed("c.rhai:9:").after(),
+        at("time step above the stability limit", 1, "let r = new_run(\"c\", #{ dt: 1e-4 });", &["stability limit"]).code(3).placed("c.rhai:8:"),
+        at("top-level endless loop", 8, "loop {}", &["operations"]).with(&["--max-operations", "100000"]),
+        // --- errors found while a run executes: the run fails, its folder stays readable.
+        at("misspelt observable", 6, "r.run_until(#{ criterion: |o| o.kinetic_enrgy < 1.0, check_every: 1e-4, max_time: 2e-4 });", &["no `kinetic_enrgy`", "line 6,", "kinetic_energy"]).during().placed("c.rhai:8:"),
+        at("criterion not a boolean", 6, "r.run_until(#{ criterion: |o| o.kinetic_energy, check_every: 1e-4, max_time: 2e-4 });", &["given at line 6", "must return true or false"]).during().placed("c.rhai:8:"),
+        at("endless loop in a criterion", 6, "r.run_until(#{ criterion: |o| { loop {} }, check_every: 1e-4, max_time: 2e-4 });", &["given at line 6", "operations"]).during().with(&["--max-operations", "100000"]).placed("c.rhai:8:"),
+        at("extraction short of candidates", 7, "r.extract(#{ every: 1e-4, count: 100, below: 1.0, duration: 3e-4 });", &["only 60 spheres", "fewer than the 100"]).during().placed("c.rhai:8:"),
+        at("stage that times out with fail", 6, "r.run_until(#{ criterion: |o| false, check_every: 1e-4, max_time: 2e-4, on_timeout: \"fail\" });", &["stage `until0`", "given at line 6", "max_time = 0.0002 s"]).during().placed("c.rhai:8:"),
+        // --- the command line.
+        at("--set of an undeclared parameter", 0, "", &["--set mu", "declares no parameter `mu`"]).with(&["--set", "mu=0.5"]).placed(""),
+        at("--set without a value", 0, "", &["--set mu", "expected NAME=VALUE"]).with(&["--set", "mu"]).placed(""),
+        at("--set with an unclosed array", 0, "", &["--set speed=[1,", "is not a value"]).with(&["--set", "speed=[1,"]).placed(""),
+        at("--set of the wrong type", 9, "let speed = param(\"speed\", 0.5);", &["--set speed=fast", "expected a number", "got a string"]).with(&["--set", "speed=fast"]),
+        at("--set of a negative value", 9, "let speed = param(\"speed\", 0.5);\nif speed < 0.0 { throw `speed = ${speed} must be ≥ 0`; }", &["speed = -1"]).with(&["--set", "speed=-1"]).placed("c.rhai:2:"),
+        at("--out naming a file", 0, "", &["is a file, not a folder"]).with(&["--out", "c.rhai"]).placed(""),
+        at("--threads beyond the cores", 0, "", &["--threads", "cores"]).with(&["--threads", "100000"]).placed(""),
+        at("--threads zero", 0, "", &["--threads"]).with(&["--threads", "0"]).placed(""),
+        cli("missing script", &["!", "nothing.rhai"], 1, &["nothing.rhai"]),
+        cli("unknown flag", &["--frobnicate"], 2, &["--frobnicate"]),
+        cli("--resume of no folder", &["!", "--resume", "no-such-folder"], 1, &["no-such-folder"]),
+        cli("report of no runs", &["!", "report", "."], 1, &["no run"]),
+        at("of_height beside a height", 7, "r.extract(#{ every: 1e-4, count: 3, below: 0.002, of_height: \"current\", duration: 1e-3 });", &["`of_height` applies to `below_fraction`"]),
+        cli("render --time NaN", &["!", "render", ".", "--time", "NaN"], 1, &["--time NaN"]),
+        cli("render --time negative", &["!", "render", ".", "--time", "-1"], 1, &["--time"]),
+        cli("bench with zero particles", &["!", "bench", "--particles", "0"], 1, &["--particles"]),
+    ]
+}
+
+impl Case {
+    const fn code(mut self, code: i32) -> Self {
+        self.code = code;
+        self
+    }
+    const fn placed(mut self, place: &'static str) -> Self {
+        self.place = Some(place);
+        self
+    }
+    const fn with(mut self, args: &'static [&'static str]) -> Self {
+        self.args = args;
+        self
+    }
+    const fn during(mut self) -> Self {
+        self.when = When::During;
+        self
+    }
+    const fn after(mut self) -> Self {
+        self.when = When::After;
+        self
+    }
+
+    fn script(&self) -> String {
+        let mut lines: Vec<&str> = TEMPLATE.to_vec();
+        if self.line == 9 {
+            lines.insert(0, self.text);
+        } else if self.line > 0 {
+            lines[self.line - 1] = self.text;
+        }
+        lines.join("\n") + "\n"
+    }
+
+    fn place(&self) -> String {
+        match self.place {
+            Some(p) => p.to_string(),
+            // Line 9 puts the case's text first.
+            None if self.line == 9 => "c.rhai:1:".to_string(),
+            None => format!("c.rhai:{}:", self.line),
+        }
+    }
+}
+
+/// Every CSV under `dir` has whole rows: as many fields as its header.
+fn rows_are_whole(dir: &Path) -> Result<(), String> {
+    for e in std::fs::read_dir(dir).map_err(|e| e.to_string())? {
+        let p = e.map_err(|e| e.to_string())?.path();
+        if p.extension().is_some_and(|x| x == "csv") {
+            let text = std::fs::read_to_string(&p).map_err(|e| e.to_string())?;
+            let mut lines = text.lines();
+            let width = lines.next().map_or(0, |h| h.split(',').count());
+            if let Some(bad) = lines.find(|l| l.split(',').count() != width) {
+                return Err(format!("{}: broken row `{bad}`", p.display()));
+            }
+            if !text.is_empty() && !text.ends_with('\n') {
+                return Err(format!("{}: last row cut", p.display()));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check(case: &Case, dir: &Path) -> Result<(), String> {
+    std::fs::write(dir.join("c.rhai"), case.script()).unwrap();
+    let mut args: Vec<&str> = Vec::new();
+    match case.args.first() {
+        Some(&"!") => args.extend(&case.args[1..]),
+        _ => {
+            args.push("c.rhai");
+            args.extend(case.args);
+        }
+    }
+    if case.args.first() != Some(&"!") {
+        args.push("-q");
+    }
+    let (code, out, err) = unjam(&args, dir);
+    let all = format!("{out}{err}");
+    if all.contains("panicked") {
+        return Err(format!("panicked: {all}"));
+    }
+    if code != case.code {
+        return Err(format!("exit code {code}, not {}: {all}", case.code));
+    }
+    let errors: Vec<&str> = err.lines().filter(|l| l.starts_with("error")).collect();
+    let [line] = errors[..] else {
+        return Err(format!("{} error lines, not one: {err}", errors.len()));
+    };
+    let place = case.place();
+    if !place.is_empty() && !line.starts_with(&format!("error: {place}")) {
+        return Err(format!("not placed at `{place}`: {line}"));
+    }
+    for want in case.says {
+        if !line.contains(want) {
+            return Err(format!("does not say `{want}`: {line}"));
+        }
+    }
+    let run = dir.join("runs/c/c");
+    match case.when {
+        When::Before => {
+            if dir.join("runs/c").exists() {
+                return Err("an output folder was left behind".into());
+            }
+        }
+        When::During | When::After => {
+            let manifest = std::fs::read_to_string(run.join("manifest.ron"))
+                .map_err(|e| format!("the run has no manifest: {e}"))?;
+            let status = if case.when == When::During {
+                "status: Failed("
+            } else {
+                "status: Finished"
+            };
+            if !manifest.contains(status) {
+                return Err(format!(
+                    "the manifest does not say `{status}`: {}",
+                    &manifest[..200.min(manifest.len())]
+                ));
+            }
+            rows_are_whole(&run)?;
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn every_bad_input_in_the_corpus_gets_one_placed_error_and_leaves_nothing_half_written() {
+    let cases = cases();
+    let mut failures = Vec::new();
+    for (k, case) in cases.iter().enumerate() {
+        let dir = fresh_dir(&format!("corpus-{k}"));
+        let outcome = check(case, &dir);
+        println!(
+            "{:>3} {} {}",
+            k + 1,
+            if outcome.is_ok() { "ok  " } else { "FAIL" },
+            case.name
+        );
+        if let Err(why) = outcome {
+            failures.push(format!("{}: {why}", case.name));
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    println!(
+        "bad-input corpus: {} cases, {} failed",
+        cases.len(),
+        failures.len()
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
