@@ -198,9 +198,11 @@ pub fn phi(inp: &Inputs) -> Figure {
             .iter()
             .map(|&k| inp.runs[k].duration())
             .fold(0.0, f64::max);
+        // Each fit in its μ_p's colour; one legend entry says what the dashes are.
+        let first = !f.curves.iter().any(|c| c.mark == Mark::Dashed);
         f.curves.push(Curve {
-            label: None,
-            colour: BLACK_RGB,
+            label: first.then(|| "fitted φ = max(φ0 (1 − α t*), φ_c)".into()),
+            colour: friction_colour(g.mu),
             points: curve_of(|t| PhiOfTime.value(t, &[phi0, alpha, phi_c]), (0.0, end)),
             mark: Mark::Dashed,
         });
@@ -386,10 +388,14 @@ pub fn zeta_mean(inp: &Inputs) -> Figure {
     )
 }
 
-/// Fig. 5c: ζ_c(μ_p) with our fit p0/(μ + q0) and the paper's; in black, ζ_c over the strong
-/// network for the runs that record it.
+/// Fig. 5c: ζ_c(μ_p) over all contacts (circles in the μ_p colours) with our fit
+/// p0/(μ + q0) and the paper's; black squares: ζ_c over the strong network (f_n above the
+/// mean), for the runs that record it.
 pub fn zeta_c(inp: &Inputs) -> Figure {
     let mut f = inp.mu_panel("Fig. 5c: critical plasticity index", "zeta_c", "ζ_c");
+    if let Some(first) = f.curves.first_mut() {
+        first.label = Some("ζ_c, all contacts".into());
+    }
     let r = mu_range(inp.groups);
     let strong: Vec<(f64, f64)> = inp
         .groups
@@ -399,15 +405,15 @@ pub fn zeta_c(inp: &Inputs) -> Figure {
         .collect();
     if !strong.is_empty() {
         f.curves.push(Curve {
-            label: Some("strong network f_n > mean".into()),
+            label: Some("ζ_c, strong network (f_n > mean)".into()),
             colour: BLACK_RGB,
             points: strong,
-            mark: Mark::Points,
+            mark: Mark::Squares,
         });
     }
     if let Some(p) = inp.zeta_c_fit {
         f.curves.push(Curve {
-            label: Some("fit p0/(μ + q0)".into()),
+            label: Some("our fit p0/(μp + q0)".into()),
             colour: BLACK_RGB,
             points: curve_of(|m| Reciprocal.value(m, p), r),
             mark: Mark::Line,

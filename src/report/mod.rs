@@ -12,6 +12,7 @@ pub mod markdown;
 pub mod paper;
 pub mod plot;
 pub mod render;
+pub mod render_overlay;
 pub mod table;
 
 use std::path::{Path, PathBuf};

@@ -26,6 +26,8 @@ pub enum Mark {
     Dashed,
     /// Filled circles.
     Points,
+    /// Filled squares (a second data set beside circles).
+    Squares,
     /// Filled circles with vertical error bars of ± the given half-widths.
     Errors(Vec<f64>),
 }
@@ -227,6 +229,9 @@ where
                 pts.iter()
                     .map(|&(x, y)| Circle::new((x, y), 4, colour.filled())),
             )?,
+            Mark::Squares => chart.draw_series(pts.iter().map(|&(x, y)| {
+                EmptyElement::at((x, y)) + Rectangle::new([(-5, -5), (5, 5)], colour.filled())
+            }))?,
             Mark::Errors(e) => {
                 let bars: Vec<_> = c
                     .points
@@ -251,21 +256,95 @@ where
         };
         if let Some(l) = &c.label {
             labelled = true;
+            // The legend shows each curve as it is drawn: a dot, a square, a dashed or a
+            // solid line.
+            let mark = c.mark.clone();
             anno.label(l.as_str()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+                let none = TRANSPARENT.stroke_width(0);
+                let line = colour.stroke_width(3);
+                let (first, gap, dot, square) = match mark {
+                    Mark::Line | Mark::Thick => ((20, line), none, none, none),
+                    Mark::Dashed => (
+                        (8, colour.stroke_width(2)),
+                        colour.stroke_width(2),
+                        none,
+                        none,
+                    ),
+                    Mark::Points | Mark::Errors(_) => ((0, none), none, colour.filled(), none),
+                    Mark::Squares => ((0, none), none, none, colour.filled()),
+                };
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (first.0, 0)], first.1)
+                    + PathElement::new(vec![(13, 0), (21, 0)], gap)
+                    + Circle::new((10, 0), 5, dot)
+                    + Rectangle::new([(5, -5), (15, 5)], square)
             });
         }
     }
     if labelled {
+        let entries = fig.curves.iter().filter(|c| c.label.is_some()).count();
+        let corner = legend_corner(chart, fig, entries);
         chart
             .configure_series_labels()
             .label_font(("sans-serif", 15))
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(corner)
             .draw()?;
     }
     Ok(())
+}
+
+/// The corner whose legend box would cover the fewest data points (ties: upper right,
+/// upper left, lower right, lower left), so that the legend hides as little as it can.
+fn legend_corner<'a, DB, X, Y>(
+    chart: &ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    fig: &Figure,
+    entries: usize,
+) -> SeriesLabelPosition
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let area = chart.plotting_area();
+    let ((x0, y0), (x1, y1)) = {
+        let r = area.get_pixel_range();
+        ((r.0.start, r.1.start), (r.0.end, r.1.end))
+    };
+    let longest = fig
+        .curves
+        .iter()
+        .filter_map(|c| c.label.as_ref())
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap_or(0) as i32;
+    // The legend's size in pixels: about 8 px per character at 15 px, 20 px per entry.
+    let (w, h) = (40 + 8 * longest, 12 + 20 * entries as i32);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, (x1 - w, y0), (x1, y0 + h)),
+        (SeriesLabelPosition::UpperLeft, (x0, y0), (x0 + w, y0 + h)),
+        (SeriesLabelPosition::LowerRight, (x1 - w, y1 - h), (x1, y1)),
+        (SeriesLabelPosition::LowerLeft, (x0, y1 - h), (x0 + w, y1)),
+    ];
+    let pixels: Vec<(i32, i32)> = fig
+        .curves
+        .iter()
+        .flat_map(|c| c.points.iter())
+        .filter(|p| visible(fig, p))
+        .map(|&(x, y)| area.map_coordinate(&(x, y)))
+        .collect();
+    let covered = |lo: (i32, i32), hi: (i32, i32)| {
+        pixels
+            .iter()
+            .filter(|p| p.0 >= lo.0 && p.0 <= hi.0 && p.1 >= lo.1 && p.1 <= hi.1)
+            .count()
+    };
+    corners
+        .into_iter()
+        .min_by_key(|(_, lo, hi)| covered(*lo, *hi))
+        .map(|(pos, _, _)| pos)
+        .unwrap_or(SeriesLabelPosition::UpperRight)
 }
 
 /// A number with 4 significant digits (exponent form outside [1e-3, 1e5)); `–` for NaN.

@@ -4,15 +4,16 @@
 //! force on a logarithmic scale, by the particles eligible for extraction, by the particles
 //! with K > K_c, or by height. A z-buffer ray-caster over the sphere list: pure Rust, no GPU,
 //! no system library. Reads a run folder's snapshots (`particles.pvd`, the `.vtu` files) and
-//! `manifest.ron`; writes PNG files.
+//! `manifest.ron`; writes PNG files, with the walls, a colour bar and a caption drawn over
+//! the picture by [`render_overlay`](crate::report::render_overlay).
 
 use std::path::{Path, PathBuf};
 
 use glam::DVec3;
-use plotters::prelude::*;
 
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::io::vtk::{read_points_vtu, read_pvd};
+use crate::report::render_overlay::{Key, draw_walls, with_colour_bar};
 use crate::run::manifest::Manifest;
 
 /// What the colour of a sphere shows.
@@ -188,6 +189,12 @@ pub fn inferno(t: f64) -> [u8; 3] {
     std::array::from_fn(|c| (a.1[c] + f * (b.1[c] - a.1[c])).round() as u8)
 }
 
+/// The colour of the height picture at t = z / top: the friction colours' "jet" map.
+pub fn height_colour(t: f64) -> [u8; 3] {
+    let (r, g, b) = crate::report::plot::friction_colour(0.2 + 0.7 * t);
+    [r, g, b]
+}
+
 /// What to draw of a run.
 #[derive(Debug, Clone)]
 pub struct RenderOptions {
@@ -293,7 +300,7 @@ pub fn colour_spheres(
     snap: &Snapshot,
     manifest: &Manifest,
     opts: &RenderOptions,
-) -> (Vec<Sphere>, String) {
+) -> (Vec<Sphere>, Key) {
     let g = manifest.spec.gravity;
     let rho = manifest
         .spec
@@ -306,7 +313,7 @@ pub fn colour_spheres(
     let top = (0..n)
         .map(|k| snap.centres[k].z + snap.radii[k])
         .fold(0.0, f64::max);
-    let (colours, legend): (Vec<[u8; 3]>, String) = match opts.colour {
+    let (colours, legend): (Vec<[u8; 3]>, Key) = match opts.colour {
         Colouring::Force => {
             // Σ_c |f_c| in units of the sphere's weight (without the contact snapshot, the
             // magnitude of the net contact force |F − m g|), on a log scale from the 2nd to
@@ -332,18 +339,20 @@ pub fn colour_spheres(
                 .iter()
                 .map(|&v| inferno((v.max(1e-12).log10() - lo) / (hi - lo)))
                 .collect();
-            let what = if snap.contact_force_sum.is_some() {
-                "Σ|contact forces|"
+            let title = if snap.contact_force_sum.is_some() {
+                "Σ|contact forces|\n/ m g (log)"
             } else {
-                "|net contact force| (no contact snapshot)"
+                "|net contact force|\n/ m g (log; no\ncontact snapshot)"
             };
             (
                 c,
-                format!(
-                    "colour: {what} / m g, log scale {} (dark) … {} (light)",
-                    crate::report::plot::num(10f64.powf(lo)),
-                    crate::report::plot::num(10f64.powf(hi))
-                ),
+                Key::Scale {
+                    title: title.into(),
+                    lo: 10f64.powf(lo),
+                    hi: 10f64.powf(hi),
+                    log: true,
+                    map: inferno,
+                },
             )
         }
         Colouring::Active => {
@@ -360,7 +369,10 @@ pub fn colour_spheres(
                     }
                 })
                 .collect();
-            (c, format!("red: K > m g d / 5 ({active} particles)"))
+            (
+                c,
+                Key::Text(format!("red: K > m g d / 5 ({active} particles)")),
+            )
         }
         Colouring::Extraction => {
             let below = manifest
@@ -381,22 +393,27 @@ pub fn colour_spheres(
                 .collect();
             (
                 c,
-                format!(
+                Key::Text(format!(
                     "blue: eligible for extraction, z < {:.1} d ({count})",
                     below / (2.0 * snap.radii.first().copied().unwrap_or(5e-4))
-                ),
+                )),
             )
         }
         Colouring::Height => {
             let c = (0..n)
-                .map(|k| {
-                    let (r, gg, b) = crate::report::plot::friction_colour(
-                        0.2 + 0.7 * snap.centres[k].z / top.max(1e-300),
-                    );
-                    [r, gg, b]
-                })
+                .map(|k| height_colour(snap.centres[k].z / top.max(1e-300)))
                 .collect();
-            (c, "colour: height".into())
+            let d = 2.0 * snap.radii.first().copied().unwrap_or(5e-4);
+            (
+                c,
+                Key::Scale {
+                    title: "height z / d".into(),
+                    lo: 0.0,
+                    hi: top / d,
+                    log: false,
+                    map: height_colour,
+                },
+            )
         }
     };
     let y_mid = if n > 0 {
@@ -477,14 +494,12 @@ pub fn render_file(
     let snap = read_snapshot(file, t)?;
     let (spheres, legend) = colour_spheres(&snap, manifest, opts);
     let (lo, hi) = window(&spheres);
-    let mut img = render(
-        &spheres,
-        &View {
-            lo,
-            hi,
-            width: opts.width,
-        },
-    );
+    let view = View {
+        lo,
+        hi,
+        width: opts.width,
+    };
+    let mut img = render(&spheres, &view);
     let d = 2.0 * snap.radii.first().copied().unwrap_or(5e-4);
     let tau = (d / manifest.spec.gravity.length().max(1e-300)).sqrt();
     // t* since the start of extraction when the manifest records it (the paper's clock).
@@ -506,42 +521,20 @@ pub fn render_file(
         ),
     ];
     let mut lines: Vec<String> = caption.to_vec();
-    // A long legend goes on two lines, split at its first comma.
-    match legend.split_once(", ") {
-        Some((a, b)) if legend.chars().count() > 40 => {
-            lines.push(format!("{a},"));
-            lines.push(b.to_string());
+    if let Key::Text(text) = &legend {
+        // A long key goes on two lines, split at its first comma.
+        match text.split_once(", ") {
+            Some((a, b)) if text.chars().count() > 40 => {
+                lines.push(format!("{a},"));
+                lines.push(b.to_string());
+            }
+            _ => lines.push(text.clone()),
         }
-        _ => lines.push(legend),
     }
-    caption_image(&mut img, &lines)?;
+    draw_walls(&mut img, &manifest.spec.walls, &view, 4.0);
+    let mut img = with_colour_bar(img, &legend)?;
+    crate::report::render_overlay::caption(&mut img, &lines)?;
     img.save_png(out)
-}
-
-/// Draws `lines` at the top left of `img`, in a size that fits the longest line into the
-/// width (a glyph of this font is about 0.55 of its size wide), 11–22 px when room allows.
-fn caption_image(img: &mut Image, lines: &[String]) -> Result<()> {
-    crate::report::plot::register_font();
-    let (w, h) = (img.width, img.height);
-    let longest = lines
-        .iter()
-        .map(|l| l.chars().count())
-        .max()
-        .unwrap_or(1)
-        .max(1);
-    let fit = (w as f64 - 12.0) / (0.55 * longest as f64);
-    let size = (h as f64 / 45.0).clamp(11.0, 22.0).min(fit).max(7.0);
-    let root = BitMapBackend::with_buffer(&mut img.rgb, (w, h)).into_drawing_area();
-    let style = ("sans-serif", size).into_font().color(&BLACK);
-    let draw = || -> std::result::Result<(), Box<dyn std::error::Error>> {
-        for (k, line) in lines.iter().enumerate() {
-            let y = 4 + (k as f64 * 1.15 * size) as i32;
-            root.draw(&Text::new(line.clone(), (6, y), style.clone()))?;
-        }
-        root.present()?;
-        Ok(())
-    };
-    draw().map_err(|e| UnjamError::new(ErrorKind::Io, format!("caption: {e}")))
 }
 
 /// Writes one PNG per snapshot of `run` into `dir` (`frame_0000.png`, …) for a movie;
