@@ -7,6 +7,7 @@
 pub mod analysis;
 pub mod figures;
 pub mod fit;
+pub mod image;
 pub mod load;
 pub mod markdown;
 pub mod paper;

@@ -13,6 +13,7 @@ use glam::DVec3;
 
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::io::vtk::{read_points_vtu, read_pvd};
+pub use crate::report::image::{BACKGROUND, Image, View};
 use crate::report::render_overlay::{Key, draw_walls, with_colour_bar};
 use crate::run::manifest::Manifest;
 
@@ -51,57 +52,6 @@ pub struct Sphere {
     pub radius: f64,
     /// Base colour.
     pub colour: [u8; 3],
-}
-
-/// The window of the x–z plane drawn, and the image width.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct View {
-    /// Lower-left corner (x, z), m.
-    pub lo: (f64, f64),
-    /// Upper-right corner (x, z), m.
-    pub hi: (f64, f64),
-    /// Image width, pixels (the height follows the window's aspect).
-    pub width: u32,
-}
-
-/// Background grey.
-pub const BACKGROUND: [u8; 3] = [255, 255, 255];
-
-/// An RGB image.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Image {
-    /// Width, pixels.
-    pub width: u32,
-    /// Height, pixels.
-    pub height: u32,
-    /// Rows top to bottom, RGB.
-    pub rgb: Vec<u8>,
-}
-
-impl Image {
-    /// The colour at pixel (x, y) from the top-left.
-    pub fn pixel(&self, x: u32, y: u32) -> [u8; 3] {
-        let k = 3 * (y as usize * self.width as usize + x as usize);
-        [self.rgb[k], self.rgb[k + 1], self.rgb[k + 2]]
-    }
-
-    /// Writes a PNG.
-    pub fn save_png(&self, path: &Path) -> Result<()> {
-        let fail = |e: &dyn std::fmt::Display| {
-            UnjamError::new(ErrorKind::Io, format!("{}: {e}", path.display()))
-        };
-        let mut bytes = Vec::new();
-        {
-            let mut enc = png::Encoder::new(&mut bytes, self.width, self.height);
-            enc.set_color(png::ColorType::Rgb);
-            enc.set_depth(png::BitDepth::Eight);
-            enc.set_compression(png::Compression::Best);
-            enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
-            let mut w = enc.write_header().map_err(|e| fail(&e))?;
-            w.write_image_data(&self.rgb).map_err(|e| fail(&e))?;
-        }
-        crate::io::atomic::write_atomic(path, &bytes)
-    }
 }
 
 /// Renders `spheres` seen from −y (orthographic) into `view`: per pixel the nearest sphere

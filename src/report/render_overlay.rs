@@ -6,7 +6,7 @@
 use plotters::prelude::*;
 
 use crate::error::{ErrorKind, Result, UnjamError};
-use crate::report::render::{BACKGROUND, Image, View};
+use crate::report::image::{BACKGROUND, Image, View};
 use crate::world::Wall;
 
 /// What the colours of a picture mean.
