@@ -111,6 +111,9 @@ pub struct BenchOptions {
     pub cache: PathBuf,
     /// Timed repetitions per variant (the report gives the fastest and the median).
     pub repeat: usize,
+    /// Size spread s of the packing: diameters uniform in [(1 − s) d, (1 + s) d] (0: the
+    /// paper's one size).
+    pub size_spread: f64,
 }
 
 /// The timing of one variant.
@@ -193,8 +196,24 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             opts.mu
         )));
     }
-    let col = column(opts.particles, opts.mu, opts.threads);
-    let path = packing_path(&opts.cache, opts.particles, opts.mu);
+    if !(0.0..0.6).contains(&opts.size_spread) {
+        return Err(UnjamError::invalid(format!(
+            "--size-spread {}: must lie in [0, 0.6) (0.5 is a size ratio of 3)",
+            opts.size_spread
+        )));
+    }
+    let col = Column {
+        size_spread: opts.size_spread,
+        ..column(opts.particles, opts.mu, opts.threads)
+    };
+    let path = if opts.size_spread == 0.0 {
+        packing_path(&opts.cache, opts.particles, opts.mu)
+    } else {
+        opts.cache.join(format!(
+            "packing-{}-mu{}-spread{}.bin",
+            opts.particles, opts.mu, opts.size_spread
+        ))
+    };
     std::fs::create_dir_all(&opts.cache)
         .map_err(|e| UnjamError::invalid(format!("{}: {e}", opts.cache.display())))?;
     let criterion = SettleCriterion {
@@ -306,8 +325,21 @@ pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "unjam bench: {} spheres, μ_p = {}, {} steps × {} repetition(s), {} thread(s)",
-        opts.particles, opts.mu, opts.steps, opts.repeat, opts.threads
+        "unjam bench: {} spheres{}, μ_p = {}, {} steps × {} repetition(s), {} thread(s)",
+        opts.particles,
+        if opts.size_spread > 0.0 {
+            format!(
+                " (diameters uniform in [{}, {}] d)",
+                1.0 - opts.size_spread,
+                1.0 + opts.size_spread
+            )
+        } else {
+            String::new()
+        },
+        opts.mu,
+        opts.steps,
+        opts.repeat,
+        opts.threads
     );
     for r in results {
         let _ = writeln!(

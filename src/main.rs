@@ -116,6 +116,10 @@ enum Command {
         /// Timed repetitions per variant (the fastest and the median are reported).
         #[arg(long, default_value_t = 1)]
         repeat: usize,
+        /// Size spread s: diameters uniform in [(1 − s) d, (1 + s) d] (0: the paper's one
+        /// size; 0.2: the polydisperse bench, [0.8, 1.2] d).
+        #[arg(long, default_value_t = 0.0)]
+        size_spread: f64,
         /// Folder of the cached settled packings (default: $UNJAM_CACHE, else
         /// $XDG_CACHE_HOME/unjam, else ~/.cache/unjam).
         #[arg(long, value_name = "DIR")]
@@ -158,7 +162,16 @@ fn main() -> ExitCode {
             variants,
             repeat,
             cache,
-        }) => bench(particles, steps, threads, mu, &variants, repeat, cache),
+            size_spread,
+        }) => bench(
+            particles,
+            steps,
+            threads,
+            mu,
+            &variants,
+            (repeat, size_spread),
+            cache,
+        ),
         None => run(cli),
     };
     match result {
@@ -283,7 +296,7 @@ fn bench(
     threads: Option<usize>,
     mu: f64,
     variants: &[String],
-    repeat: usize,
+    (repeat, size_spread): (usize, f64),
     cache: Option<PathBuf>,
 ) -> Result<(), Failure> {
     let cache = cache.unwrap_or_else(unjam::bench::default_cache);
@@ -298,6 +311,7 @@ fn bench(
             .collect::<Result<_, _>>()?,
         cache,
         repeat,
+        size_spread,
     };
     let results = unjam::bench::bench(&opts, &mut |line| eprintln!("unjam bench: {line}"))?;
     print!("{}", unjam::bench::format_results(&opts, &results));

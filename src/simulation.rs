@@ -224,7 +224,7 @@ impl Simulation {
             .map(|ids| ids[0])
     }
 
-    /// Adds many solid spheres of one kind at once; returns their ids in order.
+    /// Adds many solid spheres of one radius at once; returns their ids in order.
     pub fn spawn_spheres(
         &mut self,
         material: u16,
@@ -232,14 +232,25 @@ impl Simulation {
         density: f64,
         states: impl IntoIterator<Item = (DVec3, DVec3)>,
     ) -> Result<Vec<ParticleId>> {
-        if !(radius.is_finite() && radius > 0.0) {
-            return Err(UnjamError::invalid(format!(
-                "sphere radius {radius} m must be positive"
-            )));
-        }
+        self.spawn_sized_spheres(
+            material,
+            density,
+            states.into_iter().map(|(x, v)| (x, v, radius)),
+        )
+    }
+
+    /// Adds many solid spheres at once, each (position m, velocity m/s, radius m); returns
+    /// their ids in order.
+    pub fn spawn_sized_spheres(
+        &mut self,
+        material: u16,
+        density: f64,
+        states: impl IntoIterator<Item = (DVec3, DVec3, f64)>,
+    ) -> Result<Vec<ParticleId>> {
         if !(density.is_finite() && density > 0.0) {
             return Err(UnjamError::invalid(format!(
-                "density {density} kg/m³ must be positive"
+                "density {} kg/m³ must be positive",
+                crate::units::fmt_number(density)
             )));
         }
         let n = self.world.resource::<Materials>().len();
@@ -249,7 +260,13 @@ impl Simulation {
             )));
         }
         let mut bundles = Vec::new();
-        for (x, v) in states {
+        for (x, v, radius) in states {
+            if !(radius.is_finite() && radius > 0.0) {
+                return Err(UnjamError::invalid(format!(
+                    "sphere radius {} m must be positive",
+                    crate::units::fmt_number(radius)
+                )));
+            }
             if !(x.is_finite() && v.is_finite()) {
                 return Err(UnjamError::invalid(format!(
                     "sphere at {} m with velocity {} m/s: state must be finite",

@@ -1,11 +1,13 @@
 //! The paper's column (protocol §1–2): a 24 d × 24 d box with a floor, open top, filled with
-//! monodisperse spheres at random non-overlapping positions. Builds a ready [`Simulation`].
+//! spheres at random non-overlapping positions — monodisperse as in the paper, or with
+//! diameters uniform in [(1 − s) d, (1 + s) d]. Builds a ready [`Simulation`].
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
-use crate::protocol::fill::{fill_height, random_positions};
+use crate::protocol::fill::{fill_height, random_positions, random_positions_among};
+use crate::protocol::sizes::SizeDistribution;
 use crate::simulation::{Simulation, SimulationConfig};
 use crate::world::{ContactParams, Materials, Wall};
 
@@ -31,6 +33,10 @@ pub struct Column {
     pub dt: f64,
     /// Worker threads.
     pub threads: usize,
+    /// Size spread s: diameters uniform in [(1 − s) d, (1 + s) d] by number (0: all d, the
+    /// paper; 0.5: a size ratio of 3).
+    #[serde(default)]
+    pub size_spread: f64,
 }
 
 impl Default for Column {
@@ -49,6 +55,7 @@ impl Default for Column {
             threads: std::thread::available_parallelism()
                 .map(|n| n.get())
                 .unwrap_or(1),
+            size_spread: 0.0,
         }
     }
 }
@@ -58,26 +65,42 @@ impl Column {
     /// the rule the scripts' `fill` uses.
     pub fn fill_height(&self) -> f64 {
         let l = self.width_d * self.diameter;
-        fill_height(self.particles, self.diameter, l, l, self.fill_fraction)
+        // Spread sizes: the mean volume is (1 + s²) times d³ (E[(1 + sU)³], U uniform in
+        // [−1, 1]), and the region grows with it to keep φ_fill.
+        let s = self.size_spread;
+        let d = self.diameter * (1.0 + s * s).cbrt();
+        fill_height(self.particles, d, l, l, self.fill_fraction)
     }
 
     /// Builds the box, fills it, and returns the simulation (nothing stepped yet).
     pub fn build(&self) -> Result<Simulation> {
         let mut sim = self.build_empty()?;
         let l = self.width_d * self.diameter;
-        let r = 0.5 * self.diameter;
-        let x = random_positions(
-            DVec3::ZERO,
-            DVec3::new(l, l, self.fill_height()),
-            self.particles,
-            r,
-            self.seed,
-        )?;
-        sim.spawn_spheres(
+        let (lo, hi) = (DVec3::ZERO, DVec3::new(l, l, self.fill_height()));
+        if self.size_spread == 0.0 {
+            let r = 0.5 * self.diameter;
+            let x = random_positions(lo, hi, self.particles, r, self.seed)?;
+            sim.spawn_spheres(
+                Materials::SPHERES,
+                r,
+                self.density,
+                x.into_iter().map(|x| (x, DVec3::ZERO)),
+            )?;
+            return Ok(sim);
+        }
+        let radii: Vec<f64> = SizeDistribution::Uniform {
+            min: (1.0 - self.size_spread) * self.diameter,
+            max: (1.0 + self.size_spread) * self.diameter,
+        }
+        .draw(self.particles, self.seed)?
+        .into_iter()
+        .map(|d| 0.5 * d)
+        .collect();
+        let x = random_positions_among(lo, hi, &radii, self.seed, &[], &[])?;
+        sim.spawn_sized_spheres(
             Materials::SPHERES,
-            r,
             self.density,
-            x.into_iter().map(|x| (x, DVec3::ZERO)),
+            x.into_iter().zip(radii).map(|(x, r)| (x, DVec3::ZERO, r)),
         )?;
         Ok(sim)
     }
@@ -111,12 +134,13 @@ impl Column {
     /// history starts from zero and re-forms within a few steps.
     pub fn restore(&self, packing: &crate::io::packing::Packing) -> Result<Simulation> {
         let mut sim = self.build_empty()?;
-        let r = 0.5 * self.diameter;
-        sim.spawn_spheres(
+        sim.spawn_sized_spheres(
             0,
-            r,
             self.density,
-            packing.particles.iter().map(|p| (p.position, p.velocity)),
+            packing
+                .particles
+                .iter()
+                .map(|p| (p.position, p.velocity, p.radius)),
         )?;
         let by_id: Vec<DVec3> = packing
             .particles
@@ -154,13 +178,16 @@ impl Column {
     ) -> Result<Simulation> {
         use crate::io::packing::{PACKING_VERSION, Packing};
         // The description leaves out the thread count: it changes no bit.
+        // A monodisperse column is named as it was before sizes could spread, so that its
+        // cached packings stay valid.
         let made_by = format!(
             "{:?}",
             Column {
                 threads: 1,
                 ..self.clone()
             }
-        );
+        )
+        .replace(", size_spread: 0.0", "");
         if let Ok(p) = Packing::load(path)
             && p.made_by == made_by
         {

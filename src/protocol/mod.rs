@@ -6,3 +6,4 @@ pub mod extract;
 pub mod fill;
 pub mod place;
 pub mod settle;
+pub mod sizes;

@@ -137,27 +137,28 @@ impl Placed {
         Ok(())
     }
 
-    /// Places a fill of `count` spheres of radius `r` (m) at random in `[lo, hi]` among what
-    /// is already there ([`random_positions_among`]), and returns their centres.
+    /// Places a fill of spheres of radii `radii` (m) at random in `[lo, hi]` among what is
+    /// already there ([`random_positions_among`]), and returns their centres.
     pub fn add_fill(
         &mut self,
         lo: DVec3,
         hi: DVec3,
-        count: usize,
-        r: f64,
+        radii: &[f64],
         seed: u64,
     ) -> Result<Vec<DVec3>> {
-        let x = random_positions_among(lo, hi, count, r, seed, &self.spheres, &self.walls)
-            .map_err(|e| {
+        let x = random_positions_among(lo, hi, radii, seed, &self.spheres, &self.walls).map_err(
+            |e| {
                 UnjamError::invalid(e.message.replacen(
                     "fill:",
                     &format!("fill #{}:", self.fills + 1),
                     1,
                 ))
-            })?;
+            },
+        )?;
         self.fills += 1;
         let fill = self.fills;
-        self.spheres.extend(x.iter().map(|&c| (c, r)));
+        self.spheres
+            .extend(x.iter().zip(radii).map(|(&c, &r)| (c, r)));
         self.sources
             .extend((1..=x.len()).map(|index| Source::Fill { fill, index }));
         Ok(x)
@@ -229,8 +230,8 @@ mod tests {
         p.add_sphere(DVec3::new(0.005, 0.005, 0.008), 2.0 * R)
             .unwrap();
         let (lo, hi) = (DVec3::ZERO, DVec3::new(0.01, 0.01, 0.02));
-        p.add_fill(lo, hi, 300, R, 1).unwrap();
-        p.add_fill(lo, hi, 300, 0.5 * R, 2).unwrap();
+        p.add_fill(lo, hi, &[R; 300], 1).unwrap();
+        p.add_fill(lo, hi, &[0.5 * R; 300], 2).unwrap();
         let s = p.spheres();
         assert_eq!(s.len(), 601);
         for (i, &(a, ra)) in s.iter().enumerate() {
@@ -249,7 +250,7 @@ mod tests {
         // The paper's fill in its open box: the walls bound the region and reject nothing.
         let (lo, hi) = (DVec3::ZERO, DVec3::new(0.01, 0.01, 0.02));
         let mut p = boxed();
-        let among = p.add_fill(lo, hi, 400, R, 9).unwrap();
+        let among = p.add_fill(lo, hi, &[R; 400], 9).unwrap();
         let plain = crate::protocol::fill::random_positions(lo, hi, 400, R, 9).unwrap();
         assert_eq!(among, plain);
     }
@@ -259,9 +260,9 @@ mod tests {
         let mut p = boxed();
         let (lo, hi) = (DVec3::ZERO, DVec3::new(0.01, 0.01, 0.004));
         // 120 spheres fit alone (φ = 0.16), but not after 100 others (φ = 0.29 together).
-        boxed().add_fill(lo, hi, 120, R, 2).unwrap();
-        p.add_fill(lo, hi, 100, R, 1).unwrap();
-        let e = p.add_fill(lo, hi, 120, R, 2).unwrap_err();
+        boxed().add_fill(lo, hi, &[R; 120], 2).unwrap();
+        p.add_fill(lo, hi, &[R; 100], 1).unwrap();
+        let e = p.add_fill(lo, hi, &[R; 120], 2).unwrap_err();
         assert!(e.message.starts_with("fill #2:"), "{}", e.message);
         assert!(e.message.contains("already there"), "{}", e.message);
     }

@@ -280,7 +280,10 @@ pub fn load_run(dir: &Path) -> Result<RunData> {
         })
         .ok_or_else(|| err(dir, "the run has no extraction stage: nothing to report"))?;
     let units = crate::units::ReducedUnits {
-        diameter: first_diameter(&manifest)
+        // The number-mean diameter (the run's own reduced units).
+        diameter: manifest
+            .spec
+            .mean_diameter()
             .ok_or_else(|| err(dir, "no particle size in the plan"))?,
         gravity: manifest.spec.gravity.length(),
         density: manifest
@@ -344,14 +347,6 @@ pub fn load_run(dir: &Path) -> Result<RunData> {
         distributions,
         manifest,
     })
-}
-
-fn first_diameter(m: &Manifest) -> Option<f64> {
-    m.spec
-        .fills
-        .first()
-        .map(|f| f.diameter)
-        .or_else(|| m.spec.spheres.first().map(|s| s.diameter))
 }
 
 fn read_distributions(path: &Path, t0: f64) -> Result<Vec<DistRow>> {

@@ -66,14 +66,15 @@ pub fn build(
         }
         let mut fills = Vec::with_capacity(spec.fills.len());
         for f in &spec.fills {
-            fills.push(placed.add_fill(f.lo, f.hi, f.count, 0.5 * f.diameter, f.seed)?);
+            let radii: Vec<f64> = f.diameters()?.into_iter().map(|d| 0.5 * d).collect();
+            let x = placed.add_fill(f.lo, f.hi, &radii, f.seed)?;
+            fills.push((x, radii));
         }
-        for (f, x) in spec.fills.iter().zip(fills) {
-            sim.spawn_spheres(
+        for (x, radii) in fills {
+            sim.spawn_sized_spheres(
                 Materials::SPHERES,
-                0.5 * f.diameter,
                 density,
-                x.into_iter().map(|x| (x, DVec3::ZERO)),
+                x.into_iter().zip(radii).map(|(x, r)| (x, DVec3::ZERO, r)),
             )?;
         }
         let mut spins = Vec::new();
@@ -96,7 +97,12 @@ pub fn build(
         }
     } else {
         // One sphere of each size, far apart: enough for the stability check.
-        let mut sizes: Vec<f64> = spec.fills.iter().map(|f| f.diameter).collect();
+        // The smallest and largest of each fill (the stiffest modes are at the extremes).
+        let mut sizes: Vec<f64> = spec
+            .fills
+            .iter()
+            .flat_map(|f| [f.size_range().0, f.size_range().1])
+            .collect();
         sizes.extend(spec.spheres.iter().map(|s| s.diameter));
         for (k, d) in sizes.into_iter().enumerate() {
             let x = DVec3::new(1e3 + k as f64, 1e3, 1e3);

@@ -68,12 +68,13 @@ pub struct RunEnv {
     pub overrides: Vec<String>,
 }
 
-/// The scales of `plan`'s reduced units: d of its first spheres, their density, |g|.
+/// The scales of `plan`'s reduced units: the number-mean diameter of its spheres, their
+/// density, |g|.
 pub fn scales(plan: &RunSpec, mass: f64) -> Scales {
     let g = plan.gravity.length();
     Scales {
         units: ReducedUnits {
-            diameter: plan.first_diameter().unwrap_or(1e-3),
+            diameter: plan.mean_diameter().unwrap_or(1e-3),
             density: plan.material.map_or(2500.0, |m| m.density),
             gravity: if g > 0.0 { g } else { crate::units::G },
         },

@@ -5,6 +5,8 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use crate::protocol::sizes::SizeDistribution;
+
 use crate::error::{Result, UnjamError};
 use crate::observe::region::Cuboid;
 use crate::world::{ContactParams, RollingArm, Wall};
@@ -103,18 +105,39 @@ impl MaterialSpec {
 }
 
 /// Random non-overlapping spheres in a box region.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FillSpec {
     /// Number of spheres.
     pub count: usize,
-    /// Diameter, m.
+    /// Diameter, m; with `sizes`, the number mean of the diameters drawn.
     pub diameter: f64,
     /// Region lower corner, m.
     pub lo: DVec3,
     /// Region upper corner, m.
     pub hi: DVec3,
-    /// Seed of the positions.
+    /// Seed of the positions (and, in a stream of their own, of the sizes).
     pub seed: u64,
+    /// The size distribution (None: every sphere `diameter`).
+    #[serde(default)]
+    pub sizes: Option<SizeDistribution>,
+}
+
+impl FillSpec {
+    /// The diameters of the fill's spheres, m, in the order they are placed.
+    pub fn diameters(&self) -> Result<Vec<f64>> {
+        match &self.sizes {
+            None => Ok(vec![self.diameter; self.count]),
+            Some(s) => s.draw(self.count, self.seed),
+        }
+    }
+
+    /// The smallest and largest diameter the fill can hold, m.
+    pub fn size_range(&self) -> (f64, f64) {
+        match &self.sizes {
+            None => (self.diameter, self.diameter),
+            Some(s) => (s.min(), s.max()),
+        }
+    }
 }
 
 /// One sphere placed by hand.
@@ -316,19 +339,28 @@ impl RunSpec {
         }
     }
 
-    /// Diameter of the first spheres (fills first), m.
-    pub fn first_diameter(&self) -> Option<f64> {
-        self.fills
-            .first()
-            .map(|f| f.diameter)
-            .or(self.spheres.first().map(|s| s.diameter))
+    /// The number mean of every sphere's diameter (fills and hand-placed spheres), m: the d
+    /// of the reduced units and of the reference mass (one diameter: that diameter).
+    pub fn mean_diameter(&self) -> Option<f64> {
+        let n = self.fills.iter().map(|f| f.count).sum::<usize>() + self.spheres.len();
+        if n == 0 {
+            // Declared but empty fills still name a size.
+            return self.fills.first().map(|f| f.diameter);
+        }
+        let sum = self
+            .fills
+            .iter()
+            .map(|f| f.count as f64 * f.diameter)
+            .chain(self.spheres.iter().map(|s| s.diameter))
+            .sum::<f64>();
+        Some(sum / n as f64)
     }
 
-    /// Smallest diameter, m.
+    /// Smallest diameter any sphere can have, m.
     pub fn min_diameter(&self) -> Option<f64> {
         self.fills
             .iter()
-            .map(|f| f.diameter)
+            .map(|f| f.size_range().0)
             .chain(self.spheres.iter().map(|s| s.diameter))
             .reduce(f64::min)
     }
@@ -340,7 +372,7 @@ impl RunSpec {
             .material
             .ok_or_else(|| UnjamError::invalid("no material: call run.material(#{ … }) first"))?;
         let d = self
-            .first_diameter()
+            .mean_diameter()
             .ok_or_else(|| UnjamError::invalid("no spheres: call run.fill or run.sphere"))?;
         let mass = m.density * std::f64::consts::PI * d.powi(3) / 6.0;
         Ok((m, m.contact(mass)?, mass))

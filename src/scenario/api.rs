@@ -252,8 +252,19 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
         let o = Opts::new("fill", options, &["count", "diameter", "lo", "hi", "seed", "fill_fraction"])?;
         let count = o.count("count")?.or_missing("fill", "missing `count`")? as usize;
         crate::run::build::check_memory(count).map_err(|e| format!("fill: {}", e.message))?;
-        let d = o.positive("diameter", "m")?.or_missing("fill", "missing `diameter` (m)")?;
+        let dist = crate::scenario::sizes::diameter(&o)?;
+        let seed_given = o.count("seed")?;
         r.building("fill", |b| {
+            let seed = seed_given.unwrap_or(b.spec.seed);
+            let diameters = dist.draw(count, seed).map_err(|e| format!("fill: {}", e.message))?;
+            // The number mean (the run's d when several sizes) and the diameter of the mean
+            // volume (for the region's packing fraction).
+            let d_mean = if count == 0 { dist.max() } else { crate::protocol::sizes::mean(&diameters) };
+            let d = if count == 0 || dist.min() == dist.max() {
+                dist.max()
+            } else {
+                (diameters.iter().map(|d| d.powi(3)).sum::<f64>() / count as f64).cbrt()
+            };
             // Default region: the box footprint (from its walls), height from fill_fraction.
             let lo = o.vec3("lo")?.unwrap_or(DVec3::ZERO);
             let hi = match o.vec3("hi")? {
@@ -271,22 +282,26 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     if phi >= 0.38 {
                         return fail("fill", format!("`fill_fraction` = {phi}: random addition jams near 0.38"));
                     }
-                    DVec3::new(lx, ly, fill_height(count, d, lx, ly, phi))
+                    DVec3::new(lx, ly, fill_height(count, d, lx, ly, phi).max(2.0 * dist.max()))
                 }
             };
             let region = format!("{}–{} m", fmt_vec(lo), fmt_vec(hi));
-            if (hi - lo).cmple(DVec3::splat(d)).any() {
-                return fail("fill", format!("region {region} is smaller than one sphere of diameter {} m", fmt_number(d)));
+            if (hi - lo).cmple(DVec3::splat(dist.max())).any() {
+                return fail("fill", format!("region {region} is smaller than one sphere of diameter {} m", fmt_number(dist.max())));
             }
             let phi = count as f64 * std::f64::consts::PI * d.powi(3) / 6.0 / (hi - lo).element_product();
             if phi > 0.38 {
                 return fail("fill", format!("{count} spheres of diameter {} m fill {phi:.3} of the region {region}; random addition jams near 0.38: enlarge the region", fmt_number(d)));
             }
-            let seed = o.count("seed")?.unwrap_or(b.spec.seed);
             // Placed now (and again, identically, when the run is built), so that a fill
             // with no room left among the walls and spheres already there fails here.
-            b.placed.add_fill(lo, hi, count, 0.5 * d, seed).map_err(|e| e.message)?;
-            b.spec.fills.push(FillSpec { count, diameter: d, lo, hi, seed });
+            let radii: Vec<f64> = diameters.iter().map(|d| 0.5 * d).collect();
+            b.placed.add_fill(lo, hi, &radii, seed).map_err(|e| e.message)?;
+            let (diameter, sizes) = match &dist {
+                crate::protocol::sizes::SizeDistribution::Mono(d) => (*d, None),
+                other => (d_mean, Some(other.clone())),
+            };
+            b.spec.fills.push(FillSpec { count, diameter, lo, hi, seed, sizes });
             Ok(())
         })
     });

@@ -15,6 +15,7 @@ pub mod api;
 pub mod criteria;
 pub mod options;
 pub mod results;
+pub mod sizes;
 
 use std::collections::BTreeMap;
 use std::fmt;

@@ -143,6 +143,26 @@ impl Opts {
         }
     }
 
+    /// Whether `key` was given as a map `#{ … }`.
+    pub fn is_map(&self, key: &str) -> bool {
+        self.map.get(key).is_some_and(|v| v.is_map())
+    }
+
+    /// An optional array of numbers.
+    pub fn numbers(&self, key: &str) -> ScriptResult<Option<Vec<f64>>> {
+        match self.map.get(key) {
+            None => Ok(None),
+            Some(v) => match v
+                .clone()
+                .try_cast::<rhai::Array>()
+                .and_then(|a| a.iter().map(as_f64).collect::<Option<Vec<f64>>>())
+            {
+                Some(x) => Ok(Some(x)),
+                None => self.wrong(key, "an array of numbers", v),
+            },
+        }
+    }
+
     /// Whether `key` was given as an array.
     pub fn is_array(&self, key: &str) -> bool {
         self.map.get(key).is_some_and(|v| v.is_array())

@@ -138,6 +138,10 @@ fn cases() -> Vec<Case> {
         at("sphere across a wall", 4, "r.sphere(#{ position: [0.0058, 0.003, 0.003], diameter: 0.001 });", &["crosses wall #3"]),
         at("sphere on a fill's sphere", 5, "r.sphere(#{ position: [0.003, 0.003, 0.003], diameter: 0.002 });", &["sphere #1", "overlaps sphere", "of fill #1"]),
         at("wall through a placed sphere", 5, "r.wall(#{ point: [0, 0, 0.001], normal: [0, 0, 1] });", &["wall #6", "cuts sphere", "of fill #1"]),
+        at("size ratio above three", 4, "r.fill(#{ count: 60, diameter: #{ uniform: [0.3e-3, 1e-3] } });", &["ratio of 3.333", "at most 3"]),
+        at("mixture fractions not summing to one", 4, "r.fill(#{ count: 60, diameter: #{ mixture: [1e-3, 2e-3], number_fractions: [0.5, 0.6] } });", &["`fractions` sum to 1.1, not 1"]),
+        at("unknown size distribution", 4, "r.fill(#{ count: 60, diameter: #{ weibull: [1e-3, 2.0] } });", &["unknown option `weibull`"]),
+        at("mixture without fractions", 4, "r.fill(#{ count: 60, diameter: #{ mixture: [1e-3, 2e-3] } });", &["needs `number_fractions` or `volume_fractions`"]),
         at("two-component position", 4, "r.sphere(#{ position: [0, 0], diameter: 0.001 });", &["`position` must be an array of three numbers"]),
         // --- outputs.
         at("sample without every", 5, "r.sample(#{ peak_every: 1e-4 });", &["give `every` (s) or `every_steps`"]),

@@ -13,3 +13,4 @@ mod protocol_once;
 mod report;
 mod resume;
 mod shipped;
+mod sizes;

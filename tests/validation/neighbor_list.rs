@@ -69,6 +69,38 @@ fn verlet_list_equals_brute_force_through_motion_removal_and_insertion() {
 }
 
 #[test]
+fn verlet_list_equals_brute_force_at_a_size_ratio_of_three() {
+    // Diameters uniform in [0.5, 1.5] d: the cells are sized by the largest sphere, and a
+    // pair of the largest must be found as surely as one of the smallest.
+    let column = Column {
+        particles: 1500,
+        width_d: 8.0,
+        threads: 2,
+        seed: 4,
+        size_spread: 0.5,
+        // The smallest spheres (0.5 d) have an eighth of the mass: their rolling mode needs
+        // Δt < 4.5e-6 s.
+        dt: 4e-6,
+        ..Default::default()
+    };
+    let skin = 0.1 * column.diameter;
+    let mut s = column.build().unwrap();
+    let radii: Vec<f64> = s.particles().iter().map(|p| p.radius).collect();
+    let (lo, hi) = radii
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(a, b), &r| (a.min(r), b.max(r)));
+    assert!(hi / lo > 2.8, "the sizes span a ratio near 3: {}", hi / lo);
+    s.rebuild_neighbor_list().unwrap();
+    assert_eq!(listed(&s), brute_force(&mut s, skin));
+    // After 0.02 s of fall (the list rebuilt along the way), when the lowest spheres touch.
+    s.run(5000).unwrap();
+    s.rebuild_neighbor_list().unwrap();
+    let truth = brute_force(&mut s, skin);
+    assert!(truth.len() > 500, "pairs to find: {}", truth.len());
+    assert_eq!(listed(&s), truth);
+}
+
+#[test]
 fn list_is_rebuilt_only_when_particles_moved_half_the_skin() {
     let column = Column {
         particles: 500,
