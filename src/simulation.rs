@@ -498,6 +498,29 @@ impl Simulation {
         Ok(())
     }
 
+    /// The force (N) and torque (N m, about each wall's point) that the spheres put on each
+    /// wall at the last step, by wall index
+    /// ([`wall_loads`](crate::observe::wall_loads::wall_loads)); zero before the first step.
+    pub fn wall_loads(&mut self) -> Vec<crate::physics::contact::WallLoad> {
+        let mut walls: Vec<(u16, Wall)> = self
+            .world
+            .query::<(&Wall, &WallIndex)>()
+            .iter(&self.world)
+            .map(|(w, i)| (i.0, *w))
+            .collect();
+        walls.sort_by_key(|(i, _)| *i);
+        let walls: Vec<Wall> = walls.into_iter().map(|(_, w)| w).collect();
+        // Positions in row order: the order the contact stage and its lists use.
+        let pos: Vec<Position> = self
+            .world
+            .query_filtered::<&Position, With<Particle>>()
+            .iter(&self.world)
+            .copied()
+            .collect();
+        let store = self.world.resource::<WallContactStore>();
+        crate::observe::wall_loads::wall_loads(store, &pos, &walls)
+    }
+
     /// Copies of every particle's state, sorted by id.
     pub fn particles(&mut self) -> Vec<ParticleState> {
         let mut q = self.world.query_filtered::<(

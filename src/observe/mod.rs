@@ -15,3 +15,4 @@ pub mod kinetic_energy;
 pub mod packing_fraction;
 pub mod region;
 pub mod sample;
+pub mod wall_loads;

@@ -16,11 +16,12 @@ use crate::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters};
 use crate::observe::kinetic_energy::kinetic_energy;
 use crate::observe::packing_fraction::{phi_centres, phi_volume};
 use crate::observe::region::Cuboid;
+use crate::physics::contact::WallLoad;
 use crate::physics::contact::{ContactStore, WallContactStore};
 use crate::trigger::Periodic;
 use crate::world::{
     AngularVelocity, Gravity, Inertia, Mass, Materials, Particle, Position, Radius, SimClock,
-    Velocity,
+    Velocity, Wall, WallIndex,
 };
 
 /// One row of the time series, SI units.
@@ -264,12 +265,16 @@ pub struct SampleBuffer {
     /// Distributions of the detail rows, not yet written.
     #[serde(default)]
     pub distributions: Vec<Distributions>,
+    /// The walls' loads at each row not yet written (by wall index; see
+    /// [`wall_loads`](crate::observe::wall_loads::wall_loads)).
+    #[serde(default)]
+    pub wall_loads: Vec<Vec<WallLoad>>,
 }
 
 /// System (`Observe` slot): when `rows_at` fires, pushes a [`Sample`] of the state after the
 /// step (with the costlier observables when `details_at` fires too); when `peaks_at` fires,
 /// tracks the peak of N_K.
-#[allow(clippy::type_complexity)]
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
 pub fn record_samples(
     clock: Res<SimClock>,
     gravity: Res<Gravity>,
@@ -278,6 +283,7 @@ pub fn record_samples(
     mut buffer: ResMut<SampleBuffer>,
     materials: Res<Materials>,
     q: Query<ParticleSlices, With<Particle>>,
+    wall_query: Query<(&Wall, &WallIndex)>,
 ) {
     let row = buffer.rows_at.fires(clock.step);
     let peak = buffer.peaks_at.fires(clock.step);
@@ -318,6 +324,14 @@ pub fn record_samples(
         s.n_k_peak = buffer.peak.max(s.n_k);
         buffer.peak = 0;
         buffer.rows.push(s);
+        let mut by_index: Vec<(u16, Wall)> = wall_query.iter().map(|(w, i)| (i.0, *w)).collect();
+        by_index.sort_by_key(|(i, _)| *i);
+        let walls_now: Vec<Wall> = by_index.into_iter().map(|(_, w)| w).collect();
+        buffer
+            .wall_loads
+            .push(crate::observe::wall_loads::wall_loads(
+                &walls, x, &walls_now,
+            ));
         if let Some(mut d) = dist {
             d.time = clock.time;
             buffer.distributions.push(d);

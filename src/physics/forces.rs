@@ -18,7 +18,8 @@ use crate::error::{ErrorKind, UnjamError};
 use crate::physics::broadphase::{ROW_CHUNK, single_chunk, split_at_ends};
 use crate::physics::contact::kernel::{Deepest, PairInputs, StateSlice, deeper};
 use crate::physics::contact::{
-    ContactGeometry, ContactKernel, ContactState, ContactStore, WallContactStore, evaluate,
+    ContactGeometry, ContactKernel, ContactState, ContactStore, WallContactStore, WallLoad,
+    evaluate,
 };
 use crate::physics::tasks::{Across, BlockTasks, Rows, TaskWork, Waiting, task_fn};
 use crate::world::{
@@ -43,6 +44,7 @@ fn accumulate_wall_contacts(
     lists: &WallLists,
     rows: std::ops::Range<usize>,
     states: StateSlice,
+    loads: &mut [WallLoad],
     out: &mut Rows,
 ) -> Deepest {
     let PairInputs {
@@ -72,12 +74,17 @@ fn accumulate_wall_contacts(
                     *st = ContactState::default();
                     *touching = false;
                 }
+                loads[k - wbase] = WallLoad::default();
                 continue;
             };
             let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
             let f = evaluate(&g, p, &mut st.tangential, &mut st.rolling, dt);
             out.force[o].0 += f.force;
             out.torque[o].0 += f.torque_i;
+            loads[k - wbase] = WallLoad {
+                force: f.force,
+                torque: f.torque_i,
+            };
             st.normal_force = f.normal_force;
             st.tangential_force_sq = f.tangential_force_sq;
             *touching = true;
@@ -181,6 +188,8 @@ pub fn accumulate_contact_forces(
         kernel: *kernel,
     };
     let wstore = &mut *wall_pairs;
+    let n_wall_pairs = wstore.wall.len();
+    wstore.load.resize(n_wall_pairs, WallLoad::default());
     let wall_lists = WallLists {
         walls,
         row_start: &wstore.row_start,
@@ -196,18 +205,18 @@ pub fn accumulate_contact_forces(
                 .map(Some)
                 .collect();
         let mut take = |b: usize, g: usize| pieces[4 * b + g].take().unwrap_or_default();
-        let mut wall_pieces = StateSlice::split(
-            &mut wstore.state,
-            &mut wstore.touching,
-            blocks[1..].iter().map(|&e| ws[e as usize] as usize),
-        )
-        .into_iter();
+        let wall_ends = blocks[1..].iter().map(|&e| ws[e as usize] as usize);
+        let mut wall_pieces =
+            StateSlice::split(&mut wstore.state, &mut wstore.touching, wall_ends.clone())
+                .into_iter();
+        let mut load_pieces = split_at_ends(&mut wstore.load[..], wall_ends).into_iter();
         let lo = |b: usize| blocks[b.min(nb)] as usize;
         // Task b's pairs: b's wall contacts, b's inner pairs, the pairs from b into b + 1 and
         // those from b + 1 back into b.
         let mut work: Vec<Option<TaskWork>> = (0..nb)
             .map(|b| {
                 let wall = wall_pieces.next().unwrap_or_default();
+                let wall_load = load_pieces.next().unwrap_or_default();
                 let inner = take(b, 0);
                 let (next, prev) = if b + 1 < nb {
                     (take(b, 2), take(b + 1, 1))
@@ -216,6 +225,7 @@ pub fn accumulate_contact_forces(
                 };
                 Some(TaskWork {
                     wall,
+                    wall_load,
                     inner,
                     next,
                     prev,
@@ -231,6 +241,7 @@ pub fn accumulate_contact_forces(
         let run_task = task_fn(|b, mut low, mut high, w| {
             let TaskWork {
                 wall: wstate,
+                wall_load,
                 inner,
                 next,
                 prev,
@@ -243,8 +254,14 @@ pub fn accumulate_contact_forces(
                 }
             }
             let base = low.base;
-            let deep_wall =
-                accumulate_wall_contacts(&inputs, &wall_lists, base..lo(b + 1), wstate, &mut low);
+            let deep_wall = accumulate_wall_contacts(
+                &inputs,
+                &wall_lists,
+                base..lo(b + 1),
+                wstate,
+                wall_load,
+                &mut low,
+            );
             let mut d = inputs.run(bp[b][0] as usize, inner, &mut low);
             if let Some(high) = high.as_mut() {
                 let (to_next, from_next) = (bp[b][2] as usize, bp[b + 1][1] as usize);

@@ -10,6 +10,7 @@ use std::sync::Mutex;
 
 use glam::DVec3;
 
+use crate::physics::contact::WallLoad;
 use crate::physics::contact::kernel::{Deepest, Sink, StateSlice, deeper};
 use crate::world::{Force, Torque};
 
@@ -50,6 +51,7 @@ impl Sink for Across<'_, '_> {
 #[derive(Default)]
 pub(crate) struct TaskWork<'a> {
     pub(crate) wall: StateSlice<'a>,
+    pub(crate) wall_load: &'a mut [WallLoad],
     pub(crate) inner: StateSlice<'a>,
     pub(crate) next: StateSlice<'a>,
     pub(crate) prev: StateSlice<'a>,

@@ -25,8 +25,9 @@ use crate::world::{
     ParticleBundle, ParticleId, Position, Radius, SimClock, Velocity, Wall, WallIndex,
 };
 
-/// Version of the checkpoint layout (3: triggers, split run state, checksum).
-pub const CHECKPOINT_VERSION: u32 = 3;
+/// Version of the checkpoint layout (3: triggers, split run state, checksum; 4: the
+/// recorder's pending wall loads).
+pub const CHECKPOINT_VERSION: u32 = 4;
 
 /// The file name of a run's checkpoint.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";

@@ -21,6 +21,8 @@ use crate::io::snapshot::write_snapshot;
 use crate::io::vtk::write_pvd;
 use crate::observe::columns::{self, Observables, Scales};
 use crate::observe::sample::SampleBuffer;
+use crate::observe::wall_loads;
+use crate::physics::contact::WallLoad;
 use crate::protocol::extract::Extraction;
 use crate::run::plan::{RunSpec, SnapshotSpec, StageSpec};
 use crate::run::stages::sample_now;
@@ -92,12 +94,22 @@ fn has_extraction(plan: &RunSpec) -> bool {
         .any(|s| matches!(s, StageSpec::Extract { .. }))
 }
 
+/// The header of `series.csv`: the observables' columns, then six per wall (its load).
+pub fn series_header(plan: &RunSpec) -> Vec<String> {
+    columns::header()
+        .into_iter()
+        .map(str::to_string)
+        .chain(wall_loads::columns(plan.walls.len()))
+        .collect()
+}
+
 impl Outputs {
     /// Creates the files of a new run in `dir` (which must exist).
     pub fn create(dir: &Path, plan: &RunSpec, scales: Scales) -> Result<Self> {
         let mut out = Self::closed(dir, plan, scales, SnapshotLog::default());
         if plan.sample.is_some() {
-            let header = columns::header();
+            let header = series_header(plan);
+            let header: Vec<&str> = header.iter().map(String::as_str).collect();
             out.series = Some(CsvLog::create(&dir.join("series.csv"), &header)?);
             out.distributions = Some(CsvLog::create(
                 &dir.join("distributions.csv"),
@@ -118,7 +130,8 @@ impl Outputs {
     pub fn resume(dir: &Path, plan: &RunSpec, scales: Scales, at: &OutputState) -> Result<Self> {
         let mut out = Self::closed(dir, plan, scales, at.snapshots.clone());
         if plan.sample.is_some() {
-            let header = columns::header();
+            let header = series_header(plan);
+            let header: Vec<&str> = header.iter().map(String::as_str).collect();
             out.series = Some(CsvLog::resume(&dir.join("series.csv"), at.series, &header)?);
             out.distributions = Some(CsvLog::resume(
                 &dir.join("distributions.csv"),
@@ -162,26 +175,36 @@ impl Outputs {
         initial: bool,
     ) -> Result<()> {
         let removed = sim.world().resource::<Extraction>().removed;
-        let (rows, dists) = sim
+        let (rows, dists, loads) = sim
             .resource_mut::<SampleBuffer>()
             .map(|mut b| {
                 (
                     std::mem::take(&mut b.rows),
                     std::mem::take(&mut b.distributions),
+                    std::mem::take(&mut b.wall_loads),
                 )
             })
             .unwrap_or_default();
         let scales = self.scales;
         if let Some(series) = self.series.as_mut() {
+            // The initial state's row comes before any contact was evaluated: no loads.
             let first = initial.then(|| sample_now(sim, plan));
-            for sample in first.iter().chain(&rows) {
+            let none = vec![WallLoad::default(); plan.walls.len()];
+            let first_loads = first.as_ref().map(|_| &none);
+            for (sample, load) in first
+                .iter()
+                .chain(&rows)
+                .zip(first_loads.into_iter().chain(&loads))
+            {
                 let o = Observables {
                     sample,
                     stage,
                     removed,
                     scales: &scales,
                 };
-                series.write_row(&columns::row(&o))?;
+                let mut row = columns::row(&o);
+                row.extend(wall_loads::values(load));
+                series.write_row(&row)?;
             }
         }
         if let Some(log) = self.distributions.as_mut() {

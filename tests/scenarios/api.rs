@@ -248,3 +248,30 @@ fn a_two_component_gravity_is_named_as_a_wrong_vector() {
         let _ = run_text(&out, &script, &[]).unwrap_or_else(|e| panic!("{ok}: {e}"));
     }
 }
+
+#[test]
+fn series_csv_records_the_load_on_every_wall() {
+    // 60 spheres poured into an open box (five walls) for 0.3 s: at the end the walls carry
+    // the spheres' weight. A single row still rings at the contact frequency (a few 0.1 %,
+    // tests/validation/wall_loads.rs), so the mean over the last 0.05 s is compared, to 2 %.
+    let out = fresh_dir("wall-loads");
+    let script = format!(
+        "{TINY_BOX}\nr.sample(#{{ every: 1e-4 }});\nr.run_for(#{{ time: 0.3 }});\nr.execute();"
+    );
+    let _ = run_text(&out, &script, &[]).unwrap();
+    let rows = read_csv(&out.join("tiny/series.csv"));
+    for k in 1..=5 {
+        for c in ["fx_N", "fy_N", "fz_N", "tx_Nm", "ty_Nm", "tz_Nm"] {
+            assert!(rows[0].contains_key(&format!("wall{k}_{c}")), "wall{k}_{c}");
+        }
+    }
+    assert!(!rows[0].contains_key("wall6_fz_N"));
+    let weight = 60.0 * 2500.0 * std::f64::consts::PI * 1e-9 / 6.0 * 9.81;
+    let last = &rows[rows.len() - 500..];
+    let mean: f64 = last
+        .iter()
+        .map(|r| (1..=5).map(|k| r[&format!("wall{k}_fz_N")]).sum::<f64>())
+        .sum::<f64>()
+        / last.len() as f64;
+    assert!((mean + weight).abs() < 0.02 * weight, "{mean} vs −{weight}");
+}

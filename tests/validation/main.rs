@@ -11,3 +11,4 @@ mod neighbor_list;
 mod oblique_impact;
 mod schedule_order;
 mod static_overlap;
+mod wall_loads;

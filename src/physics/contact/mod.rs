@@ -21,7 +21,9 @@ use glam::DVec3;
 use crate::world::{ContactParams, Wall};
 
 pub use batch::{ContactKernel, Isa};
-pub use store::{BLOCK_ROWS, ContactRecord, ContactState, ContactStore, WallContactStore};
+pub use store::{
+    BLOCK_ROWS, ContactRecord, ContactState, ContactStore, WallContactStore, WallLoad,
+};
 
 /// Geometry and kinematics of one touching pair (i, j), or of particle i and a wall.
 #[derive(Debug, Clone, Copy, PartialEq)]

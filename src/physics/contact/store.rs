@@ -229,6 +229,18 @@ pub struct WallContactStore {
     pub(crate) state: Vec<ContactState>,
     /// Whether each pair overlapped this step.
     pub(crate) touching: Vec<bool>,
+    /// Force and torque each pair put on its particle this step (zero when not touching):
+    /// the walls' loads are summed from these. Rewritten every step, so not history.
+    pub(crate) load: Vec<WallLoad>,
+}
+
+/// The force (N) and torque (N m) of one sphere–wall contact on its sphere, this step.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WallLoad {
+    /// Force on the sphere, N.
+    pub force: glam::DVec3,
+    /// Torque on the sphere about its centre, N m.
+    pub torque: glam::DVec3,
 }
 
 impl WallContactStore {
@@ -277,6 +289,12 @@ impl WallContactStore {
         self.touching[k]
     }
 
+    /// The force and torque pair `k` put on its sphere this step (zero before the first
+    /// contact evaluation after a rebuild or a restore).
+    pub fn load(&self, k: usize) -> WallLoad {
+        self.load.get(k).copied().unwrap_or_default()
+    }
+
     /// The history-only counterpart of [`ContactStore::from_history`]: `pairs` are
     /// (particle row, wall index, record), sorted by row; `rows` is the number of particle rows.
     pub fn from_history(rows: usize, pairs: &[(u32, u16, ContactRecord)]) -> Self {
@@ -293,6 +311,7 @@ impl WallContactStore {
             wall: pairs.iter().map(|p| p.1).collect(),
             state: pairs.iter().map(|p| p.2.state()).collect(),
             touching: pairs.iter().map(|p| p.2.touching).collect(),
+            load: Vec::new(),
         }
     }
 }
