@@ -260,6 +260,8 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             // The number mean (the run's d when several sizes) and the diameter of the mean
             // volume (for the region's packing fraction).
             let d_mean = if count == 0 { dist.max() } else { crate::protocol::sizes::mean(&diameters) };
+            // (One size: exactly that diameter, not the cube root of its cube, so that a
+            // one-size fill's region, and the paper's, keep their bits.)
             let d = if count == 0 || dist.min() == dist.max() {
                 dist.max()
             } else {
