@@ -114,6 +114,8 @@ pub struct Observables<'a> {
     pub removed: u64,
     /// The run's scales.
     pub scales: &'a Scales,
+    /// The load on each wall, by wall index (empty where none was measured).
+    pub walls: &'a [crate::physics::contact::WallLoad],
 }
 
 /// One observable of the table.
@@ -369,6 +371,7 @@ mod tests {
             stage: 2,
             removed: 30,
             scales: &sc,
+            walls: &[],
         };
         let (h, r) = (header(), row(&o));
         assert_eq!(h.len(), r.len());
@@ -414,6 +417,7 @@ mod tests {
             stage: 0,
             removed: 0,
             scales: &sc,
+            walls: &[],
         };
         let (h, r) = (header(), row(&o));
         for c in [name::RATTLERS, name::CHAINS] {

@@ -201,6 +201,7 @@ impl Outputs {
                     stage,
                     removed,
                     scales: &scales,
+                    walls: load,
                 };
                 let mut row = columns::row(&o);
                 row.extend(wall_loads::values(load));

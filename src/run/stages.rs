@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Result, UnjamError};
 use crate::observe::columns::{Observables, Scales};
 use crate::observe::sample::{Sample, sample_world};
+use crate::physics::contact::WallLoad;
 use crate::protocol::extract::{Extraction, FollowTop};
 use crate::run::manifest::StageReport;
 use crate::run::plan::{Below, OnTimeout, RunSpec, StageSpec};
@@ -54,8 +55,9 @@ pub struct Stages {
     start_step: u64,
     /// Its start time, s.
     start_time: f64,
-    /// The sample and removal count at the previous criterion check of this stage.
-    previous: Option<(Sample, u64)>,
+    /// The sample, removal count and wall loads at the previous criterion check of this
+    /// stage.
+    previous: Option<(Sample, u64, Vec<WallLoad>)>,
     /// H0 and the candidate height of the extraction stage in force, m.
     h0: Option<(f64, f64)>,
     /// Reports of the finished stages.
@@ -164,10 +166,10 @@ impl Stages {
             } => {
                 let checks = Periodic::from_step(*every_steps, self.start_step);
                 if checks.fires_after_phase(sim.steps()) {
-                    let now = (sample_now(sim, plan), removed(sim));
+                    let now = (sample_now(sim, plan), removed(sim), sim.wall_loads());
                     let stage = self.index;
                     fn view<'s>(
-                        (sample, removed): &'s (Sample, u64),
+                        (sample, removed, walls): &'s (Sample, u64, Vec<WallLoad>),
                         stage: usize,
                         scales: &'s Scales,
                     ) -> Observables<'s> {
@@ -176,6 +178,7 @@ impl Stages {
                             stage,
                             removed: *removed,
                             scales,
+                            walls,
                         }
                     }
                     let previous = self.previous.as_ref().map(|p| view(p, stage, scales));

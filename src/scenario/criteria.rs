@@ -1,7 +1,8 @@
 //! The Rhai side of `run_until` criteria: the observables a criterion closure receives, as a
 //! script value `o` whose fields are the names of
 //! [`observe::columns`](crate::observe::columns) (`o.kinetic_energy`, `o.n_k`, …, and
-//! `o.previous`, the same at the previous check of the stage or `()` at the first). Reading
+//! `o.previous`, the same at the previous check of the stage or `()` at the first, and
+//! `o.walls[k].fz` and the like, the load on wall k). Reading
 //! a name that is not there is an error that lists the names that are — a misspelt name never
 //! reads as `()`. Reads the observables; writes nothing.
 
@@ -31,6 +32,28 @@ impl ObservableMap {
                 (k, d)
             })
             .collect();
+        let mut values: BTreeMap<&'static str, Dynamic> = values;
+        // `o.walls[k]`: the load on wall k (0-based, declaration order) as a map of its
+        // force (fx, fy, fz; N) and torque about its point (tx, ty, tz; N m).
+        let walls: rhai::Array = o
+            .walls
+            .iter()
+            .map(|l| {
+                let mut m = rhai::Map::new();
+                for (k, v) in [
+                    ("fx", l.force.x),
+                    ("fy", l.force.y),
+                    ("fz", l.force.z),
+                    ("tx", l.torque.x),
+                    ("ty", l.torque.y),
+                    ("tz", l.torque.z),
+                ] {
+                    m.insert(k.into(), v.into());
+                }
+                Dynamic::from_map(m)
+            })
+            .collect();
+        values.insert("walls", Dynamic::from_array(walls));
         Self {
             values,
             previous: None,
@@ -47,7 +70,7 @@ impl ObservableMap {
         self.values.get(key).cloned().ok_or_else(|| {
             EvalAltResult::ErrorRuntime(
                 format!(
-                    "the observables have no `{key}`; a criterion can read: previous, {}",
+                    "the observables have no `{key}`; a criterion can read: previous, walls, {}",
                     criterion_keys().join(", ")
                 )
                 .into(),

@@ -275,3 +275,24 @@ fn series_csv_records_the_load_on_every_wall() {
         / last.len() as f64;
     assert!((mean + weight).abs() < 0.02 * weight, "{mean} vs −{weight}");
 }
+
+#[test]
+fn a_criterion_can_read_the_load_on_a_wall() {
+    // Stop the pour when the floor carries half the spheres' weight: the spheres start
+    // 0.5–3.5 mm up and reach the floor within ≈ 30 ms, so the stage ends well before its
+    // 0.3 s limit, at a check where the floor's fz (force on the floor, N) is below −W/2.
+    let out = fresh_dir("wall-criterion");
+    let weight = 60.0 * 2500.0 * std::f64::consts::PI * 1e-9 / 6.0 * 9.81;
+    let script = format!(
+        "{TINY_BOX}\nr.sample(#{{ every: 1e-3 }});\nr.run_until(#{{ name: \"pour\", criterion: |o| o.walls.len() == 5 && o.walls[0].fz < -0.5 * {weight}, check_every: 1e-3, max_time: 0.3 }});\nr.execute();"
+    );
+    let _ = run_text(&out, &script, &[]).unwrap();
+    let m = unjam::run::manifest::Manifest::load(&out.join("tiny")).unwrap();
+    let pour = &m.stages[0];
+    assert_eq!(pour.converged, Some(true), "{pour:?}");
+    let end = pour.start_time + pour.duration;
+    assert!(end > 0.005 && end < 0.1, "ended at {end} s");
+    let rows = read_csv(&out.join("tiny/series.csv"));
+    let last = rows.last().unwrap();
+    assert!(last["wall1_fz_N"] < -0.5 * weight, "{}", last["wall1_fz_N"]);
+}
