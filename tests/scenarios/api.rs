@@ -266,7 +266,7 @@ fn series_csv_records_the_load_on_every_wall() {
         }
     }
     assert!(!rows[0].contains_key("wall6_fz_N"));
-    let weight = 60.0 * 2500.0 * std::f64::consts::PI * 1e-9 / 6.0 * 9.81;
+    let weight = tiny_box_weight();
     let last = &rows[rows.len() - 500..];
     let mean: f64 = last
         .iter()
@@ -282,7 +282,7 @@ fn a_criterion_can_read_the_load_on_a_wall() {
     // 0.5–3.5 mm up and reach the floor within ≈ 30 ms, so the stage ends well before its
     // 0.3 s limit, at a check where the floor's fz (force on the floor, N) is below −W/2.
     let out = fresh_dir("wall-criterion");
-    let weight = 60.0 * 2500.0 * std::f64::consts::PI * 1e-9 / 6.0 * 9.81;
+    let weight = tiny_box_weight();
     let script = format!(
         "{TINY_BOX}\nr.sample(#{{ every: 1e-3 }});\nr.run_until(#{{ name: \"pour\", criterion: |o| o.walls.len() == 5 && o.walls[0].fz < -0.5 * {weight}, check_every: 1e-3, max_time: 0.3 }});\nr.execute();"
     );

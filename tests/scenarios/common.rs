@@ -80,6 +80,11 @@ r.open_box(#{ width: 6e-3 });
 r.fill(#{ count: 60, diameter: 1e-3, seed: 3 });
 "#;
 
+/// The weight of [`TINY_BOX`]'s 60 spheres (1 mm, 2500 kg/m³) under g = 9.81 m/s², N.
+pub fn tiny_box_weight() -> f64 {
+    60.0 * 2500.0 * std::f64::consts::PI * 1e-9 / 6.0 * 9.81
+}
+
 /// Runs the `unjam` command in `cwd`: (exit code, stdout, stderr).
 pub fn unjam(args: &[&str], cwd: &Path) -> (i32, String, String) {
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_unjam"))
