@@ -324,9 +324,8 @@ pub fn record_samples(
         s.n_k_peak = buffer.peak.max(s.n_k);
         buffer.peak = 0;
         buffer.rows.push(s);
-        let mut by_index: Vec<(u16, Wall)> = wall_query.iter().map(|(w, i)| (i.0, *w)).collect();
-        by_index.sort_by_key(|(i, _)| *i);
-        let walls_now: Vec<Wall> = by_index.into_iter().map(|(_, w)| w).collect();
+        let mut walls_now = Vec::new();
+        crate::world::walls_by_index(&mut walls_now, wall_query);
         buffer
             .wall_loads
             .push(crate::observe::wall_loads::wall_loads(

@@ -156,14 +156,7 @@ pub fn accumulate_contact_forces(
         ));
         return;
     }
-    wall_cache.clear();
-    for (w, i) in &walls {
-        let i = i.0 as usize;
-        if wall_cache.len() <= i {
-            wall_cache.resize(i + 1, *w);
-        }
-        wall_cache[i] = *w;
-    }
+    crate::world::walls_by_index(&mut wall_cache, walls);
     let walls: &[Wall] = &wall_cache;
     let table = materials.table();
     let n_mat = materials.len();

@@ -22,6 +22,23 @@ pub struct Wall {
 #[derive(Component, Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct WallIndex(pub u16);
 
+/// Puts `walls` into `out` by their [`WallIndex`] (`out[k]` is wall k), reusing `out`'s
+/// memory: the one list of walls that the contact stage, the recorder and
+/// [`Simulation::wall_loads`](crate::Simulation::wall_loads) index by a contact's wall.
+pub fn walls_by_index<'a>(
+    out: &mut Vec<Wall>,
+    walls: impl IntoIterator<Item = (&'a Wall, &'a WallIndex)>,
+) {
+    out.clear();
+    for (w, i) in walls {
+        let i = i.0 as usize;
+        if out.len() <= i {
+            out.resize(i + 1, *w);
+        }
+        out[i] = *w;
+    }
+}
+
 impl Wall {
     /// A plane through `point` with inward `normal` (normalised here).
     pub fn plane(point: DVec3, normal: DVec3, material: u16) -> Self {
