@@ -21,7 +21,9 @@ use bevy_ecs::schedule::{
 
 use crate::physics::broadphase::update_neighbor_list;
 use crate::physics::forces::{accumulate_contact_forces, apply_gravity};
-use crate::physics::integrate::{advance_clock, check_finite_state, kick, kick_and_drift};
+use crate::physics::integrate::{
+    advance_clock, check_finite_state, kick, kick_and_drift, move_walls, steer_servo_walls,
+};
 
 /// The fixed-Δt step, run by [`Simulation::step`](crate::Simulation::step) in a loop (not
 /// bevy's frame-time `Update`).
@@ -38,7 +40,7 @@ pub struct PrimeSchedule;
 pub enum StepSystems {
     /// Slot: actions that change the state on a trigger (insert, extract, stop checks).
     Protocol,
-    /// v += F/m Δt/2, ω += T/I Δt/2, x += v Δt.
+    /// v += F/m Δt/2, ω += T/I Δt/2, x += v Δt; moving walls drift.
     KickDrift,
     /// Neighbour search: Verlet-list check and cell-list rebuild with history transfer.
     Broadphase,
@@ -174,11 +176,13 @@ pub fn build_step_schedule() -> Schedule {
         schedule.add_systems(stamp_stage_end(index).in_set(end));
     }
     schedule.add_systems((
-        kick_and_drift.in_set(KickDrift),
+        (kick_and_drift, move_walls).chain().in_set(KickDrift),
         update_neighbor_list.in_set(Broadphase),
         accumulate_contact_forces.in_set(Contacts),
         apply_gravity.in_set(BodyForces),
-        (kick, advance_clock).chain().in_set(Kick),
+        (kick, steer_servo_walls, advance_clock)
+            .chain()
+            .in_set(Kick),
         check_finite_state.in_set(Check),
     ));
     schedule

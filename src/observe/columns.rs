@@ -83,6 +83,12 @@ pub mod name {
     pub const MEAN_NORMAL_FORCE_MG: &str = "mean_normal_force_mg";
     /// ⟨ζ⟩ over the strong network.
     pub const ZETA_MEAN_STRONG: &str = "zeta_mean_strong";
+    /// Spheres deleted by outflow boundaries so far.
+    pub const OUTFLOW: &str = "outflow";
+    /// Their mass, kg.
+    pub const OUTFLOW_MASS_KG: &str = "outflow_mass_kg";
+    /// Spheres inserted so far.
+    pub const INSERTED: &str = "inserted";
 }
 
 /// The scales of a run's reduced units (d is the diameter of the run's first spheres) and its
@@ -116,6 +122,30 @@ pub struct Observables<'a> {
     pub scales: &'a Scales,
     /// The load on each wall, by wall index (empty where none was measured).
     pub walls: &'a [crate::physics::contact::WallLoad],
+    /// The insertion and outflow counts so far.
+    pub flow: FlowCounts,
+}
+
+/// The insertion and outflow counts of a row (from [`Flow`](crate::protocol::flow::Flow)).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct FlowCounts {
+    /// Spheres deleted by outflow so far.
+    pub out_count: u64,
+    /// Their mass, kg.
+    pub out_mass: f64,
+    /// Spheres inserted so far.
+    pub inserted: u64,
+}
+
+impl FlowCounts {
+    /// The counts of `flow`.
+    pub fn of(flow: &crate::protocol::flow::Flow) -> Self {
+        Self {
+            out_count: flow.out_count,
+            out_mass: flow.out_mass,
+            inserted: flow.inserted,
+        }
+    }
 }
 
 /// One observable of the table.
@@ -267,6 +297,11 @@ pub const TABLE: &[Entry] = {
         col(ZETA_MEAN_STRONG, Some(ZETA_MEAN_STRONG), "", |o| {
             o.sample.zeta_mean_strong
         }),
+        count(OUTFLOW, |o| o.flow.out_count as f64),
+        col(OUTFLOW_MASS_KG, Some("outflow_mass"), "kg", |o| {
+            o.flow.out_mass
+        }),
+        count(INSERTED, |o| o.flow.inserted as f64),
         // For criteria only: the energy per particle in J and the energy unit m g d.
         Entry {
             column: None,
@@ -372,6 +407,7 @@ mod tests {
             removed: 30,
             scales: &sc,
             walls: &[],
+            flow: FlowCounts::default(),
         };
         let (h, r) = (header(), row(&o));
         assert_eq!(h.len(), r.len());
@@ -418,6 +454,7 @@ mod tests {
             removed: 0,
             scales: &sc,
             walls: &[],
+            flow: FlowCounts::default(),
         };
         let (h, r) = (header(), row(&o));
         for c in [name::RATTLERS, name::CHAINS] {
@@ -440,7 +477,7 @@ mod tests {
                 "removed"
             ]
         );
-        assert_eq!(header().len(), 35);
+        assert_eq!(header().len(), 38);
         assert!(is_column("zeta_mean_strong") && !is_column("mgd"));
     }
 }

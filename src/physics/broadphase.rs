@@ -41,6 +41,9 @@ pub struct NeighborList {
     /// what the ordering buys).
     pub sort_particles: bool,
     reference: Vec<DVec3>,
+    /// The walls (by index) as they were at the last build: a moving wall's surface must
+    /// not travel more than half the skin between builds.
+    wall_reference: Vec<Wall>,
     rows: usize,
     cell_of: Vec<u32>,
     cell_start: Vec<u32>,
@@ -58,6 +61,7 @@ impl NeighborList {
             rebuild_every_step: false,
             sort_particles: true,
             reference: Vec::new(),
+            wall_reference: Vec::new(),
             rows: 0,
             cell_of: Vec::new(),
             cell_start: Vec::new(),
@@ -84,6 +88,20 @@ impl NeighborList {
                 .reduce(|| 0.0, f64::max)
                 .sqrt()
         })
+    }
+
+    /// Whether a moving wall has travelled more than half the skin since the last build (or
+    /// the walls changed): with the particles' half-skin bound, no sphere can then have
+    /// reached a wall it is not listed against.
+    fn walls_moved<'a>(&self, walls: impl Iterator<Item = (&'a Wall, &'a WallIndex)>) -> bool {
+        let mut count = 0;
+        let moved = walls.into_iter().any(|(w, i)| {
+            count += 1;
+            self.wall_reference.get(i.0 as usize).is_none_or(|w0| {
+                w.active != w0.active || (w.moves() && w.displacement_since(w0) > 0.5 * self.skin)
+            })
+        });
+        moved || count != self.wall_reference.len()
     }
 }
 
@@ -188,6 +206,7 @@ pub fn update_neighbor_list(
     if !structural
         && !list.force_rebuild
         && !list.rebuild_every_step
+        && !list.walls_moved(walls.iter())
         && list.max_displacement(c.0.bypass_change_detection(), &threads) <= 0.5 * list.skin
     {
         return;
@@ -446,7 +465,7 @@ pub(crate) fn rebuild(
             let x = pos[r].0;
             let cut = rad[r].0 + skin;
             for (index, wall) in walls {
-                if wall.distance(x) < cut {
+                if wall.active && wall.distance(x) < cut {
                     let mut history = (ContactState::default(), false);
                     if let Some(or) = lookup(ids[r].0) {
                         let range =
@@ -467,6 +486,7 @@ pub(crate) fn rebuild(
     });
     list.reference.clear();
     list.reference.extend(pos.iter().map(|p| p.0));
+    list.wall_reference = walls.iter().map(|(_, w)| *w).collect();
     list.rows = n;
     list.rebuilds += 1;
     list.force_rebuild = false;

@@ -1,6 +1,7 @@
 //! Integration stages (velocity Verlet) and the finite-state guard. Reads forces, torques,
 //! masses and inertias; writes positions, velocities, angular velocities, the clock and the
-//! finite-state scan of [`StepDiagnostics`] (done by the second half-kick, read by the guard).
+//! finite-state scan of [`StepDiagnostics`] (done by the second half-kick, read by the guard);
+//! moves the walls that move ([`move_walls`]).
 //!
 //! Step n → n+1: v ← v + F/m Δt/2, ω ← ω + T/I Δt/2, x ← x + v Δt ([`kick_and_drift`]);
 //! forces at the new positions; v ← v + F/m Δt/2, ω ← ω + T/I Δt/2 ([`kick`]). Second order and
@@ -13,9 +14,10 @@ use rayon::prelude::*;
 
 use crate::error::{ErrorKind, UnjamError};
 use crate::physics::broadphase::ROW_CHUNK;
+use crate::physics::contact::WallContactStore;
 use crate::world::{
     AngularVelocity, Fault, FiniteScan, Force, Guards, Inertia, Mass, Particle, ParticleId,
-    Position, SimClock, StepDiagnostics, Threads, Torque, Velocity,
+    Position, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall, WallIndex,
 };
 
 const CHUNK: usize = ROW_CHUNK * 4;
@@ -154,6 +156,31 @@ pub fn kick(
         offset += x.len();
     }
     diagnostics.finite_scan = scan;
+}
+
+/// System: moves the walls that move, with the particles' drift: each wall's point by
+/// v_w Δt, and a slot's hole by its spin ([`Wall::advance`]). A wall at rest is not touched.
+pub fn move_walls(mut walls: Query<&mut Wall>, clock: Res<SimClock>) {
+    for mut w in &mut walls {
+        if w.moves() {
+            w.advance(clock.dt);
+        }
+    }
+}
+
+/// System: after the force pass, sets each servo wall's velocity along its normal from the
+/// normal load the spheres put on it this step ([`Servo`](crate::world::wall::Servo)). Runs
+/// at the end of the step, so the velocity a checkpoint stores is the one the next step uses.
+pub fn steer_servo_walls(mut walls: Query<(&mut Wall, &WallIndex)>, store: Res<WallContactStore>) {
+    for (mut w, index) in &mut walls {
+        let Some(servo) = w.servo else { continue };
+        let n = w.normal;
+        let load: f64 = (0..store.len())
+            .filter(|&k| store.wall(k) == index.0)
+            .map(|k| store.load(k).force.dot(n))
+            .sum();
+        w.velocity = servo.speed(load) * n;
+    }
 }
 
 /// System: advances the clock by one step.

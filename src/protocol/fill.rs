@@ -8,7 +8,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::error::{Result, UnjamError};
 use crate::units::{fmt_number, fmt_vec};
-use crate::world::Wall;
+use crate::world::{Wall, WallShape};
 
 /// Height of a fill region over a `lx` × `ly` floor (m) that `count` spheres of diameter
 /// `diameter` (m) fill to the packing fraction `fill_fraction`: N π d³/6 / (φ_fill l_x l_y),
@@ -53,6 +53,34 @@ pub fn random_positions_among(
     obstacles: &[(DVec3, f64)],
     walls: &[Wall],
 ) -> Result<Vec<DVec3>> {
+    let placed = place(lo, hi, radii, seed, obstacles, walls, false)?;
+    Ok(placed.into_iter().map(|x| x.expect("all placed")).collect())
+}
+
+/// As [`random_positions_among`], but a sphere that finds no room is not an error: it and
+/// every sphere after it in placement order (largest first) are left out (`None`), the
+/// region being full. Used by insertion, which inserts what fits.
+pub fn random_positions_up_to(
+    lo: DVec3,
+    hi: DVec3,
+    radii: &[f64],
+    seed: u64,
+    obstacles: &[(DVec3, f64)],
+    walls: &[Wall],
+) -> Result<Vec<Option<DVec3>>> {
+    place(lo, hi, radii, seed, obstacles, walls, true)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn place(
+    lo: DVec3,
+    hi: DVec3,
+    radii: &[f64],
+    seed: u64,
+    obstacles: &[(DVec3, f64)],
+    walls: &[Wall],
+    partial: bool,
+) -> Result<Vec<Option<DVec3>>> {
     const MAX_ATTEMPTS: usize = 10_000;
     let n = radii.len();
     let (r_min, r_max) = radii
@@ -127,19 +155,21 @@ pub fn random_positions_among(
             big.push((c, r))
         }
     }
-    // Walls that reach the candidates' box: a distance is linear, so its least is at a
-    // corner.
+    // Walls that reach the candidates' box: a plane's distance is linear, so its least is
+    // at a corner; the other shapes are always checked.
     let walls: Vec<&Wall> = walls
         .iter()
+        .filter(|w| w.active)
         .filter(|w| {
-            (0..8).any(|k| {
-                let corner = DVec3::new(
-                    if k & 1 == 0 { ca.x } else { cb.x },
-                    if k & 2 == 0 { ca.y } else { cb.y },
-                    if k & 4 == 0 { ca.z } else { cb.z },
-                );
-                w.distance(corner) < r_max
-            })
+            w.shape != WallShape::Plane
+                || (0..8).any(|k| {
+                    let corner = DVec3::new(
+                        if k & 1 == 0 { ca.x } else { cb.x },
+                        if k & 2 == 0 { ca.y } else { cb.y },
+                        if k & 4 == 0 { ca.z } else { cb.z },
+                    );
+                    w.distance(corner) < r_max
+                })
         })
         .collect();
     // Grid entries: k < n_small is obstacle k, otherwise placed sphere k − n_small.
@@ -197,6 +227,9 @@ pub fn random_positions_among(
             }
         }
         let Some((x, c)) = ok else {
+            if partial {
+                break;
+            }
             // The volume of what was there already, counted by centres in the region.
             let there: f64 = obstacles
                 .iter()
@@ -224,9 +257,9 @@ pub fn random_positions_among(
         grid[flat(c)].push((n_small + out.len()) as u32);
         out.push(x);
     }
-    let mut centres = vec![DVec3::ZERO; n];
+    let mut centres = vec![None; n];
     for (x, &i) in out.into_iter().zip(&order) {
-        centres[i] = x;
+        centres[i] = Some(x);
     }
     Ok(centres)
 }

@@ -4,6 +4,7 @@
 pub mod column;
 pub mod extract;
 pub mod fill;
+pub mod flow;
 pub mod place;
 pub mod settle;
 pub mod sizes;

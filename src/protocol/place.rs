@@ -54,12 +54,7 @@ pub struct Placed {
 }
 
 fn wall_text(k: usize, w: &Wall) -> String {
-    format!(
-        "wall #{} (the plane through {} m with normal {})",
-        k + 1,
-        fmt_vec(w.point),
-        fmt_vec(w.normal)
-    )
+    format!("wall #{} ({})", k + 1, w.describe())
 }
 
 impl Placed {
@@ -107,7 +102,7 @@ impl Placed {
                     format!("crosses {}", wall_text(k, w))
                 };
                 return Err(UnjamError::invalid(format!(
-                    "{me} at {} m (radius {} m) {place}: its centre is {} m from the plane, \
+                    "{me} at {} m (radius {} m) {place}: its centre is {} m from the wall, \
                      less than its radius",
                     fmt_vec(x),
                     fmt_number(r),

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::report::image::{BACKGROUND, Image, View};
-use crate::world::Wall;
+use crate::world::{Wall, WallShape};
 
 /// What the colours of a picture mean.
 #[derive(Debug, Clone)]
@@ -34,32 +34,49 @@ pub const BAR_PANEL: u32 = 130;
 
 const WALL_GREY: [u8; 3] = [90, 90, 90];
 
-/// Paints each wall that the camera sees edge-on (its normal has an x or z part) as a band
-/// `width` pixels wide on its outer side, over background pixels only, so that no sphere is
-/// covered, and only where it bounds the domain of the other walls (an open box is drawn as
-/// a U, not as crossing lines). A plane facing the camera (normal along ±y) is not drawn.
+/// Paints the walls over background pixels only, so that no sphere is covered: each plane
+/// that the camera sees edge-on (its normal has an x or z part) as a band `width` pixels wide
+/// on its outer side, only where it bounds the domain of the other walls (an open box is
+/// drawn as a U, not as crossing lines; a plane facing the camera, normal along ±y, is not
+/// drawn); a cylinder as the same band outside its section through its axis (a vertical
+/// silo as two bands, a drum seen along its axis as a ring); a sheet with a hole as a line
+/// `width` pixels thick, broken by the hole. Removed walls are not drawn.
 pub fn draw_walls(img: &mut Image, walls: &[Wall], view: &View, width: f64) {
     let scale = img.width as f64 / (view.hi.0 - view.lo.0);
-    let edge_on: Vec<(glam::DVec2, glam::DVec2)> = walls
+    let drawn: Vec<Drawn> = walls
         .iter()
-        .filter_map(|w| {
-            let n = glam::DVec2::new(w.normal.x, w.normal.z);
-            (n.length() >= 1e-6).then(|| (n.normalize(), glam::DVec2::new(w.point.x, w.point.z)))
+        .filter(|w| w.active)
+        .filter_map(|w| match w.shape {
+            WallShape::Plane => {
+                let n = glam::DVec2::new(w.normal.x, w.normal.z);
+                (n.length() >= 1e-6)
+                    .then(|| Drawn::Plane(n.normalize(), glam::DVec2::new(w.point.x, w.point.z)))
+            }
+            WallShape::Cylinder { .. } => Some(Drawn::Bounding(*w)),
+            WallShape::Orifice { .. } | WallShape::Slot { .. } => Some(Drawn::Sheet(*w)),
         })
         .collect();
-    // Signed distance of a pixel centre from a wall, pixels: negative behind it.
-    let distance = |(n, p): &(glam::DVec2, glam::DVec2), px: u32, py: u32| {
+    // Signed distance of a pixel centre from a wall, pixels: negative behind it (a sheet:
+    // the distance to it, never negative).
+    let distance = |w: &Drawn, px: u32, py: u32| {
         let x = view.lo.0 + (px as f64 + 0.5) / scale;
         let z = view.hi.1 - (py as f64 + 0.5) / scale;
-        (glam::DVec2::new(x, z) - *p).dot(*n) * scale
+        match w {
+            Drawn::Plane(n, p) => (glam::DVec2::new(x, z) - *p).dot(*n) * scale,
+            Drawn::Bounding(w) | Drawn::Sheet(w) => {
+                w.distance(glam::DVec3::new(x, w.point.y, z)) * scale
+            }
+        }
     };
     for py in 0..img.height {
         for px in 0..img.width {
             let mut band = false;
             let mut beyond = false;
-            for w in &edge_on {
+            for w in &drawn {
                 let d = distance(w, px, py);
-                if d <= -width {
+                if let Drawn::Sheet(_) = w {
+                    band |= d <= 0.5 * width;
+                } else if d <= -width {
                     beyond = true;
                 } else if d <= 0.0 {
                     band = true;
@@ -71,6 +88,16 @@ pub fn draw_walls(img: &mut Image, walls: &[Wall], view: &View, width: f64) {
             }
         }
     }
+}
+
+/// A wall as the side view draws it.
+enum Drawn {
+    /// A plane seen edge-on: its normal and a point in the (x, z) picture plane.
+    Plane(glam::DVec2, glam::DVec2),
+    /// A wall bounding the domain on one side (a cylinder): drawn outside, as a plane.
+    Bounding(Wall),
+    /// A two-sided sheet: drawn as a line.
+    Sheet(Wall),
 }
 
 /// Tick values of a scale: the decades inside [lo, hi] on a log scale (with the ends when

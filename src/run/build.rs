@@ -6,7 +6,10 @@ use glam::DVec3;
 
 use crate::error::{ErrorKind, Result, UnjamError};
 use crate::observe::sample::{SampleBuffer, record_samples};
+use bevy_ecs::prelude::*;
+
 use crate::protocol::extract::{Extraction, extract_particles};
+use crate::protocol::flow::{Flow, delete_outflow};
 use crate::protocol::place::Placed;
 use crate::run::manifest::{Collision, Derived};
 use crate::run::plan::RunSpec;
@@ -136,14 +139,20 @@ pub fn build(
         ));
     }
     install(&mut sim)?;
+    sim.world_mut().resource_mut::<Flow>().outflows = spec.outflows.clone();
     Ok((sim, derived, mass))
 }
 
-/// Installs the run layer's systems: extraction in `Protocol`, the recorder in `Observe`.
+/// Installs the run layer's systems: outflow and extraction in `Protocol`, the recorder in
+/// `Observe`.
 pub fn install(sim: &mut Simulation) -> Result<()> {
     sim.world_mut().insert_resource(Extraction::default());
+    sim.world_mut().insert_resource(Flow::default());
     sim.world_mut().insert_resource(SampleBuffer::default());
-    sim.add_systems(StepSystems::Protocol, extract_particles)?;
+    sim.add_systems(
+        StepSystems::Protocol,
+        (delete_outflow, extract_particles).chain(),
+    )?;
     sim.add_systems(StepSystems::Observe, record_samples)
 }
 

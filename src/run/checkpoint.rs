@@ -26,8 +26,8 @@ use crate::world::{
 };
 
 /// Version of the checkpoint layout (3: triggers, split run state, checksum; 4: the
-/// recorder's pending wall loads).
-pub const CHECKPOINT_VERSION: u32 = 4;
+/// recorder's pending wall loads; 5: wall shapes, motion and servos, outflow and insertion).
+pub const CHECKPOINT_VERSION: u32 = 5;
 
 /// The file name of a run's checkpoint.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
@@ -271,6 +271,8 @@ pub struct Checkpoint {
     pub outputs: OutputState,
     /// The extraction schedule and its counts.
     pub extraction: Extraction,
+    /// The outflow boundaries and the insertion and outflow counts.
+    pub flow: crate::protocol::flow::Flow,
     /// The recorder's settings and pending peak.
     pub buffer: SampleBuffer,
     /// Wall time and resumes.

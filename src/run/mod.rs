@@ -202,6 +202,7 @@ impl<'a> Run<'a> {
         let mut sim = c.sim.restore(env.threads)?;
         build::install(&mut sim)?;
         sim.world_mut().insert_resource(c.extraction);
+        sim.world_mut().insert_resource(c.flow);
         sim.world_mut().insert_resource(c.buffer);
         c.stages.reinstall(plan, &mut sim);
         let outputs = Outputs::resume(&dir, plan, scales, &c.outputs)?;
@@ -321,6 +322,7 @@ impl<'a> Run<'a> {
             version: CHECKPOINT_VERSION,
             plan: plan_text(self.plan)?,
             extraction: world.resource::<Extraction>().clone(),
+            flow: world.resource::<crate::protocol::flow::Flow>().clone(),
             buffer: world.resource::<SampleBuffer>().clone(),
             sim: checkpoint::SimulationState::capture(&mut self.sim)?,
             stages: self.stages.clone(),

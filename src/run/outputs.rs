@@ -175,6 +175,11 @@ impl Outputs {
         initial: bool,
     ) -> Result<()> {
         let removed = sim.world().resource::<Extraction>().removed;
+        let flow = sim
+            .world()
+            .get_resource::<crate::protocol::flow::Flow>()
+            .map(columns::FlowCounts::of)
+            .unwrap_or_default();
         let (rows, dists, loads) = sim
             .resource_mut::<SampleBuffer>()
             .map(|mut b| {
@@ -202,6 +207,7 @@ impl Outputs {
                     removed,
                     scales: &scales,
                     walls: load,
+                    flow,
                 };
                 let mut row = columns::row(&o);
                 row.extend(wall_loads::values(load));

@@ -213,6 +213,40 @@ pub struct ContactChange {
     pub rolling_friction: Option<f64>,
 }
 
+/// A change to one wall at a stage (None: unchanged).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct WallChange {
+    /// New translation velocity, m/s (ends a servo).
+    pub velocity: Option<DVec3>,
+    /// New angular velocity about the wall's axis, rad/s.
+    pub angular_velocity: Option<DVec3>,
+    /// Put the wall under a servo.
+    pub servo: Option<crate::world::Servo>,
+    /// Take the wall out (a shutter opened): it touches nothing from then on.
+    pub remove: bool,
+}
+
+impl WallChange {
+    /// `wall` with the change made.
+    pub fn apply(&self, wall: &Wall) -> Wall {
+        let mut w = *wall;
+        if let Some(v) = self.velocity {
+            w.velocity = v;
+            w.servo = None;
+        }
+        if let Some(v) = self.angular_velocity {
+            w.angular_velocity = v;
+        }
+        if self.servo.is_some() {
+            w.servo = self.servo;
+        }
+        if self.remove {
+            w.active = false;
+        }
+        w
+    }
+}
+
 /// One stage of the protocol.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum StageSpec {
@@ -262,6 +296,29 @@ pub enum StageSpec {
         /// The change.
         change: ContactChange,
     },
+    /// Insert a batch of spheres every `every_steps` for a duration.
+    Insert {
+        /// Stage name.
+        name: String,
+        /// Steps between batches (the first at the stage's start).
+        every_steps: u64,
+        /// Duration, steps.
+        steps: u64,
+        /// One batch: its count, sizes, region and base seed (each batch draws from
+        /// [`event_seed`](crate::protocol::flow::event_seed) of it).
+        batch: FillSpec,
+        /// Velocity of the inserted spheres, m/s.
+        velocity: DVec3,
+    },
+    /// Change a wall's motion, or remove it, instantly.
+    SetWall {
+        /// Stage name.
+        name: String,
+        /// Wall index (0-based, declaration order).
+        wall: usize,
+        /// The change.
+        change: WallChange,
+    },
 }
 
 impl StageSpec {
@@ -271,16 +328,20 @@ impl StageSpec {
             StageSpec::Run { name, .. }
             | StageSpec::Until { name, .. }
             | StageSpec::Extract { name, .. }
-            | StageSpec::SetContact { name, .. } => name,
+            | StageSpec::SetContact { name, .. }
+            | StageSpec::SetWall { name, .. }
+            | StageSpec::Insert { name, .. } => name,
         }
     }
 
     /// Longest duration in steps.
     pub fn max_steps(&self) -> u64 {
         match self {
-            StageSpec::Run { steps, .. } | StageSpec::Extract { steps, .. } => *steps,
+            StageSpec::Run { steps, .. }
+            | StageSpec::Extract { steps, .. }
+            | StageSpec::Insert { steps, .. } => *steps,
             StageSpec::Until { max_steps, .. } => *max_steps,
-            StageSpec::SetContact { .. } => 0,
+            StageSpec::SetContact { .. } | StageSpec::SetWall { .. } => 0,
         }
     }
 }
@@ -316,6 +377,9 @@ pub struct RunSpec {
     pub seed: u64,
     /// The stages, in order.
     pub stages: Vec<StageSpec>,
+    /// Outflow boundaries, active for the whole run.
+    #[serde(default)]
+    pub outflows: Vec<crate::protocol::flow::Outflow>,
 }
 
 impl RunSpec {
@@ -336,24 +400,50 @@ impl RunSpec {
             checkpoint_every_steps: 10_000,
             seed: 1,
             stages: Vec::new(),
+            outflows: Vec::new(),
         }
     }
 
-    /// The number mean of every sphere's diameter (fills and hand-placed spheres), m: the d
-    /// of the reduced units and of the reference mass (one diameter: that diameter).
+    /// The insertion stages' batches, each with the number of batches it inserts.
+    fn insertions(&self) -> impl Iterator<Item = (&FillSpec, u64)> {
+        self.stages.iter().filter_map(|s| match s {
+            StageSpec::Insert {
+                every_steps,
+                steps,
+                batch,
+                ..
+            } => Some((batch, steps.div_ceil(*every_steps).max(1))),
+            _ => None,
+        })
+    }
+
+    /// The number mean of every sphere's diameter (fills, hand-placed spheres and the
+    /// insertions as planned, each batch full), m: the d of the reduced units and of the
+    /// reference mass (one diameter: that diameter).
     pub fn mean_diameter(&self) -> Option<f64> {
-        let n = self.fills.iter().map(|f| f.count).sum::<usize>() + self.spheres.len();
-        if n == 0 {
+        let inserted = self.insertions().map(|(b, k)| k as f64 * b.count as f64);
+        let n = self.fills.iter().map(|f| f.count as f64).sum::<f64>()
+            + self.spheres.len() as f64
+            + inserted.sum::<f64>();
+        if n == 0.0 {
             // Declared but empty fills still name a size.
-            return self.fills.first().map(|f| f.diameter);
+            return self
+                .fills
+                .first()
+                .or(self.insertions().next().map(|b| b.0))
+                .map(|f| f.diameter);
         }
         let sum = self
             .fills
             .iter()
             .map(|f| f.count as f64 * f.diameter)
             .chain(self.spheres.iter().map(|s| s.diameter))
+            .chain(
+                self.insertions()
+                    .map(|(b, k)| k as f64 * b.count as f64 * b.diameter),
+            )
             .sum::<f64>();
-        Some(sum / n as f64)
+        Some(sum / n)
     }
 
     /// Smallest diameter any sphere can have, m.
@@ -362,6 +452,7 @@ impl RunSpec {
             .iter()
             .map(|f| f.size_range().0)
             .chain(self.spheres.iter().map(|s| s.diameter))
+            .chain(self.insertions().map(|(b, _)| b.size_range().0))
             .reduce(f64::min)
     }
 

@@ -9,12 +9,13 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
-use crate::observe::columns::{Observables, Scales};
+use crate::observe::columns::{FlowCounts, Observables, Scales};
 use crate::observe::sample::{Sample, sample_world};
 use crate::physics::contact::WallLoad;
 use crate::protocol::extract::{Extraction, FollowTop};
+use crate::protocol::flow::{event_seed, insert_batch};
 use crate::run::manifest::StageReport;
-use crate::run::plan::{Below, OnTimeout, RunSpec, StageSpec};
+use crate::run::plan::{Below, FillSpec, OnTimeout, RunSpec, StageSpec};
 use crate::simulation::Simulation;
 use crate::trigger::Periodic;
 use crate::world::Materials;
@@ -57,7 +58,7 @@ pub struct Stages {
     start_time: f64,
     /// The sample, removal count and wall loads at the previous criterion check of this
     /// stage.
-    previous: Option<(Sample, u64, Vec<WallLoad>)>,
+    previous: Option<(Sample, u64, Vec<WallLoad>, FlowCounts)>,
     /// H0 and the candidate height of the extraction stage in force, m.
     h0: Option<(f64, f64)>,
     /// Reports of the finished stages.
@@ -95,6 +96,13 @@ pub fn sample_now(sim: &mut Simulation, plan: &RunSpec) -> Sample {
     let mut s = sample_world(sim.world_mut(), g, cuboid.as_ref());
     s.n_k_peak = s.n_k;
     s
+}
+
+fn flow(sim: &Simulation) -> FlowCounts {
+    sim.world()
+        .get_resource::<crate::protocol::flow::Flow>()
+        .map(FlowCounts::of)
+        .unwrap_or_default()
 }
 
 fn removed(sim: &Simulation) -> u64 {
@@ -155,7 +163,29 @@ impl Stages {
             StageSpec::Run { steps, .. } | StageSpec::Extract { steps, .. } => {
                 (elapsed >= *steps).then_some(None)
             }
-            StageSpec::SetContact { .. } => Some(None),
+            StageSpec::SetContact { .. } | StageSpec::SetWall { .. } => Some(None),
+            StageSpec::Insert {
+                every_steps,
+                steps,
+                batch,
+                velocity,
+                ..
+            } => {
+                if elapsed >= *steps {
+                    return Ok(Some(None));
+                }
+                if elapsed.is_multiple_of(*every_steps) {
+                    let event = elapsed / every_steps;
+                    let b = FillSpec {
+                        seed: event_seed(batch.seed, self.index, event),
+                        ..batch.clone()
+                    };
+                    let radii: Vec<f64> = b.diameters()?.into_iter().map(|d| 0.5 * d).collect();
+                    let density = plan.material.map_or(0.0, |m| m.density);
+                    insert_batch(sim, (b.lo, b.hi), &radii, b.seed, *velocity, density)?;
+                }
+                None
+            }
             StageSpec::Until {
                 every_steps,
                 max_steps,
@@ -166,10 +196,20 @@ impl Stages {
             } => {
                 let checks = Periodic::from_step(*every_steps, self.start_step);
                 if checks.fires_after_phase(sim.steps()) {
-                    let now = (sample_now(sim, plan), removed(sim), sim.wall_loads());
+                    let now = (
+                        sample_now(sim, plan),
+                        removed(sim),
+                        sim.wall_loads(),
+                        flow(sim),
+                    );
                     let stage = self.index;
                     fn view<'s>(
-                        (sample, removed, walls): &'s (Sample, u64, Vec<WallLoad>),
+                        (sample, removed, walls, flow): &'s (
+                            Sample,
+                            u64,
+                            Vec<WallLoad>,
+                            FlowCounts,
+                        ),
                         stage: usize,
                         scales: &'s Scales,
                     ) -> Observables<'s> {
@@ -179,6 +219,7 @@ impl Stages {
                             removed: *removed,
                             scales,
                             walls,
+                            flow: *flow,
                         }
                     }
                     let previous = self.previous.as_ref().map(|p| view(p, stage, scales));
@@ -263,7 +304,10 @@ impl Stages {
                 m.set_pair(Materials::SPHERES, Materials::SPHERES, p)?;
                 sim.set_materials(m)?;
             }
-            StageSpec::Run { .. } | StageSpec::Until { .. } => {}
+            StageSpec::SetWall { wall, change, .. } => {
+                sim.update_wall(*wall, |w| change.apply(w))?;
+            }
+            StageSpec::Run { .. } | StageSpec::Until { .. } | StageSpec::Insert { .. } => {}
         }
         Ok(())
     }

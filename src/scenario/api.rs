@@ -224,30 +224,6 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
         },
     );
 
-    engine.register_fn(
-        "wall",
-        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
-            let o = Opts::new("wall", options, &["point", "normal"])?;
-            let point = o
-                .vec3("point")?
-                .or_missing("wall", "missing `point` [x, y, z] (m)")?;
-            let normal = o
-                .vec3("normal")?
-                .or_missing("wall", "missing `normal` [x, y, z]")?;
-            if normal.length() < 1e-12 {
-                return fail("wall", "`normal` must not be zero");
-            }
-            r.building("wall", |b| {
-                let wall = Wall::plane(point, normal, 0);
-                b.placed
-                    .add_wall(wall)
-                    .map_err(|e| format!("wall: {}", e.message))?;
-                b.spec.walls.push(wall);
-                Ok(())
-            })
-        },
-    );
-
     engine.register_fn("fill", |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
         let o = Opts::new("fill", options, &["count", "diameter", "lo", "hi", "seed", "fill_fraction"])?;
         let count = o.count("count")?.or_missing("fill", "missing `count`")? as usize;

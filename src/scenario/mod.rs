@@ -12,6 +12,7 @@
 //! overrides, the parameters the script declared, and the run names already used.
 
 pub mod api;
+pub mod boundaries;
 pub mod criteria;
 pub mod options;
 pub mod results;
@@ -288,6 +289,7 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
     engine.on_print(|s| println!("{s}"));
     engine.on_debug(move |s, _, pos| eprintln!("{prefix}:{pos}: {s}"));
     api::register(&mut engine, session.clone());
+    boundaries::register(&mut engine);
     criteria::register(&mut engine);
     let ast = engine.compile(text).map_err(|e| {
         let (line, column) = place(e.1);

@@ -52,6 +52,11 @@ impl Opts {
         Ok(Self { function, map })
     }
 
+    /// The script verb these options belong to (for messages).
+    pub fn function(&self) -> &'static str {
+        self.function
+    }
+
     /// Whether `key` was given.
     pub fn has(&self, key: &str) -> bool {
         self.map.contains_key(key)

@@ -28,7 +28,7 @@ const KINDS: &[&str] = &[
 pub fn diameter(o: &Opts) -> ScriptResult<SizeDistribution> {
     if !o.is_map("diameter") {
         let d = o.positive("diameter", "m")?.or_missing(
-            "fill",
+            o.function(),
             "missing `diameter` (m, or a size distribution #{ … })",
         )?;
         return Ok(SizeDistribution::Mono(d));
@@ -42,14 +42,14 @@ pub fn diameter(o: &Opts) -> ScriptResult<SizeDistribution> {
     let pair = |key: &str, what: &str| -> ScriptResult<(f64, f64)> {
         match s.numbers(key)?.as_deref() {
             Some([a, b]) => Ok((*a, *b)),
-            _ => fail("fill", format!("`diameter.{key}` must be [{what}]")),
+            _ => fail(o.function(), format!("`diameter.{key}` must be [{what}]")),
         }
     };
     let cut = |lo: f64, hi: f64| -> ScriptResult<(f64, f64)> {
         match s.numbers("cut")?.as_deref() {
             None => Ok((lo, hi)),
             Some([a, b]) => Ok((*a, *b)),
-            Some(_) => fail("fill", "`diameter.cut` must be [min, max] (m)"),
+            Some(_) => fail(o.function(), "`diameter.cut` must be [min, max] (m)"),
         }
     };
     let dist = match kinds[..] {
@@ -75,7 +75,7 @@ pub fn diameter(o: &Opts) -> ScriptResult<SizeDistribution> {
         ["mixture"] => {
             let diameters = s
                 .numbers("mixture")?
-                .or_missing("fill", "`diameter.mixture` needs its diameters")?;
+                .or_missing(o.function(), "`diameter.mixture` needs its diameters")?;
             match (
                 s.numbers("number_fractions")?,
                 s.numbers("volume_fractions")?,

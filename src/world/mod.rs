@@ -11,4 +11,4 @@ pub use particle::{
     Position, Radius, Torque, Velocity,
 };
 pub use resources::{Fault, FiniteScan, Gravity, Guards, SimClock, StepDiagnostics, Threads};
-pub use wall::{Wall, WallIndex, walls_by_index};
+pub use wall::{Servo, Wall, WallIndex, WallShape, walls_by_index};

@@ -13,4 +13,5 @@ mod protocol_once;
 mod report;
 mod resume;
 mod shipped;
+mod silo;
 mod sizes;

@@ -2,13 +2,16 @@
 
 mod binary_collision_restitution;
 mod common;
+mod curved_walls;
 mod determinism;
 mod energy_balance;
 mod guards;
 mod history_survives_removal;
 mod incline_friction;
+mod moving_walls;
 mod neighbor_list;
 mod oblique_impact;
 mod schedule_order;
+mod servo_wall;
 mod static_overlap;
 mod wall_loads;

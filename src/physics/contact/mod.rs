@@ -101,23 +101,31 @@ impl ContactGeometry {
     }
 
     /// Geometry of sphere i (centre `x`, radius `r`) against `wall`, or `None` if apart. The
-    /// wall is the partner j with infinite radius and mass, at rest.
+    /// wall is the partner j with infinite radius and mass, touched at the point q of its
+    /// surface nearest the centre ([`Wall::nearest`]); a moving wall enters through its
+    /// surface velocity at q (v_i − v_w(q) is the relative velocity) and its spin ω_w (the
+    /// rolling spring sees ω_i − ω_w).
     #[inline(always)]
     pub fn sphere_wall(wall: &Wall, x: DVec3, r: f64, v: DVec3, w: DVec3) -> Option<Self> {
-        let dist = wall.distance(x);
+        let (dist, outward) = wall.nearest(x);
         if dist >= r {
             return None;
         }
         let overlap = r - dist;
+        let relative_velocity = if wall.moves() {
+            v - wall.surface_velocity(x - dist * outward)
+        } else {
+            v
+        };
         Some(Self {
-            normal: -wall.normal,
+            normal: -outward,
             overlap,
             arm_i: r - overlap,
             arm_j: 0.0,
             effective_radius: r,
-            relative_velocity: v,
+            relative_velocity,
             angular_i: w,
-            angular_j: DVec3::ZERO,
+            angular_j: wall.angular_velocity,
         })
     }
 }

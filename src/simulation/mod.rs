@@ -12,10 +12,12 @@ use crate::error::{ErrorKind, Result, UnjamError};
 use crate::physics::broadphase::{NeighborList, single_chunk};
 use crate::physics::contact::{ContactStore, WallContactStore};
 use crate::schedule::{StageTimes, StepSystems, build_prime_schedule, build_step_schedule};
+mod walls;
+
 use crate::world::{
     AngularVelocity, Fault, Gravity, Guards, Inertia, Mass, MaterialId, Materials, Particle,
     ParticleBundle, ParticleId, Position, Radius, SimClock, StepDiagnostics, Threads, Velocity,
-    Wall, WallIndex,
+    Wall,
 };
 
 /// Everything needed to start a simulation.
@@ -185,29 +187,6 @@ impl Simulation {
         }
         self.schedule.add_systems(systems.in_set(slot));
         self.initialize_schedules()
-    }
-
-    /// Adds a wall; returns its entity.
-    pub fn add_wall(&mut self, wall: Wall) -> Result<Entity> {
-        if !(wall.point.is_finite() && wall.normal.is_finite()) || wall.normal.length() < 0.5 {
-            return Err(UnjamError::invalid(format!(
-                "wall through {} with normal {}: point and unit normal must be finite",
-                crate::units::fmt_vec(wall.point),
-                crate::units::fmt_vec(wall.normal)
-            )));
-        }
-        let n = self.world.resource::<Materials>().len();
-        if wall.material as usize >= n {
-            return Err(UnjamError::invalid(format!(
-                "wall material {} does not exist ({n} materials)",
-                wall.material
-            )));
-        }
-        let index = WallIndex(self.next_wall);
-        self.next_wall += 1;
-        self.world.resource_mut::<NeighborList>().force_rebuild = true;
-        self.limits_checked = false;
-        Ok(self.world.spawn((wall, index)).id())
     }
 
     /// Adds a solid sphere of `radius` (m) and `density` (kg/m³) of material `material` at
@@ -496,26 +475,6 @@ impl Simulation {
             self.step()?;
         }
         Ok(())
-    }
-
-    /// The force (N) and torque (N m, about each wall's point) that the spheres put on each
-    /// wall at the last step, by wall index
-    /// ([`wall_loads`](crate::observe::wall_loads::wall_loads)); zero before the first step.
-    pub fn wall_loads(&mut self) -> Vec<crate::physics::contact::WallLoad> {
-        let mut walls = Vec::new();
-        crate::world::walls_by_index(
-            &mut walls,
-            self.world.query::<(&Wall, &WallIndex)>().iter(&self.world),
-        );
-        // Positions in row order: the order the contact stage and its lists use.
-        let pos: Vec<Position> = self
-            .world
-            .query_filtered::<&Position, With<Particle>>()
-            .iter(&self.world)
-            .copied()
-            .collect();
-        let store = self.world.resource::<WallContactStore>();
-        crate::observe::wall_loads::wall_loads(store, &pos, &walls)
     }
 
     /// Copies of every particle's state, sorted by id.

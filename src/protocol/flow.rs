@@ -1,0 +1,155 @@
+//! Insertion and outflow: spheres that enter the domain during a run (a pour, as LIGGGHTS
+//! `fix insert/pack` or MercuryDPM's insertion boundaries) and spheres that leave it (an
+//! outflow boundary below a silo's orifice), with the counts and the mass that crossed, so
+//! that a discharge rate can be read from `series.csv`.
+//!
+//! [`delete_outflow`] is a `Protocol` system: on its trigger it despawns the spheres whose
+//! centres have crossed an outflow boundary, in id order, and adds them to [`Flow`].
+//! [`insert_batch`] is called by the run layer between steps (an insertion stage): it draws
+//! a batch's diameters and places them at random in a region, clear of every sphere and wall
+//! already there, and adds what it placed to [`Flow`]. Both are deterministic: the same seed
+//! gives the same spheres at the same steps, resumed or not, on any thread count.
+
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+use crate::protocol::fill::random_positions_up_to;
+use crate::simulation::Simulation;
+use crate::trigger::Periodic;
+use crate::world::{Mass, Particle, ParticleId, Position, Radius, Wall};
+
+/// Where spheres leave the domain: their centre crosses a plane, or leaves a box.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum OutflowRegion {
+    /// Deleted when the centre lies behind the plane through `point` with unit `normal`
+    /// ((x − point)·normal < 0; the normal points into the domain).
+    Behind {
+        /// A point of the plane, m.
+        point: DVec3,
+        /// Unit normal pointing into the domain.
+        normal: DVec3,
+    },
+    /// Deleted when the centre lies outside the box `lo`–`hi`, m.
+    Outside {
+        /// Lower corner, m.
+        lo: DVec3,
+        /// Upper corner, m.
+        hi: DVec3,
+    },
+}
+
+impl OutflowRegion {
+    /// Whether a centre at `x` has left.
+    pub fn has_left(&self, x: DVec3) -> bool {
+        match *self {
+            OutflowRegion::Behind { point, normal } => (x - point).dot(normal) < 0.0,
+            OutflowRegion::Outside { lo, hi } => x.cmplt(lo).any() || x.cmpgt(hi).any(),
+        }
+    }
+}
+
+/// One outflow boundary and when it is checked.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Outflow {
+    /// Where spheres leave.
+    pub region: OutflowRegion,
+    /// Steps between checks, from the start of the run.
+    pub every_steps: u64,
+}
+
+/// The run's insertion and outflow counts, and its outflow boundaries (saved in checkpoints).
+#[derive(Resource, Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Flow {
+    /// The outflow boundaries, active for the whole run.
+    pub outflows: Vec<Outflow>,
+    /// Spheres deleted by outflow so far.
+    pub out_count: u64,
+    /// Their mass, kg.
+    pub out_mass: f64,
+    /// Spheres inserted so far.
+    pub inserted: u64,
+    /// Spheres an insertion event could not place (no room left in its region) so far.
+    pub not_inserted: u64,
+}
+
+/// System (`Protocol` slot, exclusive): despawns, in id order, the spheres whose centres have
+/// crossed an outflow boundary whose check falls on this step, and counts them and their
+/// mass in [`Flow`]. Nothing happens without outflow boundaries.
+pub fn delete_outflow(world: &mut World) {
+    let step = world.resource::<crate::world::SimClock>().step;
+    let Some(flow) = world.get_resource::<Flow>() else {
+        return;
+    };
+    let due: Vec<OutflowRegion> = flow
+        .outflows
+        .iter()
+        .filter(|o| Periodic::every(o.every_steps).fires(step))
+        .map(|o| o.region)
+        .collect();
+    if due.is_empty() {
+        return;
+    }
+    let mut q = world.query_filtered::<(Entity, &ParticleId, &Position, &Mass), With<Particle>>();
+    let mut gone: Vec<(u32, Entity, f64)> = q
+        .iter(world)
+        .filter(|(_, _, x, _)| due.iter().any(|r| r.has_left(x.0)))
+        .map(|(e, id, _, m)| (id.0, e, m.0))
+        .collect();
+    if gone.is_empty() {
+        return;
+    }
+    gone.sort_unstable_by_key(|g| g.0);
+    for (_, e, _) in &gone {
+        world.despawn(*e);
+    }
+    let mut flow = world.resource_mut::<Flow>();
+    flow.out_count += gone.len() as u64;
+    flow.out_mass += gone.iter().map(|g| g.2).sum::<f64>();
+}
+
+/// The seed of insertion event `event` of the stage with index `stage`, from the run's
+/// `seed` (SplitMix64 of the three: distinct events draw unrelated positions and sizes).
+pub fn event_seed(seed: u64, stage: usize, event: u64) -> u64 {
+    let mut z = seed
+        ^ (stage as u64).wrapping_mul(0xD1B5_4A32_D192_ED03)
+        ^ event.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Inserts one batch: spheres of `radii` (m), drawn with `seed`, at random positions in
+/// `lo`–`hi` clear of every sphere and active wall there, largest first, with velocity
+/// `velocity` (m/s), density `density` (kg/m³) and material 0. A sphere that finds no room
+/// (10 000 tries) is not inserted, nor are the smaller ones after it: the region is full.
+/// Returns (inserted, not inserted), and adds both to [`Flow`].
+pub fn insert_batch(
+    sim: &mut Simulation,
+    (lo, hi): (DVec3, DVec3),
+    radii: &[f64],
+    seed: u64,
+    velocity: DVec3,
+    density: f64,
+) -> Result<(usize, usize)> {
+    let world = sim.world_mut();
+    let mut q = world.query_filtered::<(&Position, &Radius), With<Particle>>();
+    let obstacles: Vec<(DVec3, f64)> = q.iter(world).map(|(x, r)| (x.0, r.0)).collect();
+    let mut wq = world.query::<&Wall>();
+    let walls: Vec<Wall> = wq.iter(world).filter(|w| w.active).copied().collect();
+    let centres = random_positions_up_to(lo, hi, radii, seed, &obstacles, &walls)?;
+    let states: Vec<(DVec3, DVec3, f64)> = centres
+        .iter()
+        .zip(radii)
+        .filter_map(|(c, &r)| c.map(|x| (x, velocity, r)))
+        .collect();
+    let placed = states.len();
+    sim.spawn_sized_spheres(0, density, states)?;
+    let missed = radii.len() - placed;
+    if let Some(mut flow) = sim.resource_mut::<Flow>() {
+        flow.inserted += placed as u64;
+        flow.not_inserted += missed as u64;
+    }
+    Ok((placed, missed))
+}

@@ -1,0 +1,359 @@
+//! The script verbs of walls, outflow and insertion: `wall` (a plane, or a sheet with a hole),
+//! `cylinder`, `outflow`, and the stages `set_wall` and `insert`. Each checks its options at
+//! its line and adds to the run being built (walls are placed at once, so a wall that cuts a
+//! sphere already placed is refused at its line).
+
+use glam::DVec3;
+use rhai::{Engine, Map};
+
+use crate::protocol::flow::{Outflow, OutflowRegion};
+use crate::run::plan::{FillSpec, StageSpec, WallChange};
+use crate::scenario::api::RunHandle;
+use crate::scenario::options::{Opts, Required, ScriptResult, fail};
+use crate::units::{fmt_number, fmt_vec};
+use crate::world::{Wall, WallShape};
+
+/// Registers the verbs.
+pub fn register(engine: &mut Engine) {
+    engine.register_fn(
+        "wall",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<i64> {
+            let o = Opts::new(
+                "wall",
+                options,
+                &["point", "normal", "hole_diameter", "hole_size", "hole_along", "velocity", "angular_velocity"],
+            )?;
+            let point = o
+                .vec3("point")?
+                .or_missing("wall", "missing `point` [x, y, z] (m)")?;
+            let normal = o
+                .vec3("normal")?
+                .or_missing("wall", "missing `normal` [x, y, z]")?;
+            if normal.length() < 1e-12 {
+                return fail("wall", "`normal` must not be zero");
+            }
+            let n = normal.normalize();
+            let shape = match (o.positive("hole_diameter", "m")?, o.numbers("hole_size")?) {
+                (Some(_), Some(_)) => return fail("wall", "give `hole_diameter` (a round hole) or `hole_size` (a rectangular one), not both"),
+                (Some(d), None) => {
+                    if o.has("hole_along") {
+                        return fail("wall", "`hole_along` orients a rectangular hole (`hole_size`); a round one needs none");
+                    }
+                    WallShape::Orifice { radius: 0.5 * d }
+                }
+                (None, Some(size)) => {
+                    let [a, b] = size[..] else {
+                        return fail("wall", format!("`hole_size` = {size:?}: expected two side lengths [a, b] (m)"));
+                    };
+                    let along = match o.vec3("hole_along")? {
+                        Some(u) => {
+                            let u = u - u.dot(n) * n;
+                            if u.length() < 1e-12 {
+                                return fail("wall", "`hole_along` must not be along the normal");
+                            }
+                            u.normalize()
+                        }
+                        None => in_plane(n),
+                    };
+                    WallShape::Slot { half_u: 0.5 * a, half_v: 0.5 * b, u: along }
+                }
+                (None, None) => {
+                    if o.has("hole_along") {
+                        return fail("wall", "`hole_along` orients a rectangular hole: give `hole_size` too");
+                    }
+                    WallShape::Plane
+                }
+            };
+            let wall = Wall::plane(point, n, 0).with_shape(shape);
+            let wall = with_motion(&o, "wall", wall)?;
+            add_wall(r, "wall", wall)
+        },
+    );
+
+    engine.register_fn(
+        "cylinder",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<i64> {
+            let o = Opts::new(
+                "cylinder",
+                options,
+                &[
+                    "point",
+                    "axis",
+                    "diameter",
+                    "inside",
+                    "velocity",
+                    "angular_velocity",
+                ],
+            )?;
+            let point = o.vec3("point")?.unwrap_or(DVec3::ZERO);
+            let axis = o.vec3("axis")?.unwrap_or(DVec3::Z);
+            if axis.length() < 1e-12 {
+                return fail("cylinder", "`axis` must not be zero");
+            }
+            let d = o
+                .positive("diameter", "m")?
+                .or_missing("cylinder", "missing `diameter` (m)")?;
+            let inside = o.bool("inside")?.unwrap_or(true);
+            let wall = Wall::cylinder(point, axis.normalize(), 0.5 * d, inside, 0);
+            let wall = with_motion(&o, "cylinder", wall)?;
+            add_wall(r, "cylinder", wall)
+        },
+    );
+
+    engine.register_fn(
+        "set_wall",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new(
+                "set_wall",
+                options,
+                &[
+                    "name",
+                    "wall",
+                    "velocity",
+                    "angular_velocity",
+                    "servo",
+                    "remove",
+                ],
+            )?;
+            let k = o.count("wall")?.or_missing(
+                "set_wall",
+                "missing `wall` (its index: 0 for the first declared)",
+            )? as usize;
+            let servo = match o.map("servo")? {
+                None => None,
+                Some(m) => {
+                    let s = Opts::new("set_wall", m, &["load", "pressure", "area", "max_speed"])?;
+                    let load = match (
+                        s.positive("load", "N")?,
+                        s.positive("pressure", "Pa")?,
+                        s.positive("area", "m²")?,
+                    ) {
+                        (Some(l), None, None) => l,
+                        (None, Some(p), Some(a)) => p * a,
+                        _ => {
+                            return fail(
+                                "set_wall",
+                                "servo: give `load` (N), or `pressure` (Pa) and `area` (m²)",
+                            );
+                        }
+                    };
+                    let max_speed = s
+                        .positive("max_speed", "m/s")?
+                        .or_missing("set_wall", "servo: missing `max_speed` (m/s)")?;
+                    Some(crate::world::Servo { load, max_speed })
+                }
+            };
+            if servo.is_some() && o.has("velocity") {
+                return fail(
+                    "set_wall",
+                    "a servo sets the velocity: give `servo` or `velocity`, not both",
+                );
+            }
+            let velocity = o.vec3("velocity")?;
+            let remove = o.bool("remove")?.unwrap_or(false);
+            r.building("set_wall", |b| {
+                let n = b.spec.walls.len();
+                let Some(wall) = b.spec.walls.get(k) else {
+                    return fail(
+                        "set_wall",
+                        format!("`wall` = {k}: there are {n} walls so far (counted from 0)"),
+                    );
+                };
+                let angular_velocity = if o.is_array("angular_velocity") {
+                    o.vec3("angular_velocity")?
+                } else {
+                    o.f64("angular_velocity")?.map(|w| w * wall.normal)
+                };
+                let change = WallChange {
+                    velocity,
+                    angular_velocity,
+                    servo,
+                    remove,
+                };
+                change
+                    .apply(wall)
+                    .check()
+                    .map_err(|why| format!("set_wall: wall {k}: {why}"))?;
+                let name = o
+                    .string("name")?
+                    .unwrap_or_else(|| format!("set_wall{}", b.spec.stages.len()));
+                b.spec.stages.push(StageSpec::SetWall {
+                    name,
+                    wall: k,
+                    change,
+                });
+                Ok(())
+            })
+        },
+    );
+
+    engine.register_fn(
+        "outflow",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new(
+                "outflow",
+                options,
+                &["below", "point", "normal", "lo", "hi", "every", "every_steps"],
+            )?;
+            let region = match (o.f64("below")?, o.vec3("point")?, o.vec3("normal")?, o.vec3("lo")?, o.vec3("hi")?) {
+                (Some(z), None, None, None, None) => OutflowRegion::Behind { point: DVec3::new(0.0, 0.0, z), normal: DVec3::Z },
+                (None, Some(point), Some(n), None, None) => {
+                    if n.length() < 1e-12 {
+                        return fail("outflow", "`normal` must not be zero");
+                    }
+                    OutflowRegion::Behind { point, normal: n.normalize() }
+                }
+                (None, None, None, Some(lo), Some(hi)) => {
+                    if lo.cmpge(hi).any() {
+                        return fail("outflow", format!("the box {}–{} m is empty: `lo` must lie below `hi` in x, y and z", fmt_vec(lo), fmt_vec(hi)));
+                    }
+                    OutflowRegion::Outside { lo, hi }
+                }
+                _ => return fail("outflow", "give `below` (m: spheres whose centre falls below z leave), or `point` and `normal` (they leave behind that plane), or `lo` and `hi` (they leave that box)"),
+            };
+            r.building("outflow", |b| {
+                let every_steps = o.steps("every", "every_steps", b.spec.dt)?.unwrap_or(1);
+                b.spec.outflows.push(Outflow { region, every_steps });
+                Ok(())
+            })
+        },
+    );
+
+    engine.register_fn(
+        "insert",
+        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+            let o = Opts::new(
+                "insert",
+                options,
+                &[
+                    "name",
+                    "count",
+                    "diameter",
+                    "lo",
+                    "hi",
+                    "velocity",
+                    "every",
+                    "every_steps",
+                    "duration",
+                    "steps",
+                    "seed",
+                ],
+            )?;
+            let count = o
+                .count("count")?
+                .or_missing("insert", "missing `count` (spheres per batch)")?
+                as usize;
+            let sizes = crate::scenario::sizes::diameter(&o)?;
+            let lo = o.vec3("lo")?.or_missing(
+                "insert",
+                "missing `lo` [x, y, z] (m): the region's lower corner",
+            )?;
+            let hi = o.vec3("hi")?.or_missing(
+                "insert",
+                "missing `hi` [x, y, z] (m): the region's upper corner",
+            )?;
+            if (hi - lo).cmple(DVec3::splat(sizes.max())).any() {
+                return fail(
+                    "insert",
+                    format!(
+                        "region {}–{} m is smaller than one sphere of diameter {} m",
+                        fmt_vec(lo),
+                        fmt_vec(hi),
+                        fmt_number(sizes.max())
+                    ),
+                );
+            }
+            let velocity = o.vec3("velocity")?.unwrap_or(DVec3::ZERO);
+            let seed_given = o.count("seed")?;
+            r.building("insert", |b| {
+                if b.spec.material.is_none() {
+                    return fail(
+                        "insert",
+                        "call material first (the inserted spheres are of it)",
+                    );
+                }
+                let dt = b.spec.dt;
+                let every_steps = o.steps("every", "every_steps", dt)?.or_missing(
+                    "insert",
+                    "give `every` (s) or `every_steps`: the time between batches",
+                )?;
+                let steps = o
+                    .steps("duration", "steps", dt)?
+                    .or_missing("insert", "give `duration` (s) or `steps`")?;
+                let total = steps.div_ceil(every_steps) as usize * count;
+                crate::run::build::check_memory(total)
+                    .map_err(|e| format!("insert: {}", e.message))?;
+                let seed = seed_given.unwrap_or(b.spec.seed);
+                // The planned spheres' number mean, for the run's d: from as many draws as the
+                // stage inserts (at most 100 000; each batch draws its own sizes at its event).
+                let sample = sizes
+                    .draw(total.clamp(1, 100_000), seed)
+                    .map_err(|e| format!("insert: {}", e.message))?;
+                let diameter = crate::protocol::sizes::mean(&sample);
+                let batch = FillSpec {
+                    count,
+                    diameter: if sizes.min() == sizes.max() {
+                        sizes.max()
+                    } else {
+                        diameter
+                    },
+                    lo,
+                    hi,
+                    seed,
+                    sizes: (sizes.min() != sizes.max()).then_some(sizes),
+                };
+                let name = o
+                    .string("name")?
+                    .unwrap_or_else(|| format!("insert{}", b.spec.stages.len()));
+                b.spec.stages.push(StageSpec::Insert {
+                    name,
+                    every_steps,
+                    steps,
+                    batch,
+                    velocity,
+                });
+                Ok(())
+            })
+        },
+    );
+}
+
+/// A unit vector in the plane of normal `n`: x projected into it (y where x is the normal).
+fn in_plane(n: DVec3) -> DVec3 {
+    let u = DVec3::X - n.x * n;
+    if u.length() > 1e-6 {
+        u.normalize()
+    } else {
+        (DVec3::Y - n.y * n).normalize()
+    }
+}
+
+/// Reads a wall's `velocity` (m/s) and `angular_velocity` (rad/s: a number about the wall's
+/// axis, right-handed, or a vector along it).
+fn with_motion(o: &Opts, function: &str, wall: Wall) -> ScriptResult<Wall> {
+    let velocity = o.vec3("velocity")?.unwrap_or(DVec3::ZERO);
+    let angular_velocity = if o.is_array("angular_velocity") {
+        o.vec3("angular_velocity")?.unwrap_or(DVec3::ZERO)
+    } else {
+        o.f64("angular_velocity")?.unwrap_or(0.0) * wall.normal
+    };
+    let wall = Wall {
+        velocity,
+        angular_velocity,
+        ..wall
+    };
+    wall.check().map_err(|why| format!("{function}: {why}"))?;
+    Ok(wall)
+}
+
+/// Declares `wall` in the run being built (refused if it cuts a sphere already placed);
+/// returns its index (0-based, as `o.walls[k]` and `set_wall` count).
+fn add_wall(r: &mut RunHandle, function: &'static str, wall: Wall) -> ScriptResult<i64> {
+    r.building(function, |b| {
+        b.placed
+            .add_wall(wall)
+            .map_err(|e| format!("{function}: {}", e.message))?;
+        b.spec.walls.push(wall);
+        Ok(b.spec.walls.len() as i64 - 1)
+    })
+}

@@ -1,0 +1,83 @@
+//! The walls of a [`Simulation`]: adding them, changing them between steps (a `set_wall`
+//! stage), and reading them and their loads back. Reads and writes the wall entities and
+//! the neighbour list's rebuild flag.
+
+use bevy_ecs::prelude::*;
+
+use crate::error::{Result, UnjamError};
+use crate::physics::broadphase::NeighborList;
+use crate::physics::contact::WallContactStore;
+use crate::simulation::Simulation;
+use crate::world::{Materials, Particle, Position, Wall, WallIndex};
+
+impl Simulation {
+    /// Adds a wall; returns its entity.
+    pub fn add_wall(&mut self, wall: Wall) -> Result<Entity> {
+        if let Err(why) = wall.check() {
+            return Err(UnjamError::invalid(format!("{}: {why}", wall.describe())));
+        }
+        let n = self.world.resource::<Materials>().len();
+        if wall.material as usize >= n {
+            return Err(UnjamError::invalid(format!(
+                "wall material {} does not exist ({n} materials)",
+                wall.material
+            )));
+        }
+        let index = WallIndex(self.next_wall);
+        self.next_wall += 1;
+        self.world.resource_mut::<NeighborList>().force_rebuild = true;
+        self.limits_checked = false;
+        Ok(self.world.spawn((wall, index)).id())
+    }
+
+    /// Replaces wall `index` (0-based, in the order added) by `f` of it, checked; the
+    /// neighbour list is rebuilt at the next step.
+    pub fn update_wall(&mut self, index: usize, f: impl FnOnce(&Wall) -> Wall) -> Result<()> {
+        let mut q = self.world.query::<(&mut Wall, &WallIndex)>();
+        let Some((mut w, _)) = q
+            .iter_mut(&mut self.world)
+            .find(|(_, i)| i.0 as usize == index)
+        else {
+            return Err(UnjamError::invalid(format!(
+                "there is no wall {index} (walls are counted from 0; {} declared)",
+                self.next_wall
+            )));
+        };
+        let new = f(&w);
+        new.check()
+            .map_err(|why| UnjamError::invalid(format!("{}: {why}", new.describe())))?;
+        *w = new;
+        self.world.resource_mut::<NeighborList>().force_rebuild = true;
+        Ok(())
+    }
+
+    /// The force (N) and torque (N m, about each wall's point) that the spheres put on each
+    /// wall at the last step, by wall index
+    /// ([`wall_loads`](crate::observe::wall_loads::wall_loads)); zero before the first step.
+    pub fn wall_loads(&mut self) -> Vec<crate::physics::contact::WallLoad> {
+        let mut walls = Vec::new();
+        crate::world::walls_by_index(
+            &mut walls,
+            self.world.query::<(&Wall, &WallIndex)>().iter(&self.world),
+        );
+        // Positions in row order: the order the contact stage and its lists use.
+        let pos: Vec<Position> = self
+            .world
+            .query_filtered::<&Position, With<Particle>>()
+            .iter(&self.world)
+            .copied()
+            .collect();
+        let store = self.world.resource::<WallContactStore>();
+        crate::observe::wall_loads::wall_loads(store, &pos, &walls)
+    }
+
+    /// The walls as they are now (moving walls where they have moved), by index.
+    pub fn walls(&mut self) -> Vec<Wall> {
+        let mut walls = Vec::new();
+        crate::world::walls_by_index(
+            &mut walls,
+            self.world.query::<(&Wall, &WallIndex)>().iter(&self.world),
+        );
+        walls
+    }
+}

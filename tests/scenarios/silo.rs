@@ -1,0 +1,148 @@
+//! Walls, insertion and outflow through a script: a small silo (a cylinder, a floor with an
+//! orifice and a shutter over it) filled by an insertion stage, then opened; the spheres
+//! stay inside the walls, the counts balance at every row (N = inserted − outflow), nothing
+//! leaves until the shutter is removed, and a run killed during the discharge resumes
+//! bit-identically on another thread count. A servo lid and a spinning wall take the same
+//! path through the checkpoint.
+
+use unjam::run::manifest::{Manifest, Status};
+
+use crate::common::*;
+
+const SILO: &str = r#"
+let d = 1e-3;
+let r = new_run("silo", #{ dt: 1e-5, seed: 4 });
+r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5,
+              rolling_friction: 0.05 });
+r.cylinder(#{ diameter: 10.0 * d });
+r.wall(#{ point: [0.0, 0.0, 0.0], normal: [0.0, 0.0, 1.0], hole_diameter: 4.0 * d });
+let shutter = r.wall(#{ point: [0.0, 0.0, 0.0], normal: [0.0, 0.0, 1.0] });
+r.outflow(#{ below: -3.0 * d, every_steps: 10 });
+r.sample(#{ every: 1e-3 });
+r.checkpoints(#{ every_steps: 1000 });
+r.snapshots(#{ every: 0.02, contacts: true });
+r.insert(#{ name: "pour", count: 50, diameter: #{ uniform: [0.9e-3, 1.1e-3] },
+            lo: [-5.0 * d, -5.0 * d, 4.0 * d], hi: [5.0 * d, 5.0 * d, 16.0 * d],
+            velocity: [0.0, 0.0, -0.3], every: 0.02, duration: 0.08 });
+r.run_for(#{ name: "settle", time: 0.05 });
+r.set_wall(#{ name: "open", wall: shutter, remove: true });
+r.run_for(#{ name: "discharge", time: 0.1 });
+r.execute();
+r.particles()
+"#;
+
+fn column(rows: &[std::collections::HashMap<String, f64>], name: &str) -> Vec<f64> {
+    rows.iter().map(|r| r[name]).collect()
+}
+
+#[test]
+fn a_silo_fills_by_insertion_holds_until_opened_and_discharges_through_its_orifice() {
+    let out = fresh_dir("silo");
+    let p = run_text(&out, SILO, &[]).unwrap().cast::<rhai::Array>();
+    let rows = read_csv(&out.join("silo/series.csv"));
+    let (n, ins, gone) = (
+        column(&rows, "particles"),
+        column(&rows, "inserted"),
+        column(&rows, "outflow"),
+    );
+    assert_eq!(*ins.last().unwrap(), 200.0, "4 batches of 50, all placed");
+    for k in 0..rows.len() {
+        assert_eq!(n[k], ins[k] - gone[k], "row {k}: N = inserted − outflow");
+    }
+    // Nothing leaves before the shutter opens at t = 0.13 s (pour 0.08 s + settle 0.05 s).
+    let t = column(&rows, "time_s");
+    let opened = t.iter().position(|&t| t > 0.13).unwrap();
+    assert_eq!(gone[opened - 1], 0.0, "the shutter holds");
+    let left = *gone.last().unwrap();
+    assert!(
+        left > 10.0,
+        "spheres flow out through a 4 d orifice: {left}"
+    );
+    // The outflow's mass is that of spheres of 0.9–1.1 mm.
+    let mass = |dd: f64| 2500.0 * std::f64::consts::PI * dd.powi(3) / 6.0;
+    let per = rows.last().unwrap()["outflow_mass_kg"] / left;
+    assert!(
+        per > mass(0.9e-3) && per < mass(1.1e-3),
+        "{per:e} kg per sphere"
+    );
+    // Every sphere left is inside the cylinder (its overlap with the wall below 1 % of R).
+    for s in &p {
+        let x =
+            unjam::scenario::options::to_vec3(&s.clone_cast::<rhai::Map>()["position"]).unwrap();
+        let r = float(s, "radius");
+        assert!(
+            x.truncate().length() + r < 5e-3 + 0.01 * r,
+            "{x:?} outside the silo"
+        );
+        assert!(x.z > -3e-3 - 2.0 * r, "{x:?} below the outflow plane");
+    }
+}
+
+#[test]
+fn a_silo_killed_during_its_discharge_resumes_bit_identically() {
+    let whole = fresh_dir("silo-whole");
+    let _ = run_text(&whole, SILO, &[]).unwrap();
+    let a = Manifest::load(&whole.join("silo")).unwrap();
+    assert_eq!(a.status, Status::Finished);
+    // Step 19 500: in the discharge (from 13 000), between the checkpoints at 19 000 and
+    // 20 000.
+    let path = out_script("silo-script", SILO);
+    let cut = fresh_dir("silo-cut");
+    let mut e = env(&cut, 1, &[]);
+    e.abort_at_step = Some(19_500);
+    assert!(run_file(&path, e).is_err());
+    let mut e = env(&cut, 2, &[]);
+    e.resume = true;
+    let _ = run_file(&path, e).unwrap();
+    assert_same_run(&whole.join("silo"), &cut.join("silo"), "silo resumed");
+}
+
+const PRESS: &str = r#"
+let d = 1e-3;
+let r = new_run("press", #{ dt: 1e-5, seed: 2 });
+r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.3 });
+r.open_box(#{ width: 6.0 * d });
+let lid = r.wall(#{ point: [0.0, 0.0, 5.5 * d], normal: [0.0, 0.0, -1.0] });
+let away = r.wall(#{ point: [3.0 * d, 3.0 * d, -5.0 * d], normal: [0.0, 0.0, 1.0] });
+r.fill(#{ count: 80, diameter: d, lo: [0.0, 0.0, 0.0], hi: [6.0 * d, 6.0 * d, 5.0 * d] });
+r.sample(#{ every: 1e-3 });
+r.checkpoints(#{ every_steps: 1000 });
+r.snapshots(#{ every: 0.02 });
+r.run_for(#{ name: "fall", time: 0.03 });
+r.set_wall(#{ name: "press", wall: lid, servo: #{ pressure: 400.0, area: 36e-6, max_speed: 0.02 } });
+r.set_wall(#{ name: "turn", wall: 0, angular_velocity: 0.5 });
+r.set_wall(#{ name: "lower", wall: away, velocity: [0.0, 0.0, -0.01] });
+r.run_for(#{ name: "hold", time: 0.25 });
+r.execute()
+"#;
+
+/// Writes `text` as `script.rhai` into a fresh folder `name` and returns its path.
+fn out_script(name: &str, text: &str) -> std::path::PathBuf {
+    let p = fresh_dir(name).join("script.rhai");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn a_servo_lid_and_a_moving_wall_resume_bit_identically_and_the_lid_holds_its_pressure() {
+    let whole = fresh_dir("press-whole");
+    let _ = run_text(&whole, PRESS, &[]).unwrap();
+    let rows = read_csv(&whole.join("press/series.csv"));
+    // The lid (wall 6) carries 400 Pa × 36 mm² = 14.4 mN once it has come down (≈ 3.5 mm
+    // at 0.02 m/s, 0.18 s): the mean of the last 40 rows within 5 % (the rows ring with the
+    // contacts' vibration, and the slowly turning floor shears the packing under it).
+    let tail = &rows[rows.len() - 40..];
+    let lid = tail.iter().map(|r| r["wall6_fz_N"]).sum::<f64>() / 40.0;
+    assert!((lid - 0.0144).abs() < 0.05 * 0.0144, "lid load {lid} N");
+    // The far wall moved 0.01 m/s × 0.25 s down and touched nothing.
+    assert!(rows.iter().all(|r| r["wall7_fz_N"] == 0.0));
+    let path = out_script("press-script", PRESS);
+    let cut = fresh_dir("press-cut");
+    let mut e = env(&cut, 2, &[]);
+    e.abort_at_step = Some(19_500);
+    assert!(run_file(&path, e).is_err());
+    let mut e = env(&cut, 1, &[]);
+    e.resume = true;
+    let _ = run_file(&path, e).unwrap();
+    assert_same_run(&whole.join("press"), &cut.join("press"), "press resumed");
+}
