@@ -1,4 +1,4 @@
-//! Walls, insertion and outflow through a script: a small silo (a cylinder, a floor with an
+//! Walls, insertion and outflow through a script: the shipped silo at a tiny scale (a cylinder, a floor with an
 //! orifice and a shutter over it) filled by an insertion stage, then opened; the spheres
 //! stay inside the walls, the counts balance at every row (N = inserted − outflow), nothing
 //! leaves until the shutter is removed, and a run killed during the discharge resumes
@@ -9,27 +9,28 @@ use unjam::run::manifest::{Manifest, Status};
 
 use crate::common::*;
 
-const SILO: &str = r#"
-let d = 1e-3;
-let r = new_run("silo", #{ dt: 1e-5, seed: 4 });
-r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5,
-              rolling_friction: 0.05 });
-r.cylinder(#{ diameter: 10.0 * d });
-r.wall(#{ point: [0.0, 0.0, 0.0], normal: [0.0, 0.0, 1.0], hole_diameter: 4.0 * d });
-let shutter = r.wall(#{ point: [0.0, 0.0, 0.0], normal: [0.0, 0.0, 1.0] });
-r.outflow(#{ below: -3.0 * d, every_steps: 10 });
-r.sample(#{ every: 1e-3 });
-r.checkpoints(#{ every_steps: 1000 });
-r.snapshots(#{ every: 0.02, contacts: true });
-r.insert(#{ name: "pour", count: 50, diameter: #{ uniform: [0.9e-3, 1.1e-3] },
-            lo: [-5.0 * d, -5.0 * d, 4.0 * d], hi: [5.0 * d, 5.0 * d, 16.0 * d],
-            velocity: [0.0, 0.0, -0.3], every: 0.02, duration: 0.08 });
-r.run_for(#{ name: "settle", time: 0.05 });
-r.set_wall(#{ name: "open", wall: shutter, remove: true });
-r.run_for(#{ name: "discharge", time: 0.1 });
-r.execute();
-r.particles()
-"#;
+/// The shipped silo (`scenarios/examples/silo.rhai`) at a tiny scale: a 10 d silo with a 4 d
+/// orifice, 4 batches of 50 spheres (0.9–1.1 mm) every 0.02 s, 0.05 s to settle, 0.1 s of
+/// discharge; checkpoints every 1000 steps.
+const TINY: [&str; 12] = [
+    "silo_d=10",
+    "orifice_d=4",
+    "batch=50",
+    "batches=4",
+    "pour_every=0.02",
+    "settle_time=0.05",
+    "discharge_time=0.1",
+    "size_spread=0.1",
+    "outflow_below_d=3",
+    "checkpoint_every=0.01",
+    "snapshot_every=0.02",
+    "seed=4",
+];
+const RUN: &str = "silo-D4.0-mu0.5-seed4";
+
+fn silo() -> std::path::PathBuf {
+    scenario("examples/silo.rhai")
+}
 
 fn column(rows: &[std::collections::HashMap<String, f64>], name: &str) -> Vec<f64> {
     rows.iter().map(|r| r[name]).collect()
@@ -38,8 +39,10 @@ fn column(rows: &[std::collections::HashMap<String, f64>], name: &str) -> Vec<f6
 #[test]
 fn a_silo_fills_by_insertion_holds_until_opened_and_discharges_through_its_orifice() {
     let out = fresh_dir("silo");
-    let p = run_text(&out, SILO, &[]).unwrap().cast::<rhai::Array>();
-    let rows = read_csv(&out.join("silo/series.csv"));
+    let p = run_file(&silo(), env(&out, 2, &TINY))
+        .unwrap()
+        .cast::<rhai::Array>();
+    let rows = read_csv(&out.join(RUN).join("series.csv"));
     let (n, ins, gone) = (
         column(&rows, "particles"),
         column(&rows, "inserted"),
@@ -81,20 +84,19 @@ fn a_silo_fills_by_insertion_holds_until_opened_and_discharges_through_its_orifi
 #[test]
 fn a_silo_killed_during_its_discharge_resumes_bit_identically() {
     let whole = fresh_dir("silo-whole");
-    let _ = run_text(&whole, SILO, &[]).unwrap();
-    let a = Manifest::load(&whole.join("silo")).unwrap();
+    let _ = run_file(&silo(), env(&whole, 2, &TINY)).unwrap();
+    let a = Manifest::load(&whole.join(RUN)).unwrap();
     assert_eq!(a.status, Status::Finished);
     // Step 19 500: in the discharge (from 13 000), between the checkpoints at 19 000 and
     // 20 000.
-    let path = out_script("silo-script", SILO);
     let cut = fresh_dir("silo-cut");
-    let mut e = env(&cut, 1, &[]);
+    let mut e = env(&cut, 1, &TINY);
     e.abort_at_step = Some(19_500);
-    assert!(run_file(&path, e).is_err());
-    let mut e = env(&cut, 2, &[]);
+    assert!(run_file(&silo(), e).is_err());
+    let mut e = env(&cut, 2, &TINY);
     e.resume = true;
-    let _ = run_file(&path, e).unwrap();
-    assert_same_run(&whole.join("silo"), &cut.join("silo"), "silo resumed");
+    let _ = run_file(&silo(), e).unwrap();
+    assert_same_run(&whole.join(RUN), &cut.join(RUN), "silo resumed");
 }
 
 const PRESS: &str = r#"
