@@ -89,6 +89,32 @@ enum Command {
         #[arg(long, value_name = "DIR", conflicts_with_all = ["time", "out"])]
         frames: Option<PathBuf>,
     },
+    /// Any columns of the runs' series.csv against another, as one PNG and one SVG: one curve
+    /// per run and column (a discharge: `--x time_s --y outflow_mass_kg`).
+    Plot {
+        /// Run folders, or folders of them (as for `report`).
+        #[arg(required = true, value_name = "RUN_DIR")]
+        runs: Vec<PathBuf>,
+        /// The x column (a series.csv header).
+        #[arg(long, value_name = "COLUMN")]
+        x: String,
+        /// The y column(s); repeat or separate by commas for several.
+        #[arg(long, value_name = "COLUMN", required = true, value_delimiter = ',')]
+        y: Vec<String>,
+        /// Logarithmic y axis (rows with y ≤ 0 are left out).
+        #[arg(long)]
+        log: bool,
+        /// Logarithmic x axis.
+        #[arg(long)]
+        log_x: bool,
+        /// Points instead of lines.
+        #[arg(long)]
+        points: bool,
+        /// Output file stem, .png and .svg are written (default:
+        /// <first RUN_DIR>/plot_<y>_vs_<x>).
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+    },
     /// Time S steps on a settled packing of N spheres with the paper's parameters (built
     /// once and cached), for one or several schedule variants side by side: particle-steps/s,
     /// ns per particle-step and the wall time per schedule stage.
@@ -145,6 +171,24 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Some(Command::Report { runs, out }) => report(&runs, out),
+        Some(Command::Plot {
+            runs,
+            x,
+            y,
+            log,
+            log_x,
+            points,
+            out,
+        }) => {
+            let what = unjam::report::series_plot::SeriesPlot {
+                x,
+                y,
+                log_y: log,
+                log_x,
+                points,
+            };
+            plot(&runs, &what, out)
+        }
         Some(Command::Render {
             run,
             time,
@@ -229,6 +273,21 @@ fn report(runs: &[PathBuf], out: Option<PathBuf>) -> Result<(), Failure> {
         r.out.display(),
         r.files.len()
     );
+    Ok(())
+}
+
+fn plot(
+    runs: &[PathBuf],
+    what: &unjam::report::series_plot::SeriesPlot,
+    out: Option<PathBuf>,
+) -> Result<(), Failure> {
+    use unjam::report::series_plot::{default_stem, plot_series};
+    let stem = out
+        .map(|o| o.with_extension(""))
+        .unwrap_or_else(|| default_stem(runs, what));
+    let files = plot_series(runs, what, &stem)?;
+    let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    eprintln!("unjam plot: {}", names.join(", "));
     Ok(())
 }
 

@@ -14,6 +14,7 @@ pub mod paper;
 pub mod plot;
 pub mod render;
 pub mod render_overlay;
+pub mod series_plot;
 pub mod table;
 
 use std::path::{Path, PathBuf};
