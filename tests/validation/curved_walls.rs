@@ -1,7 +1,8 @@
 //! Claim: a cylinder (inside or outside) and the rim of a hole in a sheet push a sphere along
 //! the line from their nearest point to its centre, with the same contact law as a plane: a
 //! sphere pressed against each by gravity along that line comes to rest at the static
-//! overlap δ = m g / k, at the place geometry gives.
+//! overlap δ = m g / k, at the place geometry gives; and a sphere rolling onto a hole keeps
+//! its height until its centre passes the rim.
 
 use glam::DVec3;
 use unjam::world::{ContactParams, Wall, WallShape};
@@ -100,4 +101,51 @@ fn the_sheet_around_a_hole_holds_a_sphere_as_a_plane_does_from_either_side() {
     close(above, DVec3::new(3e-3, 0.0, RADIUS - delta()));
     let below = rest(wall, DVec3::new(3e-3, 0.0, -RADIUS - 1e-5), 9.81 * DVec3::Z);
     close(below, DVec3::new(3e-3, 0.0, -RADIUS + delta()));
+}
+
+#[test]
+fn a_sphere_rolling_onto_an_orifice_keeps_its_height_until_its_centre_passes_the_rim() {
+    // A sphere rolls without slip at 1 cm/s towards a hole of radius 3 mm, starting 0.5 mm
+    // from its rim at the static overlap. Over the sheet it rolls at constant height
+    // R − δ; its support goes once its centre has passed the rim (the rim's distance
+    // √(ε² + (R − δ)²) exceeds R − δ at once, and R at ε = √(2 R δ) = 2.5 µm), so it starts
+    // to drop within a few µm past the rim, and then falls through.
+    let a = 3e-3;
+    let params = ContactParams::default().with_mercury_ratios(0.5, 0.0);
+    let mut s = sim(params, 1e-5, -9.81 * DVec3::Z, 1);
+    let wall = Wall::plane(DVec3::ZERO, DVec3::Z, 0).with_shape(WallShape::Orifice { radius: a });
+    s.add_wall(wall).unwrap();
+    let v = 0.01;
+    let start = DVec3::new(a + 0.5e-3, 0.0, RADIUS - delta());
+    s.add_sphere(0, start, RADIUS, DENSITY, DVec3::new(-v, 0.0, 0.0))
+        .unwrap();
+    // Rolling along −x without slip: v + ω × (−R ẑ) = 0, so ω_y = −v / R.
+    {
+        use unjam::world::AngularVelocity;
+        let w = s.world_mut();
+        for mut ang in w.query::<&mut AngularVelocity>().iter_mut(w) {
+            ang.0 = DVec3::new(0.0, -v / RADIUS, 0.0);
+        }
+    }
+    let level = RADIUS - delta();
+    let mut dropped_at = None;
+    for _ in 0..20_000 {
+        s.step().unwrap();
+        let p = s.particles()[0];
+        let rho = p.position.truncate().length();
+        // 5 % of δ (3e-10 m): far above the round-off of a rolling sphere's height, far below
+        // any real drop.
+        if p.position.z < level - 0.05 * delta() {
+            dropped_at = Some(rho);
+            break;
+        }
+        assert!(rho > a - 1e-9 || p.position.z >= level - 0.05 * delta());
+    }
+    let rho = dropped_at.expect("the sphere drops at the hole");
+    assert!(
+        rho <= a && rho > a - 0.02 * RADIUS,
+        "dropped with its centre at ρ = {rho:e} m, rim at {a:e} m"
+    );
+    s.run(10_000).unwrap();
+    assert!(s.particles()[0].position.z < -RADIUS, "it falls through");
 }

@@ -3,7 +3,8 @@
 //! under a sphere at rest (a belt) drags it to 2/7 of the belt's speed, rolling without slip
 //! (friction acts at the contact point, so the angular momentum about it, m v R + I ω, stays
 //! zero: v = v_w / (1 + m R²/I) = 2/7 v_w for I = 2/5 m R²); and a floor spinning about its
-//! normal is such a belt at the local surface speed ω ρ.
+//! normal is such a belt at the local surface speed ω ρ, and so is a spinning drum for a
+//! sphere at its bottom.
 
 use glam::DVec3;
 use unjam::Simulation;
@@ -104,4 +105,51 @@ fn a_spinning_floor_is_a_belt_at_the_local_surface_speed() {
         p.velocity
     );
     assert!(p.velocity.x.abs() < 1e-2 * want, "v = {:?}", p.velocity);
+}
+
+#[test]
+fn a_spinning_drum_sets_a_sphere_rolling_without_slip_on_its_wall() {
+    // A drum of radius 10 mm about y, spinning at 5 rad/s: the wall under a sphere resting at
+    // its bottom moves at ω R_d = 0.05 m/s along −x. As on a belt, the sphere is dragged to
+    // 2/7 of that speed and then rolls without slip: its contact point, R below its centre,
+    // moves with the drum's surface there.
+    let (rd, w) = (10e-3, 5.0);
+    let params = ContactParams::default().with_mercury_ratios(0.5, 0.0);
+    let mut s = sim(params, 1e-5, DVec3::new(0.0, 0.0, -9.81), 1);
+    s.add_wall(Wall::cylinder(DVec3::ZERO, DVec3::Y, rd, true, 0))
+        .unwrap();
+    let bottom = -(rd - RADIUS);
+    s.add_sphere(
+        0,
+        DVec3::new(0.0, 0.0, bottom),
+        RADIUS,
+        DENSITY,
+        DVec3::ZERO,
+    )
+    .unwrap();
+    s.run(5_000).unwrap();
+    s.update_wall(0, |d| Wall {
+        angular_velocity: DVec3::new(0.0, w, 0.0),
+        ..*d
+    })
+    .unwrap();
+    // 5 ms: the slip phase ((2/7) 0.05 / (μ g) = 3 ms) and a few tangential damping times.
+    s.run(500).unwrap();
+    let p = s.particles()[0];
+    let surface = -w * rd;
+    // The contact point: v + ω × (−R ẑ) = v − ω_y R along x, against the drum's −ω R_d.
+    // 1 % of the surface speed: the sphere has climbed 0.1 mm up the drum (gravity slows it by
+    // g θ ≈ 0.1 m/s²), and the transient.
+    let slip = p.velocity.x - p.angular_velocity.y * RADIUS - surface;
+    assert!(
+        slip.abs() < 1e-2 * surface.abs(),
+        "slip {slip:e} m/s, {p:?}"
+    );
+    // 3 %: gravity's pull back along the wall over the 5 ms (≈ 1.3 % of the speed).
+    let want = 2.0 / 7.0 * surface;
+    assert!(
+        (p.velocity.x - want).abs() < 3e-2 * want.abs(),
+        "v = {:?}",
+        p.velocity
+    );
 }
