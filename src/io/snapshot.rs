@@ -1,7 +1,10 @@
 //! Snapshots for ParaView: the particles as a VTU point set (id, radius, diameter, velocity,
-//! angular velocity, force, coordination, wall contacts) and the contact network as VTP lines
-//! (normal and tangential force), in particle-id order. Reads the particle table and the
-//! contact lists; writes `snapshots/particles_NNNNNN.vtu` and `snapshots/contacts_NNNNNN.vtp`.
+//! angular velocity, force, coordination, wall contacts), the contact network as VTP lines
+//! (normal and tangential force), in particle-id order, and the sphere–wall contacts as VTP
+//! lines from each sphere's centre to its contact point on the wall (the wall, the sphere's
+//! id, the normal and tangential force, and the force on the wall). Reads the particle table,
+//! the walls and the contact lists; writes `snapshots/particles_NNNNNN.vtu`,
+//! `snapshots/contacts_NNNNNN.vtp` and `snapshots/wall_contacts_NNNNNN.vtp`.
 
 use std::path::Path;
 
@@ -12,9 +15,22 @@ use crate::error::Result;
 use crate::io::vtk::{Array, write_lines_vtp, write_points_vtu};
 use crate::observe::coordination::per_particle;
 use crate::physics::contact::{ContactStore, WallContactStore};
-use crate::world::{AngularVelocity, Force, Particle, ParticleId, Position, Radius, Velocity};
+use crate::world::{
+    AngularVelocity, Force, Particle, ParticleId, Position, Radius, Velocity, Wall, WallIndex,
+};
 
-/// Writes snapshot number `k` of `world` into `dir` (and the contact network with
+/// The files of one snapshot, relative to the run folder.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SnapshotFiles {
+    /// `snapshots/particles_NNNNNN.vtu`.
+    pub particles: String,
+    /// `snapshots/contacts_NNNNNN.vtp`, when contacts were written.
+    pub contacts: Option<String>,
+    /// `snapshots/wall_contacts_NNNNNN.vtp`, when contacts were written and the run has walls.
+    pub wall_contacts: Option<String>,
+}
+
+/// Writes snapshot number `k` of `world` into `dir` (and the contact networks with
 /// `contacts`, when the contact lists are current); `force_unit` (N) scales the reduced
 /// normal force. Returns the file names, relative to `dir`.
 pub fn write_snapshot(
@@ -23,7 +39,12 @@ pub fn write_snapshot(
     k: u64,
     contacts: bool,
     force_unit: f64,
-) -> Result<(String, Option<String>)> {
+) -> Result<SnapshotFiles> {
+    let mut walls_now = Vec::new();
+    crate::world::walls_by_index(
+        &mut walls_now,
+        world.query::<(&Wall, &WallIndex)>().iter(world),
+    );
     let mut q = world.query_filtered::<(
         &ParticleId,
         &Position,
@@ -66,7 +87,10 @@ pub fn write_snapshot(
         ],
     )?;
     if !(contacts && coordination.is_some()) {
-        return Ok((name, None));
+        return Ok(SnapshotFiles {
+            particles: name,
+            ..Default::default()
+        });
     }
     // Lines between touching pairs; point indices are positions in id order.
     let mut place = vec![0u32; rows.len()];
@@ -92,5 +116,47 @@ pub fn write_snapshot(
             Array::F64("normal_force_star", 1, fstar),
         ],
     )?;
-    Ok((name, Some(cname)))
+    let wall_contacts = if walls_now.is_empty() {
+        None
+    } else {
+        // Two points per touching wall contact: the sphere's centre and the contact point,
+        // the wall surface's nearest point to the centre.
+        let (mut wpoints, mut wlines) = (Vec::new(), Vec::new());
+        let (mut wall, mut id, mut fnorm, mut ftan, mut on_wall) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for (c, s) in walls.touching_states() {
+            let r = walls.row(c) as usize;
+            let w = walls.wall(c);
+            let x = rows[r].1;
+            let (gap, outward) = walls_now[w as usize].nearest(x);
+            let n = wpoints.len() as u32 / 3;
+            wpoints.extend(x.to_array());
+            wpoints.extend((x - gap * outward).to_array());
+            wlines.push([n, n + 1]);
+            wall.push(w as i32 + 1);
+            id.push(rows[r].0 as i32);
+            fnorm.push(s.normal_force);
+            ftan.push(s.tangential_force_sq.sqrt());
+            on_wall.extend((-walls.load(c).force).to_array());
+        }
+        let wname = format!("snapshots/wall_contacts_{k:06}.vtp");
+        write_lines_vtp(
+            &dir.join(&wname),
+            &wpoints,
+            &wlines,
+            &[
+                Array::I32("wall", 1, wall),
+                Array::I32("id", 1, id),
+                Array::F64("normal_force", 1, fnorm),
+                Array::F64("tangential_force", 1, ftan),
+                Array::F64("force_on_wall", 3, on_wall),
+            ],
+        )?;
+        Some(wname)
+    };
+    Ok(SnapshotFiles {
+        particles: name,
+        contacts: Some(cname),
+        wall_contacts,
+    })
 }

@@ -61,6 +61,9 @@ pub struct SnapshotLog {
     particles: Vec<(f64, String)>,
     /// (time s, file) of each contact-network snapshot.
     contacts: Vec<(f64, String)>,
+    /// (time s, file) of each sphere–wall contact snapshot.
+    #[serde(default)]
+    wall_contacts: Vec<(f64, String)>,
     /// Snapshots so far (the next file number).
     count: u64,
     /// Step of the last snapshot (at most one per step).
@@ -283,7 +286,7 @@ impl Outputs {
             return Ok(());
         }
         let (time, step) = (sim.time(), sim.steps());
-        let (p, c) = write_snapshot(
+        let files = write_snapshot(
             sim.world_mut(),
             &self.dir,
             log.count,
@@ -292,11 +295,15 @@ impl Outputs {
         )?;
         log.count += 1;
         log.last_step = Some(step);
-        log.particles.push((time, p));
+        log.particles.push((time, files.particles));
         write_pvd(&self.dir.join("particles.pvd"), &log.particles)?;
-        if let Some(c) = c {
+        if let Some(c) = files.contacts {
             log.contacts.push((time, c));
             write_pvd(&self.dir.join("contacts.pvd"), &log.contacts)?;
+        }
+        if let Some(w) = files.wall_contacts {
+            log.wall_contacts.push((time, w));
+            write_pvd(&self.dir.join("wall_contacts.pvd"), &log.wall_contacts)?;
         }
         Ok(())
     }

@@ -137,6 +137,7 @@ pub fn assert_same_run(reference: &Path, run: &Path, context: &str) {
         "removals.csv",
         "particles.pvd",
         "contacts.pvd",
+        "wall_contacts.pvd",
     ]
     .iter()
     .map(PathBuf::from)

@@ -138,6 +138,29 @@ fn a_servo_lid_and_a_moving_wall_resume_bit_identically_and_the_lid_holds_its_pr
     assert!((lid - 0.0144).abs() < 0.05 * 0.0144, "lid load {lid} N");
     // The far wall moved 0.01 m/s × 0.25 s down and touched nothing.
     assert!(rows.iter().all(|r| r["wall7_fz_N"] == 0.0));
+    // The last sphere–wall contact snapshot (the end of the run, the same step as the last
+    // row) holds each contact's force on its wall: the lid's add up to its load in the row.
+    let run = whole.join("press");
+    let snaps = unjam::io::vtk::read_pvd(&run.join("wall_contacts.pvd")).unwrap();
+    let last = unjam::io::vtk::read_points_vtu(&run.join(&snaps.last().unwrap().1)).unwrap();
+    let (wall, f) = (
+        last.array("wall").unwrap(),
+        last.array("force_on_wall").unwrap(),
+    );
+    let on_lid: f64 = (0..wall.len())
+        .filter(|&c| wall[c] == 6.0)
+        .map(|c| f[3 * c + 2])
+        .sum();
+    let row = rows.last().unwrap()["wall6_fz_N"];
+    // The same forces summed in another order: 1e-12 relative.
+    assert!(
+        (on_lid - row).abs() < 1e-12 * row.abs(),
+        "{on_lid} against {row}"
+    );
+    assert!(
+        last.points.len() == 2 * wall.len(),
+        "a centre and a contact point per line"
+    );
     let path = out_script("press-script", PRESS);
     let cut = fresh_dir("press-cut");
     let mut e = env(&cut, 2, &[]);
