@@ -307,6 +307,7 @@ impl<'a> Run<'a> {
                 self.outputs.stage_end_snapshot(sim)?;
             }
         }
+        self.stages.drive_walls(plan, sim, criteria)?;
         self.outputs.periodic_snapshot(sim)?;
         if stepped && !self.stages.done(plan) && self.checkpoints_at.fires(sim.steps()) {
             self.checkpoint()?;

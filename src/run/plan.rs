@@ -214,7 +214,7 @@ pub struct ContactChange {
 }
 
 /// A change to one wall at a stage (None: unchanged).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct WallChange {
     /// New translation velocity, m/s (ends a servo).
     pub velocity: Option<DVec3>,
@@ -224,6 +224,22 @@ pub struct WallChange {
     pub servo: Option<crate::world::Servo>,
     /// Take the wall out (a shutter opened): it touches nothing from then on.
     pub remove: bool,
+    /// A velocity given as a function of time, evaluated on a trigger from then on.
+    #[serde(default)]
+    pub velocity_fn: Option<WallProgram>,
+}
+
+/// A wall velocity given by a script function of time v(t) (m/s), evaluated every
+/// `every_steps` steps (counted from the start of the run) until another `set_wall` changes
+/// the wall.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WallProgram {
+    /// Index of the script function (the plan's closures).
+    pub function: usize,
+    /// Steps between evaluations.
+    pub every_steps: u64,
+    /// Where it was given (script line).
+    pub at: String,
 }
 
 impl WallChange {
@@ -232,6 +248,10 @@ impl WallChange {
         let mut w = *wall;
         if let Some(v) = self.velocity {
             w.velocity = v;
+            w.servo = None;
+        }
+        if self.velocity_fn.is_some() {
+            // Set at the stage's start by the first evaluation.
             w.servo = None;
         }
         if let Some(v) = self.angular_velocity {

@@ -31,6 +31,15 @@ pub trait Criteria {
         now: &Observables,
         previous: Option<&Observables>,
     ) -> std::result::Result<bool, String>;
+
+    /// The value of the script's vector function `index` at time `t` (s): a wall velocity
+    /// given as a function of time. An error stops the run.
+    fn vector(&mut self, index: usize, t: f64) -> std::result::Result<glam::DVec3, String> {
+        let _ = t;
+        Err(format!(
+            "function {index}: this run was given no script functions"
+        ))
+    }
 }
 
 /// No criteria: a plan without `run_until` stages (tests, Rust users).
@@ -347,6 +356,41 @@ impl Stages {
             now: Box::new(now),
             max_steps: stage.max_steps(),
         }
+    }
+
+    /// Sets the velocity of every wall whose velocity is a function of time, where its
+    /// trigger fires at the step now: the latest `set_wall` stage started so far that gave the
+    /// wall a `velocity` function, unless a later one changed the wall otherwise. Derived from
+    /// the plan and the stage index alone, so a resumed run drives the same walls.
+    pub fn drive_walls(
+        &self,
+        plan: &RunSpec,
+        sim: &mut Simulation,
+        criteria: &mut dyn Criteria,
+    ) -> Result<()> {
+        let started = (self.index + usize::from(self.started)).min(plan.stages.len());
+        let mut programs: Vec<(usize, &str, &crate::run::plan::WallProgram)> = Vec::new();
+        for stage in &plan.stages[..started] {
+            if let StageSpec::SetWall { name, wall, change } = stage {
+                programs.retain(|p| p.0 != *wall);
+                if let Some(p) = &change.velocity_fn {
+                    programs.push((*wall, name, p));
+                }
+            }
+        }
+        for (wall, name, p) in programs {
+            if !Periodic::every(p.every_steps).fires(sim.steps()) {
+                continue;
+            }
+            let v = criteria.vector(p.function, sim.time()).map_err(|e| {
+                UnjamError::invalid(format!(
+                    "velocity function of stage `{name}` (given at {}): {e}",
+                    p.at
+                ))
+            })?;
+            sim.set_wall_velocity(wall, v)?;
+        }
+        Ok(())
     }
 
     /// After a restore: re-inserts what the plan's stage in force keeps outside the

@@ -4,10 +4,10 @@
 //! sphere already placed is refused at its line).
 
 use glam::DVec3;
-use rhai::{Engine, Map};
+use rhai::{Engine, Map, NativeCallContext};
 
 use crate::protocol::flow::{Outflow, OutflowRegion};
-use crate::run::plan::{FillSpec, StageSpec, WallChange};
+use crate::run::plan::{FillSpec, StageSpec, WallChange, WallProgram};
 use crate::scenario::api::RunHandle;
 use crate::scenario::options::{Opts, Required, ScriptResult, fail};
 use crate::units::{fmt_number, fmt_vec};
@@ -102,7 +102,7 @@ pub fn register(engine: &mut Engine) {
 
     engine.register_fn(
         "set_wall",
-        |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
+        |ctx: NativeCallContext, r: &mut RunHandle, options: Map| -> ScriptResult<()> {
             let o = Opts::new(
                 "set_wall",
                 options,
@@ -110,6 +110,8 @@ pub fn register(engine: &mut Engine) {
                     "name",
                     "wall",
                     "velocity",
+                    "every",
+                    "every_steps",
                     "angular_velocity",
                     "servo",
                     "remove",
@@ -149,9 +151,39 @@ pub fn register(engine: &mut Engine) {
                     "a servo sets the velocity: give `servo` or `velocity`, not both",
                 );
             }
-            let velocity = o.vec3("velocity")?;
+            // A velocity is a vector, or a function of time |t| [vx, vy, vz] evaluated every
+            // `every` s (default: every step) from now on.
+            let function = if o.is_array("velocity") {
+                None
+            } else {
+                o.fn_ptr("velocity").ok().flatten()
+            };
+            let velocity = if function.is_some() {
+                None
+            } else {
+                o.vec3("velocity")?
+            };
+            if function.is_none() && (o.has("every") || o.has("every_steps")) {
+                return fail(
+                    "set_wall",
+                    "`every` is how often a velocity function |t| [vx, vy, vz] is evaluated: give `velocity` as one",
+                );
+            }
+            let at = format!("{}", ctx.call_position());
             let remove = o.bool("remove")?.unwrap_or(false);
             r.building("set_wall", |b| {
+                let velocity_fn = match &function {
+                    None => None,
+                    Some(f) => {
+                        let every_steps = o.steps("every", "every_steps", b.spec.dt)?.unwrap_or(1);
+                        b.criteria.push(f.clone());
+                        Some(WallProgram {
+                            function: b.criteria.len() - 1,
+                            every_steps,
+                            at: at.clone(),
+                        })
+                    }
+                };
                 let n = b.spec.walls.len();
                 let Some(wall) = b.spec.walls.get(k) else {
                     return fail(
@@ -167,8 +199,9 @@ pub fn register(engine: &mut Engine) {
                 let change = WallChange {
                     velocity,
                     angular_velocity,
-                    servo,
+                    servo: servo.filter(|_| velocity_fn.is_none()),
                     remove,
+                    velocity_fn,
                 };
                 change
                     .apply(wall)

@@ -1,4 +1,5 @@
-//! The Rhai side of `run_until` criteria: the observables a criterion closure receives, as a
+//! The Rhai side of `run_until` criteria (and of the other script functions the run calls, a
+//! wall velocity of time): the observables a criterion closure receives, as a
 //! script value `o` whose fields are the names of
 //! [`observe::columns`](crate::observe::columns) (`o.kinetic_energy`, `o.n_k`, …, and
 //! `o.previous`, the same at the previous check of the stage or `()` at the first, and
@@ -118,6 +119,21 @@ impl Criteria for ScriptCriteria<'_> {
             .map_err(|e| innermost(&e))?;
         v.as_bool()
             .map_err(|t| format!("the criterion must return true or false, got {t}"))
+    }
+
+    fn vector(&mut self, index: usize, t: f64) -> Result<glam::DVec3, String> {
+        let closure = self
+            .closures
+            .get(index)
+            .ok_or_else(|| format!("no function {index}"))?;
+        let v: Dynamic = closure
+            .call_within_context(self.ctx, (Dynamic::from(t),))
+            .map_err(|e| innermost(&e))?;
+        crate::scenario::options::to_vec3(&v)
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| {
+                format!("the function must return three finite numbers [vx, vy, vz] (m/s), got {v}")
+            })
     }
 }
 

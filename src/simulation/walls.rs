@@ -51,6 +51,29 @@ impl Simulation {
         Ok(())
     }
 
+    /// Sets wall `index`'s translation velocity to `v` (m/s), between steps, ending a servo;
+    /// the neighbour list follows the wall's travel as for any moving wall.
+    pub fn set_wall_velocity(&mut self, index: usize, v: glam::DVec3) -> Result<()> {
+        if !v.is_finite() {
+            return Err(UnjamError::invalid(format!(
+                "wall {index}: velocity {} m/s must be finite",
+                crate::units::fmt_vec(v)
+            )));
+        }
+        let mut q = self.world.query::<(&mut Wall, &WallIndex)>();
+        match q
+            .iter_mut(&mut self.world)
+            .find(|(_, i)| i.0 as usize == index)
+        {
+            Some((mut w, _)) => {
+                w.velocity = v;
+                w.servo = None;
+                Ok(())
+            }
+            None => Err(UnjamError::invalid(format!("there is no wall {index}"))),
+        }
+    }
+
     /// The force (N) and torque (N m, about each wall's point) that the spheres put on each
     /// wall at the last step, by wall index
     /// ([`wall_loads`](crate::observe::wall_loads::wall_loads)); zero before the first step.

@@ -132,6 +132,7 @@ fn cases() -> Vec<Case> {
         at("set_wall of a wall not there", 6, "r.set_wall(#{ wall: 9, remove: true });", &["`wall` = 9: there are 5 walls so far"]),
         at("servo without its load", 6, "r.set_wall(#{ wall: 0, servo: #{ max_speed: 0.01 } });", &["servo: give `load` (N), or `pressure` (Pa) and `area`"]),
         at("servo beside a velocity", 6, "r.set_wall(#{ wall: 0, servo: #{ load: 1.0, max_speed: 0.01 }, velocity: [0, 0, 1] });", &["give `servo` or `velocity`, not both"]),
+        at("every without a velocity function", 6, "r.set_wall(#{ wall: 0, velocity: [0, 0, 1], every: 1e-3 });", &["`every` is how often a velocity function"]),
         at("outflow without a region", 3, "r.outflow(#{ every: 1e-3 });", &["give `below` (m"]),
         at("outflow of an empty box", 3, "r.outflow(#{ lo: [0, 0, 0], hi: [0.006, 0, 0.006] });", &["the box", "is empty"]),
         at("insert without a region", 6, "r.insert(#{ count: 10, diameter: 0.001, every: 1e-4, duration: 1e-3 });", &["missing `lo`"]),

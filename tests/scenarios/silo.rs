@@ -113,7 +113,7 @@ r.snapshots(#{ every: 0.02 });
 r.run_for(#{ name: "fall", time: 0.03 });
 r.set_wall(#{ name: "press", wall: lid, servo: #{ pressure: 400.0, area: 36e-6, max_speed: 0.02 } });
 r.set_wall(#{ name: "turn", wall: 0, angular_velocity: 0.5 });
-r.set_wall(#{ name: "lower", wall: away, velocity: [0.0, 0.0, -0.01] });
+r.set_wall(#{ name: "lower", wall: away, velocity: |t| [0.0, 0.0, -0.1 * t], every_steps: 10 });
 r.run_for(#{ name: "hold", time: 0.25 });
 r.execute()
 "#;
@@ -136,7 +136,7 @@ fn a_servo_lid_and_a_moving_wall_resume_bit_identically_and_the_lid_holds_its_pr
     let tail = &rows[rows.len() - 40..];
     let lid = tail.iter().map(|r| r["wall6_fz_N"]).sum::<f64>() / 40.0;
     assert!((lid - 0.0144).abs() < 0.05 * 0.0144, "lid load {lid} N");
-    // The far wall moved 0.01 m/s × 0.25 s down and touched nothing.
+    // The far wall moved down (at 0.1 t m/s, evaluated every 10 steps) and touched nothing.
     assert!(rows.iter().all(|r| r["wall7_fz_N"] == 0.0));
     // The last sphere–wall contact snapshot (the end of the run, the same step as the last
     // row) holds each contact's force on its wall: the lid's add up to its load in the row.
@@ -170,4 +170,39 @@ fn a_servo_lid_and_a_moving_wall_resume_bit_identically_and_the_lid_holds_its_pr
     e.resume = true;
     let _ = run_file(&path, e).unwrap();
     assert_same_run(&whole.join("press"), &cut.join("press"), "press resumed");
+}
+
+const LIFT: &str = r#"
+let r = new_run("lift", #{ dt: 1e-5 });
+r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });
+r.wall(#{ point: [0.0, 0.0, 0.0], normal: [0.0, 0.0, 1.0] });
+r.sphere(#{ position: [0.0, 0.0, 0.5e-3], diameter: 1e-3 });
+r.run_for(#{ name: "rest", time: 0.02 });
+r.set_wall(#{ name: "lift", wall: 0, velocity: |t| [0.0, 0.0, 0.02 * (t - 0.02)], every_steps: 1 });
+r.run_for(#{ name: "rising", time: 0.05 });
+r.execute();
+r.particles()
+"#;
+
+#[test]
+fn a_wall_velocity_given_as_a_function_of_time_moves_the_wall_by_its_integral() {
+    // The floor rises at v(t) = 0.02 (t − 0.02) m/s from t = 0.02 s to 0.07 s: by
+    // ∫ v dt = 0.01 × 0.05² = 2.5e-5 m, and the sphere on it with it (its overlap changes by
+    // m a / k ≈ 1e-11 m under the 0.02 m/s² lift).
+    let out = fresh_dir("lift");
+    let p = run_text(&out, LIFT, &[]).unwrap().cast::<rhai::Array>();
+    let x = unjam::scenario::options::to_vec3(&p[0].clone_cast::<rhai::Map>()["position"]).unwrap();
+    let delta = 2500.0 * std::f64::consts::PI * 1e-9 / 6.0 * 9.81 / 2032.23;
+    let rise = x.z - (0.5e-3 - delta);
+    // 2e-8 m (0.1 %): the floor moves by v(t_n) Δt each step, a Riemann sum of the
+    // integral (error ≈ 0.02 × 0.05 × Δt / 2 = 5e-9 m), and the sphere's rest at 0.02 s.
+    assert!((rise - 2.5e-5).abs() < 2e-8, "rose {rise:e} m");
+    // A function that does not give a velocity stops the run, naming the stage.
+    let bad = LIFT.replace("[0.0, 0.0, 0.02 * (t - 0.02)]", "\"up\"");
+    let e = run_text(&fresh_dir("lift-bad"), &bad, &[]).unwrap_err();
+    assert!(
+        e.message.contains("velocity function of stage `lift`")
+            && e.message.contains("three finite numbers"),
+        "{e}"
+    );
 }
