@@ -431,6 +431,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         abort_at_step,
         script: script.display().to_string(),
         overrides: overrides.clone(),
+        extensions: Default::default(),
     };
     let out_root = env.out_root.clone();
     let result = Session::new(env)

@@ -164,7 +164,7 @@ mod tests {
             y: vec!["outflow".into()],
             ..what
         };
-        let e = plot_series(&[root.clone()], &bad, &root.join("q")).unwrap_err();
+        let e = plot_series(std::slice::from_ref(&root), &bad, &root.join("q")).unwrap_err();
         assert!(
             e.message.contains("no column `outflow`") && e.message.contains("outflow_mass_kg"),
             "{e}"

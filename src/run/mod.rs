@@ -20,6 +20,7 @@
 pub mod build;
 pub mod checkpoint;
 pub mod console;
+pub mod extension;
 pub mod lock;
 pub mod manifest;
 pub mod outputs;
@@ -66,6 +67,8 @@ pub struct RunEnv {
     pub script: String,
     /// The `--set` overrides as given.
     pub overrides: Vec<String>,
+    /// Systems and series columns supplied from Rust (none from the command line).
+    pub extensions: extension::Extensions,
 }
 
 /// The scales of `plan`'s reduced units: the number-mean diameter of its spheres, their
@@ -162,8 +165,9 @@ impl<'a> Run<'a> {
         let scales = scales(plan, mass);
         std::fs::create_dir_all(&dir)
             .map_err(|e| io(&dir, format!("cannot create the run folder: {e}")))?;
-        let outputs = Outputs::create(&dir, plan, scales)?;
+        let outputs = Outputs::create(&dir, plan, scales, &env.extensions)?;
         let mut sim = sim;
+        env.extensions.install(&mut sim)?;
         if let Some(s) = &plan.sample {
             sim.world_mut().insert_resource(SampleBuffer {
                 rows_at: Periodic::every(s.every_steps),
@@ -205,7 +209,8 @@ impl<'a> Run<'a> {
         sim.world_mut().insert_resource(c.flow);
         sim.world_mut().insert_resource(c.buffer);
         c.stages.reinstall(plan, &mut sim);
-        let outputs = Outputs::resume(&dir, plan, scales, &c.outputs)?;
+        env.extensions.install(&mut sim)?;
+        let outputs = Outputs::resume(&dir, plan, scales, &c.outputs, &env.extensions)?;
         let mut clock = c.clock;
         clock.resumed += 1;
         Ok(Self::assemble(

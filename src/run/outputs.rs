@@ -24,6 +24,7 @@ use crate::observe::sample::SampleBuffer;
 use crate::observe::wall_loads;
 use crate::physics::contact::WallLoad;
 use crate::protocol::extract::Extraction;
+use crate::run::extension::Extensions;
 use crate::run::plan::{RunSpec, SnapshotSpec, StageSpec};
 use crate::run::stages::sample_now;
 use crate::simulation::Simulation;
@@ -89,6 +90,8 @@ pub struct Outputs {
     snapshot_plan: Option<SnapshotSpec>,
     snapshots_at: Periodic,
     scales: Scales,
+    /// The extensions whose columns end each row.
+    extensions: Extensions,
 }
 
 fn has_extraction(plan: &RunSpec) -> bool {
@@ -97,21 +100,28 @@ fn has_extraction(plan: &RunSpec) -> bool {
         .any(|s| matches!(s, StageSpec::Extract { .. }))
 }
 
-/// The header of `series.csv`: the observables' columns, then six per wall (its load).
-pub fn series_header(plan: &RunSpec) -> Vec<String> {
+/// The header of `series.csv`: the observables' columns, six per wall (its load), then the
+/// extensions' columns.
+pub fn series_header(plan: &RunSpec, extensions: &Extensions) -> Vec<String> {
     columns::header()
         .into_iter()
         .map(str::to_string)
         .chain(wall_loads::columns(plan.walls.len()))
+        .chain(extensions.columns())
         .collect()
 }
 
 impl Outputs {
     /// Creates the files of a new run in `dir` (which must exist).
-    pub fn create(dir: &Path, plan: &RunSpec, scales: Scales) -> Result<Self> {
-        let mut out = Self::closed(dir, plan, scales, SnapshotLog::default());
+    pub fn create(
+        dir: &Path,
+        plan: &RunSpec,
+        scales: Scales,
+        extensions: &Extensions,
+    ) -> Result<Self> {
+        let mut out = Self::closed(dir, plan, scales, SnapshotLog::default(), extensions);
         if plan.sample.is_some() {
-            let header = series_header(plan);
+            let header = series_header(plan, extensions);
             let header: Vec<&str> = header.iter().map(String::as_str).collect();
             out.series = Some(CsvLog::create(&dir.join("series.csv"), &header)?);
             out.distributions = Some(CsvLog::create(
@@ -130,10 +140,16 @@ impl Outputs {
     }
 
     /// Reopens the files of a run in `dir`, cut back to their lengths at the checkpoint.
-    pub fn resume(dir: &Path, plan: &RunSpec, scales: Scales, at: &OutputState) -> Result<Self> {
-        let mut out = Self::closed(dir, plan, scales, at.snapshots.clone());
+    pub fn resume(
+        dir: &Path,
+        plan: &RunSpec,
+        scales: Scales,
+        at: &OutputState,
+        extensions: &Extensions,
+    ) -> Result<Self> {
+        let mut out = Self::closed(dir, plan, scales, at.snapshots.clone(), extensions);
         if plan.sample.is_some() {
-            let header = series_header(plan);
+            let header = series_header(plan, extensions);
             let header: Vec<&str> = header.iter().map(String::as_str).collect();
             out.series = Some(CsvLog::resume(&dir.join("series.csv"), at.series, &header)?);
             out.distributions = Some(CsvLog::resume(
@@ -152,8 +168,15 @@ impl Outputs {
         Ok(out)
     }
 
-    fn closed(dir: &Path, plan: &RunSpec, scales: Scales, snapshots: SnapshotLog) -> Self {
+    fn closed(
+        dir: &Path,
+        plan: &RunSpec,
+        scales: Scales,
+        snapshots: SnapshotLog,
+        extensions: &Extensions,
+    ) -> Self {
         Self {
+            extensions: extensions.clone(),
             dir: dir.to_path_buf(),
             series: None,
             distributions: None,
@@ -214,6 +237,7 @@ impl Outputs {
                 };
                 let mut row = columns::row(&o);
                 row.extend(wall_loads::values(load));
+                row.extend(self.extensions.values(sim.world()));
                 series.write_row(&row)?;
             }
         }

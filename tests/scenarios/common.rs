@@ -24,6 +24,7 @@ pub fn env(out: &Path, threads: usize, overrides: &[&str]) -> RunEnv {
         abort_at_step: None,
         script: "test".into(),
         overrides: overrides.iter().map(|s| s.to_string()).collect(),
+        extensions: Default::default(),
     }
 }
 
