@@ -1,6 +1,7 @@
 //! Claim: a head-on collision under the linear spring–dashpot lasts t_col = π/ω and rebounds
 //! with e = exp(−η t_col) (η = γ/2m_eff, ω² = k/m_eff − η²), for a particle pair (m_eff = m/2)
-//! and a particle against a wall (m_eff = m): protocol §1's table.
+//! and a particle against a wall (m_eff = m): protocol §1's table; and for spheres of two
+//! sizes, with their reduced mass m_1 m_2 / (m_1 + m_2).
 
 use glam::DVec3;
 use unjam::world::{ContactParams, Wall};
@@ -136,4 +137,68 @@ fn clipping_the_normal_force_removes_attraction_and_raises_restitution() {
         e_clip > e_free * 1.01,
         "clipped e {e_clip} vs unclipped {e_free}"
     );
+}
+
+#[test]
+fn an_unequal_pair_collides_with_its_reduced_mass() {
+    // Spheres of 0.8 d and 1.2 d (masses 0.512 m and 1.728 m, m that of a 1 d sphere):
+    // m_eff = m_1 m_2 / (m_1 + m_2) = 0.395 m, against m/2 for an equal pair. The linear
+    // model's t_col and e follow from m_eff alone (the radii enter only the geometry).
+    let params = ContactParams::linear(2032.23, 0.0136);
+    let (r1, r2) = (0.8 * RADIUS, 1.2 * RADIUS);
+    let ball = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * DENSITY;
+    let (m1, m2) = (ball(r1), ball(r2));
+    let m_eff = m1 * m2 / (m1 + m2);
+    let c = params.collision(m_eff).unwrap();
+    let dt = c.collision_time / 2000.0;
+    let mut s = sim(params, dt, DVec3::ZERO, 1);
+    // Centre-of-mass frame: momenta ±p, approach speed 0.1 m/s.
+    let v0 = 0.1;
+    let (v1, v2) = (v0 * m2 / (m1 + m2), -v0 * m1 / (m1 + m2));
+    s.add_sphere(
+        0,
+        DVec3::new(-r1 - 1e-6, 0.0, 0.0),
+        r1,
+        DENSITY,
+        DVec3::X * v1,
+    )
+    .unwrap();
+    s.add_sphere(
+        0,
+        DVec3::new(r2 + 1e-6, 0.0, 0.0),
+        r2,
+        DENSITY,
+        DVec3::X * v2,
+    )
+    .unwrap();
+    let (mut prev_gap, mut prev_t, mut start) = (f64::INFINITY, 0.0, None);
+    let (t, e) = loop {
+        s.step().unwrap();
+        let p = s.particles();
+        let gap = p[1].position.x - p[0].position.x - (r1 + r2);
+        let rel = p[0].velocity.x - p[1].velocity.x;
+        let now = s.time();
+        let crossing = prev_t + (now - prev_t) * prev_gap / (prev_gap - gap);
+        if gap < 0.0 && prev_gap >= 0.0 {
+            start = Some(crossing);
+        } else if gap >= 0.0 && prev_gap < 0.0 {
+            break (crossing - start.unwrap(), -rel / v0);
+        }
+        (prev_gap, prev_t) = (gap, now);
+        assert!(now < 0.01, "no rebound within 10 ms");
+    };
+    // As for the equal pair at Δt = t_col / 2000: 1e-3 relative, far tighter than the
+    // difference from the equal pair's m/2 (t_col 11 % shorter, e 7 % lower here).
+    assert!(
+        (t - c.collision_time).abs() < 1e-3 * c.collision_time,
+        "t_col {t} vs {}",
+        c.collision_time
+    );
+    assert!(
+        (e - c.restitution).abs() < 1e-3 * c.restitution,
+        "e {e} vs {}",
+        c.restitution
+    );
+    let equal = params.collision(0.5 * mass()).unwrap();
+    assert!((c.collision_time / equal.collision_time - 1.0).abs() > 0.05);
 }
