@@ -6,6 +6,7 @@ mod api;
 mod bad_input;
 mod cli;
 mod common;
+mod examples;
 mod extension;
 mod extraction;
 mod full_disk;

@@ -1,0 +1,51 @@
+//! The shipped examples beside the silo (`tests/scenarios/silo.rs`) at a tiny scale: the
+//! drum turns its bed (the spheres drag against the drum's turn: their torque on it about its
+//! axis opposes its spin), and the press's servo lid reaches its pressure.
+
+use crate::common::*;
+
+fn mean_of_last(rows: &[std::collections::HashMap<String, f64>], n: usize, key: &str) -> f64 {
+    rows[rows.len() - n..].iter().map(|r| r[key]).sum::<f64>() / n as f64
+}
+
+#[test]
+fn the_drum_example_turns_its_bed_against_the_drums_torque() {
+    let out = fresh_dir("drum");
+    let sets = [
+        "particles=200",
+        "drum_d=14",
+        "length_d=5",
+        "settle_time=0.1",
+        "spin_time=0.1",
+        "rpm=30",
+    ];
+    let _ = run_file(&scenario("examples/drum.rhai"), env(&out, 2, &sets)).unwrap();
+    let rows = read_csv(&out.join("drum-rpm30.0-mu0.5-seed1/series.csv"));
+    // The drum (wall 1) spins at +ω about y; the bed it lifts pulls back: over the last
+    // 50 ms the spheres' torque on it about y is negative, and far from round-off (the bed's
+    // weight times its lever, ≈ 200 m g × R/2 ≈ 1e-5 N m).
+    let torque = mean_of_last(&rows, 50, "wall1_ty_Nm");
+    assert!(
+        torque < -1e-7,
+        "the bed's torque on the drum, {torque:e} N m"
+    );
+    // And the bed moves: its spheres are not at rest.
+    assert!(rows.last().unwrap()["kinetic_energy_J"] > 0.0);
+}
+
+#[test]
+fn the_press_example_holds_its_pressure() {
+    let out = fresh_dir("press-example");
+    let sets = [
+        "particles=200",
+        "width_d=6",
+        "pressures=[300.0]",
+        "hold_time=0.1",
+    ];
+    let _ = run_file(&scenario("examples/press.rhai"), env(&out, 2, &sets)).unwrap();
+    let rows = read_csv(&out.join("press-mu0.5-seed1/series.csv"));
+    // 300 Pa on the 6 mm × 6 mm lid: 10.8 mN; the mean of the last 20 rows within 5 % (the
+    // rows ring with the contacts' vibration).
+    let lid = mean_of_last(&rows, 20, "wall6_fz_N");
+    assert!((lid - 0.0108).abs() < 0.05 * 0.0108, "lid load {lid} N");
+}
