@@ -89,6 +89,8 @@ pub mod name {
     pub const OUTFLOW_MASS_KG: &str = "outflow_mass_kg";
     /// Spheres inserted so far.
     pub const INSERTED: &str = "inserted";
+    /// Spheres an insertion batch found no room for so far.
+    pub const NOT_INSERTED: &str = "not_inserted";
 }
 
 /// The scales of a run's reduced units (d is the diameter of the run's first spheres) and its
@@ -126,7 +128,8 @@ pub struct Observables<'a> {
     pub flow: FlowCounts,
 }
 
-/// The insertion and outflow counts of a row (from [`Flow`](crate::protocol::flow::Flow)).
+/// The insertion and outflow counts of a run so far (kept by
+/// [`Flow`](crate::protocol::flow::Flow), read by a row).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct FlowCounts {
     /// Spheres deleted by outflow so far.
@@ -135,17 +138,8 @@ pub struct FlowCounts {
     pub out_mass: f64,
     /// Spheres inserted so far.
     pub inserted: u64,
-}
-
-impl FlowCounts {
-    /// The counts of `flow`.
-    pub fn of(flow: &crate::protocol::flow::Flow) -> Self {
-        Self {
-            out_count: flow.out_count,
-            out_mass: flow.out_mass,
-            inserted: flow.inserted,
-        }
-    }
+    /// Spheres an insertion batch could not place (no room left in its region) so far.
+    pub not_inserted: u64,
 }
 
 /// One observable of the table.
@@ -302,6 +296,7 @@ pub const TABLE: &[Entry] = {
             o.flow.out_mass
         }),
         count(INSERTED, |o| o.flow.inserted as f64),
+        count(NOT_INSERTED, |o| o.flow.not_inserted as f64),
         // For criteria only: the energy per particle in J and the energy unit m g d.
         Entry {
             column: None,
@@ -477,7 +472,7 @@ mod tests {
                 "removed"
             ]
         );
-        assert_eq!(header().len(), 38);
+        assert_eq!(header().len(), 39);
         assert!(is_column("zeta_mean_strong") && !is_column("mgd"));
     }
 }

@@ -15,6 +15,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::Result;
+use crate::observe::columns::FlowCounts;
 use crate::protocol::fill::random_positions_up_to;
 use crate::simulation::Simulation;
 use crate::trigger::Periodic;
@@ -64,14 +65,8 @@ pub struct Outflow {
 pub struct Flow {
     /// The outflow boundaries, active for the whole run.
     pub outflows: Vec<Outflow>,
-    /// Spheres deleted by outflow so far.
-    pub out_count: u64,
-    /// Their mass, kg.
-    pub out_mass: f64,
-    /// Spheres inserted so far.
-    pub inserted: u64,
-    /// Spheres an insertion event could not place (no room left in its region) so far.
-    pub not_inserted: u64,
+    /// What was inserted and what left so far.
+    pub counts: FlowCounts,
 }
 
 /// System (`Protocol` slot, exclusive): despawns, in id order, the spheres whose centres have
@@ -105,8 +100,8 @@ pub fn delete_outflow(world: &mut World) {
         world.despawn(*e);
     }
     let mut flow = world.resource_mut::<Flow>();
-    flow.out_count += gone.len() as u64;
-    flow.out_mass += gone.iter().map(|g| g.2).sum::<f64>();
+    flow.counts.out_count += gone.len() as u64;
+    flow.counts.out_mass += gone.iter().map(|g| g.2).sum::<f64>();
 }
 
 /// The seed of insertion event `event` of the stage with index `stage`, from the run's
@@ -148,8 +143,8 @@ pub fn insert_batch(
     sim.spawn_sized_spheres(0, density, states)?;
     let missed = radii.len() - placed;
     if let Some(mut flow) = sim.resource_mut::<Flow>() {
-        flow.inserted += placed as u64;
-        flow.not_inserted += missed as u64;
+        flow.counts.inserted += placed as u64;
+        flow.counts.not_inserted += missed as u64;
     }
     Ok((placed, missed))
 }

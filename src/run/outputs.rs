@@ -204,7 +204,7 @@ impl Outputs {
         let flow = sim
             .world()
             .get_resource::<crate::protocol::flow::Flow>()
-            .map(columns::FlowCounts::of)
+            .map(|f| f.counts)
             .unwrap_or_default();
         let (rows, dists, loads) = sim
             .resource_mut::<SampleBuffer>()

@@ -251,7 +251,7 @@ impl WallChange {
             w.servo = None;
         }
         if self.velocity_fn.is_some() {
-            // Set at the stage's start by the first evaluation.
+            // The velocity is the function's, set by its first evaluation at the stage's start.
             w.servo = None;
         }
         if let Some(v) = self.angular_velocity {

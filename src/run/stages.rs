@@ -110,7 +110,7 @@ pub fn sample_now(sim: &mut Simulation, plan: &RunSpec) -> Sample {
 fn flow(sim: &Simulation) -> FlowCounts {
     sim.world()
         .get_resource::<crate::protocol::flow::Flow>()
-        .map(FlowCounts::of)
+        .map(|f| f.counts)
         .unwrap_or_default()
 }
 
@@ -118,6 +118,23 @@ fn removed(sim: &Simulation) -> u64 {
     sim.world()
         .get_resource::<Extraction>()
         .map_or(0, |e| e.removed)
+}
+
+/// Sets wall `wall`'s velocity to its function `p` of the time now (of stage `name`).
+fn drive(
+    sim: &mut Simulation,
+    criteria: &mut dyn Criteria,
+    wall: usize,
+    name: &str,
+    p: &crate::run::plan::WallProgram,
+) -> Result<()> {
+    let v = criteria.vector(p.function, sim.time()).map_err(|e| {
+        UnjamError::invalid(format!(
+            "velocity function of stage `{name}` (given at {}): {e}",
+            p.at
+        ))
+    })?;
+    sim.set_wall_velocity(wall, v)
 }
 
 impl Stages {
@@ -147,7 +164,7 @@ impl Stages {
                 self.start_step = sim.steps();
                 self.start_time = sim.time();
                 self.previous = None;
-                self.start(plan, sim, stage, &mut events)?;
+                self.start(plan, sim, stage, &mut events, criteria)?;
             }
             let Some(converged) = self.ended(plan, sim, scales, stage, criteria)? else {
                 break;
@@ -266,6 +283,7 @@ impl Stages {
         sim: &mut Simulation,
         stage: &StageSpec,
         events: &mut Vec<StageEvent>,
+        criteria: &mut dyn Criteria,
     ) -> Result<()> {
         match stage {
             StageSpec::Extract {
@@ -313,8 +331,12 @@ impl Stages {
                 m.set_pair(Materials::SPHERES, Materials::SPHERES, p)?;
                 sim.set_materials(m)?;
             }
-            StageSpec::SetWall { wall, change, .. } => {
+            StageSpec::SetWall { name, wall, change } => {
                 sim.update_wall(*wall, |w| change.apply(w))?;
+                // A velocity function takes effect now, then on its trigger.
+                if let Some(p) = &change.velocity_fn {
+                    drive(sim, criteria, *wall, name, p)?;
+                }
             }
             StageSpec::Run { .. } | StageSpec::Until { .. } | StageSpec::Insert { .. } => {}
         }
@@ -379,16 +401,9 @@ impl Stages {
             }
         }
         for (wall, name, p) in programs {
-            if !Periodic::every(p.every_steps).fires(sim.steps()) {
-                continue;
+            if Periodic::every(p.every_steps).fires(sim.steps()) {
+                drive(sim, criteria, wall, name, p)?;
             }
-            let v = criteria.vector(p.function, sim.time()).map_err(|e| {
-                UnjamError::invalid(format!(
-                    "velocity function of stage `{name}` (given at {}): {e}",
-                    p.at
-                ))
-            })?;
-            sim.set_wall_velocity(wall, v)?;
         }
         Ok(())
     }

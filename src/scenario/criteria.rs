@@ -101,6 +101,20 @@ pub struct ScriptCriteria<'a> {
     pub closures: &'a [FnPtr],
 }
 
+impl ScriptCriteria<'_> {
+    /// Calls script function `index` with `arg` within the script's context; an error says
+    /// where in the script it arose.
+    fn call(&self, index: usize, arg: Dynamic) -> Result<Dynamic, String> {
+        let closure = self
+            .closures
+            .get(index)
+            .ok_or_else(|| format!("no script function {index}"))?;
+        closure
+            .call_within_context(self.ctx, (arg,))
+            .map_err(|e| innermost(&e))
+    }
+}
+
 impl Criteria for ScriptCriteria<'_> {
     fn check(
         &mut self,
@@ -110,25 +124,13 @@ impl Criteria for ScriptCriteria<'_> {
     ) -> Result<bool, String> {
         let mut o = ObservableMap::of(now);
         o.previous = previous.map(|p| Box::new(ObservableMap::of(p)));
-        let closure = self
-            .closures
-            .get(index)
-            .ok_or_else(|| format!("no criterion {index}"))?;
-        let v: Dynamic = closure
-            .call_within_context(self.ctx, (Dynamic::from(o),))
-            .map_err(|e| innermost(&e))?;
+        let v = self.call(index, Dynamic::from(o))?;
         v.as_bool()
             .map_err(|t| format!("the criterion must return true or false, got {t}"))
     }
 
     fn vector(&mut self, index: usize, t: f64) -> Result<glam::DVec3, String> {
-        let closure = self
-            .closures
-            .get(index)
-            .ok_or_else(|| format!("no function {index}"))?;
-        let v: Dynamic = closure
-            .call_within_context(self.ctx, (Dynamic::from(t),))
-            .map_err(|e| innermost(&e))?;
+        let v = self.call(index, Dynamic::from(t))?;
         crate::scenario::options::to_vec3(&v)
             .filter(|v| v.is_finite())
             .ok_or_else(|| {

@@ -351,37 +351,29 @@ impl Simulation {
             limit: f64::INFINITY,
             stiffest: "no contact".into(),
         };
+        // Keeps the stiffest mode; `what` names the pair only when it is kept.
+        let mut consider = |(limit, mode): (f64, &str), what: &dyn Fn() -> String| {
+            if limit < best.limit {
+                best = StabilityReport {
+                    limit,
+                    stiffest: format!("{} {mode}", what()),
+                };
+            }
+        };
         for (a, pa) in least.iter().enumerate() {
             let Some((m, r, i)) = *pa else { continue };
+            let name_a = materials.name(a as u16);
             for (b, pb) in least.iter().enumerate().skip(a) {
                 let Some(partner) = *pb else { continue };
-                let (limit, mode) =
+                let mode =
                     materials
                         .pair(a as u16, b as u16)
                         .stability_limit(m, r, i, Some(partner));
-                if limit < best.limit {
-                    best = StabilityReport {
-                        limit,
-                        stiffest: format!(
-                            "{}–{} {mode}",
-                            materials.name(a as u16),
-                            materials.name(b as u16)
-                        ),
-                    };
-                }
+                consider(mode, &|| format!("{name_a}–{}", materials.name(b as u16)));
             }
             for &w in &wall_materials {
-                let (limit, mode) = materials.pair(a as u16, w).stability_limit(m, r, i, None);
-                if limit < best.limit {
-                    best = StabilityReport {
-                        limit,
-                        stiffest: format!(
-                            "{}–wall({}) {mode}",
-                            materials.name(a as u16),
-                            materials.name(w)
-                        ),
-                    };
-                }
+                let mode = materials.pair(a as u16, w).stability_limit(m, r, i, None);
+                consider(mode, &|| format!("{name_a}–wall({})", materials.name(w)));
             }
         }
         best

@@ -78,11 +78,7 @@ impl Simulation {
     /// wall at the last step, by wall index
     /// ([`wall_loads`](crate::observe::wall_loads::wall_loads)); zero before the first step.
     pub fn wall_loads(&mut self) -> Vec<crate::physics::contact::WallLoad> {
-        let mut walls = Vec::new();
-        crate::world::walls_by_index(
-            &mut walls,
-            self.world.query::<(&Wall, &WallIndex)>().iter(&self.world),
-        );
+        let walls = self.walls();
         // Positions in row order: the order the contact stage and its lists use.
         let pos: Vec<Position> = self
             .world

@@ -49,6 +49,7 @@ fn a_silo_fills_by_insertion_holds_until_opened_and_discharges_through_its_orifi
         column(&rows, "outflow"),
     );
     assert_eq!(*ins.last().unwrap(), 200.0, "4 batches of 50, all placed");
+    assert_eq!(rows.last().unwrap()["not_inserted"], 0.0);
     for k in 0..rows.len() {
         assert_eq!(n[k], ins[k] - gone[k], "row {k}: N = inserted − outflow");
     }
@@ -205,4 +206,30 @@ fn a_wall_velocity_given_as_a_function_of_time_moves_the_wall_by_its_integral() 
             && e.message.contains("three finite numbers"),
         "{e}"
     );
+}
+
+#[test]
+fn an_insertion_batch_with_no_room_inserts_what_fits_and_counts_the_rest() {
+    // 100 spheres of 1 mm into a 4 mm × 4 mm × 2 mm slab: random addition fits at most
+    // ≈ 0.38 × 32 mm³ / 0.52 mm³ ≈ 23 (fewer beside the walls), so most are left out.
+    let script = r#"
+let r = new_run("full", #{ dt: 1e-5 });
+r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });
+r.open_box(#{ width: 4e-3 });
+r.sample(#{ every_steps: 10 });
+r.insert(#{ count: 100, diameter: 1e-3, lo: [0.0, 0.0, 0.0], hi: [4e-3, 4e-3, 2e-3],
+            every_steps: 100, steps: 100 });
+r.execute();
+"#;
+    let out = fresh_dir("insert-full");
+    let _ = run_text(&out, script, &[]).unwrap();
+    let last = read_csv(&out.join("full/series.csv")).pop().unwrap();
+    let (n, missed) = (last["inserted"], last["not_inserted"]);
+    assert!(n > 0.0 && n < 30.0, "{n} inserted");
+    assert_eq!(
+        n + missed,
+        100.0,
+        "each sphere of the batch is inserted or counted missing"
+    );
+    assert_eq!(last["particles"], n);
 }
