@@ -1,6 +1,7 @@
 //! Claim: the Verlet list holds exactly the pairs closer than R_i + R_j + skin (checked against
 //! all N² pairs), after the first build, after motion, and after particles are removed and
-//! added, at a size ratio of 3 and in a periodic box (at the nearest image); and it is rebuilt
+//! added, at a size ratio of 3, in a periodic box (at the nearest image) and without the cell-order
+//! sort; and it is rebuilt
 //! only when needed.
 
 use std::collections::BTreeSet;
@@ -209,4 +210,27 @@ fn verlet_list_equals_brute_force_in_a_periodic_box() {
         .filter(|p| periodic.image(p.position) != [0, 0, 0])
         .count();
     assert!(crossed > 0, "no sphere crossed a face");
+}
+
+#[test]
+fn verlet_list_equals_brute_force_without_the_cell_order_sort() {
+    // Unsorted, rows within a cell are not consecutive: the half stencil must then go by each
+    // row's slot in the cell's list, and still meet every pair once.
+    let column = Column {
+        particles: 1200,
+        width_d: 8.0,
+        threads: 2,
+        seed: 4,
+        ..Default::default()
+    };
+    let skin = 0.1 * column.diameter;
+    let mut s = column.build().unwrap();
+    s.world_mut()
+        .resource_mut::<unjam::physics::broadphase::NeighborList>()
+        .sort_particles = false;
+    s.run(3000).unwrap();
+    s.rebuild_neighbor_list().unwrap();
+    let c = s.world().resource::<ContactStore>();
+    assert_eq!(listed(&s).len(), c.len(), "a pair is listed twice");
+    assert_eq!(listed(&s), brute_force(&mut s, skin));
 }

@@ -330,20 +330,22 @@ pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
         let (f_r, xi_r) = capped_spring(at(&b.rolling), n, v_r, q.rolling.at(l), f_abs, dt);
         let nfr = cross(n, f_r);
         let nft = cross(n, f_t);
+        let (old_t, old_r) = (at(&b.tangential), at(&b.rolling));
         for c in 0..3 {
             let m_r = arm * nfr[c];
-            if kept {
-                // Zeros as the scalar law writes them (+0.0), the springs as they were.
-                b.force[c][l] = 0.0;
-                b.torque_i[c][l] = 0.0;
-                b.torque_j[c][l] = 0.0;
-            } else {
-                b.force[c][l] = f_t[c] - f_n * n[c];
-                b.torque_i[c][l] = arm_i * nft[c] + m_r;
-                b.torque_j[c][l] = arm_j * nft[c] - m_r;
-                b.tangential[c][l] = xi_t[c];
-                b.rolling[c][l] = xi_r[c];
-            }
+            // A kept contact writes zeros as the scalar law does (+0.0) and its springs as
+            // they were. Every lane stores unconditionally and selects the value, so the
+            // compiler blends instead of emitting masked stores (slow on x86).
+            let (f, ti, tj) = (
+                f_t[c] - f_n * n[c],
+                arm_i * nft[c] + m_r,
+                arm_j * nft[c] - m_r,
+            );
+            b.force[c][l] = if kept { 0.0 } else { f };
+            b.torque_i[c][l] = if kept { 0.0 } else { ti };
+            b.torque_j[c][l] = if kept { 0.0 } else { tj };
+            b.tangential[c][l] = if kept { old_t[c] } else { xi_t[c] };
+            b.rolling[c][l] = if kept { old_r[c] } else { xi_r[c] };
         }
         b.normal_force[l] = f_n;
         b.tangential_force_sq[l] = if kept {

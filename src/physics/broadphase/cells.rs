@@ -1,0 +1,258 @@
+//! The cell grid of the neighbour search: cells of edge ≥ 2 R_max + skin over the particles'
+//! bounding box (tiling a periodic box exactly along its axes), binned by a counting sort, the
+//! block size of the contact stage, and the half stencil that meets each pair of rows in
+//! neighbouring cells once. Reads positions, radii and the periodic box; writes the grid of
+//! [`NeighborList`].
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use super::{MIN_BLOCK_ROWS, NeighborList, ROW_CHUNK};
+use crate::error::UnjamError;
+use crate::physics::contact::BLOCK_ROWS;
+use crate::world::{PeriodicBox, Position, Radius};
+
+/// Cell grid geometry, recomputed at every build from the particles' bounding box (and the
+/// periodic box along its axes: there the cells tile [lo, hi) exactly).
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Grid {
+    pub(super) origin: DVec3,
+    pub(super) inv_cell: DVec3,
+    pub(super) dims: [usize; 3],
+    /// The periodic box, whose axes wrap (positions are binned wrapped into it).
+    pub(super) periodic: Option<PeriodicBox>,
+}
+
+impl Grid {
+    #[inline]
+    fn coords(&self, x: DVec3) -> [usize; 3] {
+        let x = match &self.periodic {
+            None => x,
+            Some(p) => p.wrap(x),
+        };
+        let c = (x - self.origin) * self.inv_cell;
+        [
+            (c.x as usize).min(self.dims[0] - 1),
+            (c.y as usize).min(self.dims[1] - 1),
+            (c.z as usize).min(self.dims[2] - 1),
+        ]
+    }
+
+    #[inline]
+    fn index(&self, c: [usize; 3]) -> usize {
+        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+    }
+}
+
+/// Most cells per particle the grid may use before its cells are enlarged (keeps memory
+/// bounded when a few particles fly far from the packing).
+const MAX_CELLS_PER_PARTICLE: usize = 8;
+
+impl NeighborList {
+    /// Bins particles into cells of edge ≥ 2 R_max + skin (counting sort, stable in row order).
+    /// Fails when a periodic axis has room for fewer than three cells (then a pair could be
+    /// listed twice, or not at its nearest image).
+    pub(super) fn build_cells(
+        &mut self,
+        pos: &[Position],
+        rad: &[Radius],
+        periodic: Option<PeriodicBox>,
+    ) -> Result<(), UnjamError> {
+        let n = pos.len();
+        if n == 0 {
+            self.grid = Grid {
+                origin: DVec3::ZERO,
+                inv_cell: DVec3::ONE,
+                dims: [1, 1, 1],
+                periodic: None,
+            };
+            self.cell_start = vec![0, 0];
+            self.cell_rows.clear();
+            self.cell_of.clear();
+            return Ok(());
+        }
+        let (lo, hi, r_max) = pos
+            .par_chunks(ROW_CHUNK * 4)
+            .zip(rad.par_chunks(ROW_CHUNK * 4))
+            .map(|(p, r)| {
+                let mut lo = DVec3::splat(f64::INFINITY);
+                let mut hi = DVec3::splat(f64::NEG_INFINITY);
+                let mut rm = 0.0f64;
+                for (p, r) in p.iter().zip(r) {
+                    lo = lo.min(p.0);
+                    hi = hi.max(p.0);
+                    rm = rm.max(r.0);
+                }
+                (lo, hi, rm)
+            })
+            .reduce(
+                || {
+                    (
+                        DVec3::splat(f64::INFINITY),
+                        DVec3::splat(f64::NEG_INFINITY),
+                        0.0,
+                    )
+                },
+                |a, b| (a.0.min(b.0), a.1.max(b.1), a.2.max(b.2)),
+            );
+        let mut cell = 2.0 * r_max + self.skin;
+        let extent = (hi - lo).max(DVec3::splat(cell));
+        let max_cells = (MAX_CELLS_PER_PARTICLE * n).max(64);
+        let axes = periodic.map_or([false; 3], |p| p.axes);
+        let dims_for = |cell: f64| {
+            let mut d = (extent / cell).floor() + DVec3::ONE;
+            if let Some(p) = &periodic {
+                for k in 0..3 {
+                    if axes[k] {
+                        d[k] = (p.length()[k] / cell).floor();
+                    }
+                }
+            }
+            d
+        };
+        let dims = loop {
+            let d = dims_for(cell);
+            let total = d.x * d.y * d.z;
+            if total <= max_cells as f64 {
+                break [d.x as usize, d.y as usize, d.z as usize];
+            }
+            cell *= (total / max_cells as f64).cbrt().max(1.01);
+        };
+        let mut origin = lo;
+        let mut inv_cell = DVec3::splat(1.0 / cell);
+        if let Some(p) = &periodic {
+            for k in 0..3 {
+                if axes[k] {
+                    if dims[k] < 3 {
+                        return Err(UnjamError::invalid(format!(
+                            "the periodic box is {} m long along {}, less than three neighbour \
+                             cells of 2 R_max + skin = {} m: enlarge the box (or reduce the \
+                             skin)",
+                            p.length()[k],
+                            ["x", "y", "z"][k],
+                            2.0 * r_max + self.skin
+                        )));
+                    }
+                    origin[k] = p.lo[k];
+                    inv_cell[k] = dims[k] as f64 / p.length()[k];
+                }
+            }
+        }
+        self.grid = Grid {
+            origin,
+            inv_cell,
+            dims,
+            periodic,
+        };
+        let grid = self.grid;
+        let ncell = dims[0] * dims[1] * dims[2];
+        self.cell_of.clear();
+        self.cell_of
+            .extend(pos.iter().map(|p| grid.index(grid.coords(p.0)) as u32));
+        self.cell_start.clear();
+        self.cell_start.resize(ncell + 1, 0);
+        for &c in &self.cell_of {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..ncell {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.cell_rows.clear();
+        self.cell_rows.resize(n, 0);
+        let mut fill: Vec<u32> = self.cell_start[..ncell].to_vec();
+        for (r, &c) in self.cell_of.iter().enumerate() {
+            self.cell_rows[fill[c as usize] as usize] = r as u32;
+            fill[c as usize] += 1;
+        }
+        Ok(())
+    }
+
+    /// Rows per block of the contact stage: four times the fullest layer of cells (in cell
+    /// order a neighbour lies at most about two layers of rows away, so nearly every pair stays
+    /// within its block or the next, and few go to the serial far phase), clamped to
+    /// [`MIN_BLOCK_ROWS`, `BLOCK_ROWS`]. Small systems thus still split into several blocks and
+    /// run on several threads. A function of the state only, never of the thread count.
+    pub(super) fn block_rows(&self) -> usize {
+        let [nx, ny, nz] = self.grid.dims;
+        let layer = nx * ny;
+        let fullest = (0..nz)
+            .map(|z| {
+                let (a, b) = (z * layer, ((z + 1) * layer).min(self.cell_start.len() - 1));
+                (self.cell_start[b] - self.cell_start[a]) as usize
+            })
+            .max()
+            .unwrap_or(0);
+        (4 * fullest).clamp(MIN_BLOCK_ROWS, BLOCK_ROWS)
+    }
+
+    /// Calls `f(run)` for each run of rows that may pair with the row in slot `p` of
+    /// `cell_rows` (row r, at `x`) and comes after it in the half stencil: the rest of r's cell
+    /// and the next cell along x, the three cells along x of the next y-row, and the nine of the
+    /// next z-layer. Each unordered pair of rows in neighbouring cells is thus met once, from
+    /// the row that comes first in (z, y, x) cell order, or slot order within a cell. Along a
+    /// periodic axis the neighbours wrap (it has at least three cells, so no pair is met twice);
+    /// at its ends a run of cells along x comes as two runs.
+    #[inline]
+    pub(super) fn for_each_forward_run(&self, p: usize, x: DVec3, mut f: impl FnMut(&[u32])) {
+        let g = &self.grid;
+        let c = g.coords(x);
+        let wraps = g.periodic.map_or([false; 3], |b| b.axes);
+        let [dx, dy, _] = g.dims;
+        let runs = &self.cell_rows;
+        let start = &self.cell_start;
+        let row_of = |z: usize, y: usize| (z * dy + y) * dx;
+        // The next cell along an axis, wrapping where periodic, none at a wall.
+        let next = |k: usize| -> Option<usize> {
+            if c[k] + 1 < g.dims[k] {
+                Some(c[k] + 1)
+            } else if wraps[k] {
+                Some(0)
+            } else {
+                None
+            }
+        };
+        // The cells x − 1..=x + 1 of one (z, y) row of cells, as one or two runs.
+        let around_x = |row: usize, f: &mut dyn FnMut(&[u32])| {
+            let x_wraps = wraps[0] && (c[0] == 0 || c[0] == dx - 1);
+            if x_wraps {
+                let (near, far) = if c[0] == 0 {
+                    ((0, 1), dx - 1)
+                } else {
+                    ((dx - 2, dx - 1), 0)
+                };
+                f(&runs[start[row + near.0] as usize..start[row + near.1 + 1] as usize]);
+                f(&runs[start[row + far] as usize..start[row + far + 1] as usize]);
+            } else {
+                let (l, h) = (c[0].saturating_sub(1), (c[0] + 1).min(dx - 1));
+                f(&runs[start[row + l] as usize..start[row + h + 1] as usize]);
+            }
+        };
+        // This cell after slot p, and the next cell along x (adjacent in storage unless x
+        // wraps).
+        let here = row_of(c[2], c[1]);
+        match next(0) {
+            Some(nx) if nx == c[0] + 1 => f(&runs[p + 1..start[here + nx + 1] as usize]),
+            Some(nx) => {
+                f(&runs[p + 1..start[here + c[0] + 1] as usize]);
+                f(&runs[start[here + nx] as usize..start[here + nx + 1] as usize]);
+            }
+            None => f(&runs[p + 1..start[here + c[0] + 1] as usize]),
+        }
+        if let Some(ny) = next(1) {
+            around_x(row_of(c[2], ny), &mut f);
+        }
+        if let Some(nz) = next(2) {
+            let (ys, m) = if wraps[1] && c[1] == 0 {
+                ([dy - 1, 0, 1], 3)
+            } else if wraps[1] && c[1] == dy - 1 {
+                ([dy - 2, dy - 1, 0], 3)
+            } else {
+                let (l, h) = (c[1].saturating_sub(1), (c[1] + 1).min(dy - 1));
+                ([l, l + 1, h], h - l + 1)
+            };
+            for &y in &ys[..m] {
+                around_x(row_of(nz, y), &mut f);
+            }
+        }
+    }
+}

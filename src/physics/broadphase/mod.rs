@@ -1,0 +1,283 @@
+//! Neighbour search (broadphase): a cell list with a Verlet skin. Reads positions, radii, ids,
+//! walls and the periodic box; writes the candidate pairs of [`ContactStore`] and
+//! [`WallContactStore`] and moves each surviving pair's history into the new lists.
+//!
+//! The list is rebuilt only when the largest displacement since the last build exceeds half
+//! the skin (then no pair can have closed the gap R_i + R_j + skin without being listed), or
+//! when particles were added or removed. This file holds the Verlet bookkeeping and the
+//! system; `cells.rs` the grid and its half stencil, `pairs.rs` the pair lists and the
+//! history carry-over.
+
+mod cells;
+mod pairs;
+
+pub(crate) use pairs::rebuild;
+
+use bevy_ecs::prelude::*;
+use glam::DVec3;
+use rayon::prelude::*;
+
+use crate::error::{ErrorKind, UnjamError};
+use crate::physics::contact::{ContactStore, WallContactStore};
+use crate::world::{
+    AngularVelocity, Fault, Force, Inertia, Mass, MaterialId, Particle, ParticleId, PeriodicBox,
+    Position, Radius, Threads, Torque, Velocity, Wall, WallIndex,
+};
+use cells::Grid;
+
+/// Fewest rows per block of the contact stage (see `NeighborList::block_rows`).
+pub const MIN_BLOCK_ROWS: usize = 256;
+
+/// Rows per parallel work item. Fixed, so the work split (and every result) is the same for
+/// any thread count.
+pub const ROW_CHUNK: usize = 1024;
+
+/// Verlet-list bookkeeping and the cell-list scratch buffers.
+#[derive(Resource, Debug, Clone)]
+pub struct NeighborList {
+    /// Verlet skin, m: pairs closer than R_i + R_j + skin are listed.
+    pub skin: f64,
+    /// Number of rebuilds so far.
+    pub rebuilds: u64,
+    /// Rebuild at the next broadphase regardless of displacements.
+    pub force_rebuild: bool,
+    /// Rebuild at every step (a benchmark setting: it measures the rebuild itself; the
+    /// results are those of the Verlet policy, since a list built every step holds every
+    /// touching pair too, but the pair order, and so the round-off, differs).
+    pub rebuild_every_step: bool,
+    /// Permute particles into cell order at each rebuild (default: on; off only to measure
+    /// what the ordering buys).
+    pub sort_particles: bool,
+    reference: Vec<DVec3>,
+    /// The walls (by index) as they were at the last build: a moving wall's surface must
+    /// not travel more than half the skin between builds.
+    wall_reference: Vec<Wall>,
+    rows: usize,
+    cell_of: Vec<u32>,
+    cell_start: Vec<u32>,
+    cell_rows: Vec<u32>,
+    grid: Grid,
+}
+
+impl NeighborList {
+    /// A list with Verlet skin `skin` (m), to be built at the first step.
+    pub fn new(skin: f64) -> Self {
+        Self {
+            skin,
+            rebuilds: 0,
+            force_rebuild: true,
+            rebuild_every_step: false,
+            sort_particles: true,
+            reference: Vec::new(),
+            wall_reference: Vec::new(),
+            rows: 0,
+            cell_of: Vec::new(),
+            cell_start: Vec::new(),
+            cell_rows: Vec::new(),
+            grid: Grid::default(),
+        }
+    }
+
+    /// Largest displacement since the last build, m (0 before the first build).
+    pub fn max_displacement(&self, positions: &[Position], threads: &Threads) -> f64 {
+        if self.reference.len() != positions.len() {
+            return f64::INFINITY;
+        }
+        threads.0.install(|| {
+            positions
+                .par_chunks(ROW_CHUNK * 4)
+                .zip(self.reference.par_chunks(ROW_CHUNK * 4))
+                .map(|(p, r)| {
+                    p.iter()
+                        .zip(r)
+                        .map(|(p, r)| (p.0 - *r).length_squared())
+                        .fold(0.0f64, f64::max)
+                })
+                .reduce(|| 0.0, f64::max)
+                .sqrt()
+        })
+    }
+
+    /// Whether a moving wall has travelled more than half the skin since the last build (or
+    /// the walls changed): with the particles' half-skin bound, no sphere can then have
+    /// reached a wall it is not listed against.
+    fn walls_moved<'a>(&self, walls: impl Iterator<Item = (&'a Wall, &'a WallIndex)>) -> bool {
+        let mut count = 0;
+        let moved = walls.into_iter().any(|(w, i)| {
+            count += 1;
+            self.wall_reference.get(i.0 as usize).is_none_or(|w0| {
+                w.active != w0.active || (w.moves() && w.displacement_since(w0) > 0.5 * self.skin)
+            })
+        });
+        moved || count != self.wall_reference.len()
+    }
+}
+
+/// Returns the only non-empty chunk of a contiguous query, `None` if there are no entities, or
+/// a layout error if the particles are spread over several tables.
+pub(crate) fn single_chunk<T>(
+    iter: impl Iterator<Item = T>,
+    len: impl Fn(&T) -> usize,
+) -> Result<Option<T>, UnjamError> {
+    let mut found = None;
+    for chunk in iter {
+        if len(&chunk) == 0 {
+            continue;
+        }
+        if found.is_some() {
+            return Err(UnjamError::new(
+                ErrorKind::Layout,
+                "particles are split over several ECS tables: every particle must carry exactly \
+                 the ParticleBundle components (do not insert or remove components on particles)",
+            ));
+        }
+        found = Some(chunk);
+    }
+    Ok(found)
+}
+
+/// Splits `data` into consecutive pieces at `ends` (each the end index of one piece).
+pub(crate) fn split_at_ends<T>(
+    mut data: &mut [T],
+    ends: impl Iterator<Item = usize>,
+) -> Vec<&mut [T]> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for end in ends {
+        let (head, tail) = std::mem::take(&mut data).split_at_mut(end - start);
+        out.push(head);
+        data = tail;
+        start = end;
+    }
+    out
+}
+
+/// System: rebuilds the neighbour lists when needed (see the module docs). At a rebuild the
+/// particles' component values are first permuted into cell order (z, y, x), so that
+/// neighbours sit in nearby rows and the contact loops stream through memory; entities keep
+/// their place, the [`ParticleId`] moves with the data. Identify particles by id, not by
+/// `Entity`.
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+pub fn update_neighbor_list(
+    mut list: ResMut<NeighborList>,
+    mut pairs: ResMut<ContactStore>,
+    mut wall_pairs: ResMut<WallContactStore>,
+    mut removed: RemovedComponents<Particle>,
+    mut particles: Query<
+        (
+            &mut Position,
+            &mut Velocity,
+            &mut AngularVelocity,
+            &mut Force,
+            &mut Torque,
+            &mut Radius,
+            &mut Mass,
+            &mut Inertia,
+            &mut ParticleId,
+            &mut MaterialId,
+        ),
+        With<Particle>,
+    >,
+    walls: Query<(&Wall, &WallIndex)>,
+    threads: Res<Threads>,
+    mut fault: ResMut<Fault>,
+    periodic: Option<Res<PeriodicBox>>,
+) {
+    let periodic = periodic.map(|p| *p).filter(PeriodicBox::is_periodic);
+    let structural = removed.read().count() > 0;
+    let chunk = match particles.contiguous_iter_mut() {
+        Ok(it) => single_chunk(it, |c| c.0.len()),
+        Err(e) => Err(UnjamError::new(ErrorKind::Layout, e.to_string())),
+    };
+    let mut c = match chunk {
+        Ok(Some(c)) => c,
+        Ok(None) => {
+            if list.rows != 0 || list.force_rebuild {
+                let walls: Vec<(u16, Wall)> = Vec::new();
+                rebuild(
+                    &mut list,
+                    &mut pairs,
+                    &mut wall_pairs,
+                    &[],
+                    &[],
+                    &[],
+                    &walls,
+                    &threads,
+                );
+            }
+            return;
+        }
+        Err(e) => {
+            fault.0 = Some(e);
+            return;
+        }
+    };
+    let structural = structural || c.0.len() != list.rows;
+    if !structural
+        && !list.force_rebuild
+        && !list.rebuild_every_step
+        && !list.walls_moved(walls.iter())
+        && list.max_displacement(c.0.bypass_change_detection(), &threads) <= 0.5 * list.skin
+    {
+        return;
+    }
+    let built = threads.0.install(|| {
+        list.build_cells(
+            c.0.bypass_change_detection(),
+            c.5.bypass_change_detection(),
+            periodic,
+        )
+    });
+    if let Err(e) = built {
+        fault.0 = Some(e);
+        return;
+    }
+    if list.sort_particles {
+        let order = std::mem::take(&mut list.cell_rows);
+        let o = &order;
+        // The columns are independent: one task each.
+        let (c0, c1, c2, c3, c4) = (&mut c.0, &mut c.1, &mut c.2, &mut c.3, &mut c.4);
+        let (c5, c6, c7, c8, c9) = (&mut c.5, &mut c.6, &mut c.7, &mut c.8, &mut c.9);
+        threads.0.install(|| {
+            rayon::scope(|s| {
+                s.spawn(|_| permute(c0.bypass_change_detection(), o));
+                s.spawn(|_| permute(c1.bypass_change_detection(), o));
+                s.spawn(|_| permute(c2.bypass_change_detection(), o));
+                s.spawn(|_| permute(c3.bypass_change_detection(), o));
+                s.spawn(|_| permute(c4.bypass_change_detection(), o));
+                s.spawn(|_| permute(c5.bypass_change_detection(), o));
+                s.spawn(|_| permute(c6.bypass_change_detection(), o));
+                s.spawn(|_| permute(c7.bypass_change_detection(), o));
+                s.spawn(|_| permute(c8.bypass_change_detection(), o));
+                permute(c9.bypass_change_detection(), o);
+            })
+        });
+        // Rows are now in cell order: cell k holds rows cell_start[k]..cell_start[k + 1].
+        list.cell_rows = (0..order.len() as u32).collect();
+    }
+    let mut wall_list: Vec<(u16, Wall)> = walls.iter().map(|(w, i)| (i.0, *w)).collect();
+    wall_list.sort_by_key(|w| w.0);
+    let (pos, rad, ids) = (
+        c.0.bypass_change_detection(),
+        c.5.bypass_change_detection(),
+        c.8.bypass_change_detection(),
+    );
+    rebuild(
+        &mut list,
+        &mut pairs,
+        &mut wall_pairs,
+        pos,
+        rad,
+        ids,
+        &wall_list,
+        &threads,
+    );
+}
+
+/// Reorders `data` so that new row k holds old row `order[k]`.
+fn permute<T: Copy>(data: &mut [T], order: &[u32]) {
+    let old: Vec<T> = data.to_vec();
+    for (d, &o) in data.iter_mut().zip(order) {
+        *d = old[o as usize];
+    }
+}
