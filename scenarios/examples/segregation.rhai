@@ -26,7 +26,7 @@ let shake_time = param("shake_time", 3.0);
 let seed = param("seed", 1);
 
 let w = width_d * d;
-let r = new_run(`segregation-seed${seed}`, #{ dt: 1e-5, seed: seed });
+let r = new_run(`segregation-seed${seed}`, #{ dt: 5e-6, seed: seed });
 r.material(#{ name: "glass", density: 2500.0, collision_time: 5e-5, restitution: 0.5,
               friction: 0.5, rolling_friction: 0.05 });
 r.material(#{ name: "steel", density: 7800.0, collision_time: 5e-5, restitution: 0.7,

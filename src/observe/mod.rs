@@ -16,4 +16,5 @@ pub mod packing_fraction;
 pub mod region;
 pub mod sample;
 pub mod species;
+pub mod stability;
 pub mod wall_loads;

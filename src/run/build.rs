@@ -8,10 +8,11 @@ use crate::error::{ErrorKind, Result, UnjamError};
 use crate::observe::sample::{SampleBuffer, record_samples};
 use bevy_ecs::prelude::*;
 
+use crate::observe::stability;
 use crate::protocol::extract::{Extraction, extract_particles};
 use crate::protocol::flow::{Flow, delete_outflow};
 use crate::protocol::place::Placed;
-use crate::run::manifest::{Collision, Derived};
+use crate::run::manifest::{Collision, Derived, WorstCase};
 use crate::run::plan::RunSpec;
 use crate::schedule::StepSystems;
 use crate::simulation::{Simulation, SimulationConfig};
@@ -119,6 +120,7 @@ pub fn build(
         }
     }
     let stability = sim.stability();
+    let worst_cases = worst_cases(&mut sim, spec.dt);
     let collision = |m_eff: f64| {
         contact.collision(m_eff).map(|c| Collision {
             effective_mass: c.effective_mass,
@@ -133,6 +135,7 @@ pub fn build(
         wall: collision(mass),
         stability_limit: stability.limit,
         stiffest: stability.stiffest,
+        worst_cases,
         materials: table,
     };
     if spec.dt >= derived.stability_limit {
@@ -148,6 +151,37 @@ pub fn build(
     install(&mut sim)?;
     sim.world_mut().resource_mut::<Flow>().outflows = spec.outflows.clone();
     Ok((sim, derived, mass))
+}
+
+/// The whole-sphere check of [`stability::worst_cases`] for the smallest sphere present
+/// (the stiffest: the springs do not scale with size, the mass does), against the first
+/// wall's material (the spheres' own without walls), at step `dt`.
+fn worst_cases(sim: &mut Simulation, dt: f64) -> Vec<WorstCase> {
+    use crate::world::{Inertia, Mass, MaterialId, Radius};
+    let world = sim.world_mut();
+    let mut q = world.query::<(&Radius, &Mass, &Inertia, &MaterialId)>();
+    let Some((r, m, i, mat)) = q
+        .iter(world)
+        .map(|(r, m, i, mat)| (r.0, m.0, i.0, mat.0))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+    else {
+        return Vec::new();
+    };
+    let mut wq = world.query::<&Wall>();
+    let wall_material = wq.iter(world).next().map_or(mat, |w| w.material);
+    let materials = sim.materials();
+    let (sphere, wall) = (
+        *materials.pair(mat, mat),
+        *materials.pair(mat, wall_material),
+    );
+    stability::worst_cases(&sphere, &wall, r)
+        .into_iter()
+        .map(|(case, block)| WorstCase {
+            case: case.to_string(),
+            lambda: block.lambda(m, i, dt),
+            limit: block.limit(m, i),
+        })
+        .collect()
 }
 
 /// Installs the run layer's systems: outflow and extraction in `Protocol`, the recorder in

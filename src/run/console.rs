@@ -94,6 +94,11 @@ impl Console {
                     now.coordination,
                     now.kinetic_energy / now.particles.max(1) as f64 / scales.mgd()
                 ));
+                if let Some(check) = report.stability.filter(|c| c.failing() > 0) {
+                    // Edge and wall spheres that fail spin up until their rolling contacts
+                    // slip: a local artefact, reported, not refused (see observe::stability).
+                    self.say(&format!("warning: {}", check.describe()));
+                }
             }
         }
     }
@@ -161,6 +166,18 @@ pub fn print_header(spec: &RunSpec, d: &Derived, n: usize) {
         d.stiffest,
         spec.dt / d.stability_limit
     );
+    for w in &d.worst_cases {
+        let verdict = if w.lambda < crate::observe::stability::LIMIT {
+            "passes"
+        } else {
+            "FAILS (a warning: a packing's own spheres are checked when it has settled)"
+        };
+        eprintln!(
+            "[{}]   whole-sphere check, {}: λ = {:.2} at dt (stable below 4, for dt < {:.3e} s): \
+             {verdict}",
+            spec.name, w.case, w.lambda, w.limit
+        );
+    }
 }
 
 /// The summary of a finished run: rate, stages, files, and the profile if asked for.

@@ -49,10 +49,25 @@ pub struct Derived {
     pub stability_limit: f64,
     /// The contact mode that sets it.
     pub stiffest: String,
+    /// The whole-sphere check of fixed worst cases at the run's Δt, made before a packing
+    /// exists (see [`observe::stability::worst_cases`](crate::observe::stability::worst_cases)).
+    #[serde(default)]
+    pub worst_cases: Vec<WorstCase>,
     /// The whole material table, names and constants of every pair (runs with more than
     /// one material; `contact` is that of the first material with itself).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub materials: Option<crate::world::Materials>,
+}
+
+/// One fixed configuration of the whole-sphere stability check.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WorstCase {
+    /// What it is.
+    pub case: String,
+    /// λ_max of its block at the run's Δt (stable below 4).
+    pub lambda: f64,
+    /// The longest step it passes, s.
+    pub limit: f64,
 }
 
 /// One finished stage.
@@ -74,6 +89,11 @@ pub struct StageReport {
     pub top: f64,
     /// For extraction: H0 (m), the height below which candidates lie (m), particles removed.
     pub extraction: Option<(f64, f64, u64)>,
+    /// The whole-sphere stability check of the contacts at the end (see
+    /// [`observe::stability`](crate::observe::stability)); absent in manifests written
+    /// before it existed.
+    #[serde(default)]
+    pub stability: Option<crate::observe::stability::StabilityCheck>,
 }
 
 /// The manifest of one run.

@@ -8,7 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Result, UnjamError};
+use crate::error::{ErrorKind, Result, UnjamError};
 use crate::observe::columns::{FlowCounts, Observables, Scales};
 use crate::observe::sample::{Sample, sample_world_with_species};
 use crate::observe::species::SpeciesSample;
@@ -91,7 +91,7 @@ pub enum StageEvent {
     /// A stage ended.
     Ended {
         /// Its report.
-        report: StageReport,
+        report: Box<StageReport>,
         /// The state at its end.
         now: Box<Sample>,
         /// The steps it could have run at most.
@@ -182,7 +182,14 @@ impl Stages {
             let Some(converged) = self.ended(plan, sim, scales, stage, criteria)? else {
                 break;
             };
-            events.push(self.end(plan, sim, stage, converged));
+            let event = self.end(plan, sim, stage, converged);
+            if matches!(stage, StageSpec::Until { .. })
+                && let StageEvent::Ended { report, .. } = &event
+                && let Some(check) = &report.stability
+            {
+                refuse_unstable_bulk(&report.name, check)?;
+            }
+            events.push(event);
         }
         Ok(events)
     }
@@ -387,12 +394,13 @@ impl Stages {
             particles: now.particles,
             top: now.top,
             extraction,
+            stability: (now.particles > 0).then(|| sim.whole_sphere_stability()),
         };
         self.reports.push(report.clone());
         self.index += 1;
         self.started = false;
         StageEvent::Ended {
-            report,
+            report: Box::new(report),
             now: Box::new(now),
             max_steps: stage.max_steps(),
         }
@@ -438,4 +446,35 @@ impl Stages {
             sim.world_mut().insert_resource(FollowTop(*f));
         }
     }
+}
+
+/// Most of the bulk spheres (those without a wall contact) that may fail the whole-sphere
+/// check at the end of a settling stage. With the paper's constants 0.07 % of them fail in the
+/// settled 30 000-sphere packing and 1–4 % in the 2 000-sphere quick column (spheres with many
+/// sticking contacts, whose spin the rolling friction caps); with γ_t = γ_r = γ_n 69 % fail
+/// in the same 30 000-sphere packing. 10 % lies well between.
+pub const BULK_FAILING_LIMIT: f64 = 0.1;
+
+/// Refuses a run whose settled bulk fails the whole-sphere stability check (a time step too
+/// long for the packing's contact network, not only for its edge spheres).
+fn refuse_unstable_bulk(
+    stage: &str,
+    check: &crate::observe::stability::StabilityCheck,
+) -> Result<()> {
+    let fraction = check.failing_bulk_fraction();
+    if fraction <= BULK_FAILING_LIMIT {
+        return Ok(());
+    }
+    Err(UnjamError::new(
+        ErrorKind::TimeStepTooLarge,
+        format!(
+            "after stage `{stage}`, {} of the {} bulk spheres ({:.1} %, more than {:.0} %) \
+             fail the whole-sphere stability check: reduce Δt or the dampings ({})",
+            check.failing_bulk,
+            check.bulk,
+            100.0 * fraction,
+            100.0 * BULK_FAILING_LIMIT,
+            check.describe()
+        ),
+    ))
 }

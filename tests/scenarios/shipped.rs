@@ -116,3 +116,54 @@ fn incline_scenario_rolls_without_slipping() {
     let v = a * 0.05;
     assert!((float(&d, "spin") - v / 5e-4).abs() < 1e-3 * v / 5e-4);
 }
+
+/// A small column (600 spheres in 8d × 8d) long enough to settle into a contact network.
+const SMALL: [&str; 6] = [
+    "particles=600",
+    "width_d=8",
+    "mu=0.5",
+    "pour_max_time=0.15",
+    "settle_max_time=0.02",
+    "extract_time=0.01",
+];
+
+#[test]
+fn the_whole_sphere_check_records_the_settled_packing_and_refuses_an_unstable_bulk() {
+    // The paper's constants: a few spheres fail (mostly against the walls), the run goes on
+    // and its manifest says where.
+    let out = fresh_dir("stability-paper");
+    let _ =
+        run_file(&scenario("quick.rhai"), env(&out, 2, &SMALL)).unwrap_or_else(|e| panic!("{e}"));
+    let m = Manifest::load(&out.join("mu0.5-seed1")).unwrap();
+    assert_eq!(m.status, Status::Finished);
+    let settle = m.stages.iter().find(|s| s.name == "settle").unwrap();
+    let check = settle
+        .stability
+        .expect("the settle stage records the check");
+    assert_eq!(check.spheres, 600);
+    assert!(
+        check.bulk > 0 && check.failing_bulk_fraction() < 0.1,
+        "{check:?}"
+    );
+    let worst = check.worst.expect("a settled packing has contacts");
+    assert!(worst.lambda > 0.0 && worst.limit > 0.0);
+    assert_eq!(
+        m.derived.worst_cases.len(),
+        2,
+        "the fixed cases are in the manifest"
+    );
+
+    // γ_t = γ_r = γ_n (the sensitivity variant that never settled): most bulk spheres fail,
+    // and the run stops after its settle with the reason.
+    let out = fresh_dir("stability-equal-dampings");
+    let mut overrides = SMALL.to_vec();
+    overrides.extend(["tangential_damping_ratio=1", "rolling_damping_ratio=1"]);
+    let err = run_file(&scenario("quick.rhai"), env(&out, 2, &overrides)).unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("bulk spheres") && text.contains("whole-sphere stability"),
+        "{text}"
+    );
+    let m = Manifest::load(&out.join("mu0.5-seed1")).unwrap();
+    assert!(matches!(m.status, Status::Failed(_)), "{:?}", m.status);
+}

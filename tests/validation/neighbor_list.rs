@@ -1,8 +1,7 @@
 //! Claim: the Verlet list holds exactly the pairs closer than R_i + R_j + skin (checked against
 //! all N² pairs), after the first build, after motion, and after particles are removed and
-//! added, at a size ratio of 3, in a periodic box (at the nearest image) and without the cell-order
-//! sort; and it is rebuilt
-//! only when needed.
+//! added, at a size ratio of 3, in a periodic box (at the nearest image) and without the
+//! cell-order sort; and it is rebuilt only when needed.
 
 use std::collections::BTreeSet;
 
