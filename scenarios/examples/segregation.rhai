@@ -7,9 +7,13 @@
 //
 //   unjam plot runs/segregation --x time_s --y glass_z_cm_m,steel_z_cm_m
 //
-// At the defaults (2060 spheres, 3 s of shaking at Γ = 3.6: 3 minutes on a 2-core machine)
-// the steel spheres' mean height rose from 1.8 mm to 5.4 mm (means over the first and last
-// 0.1 s of shaking) while the glass's stayed at 9.2–9.8 mm, still rising at the end.
+// At the defaults (2060 spheres, 3 s of shaking at Γ = 3.6: 2 min 55 s on a 2-core machine)
+// the steel spheres' mean height rose from 1.8 mm to 5.3 mm (means over the first and last
+// 0.1 s of shaking) while the glass's stayed at 9.8–10.1 mm, still rising at the end.
+//
+// Δt is 5e-6 s, half the paper's: a glass sphere resting on steel ones carries the glass–steel
+// pair's constants (twice as stiff as glass on glass), and at 1e-5 s the whole-sphere
+// stability check fails for a third of the bulk (λ up to 6.9; at 5e-6 s the worst is 3.1).
 //
 // Two species with their own density and collision constants: the glass–steel contacts
 // take the harmonic mean of the two materials' constants (MercuryDPM's rule), except the
