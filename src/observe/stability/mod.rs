@@ -91,24 +91,16 @@ impl SphereBlock {
         let on = |mu: f64, x: f64| if mu > 0.0 { x } else { 0.0 };
         let (mt, mr) = (p.sliding_friction, p.rolling_friction);
         let n = n.to_array();
-        add_modes(
-            &mut self.k,
-            n,
-            arm,
-            rolling_arm,
+        let springs = (
             p.normal_stiffness,
-            on(mt, p.tangential_stiffness),
-            on(mr, p.rolling_stiffness),
+            p.tangential_stiffness,
+            p.rolling_stiffness,
         );
-        add_modes(
-            &mut self.c,
-            n,
-            arm,
-            rolling_arm,
-            p.normal_damping,
-            on(mt, p.tangential_damping),
-            on(mr, p.rolling_damping),
-        );
+        let dashpots = (p.normal_damping, p.tangential_damping, p.rolling_damping);
+        for (m, (normal, sliding, rolling)) in [(&mut self.k, springs), (&mut self.c, dashpots)] {
+            let (sliding, rolling) = (on(mt, sliding), on(mr, rolling));
+            add_modes(m, n, arm, rolling_arm, normal, sliding, rolling);
+        }
         self.contacts += 1;
     }
 
