@@ -66,7 +66,8 @@ pub struct SphereBlock {
 }
 
 /// Adds one contact's k_n J_nᵀJ_n + k_t J_tᵀJ_t + k_r J_rᵀJ_r to `m` (or the same with the
-/// dampings), in closed form: with P = I − n nᵀ and S = \[n\]×, J_nᵀJ_n = [[n nᵀ, 0], [0, 0]], J_tᵀJ_t = [[P, −a S], [a S, a² P]] and
+/// dampings), in closed form: with P = I − n nᵀ and S = \[n\]×,
+/// J_nᵀJ_n = [[n nᵀ, 0], [0, 0]], J_tᵀJ_t = [[P, −a S], [a S, a² P]] and
 /// J_rᵀJ_r = [[0, 0], [0, a_r² P]] (S P = P S = S, Sᵀ = −S, SᵀS = P).
 fn add_modes(m: &mut Mat6, n: [f64; 3], arm: f64, rolling_arm: f64, kn: f64, kt: f64, kr: f64) {
     let skew = [[0.0, -n[2], n[1]], [n[2], 0.0, -n[0]], [-n[1], n[0], 0.0]];
