@@ -241,53 +241,36 @@ pub(crate) fn rebuild(
             .collect();
         *pairs = new;
 
-        // Wall candidates, per row in wall-index order, with history by (id, wall): per fixed
-        // chunk of rows in parallel, concatenated in row order.
-        let chunks: Vec<WallContactStore> = (0..n.div_ceil(ROW_CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let mut w = WallContactStore::default();
-                for r in c * ROW_CHUNK..((c + 1) * ROW_CHUNK).min(n) {
-                    let x = pos[r].0;
-                    let cut = rad[r].0 + skin;
-                    for (index, wall) in walls {
-                        if !(wall.active && wall.distance(x) < cut) {
-                            continue;
-                        }
-                        let mut history = (ContactState::default(), false);
-                        let or = from_old[r];
-                        if or != u32::MAX {
-                            let or = or as usize;
-                            let range = old_walls.row_start[or] as usize
-                                ..old_walls.row_start[or + 1] as usize;
-                            if let Some(ok) =
-                                range.into_iter().find(|&k| old_walls.wall[k] == *index)
-                            {
-                                history = (old_walls.state[ok], old_walls.touching[ok]);
-                            }
-                        }
-                        w.row.push(r as u32);
-                        w.wall.push(*index);
-                        w.state.push(history.0);
-                        w.touching.push(history.1);
-                    }
-                    w.row_start.push(w.wall.len() as u32);
-                }
-                w
-            })
-            .collect();
+        // Wall candidates, per row in wall-index order, with history by (id, wall). Serial: a
+        // parallel version measured no faster (1.0 ms on 2 threads against 0.7 ms on one).
         let mut w = WallContactStore {
             row_start: Vec::with_capacity(n + 1),
             ..Default::default()
         };
         w.row_start.push(0);
-        for c in chunks {
-            let base = w.wall.len() as u32;
-            w.row_start.extend(c.row_start.iter().map(|&e| base + e));
-            w.row.extend_from_slice(&c.row);
-            w.wall.extend_from_slice(&c.wall);
-            w.state.extend_from_slice(&c.state);
-            w.touching.extend_from_slice(&c.touching);
+        for r in 0..n {
+            let x = pos[r].0;
+            let cut = rad[r].0 + skin;
+            for (index, wall) in walls {
+                if !(wall.active && wall.distance(x) < cut) {
+                    continue;
+                }
+                let mut history = (ContactState::default(), false);
+                let or = from_old[r];
+                if or != u32::MAX {
+                    let or = or as usize;
+                    let range =
+                        old_walls.row_start[or] as usize..old_walls.row_start[or + 1] as usize;
+                    if let Some(ok) = range.into_iter().find(|&k| old_walls.wall[k] == *index) {
+                        history = (old_walls.state[ok], old_walls.touching[ok]);
+                    }
+                }
+                w.row.push(r as u32);
+                w.wall.push(*index);
+                w.state.push(history.0);
+                w.touching.push(history.1);
+            }
+            w.row_start.push(w.wall.len() as u32);
         }
         *wall_pairs = w;
     });

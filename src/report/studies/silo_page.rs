@@ -99,20 +99,15 @@ pub fn section(s: &Silo, link: &Path) -> Section {
                 } else {
                     format!("spread {spread}")
                 };
-                rows.push(FitRow {
-                    study: "silo",
-                    quantity: format!("Beverloo C ({tag})"),
-                    value: f.c.0,
-                    spread: f.c.1,
-                    n: f.line.n,
-                });
-                rows.push(FitRow {
-                    study: "silo",
-                    quantity: format!("Beverloo k ({tag})"),
-                    value: f.k.0,
-                    spread: f.k.1,
-                    n: f.line.n,
-                });
+                for (name, (value, spread)) in [("C", f.c), ("k", f.k)] {
+                    rows.push(FitRow {
+                        study: "silo",
+                        quantity: format!("Beverloo {name} ({tag})"),
+                        value,
+                        spread,
+                        n: f.line.n,
+                    });
+                }
             }
             None => md.push_str(&format!(
                 "| {} | {} | – | – | too few steady runs to fit | | | | |\n",
