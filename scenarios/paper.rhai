@@ -9,12 +9,15 @@
 // γ_t = 2/7 γ_n, k_r = 2/5 k, γ_r = 2/5 γ_n, μ_r = 0.05, Δt = 1e-5 s. See lib/column.rhai for
 // why these are not what the paper's stated t_col = 5e-4 s would give.
 //
-// Preparation: the paper does not describe one, but its φ0 ≈ 0.63–0.65 implies a dense
-// column (protocol §2), which a pour with the study's friction does not give (it freezes loose at
-// φ ≈ 0.57). So the pour runs frictionless (prep_friction = prep_rolling_friction = 0) until
-// at rest, then μ_p and μ_r are switched on and the column settles to rest again. Settle
-// criterion: total kinetic energy < 1e-5 N m g d and still falling, checked every 0.01 s.
-// The time each took is in the run's manifest.ron and the summary.
+// Preparation: the paper does not describe one, but its fits imply the φ0 each μ_p started from
+// (φ_c/(1 − α t_c): 0.648 at μ_p = 0.2 down to 0.626 at 0.9, protocol §2). A pour with the
+// study's friction freezes loose (φ ≈ 0.57); a frictionless one gives 0.652 at every μ_p. So
+// each μ_p pours with the small friction that gives the paper's φ0 there, read from the
+// committed calibration (results/paper/pour-calibration/, made by calibrate-pour.rhai), then
+// μ_p and μ_r are switched on and the column settles to rest again. `--set prep_friction=0`
+// pours frictionless instead. Settle criterion: total kinetic energy < 1e-5 N m g d and still
+// falling, checked every 0.01 s. The time each took is in the run's manifest.ron and the
+// summary.
 import "lib/column" as column;
 
 let p = column::parameters(column::paper_defaults());

@@ -5,6 +5,7 @@
 import "lib/column" as column;
 
 let d = column::paper_defaults();
+d.prep_friction = 0.0; // the frictionless pour: compare with paper.rhai --set prep_friction=0
 d.collision_time = 5e-4;
 d.restitution = 0.5;
 d.mu = [0.2, 0.5, 0.9];

@@ -13,12 +13,13 @@
 //   unjam scenarios/sensitivity.rhai --set rest_time=0.5                      # rest 0.5 s more
 //   unjam scenarios/sensitivity.rhai --set wall_friction=0 --set wall_rolling_friction=0
 //   unjam scenarios/sensitivity.rhai --set extract_of_height=current          # H(t)/2
-//   unjam scenarios/sensitivity.rhai --set prep_friction=0.1                  # denser pour
+//   unjam scenarios/sensitivity.rhai --set prep_friction=0.1                  # looser pour
 //
 // Every parameter of lib/column.rhai's paper_defaults can be set the same way.
 import "lib/column" as column;
 
 let d = column::paper_defaults();
+d.prep_friction = 0.0; // the frictionless pour of the committed baselines (results/sensitivity/)
 d.particles = 10000;
 d.extract_count = 10;
 d.phi_top_d = 9.0;

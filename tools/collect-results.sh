@@ -9,7 +9,7 @@
 #
 # Each run folder (one holding manifest.ron, one or two levels down) lands in DEST/<run name>.
 # An output folder's session record (session.ron: the script and its --set values, and the
-# script's copy scenario.rhai) lands in DEST.
+# script's copy scenario.rhai) and its own tables (NAME.csv) land in DEST.
 set -euo pipefail
 dest=${1:?usage: tools/collect-results.sh DEST RUN_OR_OUTPUT_DIR...}
 shift
@@ -18,6 +18,12 @@ for src in "$@"; do
     for f in session.ron scenario.rhai; do
         [ -f "$src/$f" ] && cp "$src/$f" "$dest/$f"
     done
+    # An output folder's own tables (a script's write_csv without a run: pour-calibration.csv).
+    if [ -f "$src/session.ron" ]; then
+        for f in "$src"/*.csv; do
+            [ -f "$f" ] && cp "$f" "$dest/"
+        done
+    fi
     while IFS= read -r manifest; do
         run=$(dirname "$manifest")
         if ! grep -q "status: Finished" "$manifest"; then

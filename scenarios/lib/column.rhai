@@ -26,7 +26,8 @@ fn at_rest(o, fraction) {
 fn build_column(p, mu, seed) {
     let d = p.diameter;
     let w = p.width_d * d;
-    let r = new_run(`mu${mu}-seed${seed}`, #{ dt: p.dt, seed: seed });
+    let name = if "run_name" in p { p.run_name } else { `mu${mu}-seed${seed}` };
+    let r = new_run(name, #{ dt: p.dt, seed: seed });
 
     // Contact constants. The paper states t_col = 5e-4 s and e = 0.5 and that these give
     // k = 2032.23 N/m, γ = 0.0136 N s/m; they do not (MercuryDPM's rule gives k = 27.1 N/m
@@ -45,7 +46,7 @@ fn build_column(p, mu, seed) {
         rolling_damping_ratio: p.rolling_damping_ratio,
         rolling_arm: p.rolling_arm,
         // Preparation friction first; the study's values are set after the pour.
-        friction: p.prep_friction,
+        friction: pour_friction(p, mu),
         rolling_friction: p.prep_rolling_friction,
     };
     // The walls are the spheres' material (μ_p and μ_r follow the switch after the pour)
@@ -102,9 +103,55 @@ fn build_column(p, mu, seed) {
     // among those with centres below H0/2 (H0 measured now), for p.extract_time seconds.
     // p.extract_of_height = "current" reads "bottom half" as half the column's height at each
     // event instead.
-    r.extract(#{ every: 0.02, count: p.extract_count, below_fraction: p.extract_below_fraction,
-                 of_height: p.extract_of_height, duration: p.extract_time });
+    // extract_time = 0: a preparation only (calibrate-pour.rhai).
+    if p.extract_time > 0.0 {
+        r.extract(#{ every: 0.02, count: p.extract_count,
+                     below_fraction: p.extract_below_fraction,
+                     of_height: p.extract_of_height, duration: p.extract_time });
+    }
     r
+}
+
+// The pour friction of (p, μ_p): p.prep_friction where it is ≥ 0 (0: the frictionless pour);
+// otherwise (the default, −1) the one that gives the paper's φ0 at μ_p, φ_c/(1 − α t_c) of its
+// fits (0.648 at 0.2 down to 0.626 at 0.9), interpolated in the calibration table
+// p.calibration that calibrate-pour.rhai writes: columns prep_friction and phi0 (φ by centre
+// count in the cuboid at the end of the settle), φ0 falling as the friction rises.
+fn pour_friction(p, mu) {
+    if p.prep_friction >= 0.0 {
+        return p.prep_friction;
+    }
+    let target = 0.0;
+    try {
+        target = paper_value("phi0", mu);
+    } catch (e) {
+        throw `${e}; set prep_friction (≥ 0) to pour off the paper's sweep`;
+    }
+    let t = #{};
+    try {
+        t = read_csv(p.calibration);
+    } catch (e) {
+        throw `${e}; make the table with calibrate-pour.rhai, or set prep_friction (≥ 0)`;
+    }
+    let f = t.prep_friction;
+    let phi = t.phi0;
+    for i in 1..f.len() {
+        if f[i] <= f[i - 1] || phi[i] >= phi[i - 1] {
+            throw `${p.calibration}: row ${i + 1} (prep_friction ${f[i]}, phi0 ${phi[i]}) does `
+                + `not continue a rising friction and a falling φ0; rerun calibrate-pour.rhai `
+                + `with more spheres or wider-spaced pour_frictions`;
+        }
+    }
+    for i in 1..f.len() {
+        if phi[i] <= target && target <= phi[i - 1] {
+            let s = (phi[i - 1] - target) / (phi[i - 1] - phi[i]);
+            let chosen = f[i - 1] + s * (f[i] - f[i - 1]);
+            print(`μ_p = ${mu}: pour friction ${chosen} for the paper's φ0 = ${target} (${p.calibration})`);
+            return chosen;
+        }
+    }
+    throw `the paper's φ0 = ${target} at μ_p = ${mu} lies outside ${p.calibration}'s `
+        + `φ0 ${phi[phi.len() - 1]}..${phi[0]}; extend its pour_frictions or set prep_friction`;
 }
 
 // Builds and executes one run; returns its summary map.
@@ -131,8 +178,10 @@ fn paper_defaults() {
         tangential_damping_ratio: 2.0 / 7.0,
         rolling_stiffness_ratio: 0.4,
         rolling_damping_ratio: 0.4,
-        prep_friction: 0.0,
+        prep_friction: -1.0, // < 0: calibrated to the paper's φ0 (pour_friction below)
         prep_rolling_friction: 0.0,
+        // The table, relative to the script's folder (scenarios/).
+        calibration: "../results/paper/pour-calibration/pour-calibration.csv",
         fill_fraction: 0.25,
         energy_fraction: 1e-5,
         pour_energy_fraction: 2e-4,

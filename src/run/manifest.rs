@@ -94,6 +94,13 @@ pub struct StageReport {
     /// before it existed.
     #[serde(default)]
     pub stability: Option<crate::observe::stability::StabilityCheck>,
+    /// φ by centre count in the sampled cuboid at the end (the run's `phi_centres` column;
+    /// NaN without a cuboid); absent in manifests written before it was recorded.
+    #[serde(default)]
+    pub phi_centres: Option<f64>,
+    /// Mean contacts per sphere (walls excluded) at the end; absent in older manifests.
+    #[serde(default)]
+    pub coordination: Option<f64>,
 }
 
 /// The manifest of one run.

@@ -395,6 +395,8 @@ impl Stages {
             top: now.top,
             extraction,
             stability: (now.particles > 0).then(|| sim.whole_sphere_stability()),
+            phi_centres: Some(now.phi_centres),
+            coordination: Some(now.coordination),
         };
         self.reports.push(report.clone());
         self.index += 1;

@@ -16,6 +16,7 @@ pub mod boundaries;
 pub mod checks;
 pub mod criteria;
 pub mod options;
+pub mod paper;
 pub mod results;
 pub mod sizes;
 pub mod species;
@@ -278,7 +279,8 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
     engine.set_max_operations(session.max_operations);
     engine.set_max_call_levels(64);
     let limit = session.max_operations;
-    // `import "lib/column" as column;` resolves next to the script.
+    // `import "lib/column" as column;` and `read_csv("table.csv")` resolve next to the
+    // script.
     let base = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -294,6 +296,8 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
     boundaries::register(&mut engine);
     species::register(&mut engine);
     criteria::register(&mut engine);
+    paper::register(&mut engine);
+    results::register_read(&mut engine, base.to_path_buf());
     let ast = engine.compile(text).map_err(|e| {
         let (line, column) = place(e.1);
         ScriptError {

@@ -1,8 +1,11 @@
 //! The script verbs that run a plan and read what it left: `run.execute()` (hands the plan
 //! to [`run::execute`](crate::run::execute) with the script's criteria and returns the summary
-//! map), `run.particles()`, `run.initial_state_hash()`, and `run.write_csv(name, header,
-//! columns)`. Reads the run's manifest and final state; writes only the tables a script asks
-//! for, each into `<run folder>/<name>.csv` at once (atomically).
+//! map), `run.particles()`, `run.initial_state_hash()`, `run.write_csv(name, header,
+//! columns)` and `write_csv(name, header, columns)` (a table of the whole session), and
+//! `read_csv(path)` (a numeric table such a call wrote, for a script that calibrates one run
+//! on another's result). Reads the run's manifest and final state and the tables a script
+//! names; writes only the tables a script asks for, each into `<run folder>/<name>.csv` or
+//! `<output folder>/<name>.csv` at once (atomically).
 
 use std::sync::Arc;
 
@@ -86,6 +89,16 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
         })
     });
 
+    let s = session.clone();
+    engine.register_fn(
+        "write_csv",
+        move |name: &str, header: Array, columns: Array| -> ScriptResult<()> {
+            let text = csv_table(name, &header, &columns).map_err(|m| format!("write_csv: {m}"))?;
+            let path = s.env().out_root.join(format!("{name}.csv"));
+            crate::io::atomic::write_atomic(&path, text.as_bytes()).map_err(carry)
+        },
+    );
+
     let s = session;
     engine.register_fn(
         "write_csv",
@@ -104,6 +117,17 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             crate::io::atomic::write_atomic(&path, text.as_bytes()).map_err(carry)
         },
     );
+}
+
+/// Registers `read_csv(path)`, a relative `path` taken from `base` (the script's folder, as
+/// for `import`), so that a script reads the same table from whatever folder it is run.
+pub fn register_read(engine: &mut Engine, base: std::path::PathBuf) {
+    engine.register_fn("read_csv", move |path: &str| -> ScriptResult<Map> {
+        let full = base.join(path);
+        let text = std::fs::read_to_string(&full)
+            .map_err(|e| format!("read_csv: cannot read `{}`: {e}", full.display()))?;
+        read_table(&text).map_err(|m| format!("read_csv: `{}` {m}", full.display()).into())
+    });
 }
 
 /// The tables a run writes itself, which `write_csv` may not replace.
@@ -188,6 +212,48 @@ fn csv_table(name: &str, header: &Array, columns: &Array) -> Result<String, Stri
     Ok(text)
 }
 
+/// A numeric CSV table (a header of names, then rows of numbers, as `write_csv` writes) as a
+/// map from each column name to its array of numbers. The error names the line at fault.
+fn read_table(text: &str) -> Result<Map, String> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let Some((_, head)) = lines.next() else {
+        return Err("is empty: a table starts with a line of column names".into());
+    };
+    let names: Vec<&str> = head.split(',').map(str::trim).collect();
+    let mut columns: Vec<Array> = vec![Array::new(); names.len()];
+    for (i, line) in lines {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        if cells.len() != names.len() {
+            return Err(format!(
+                "line {}: {} cells under {} column names",
+                i + 1,
+                cells.len(),
+                names.len()
+            ));
+        }
+        for (c, cell) in cells.iter().enumerate() {
+            let x: f64 = cell.parse().map_err(|_| {
+                format!(
+                    "line {}, column `{}`: `{cell}` is not a number",
+                    i + 1,
+                    names[c]
+                )
+            })?;
+            columns[c].push(x.into());
+        }
+    }
+    let mut out = Map::new();
+    for (name, column) in names.into_iter().zip(columns) {
+        if out.insert(name.into(), column.into()).is_some() {
+            return Err(format!("names column `{name}` twice"));
+        }
+    }
+    Ok(out)
+}
+
 /// A run's error as a script error that keeps its kind (for the exit code).
 fn carry(e: crate::error::UnjamError) -> Box<rhai::EvalAltResult> {
     rhai::EvalAltResult::ErrorRuntime(Dynamic::from(e), rhai::Position::NONE).into()
@@ -224,6 +290,12 @@ fn summary_map(m: &crate::run::manifest::Manifest) -> Map {
             );
             x.insert("particles".into(), (s.particles as i64).into());
             x.insert("top".into(), s.top.into());
+            if let Some(phi) = s.phi_centres {
+                x.insert("phi".into(), phi.into());
+            }
+            if let Some(z) = s.coordination {
+                x.insert("coordination".into(), z.into());
+            }
             if let Some((h0, z, n)) = s.extraction {
                 x.insert("h0".into(), h0.into());
                 x.insert("below".into(), z.into());
@@ -234,4 +306,46 @@ fn summary_map(m: &crate::run::manifest::Manifest) -> Map {
         .collect();
     out.insert("stages".into(), stages.into());
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn column(t: &Map, name: &str) -> Vec<f64> {
+        t[name]
+            .clone()
+            .into_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_float().unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn a_written_table_reads_back_with_the_same_numbers() {
+        let header: Array = vec!["f".into(), "phi".into()];
+        let columns: Array = vec![
+            Dynamic::from_array(vec![0.0.into(), 0.05.into()]),
+            Dynamic::from_array(vec![0.652.into(), (1.0f64 / 3.0).into()]),
+        ];
+        let text = csv_table("calibration", &header, &columns).unwrap();
+        let t = read_table(&text).unwrap();
+        assert_eq!(column(&t, "f"), [0.0, 0.05]);
+        // Shortest round-trip form: the bits come back.
+        assert_eq!(column(&t, "phi"), [0.652, 1.0 / 3.0]);
+    }
+
+    #[test]
+    fn a_bad_table_names_its_line_and_cell() {
+        assert!(read_table("").unwrap_err().contains("empty"));
+        let e = read_table("a,b\n1,2\n3\n").unwrap_err();
+        assert!(e.contains("line 3") && e.contains("1 cells"), "{e}");
+        let e = read_table("a,b\n1,x\n").unwrap_err();
+        assert!(
+            e.contains("line 2") && e.contains("`b`") && e.contains("`x`"),
+            "{e}"
+        );
+        assert!(read_table("a,a\n1,2\n").unwrap_err().contains("twice"));
+    }
 }

@@ -12,6 +12,7 @@ mod extraction;
 mod full_disk;
 mod kill_soak;
 mod periodic;
+mod preparation;
 mod protocol_once;
 mod report;
 mod resume;

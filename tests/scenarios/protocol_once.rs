@@ -15,6 +15,7 @@ fn the_script_column_and_the_rust_column_start_from_the_same_state() {
             r#"import "lib/column" as column;
 let d = column::paper_defaults();
 d.particles = {particles};
+d.prep_friction = 0.0;
 let p = column::parameters(d);
 column::build_column(p, 0.5, 1).initial_state_hash()"#
         );

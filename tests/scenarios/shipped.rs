@@ -31,10 +31,14 @@ fn column_scenarios_run_at_a_tiny_scale_and_write_every_output() {
         assert_eq!(m.status, Status::Finished, "{name}");
         let names: Vec<&str> = m.stages.iter().map(|s| s.name.as_str()).collect();
         assert_eq!(names, ["pour", "friction", "settle", "extract"], "{name}");
-        assert_eq!(
-            m.derived.contact.sliding_friction, 0.0,
-            "{name}: frictionless pour"
-        );
+        // paper and quick pour with the calibrated friction (tests/scenarios/preparation.rs),
+        // the sensitivity scenarios frictionless, as their baselines were made.
+        let pour = m.derived.contact.sliding_friction;
+        if name.starts_with("sensitivity") {
+            assert_eq!(pour, 0.0, "{name}: frictionless pour");
+        } else {
+            assert!(pour > 0.0 && pour < 0.2, "{name}: calibrated pour {pour}");
+        }
         assert_eq!(
             m.contact_now.sliding_friction, 0.9,
             "{name}: the study's μ_p after the pour"
