@@ -6,7 +6,9 @@
 use std::collections::BTreeMap;
 
 use crate::observe::columns::name;
-use crate::report::fit::{ExponentialLog, PhiFit, fit, fit_phi, fit_tail, line};
+use crate::report::fit::{
+    ExponentialLog, PhiDriftFit, PhiFit, fit, fit_phi, fit_phi_drift, fit_tail, line,
+};
 use crate::report::load::RunData;
 
 /// Bins with fewer values than this are left out of the PDF tail fits (the Poisson error of
@@ -29,6 +31,8 @@ pub struct RunAnalysis {
     pub values: BTreeMap<&'static str, f64>,
     /// The φ(t) fit (centre count).
     pub phi_fit: Option<PhiFit>,
+    /// The same data fitted with a sloped line after the kink (centre count).
+    pub phi_drift: Option<PhiDriftFit>,
     /// c(t): (t*, c) per normal-force histogram during extraction.
     pub tail: Vec<(f64, f64)>,
 }
@@ -94,6 +98,22 @@ pub const QUANTITIES: &[Quantity] = &[
     Quantity {
         key: "phi_fit_r2",
         label: "R² of the φ(t) fit",
+    },
+    Quantity {
+        key: "phi_k",
+        label: "φ at the kink of the fit with a drift, max(φ0 (1 − α t), φ_k + s (t − t_k))",
+    },
+    Quantity {
+        key: "t_k",
+        label: "t_k: the kink of the fit with a drift",
+    },
+    Quantity {
+        key: "phi_drift",
+        label: "s: the drift of φ after the kink (per t*; 0 for the paper's plateau)",
+    },
+    Quantity {
+        key: "phi_end",
+        label: "φ over the last 20 t*",
     },
     Quantity {
         key: "phi_c_volume",
@@ -268,6 +288,19 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
     if let Some(below) = first_candidates(run) {
         v.insert("alpha_predicted", run.n_e as f64 / (below * run.dt_e));
     }
+    let phi_drift = phi_fit.and_then(|f| fit_phi_drift(&t_phi, &phi, &f));
+    if let Some(f) = phi_drift {
+        v.insert("phi_k", f.phi_k);
+        v.insert("t_k", f.t_k);
+        v.insert("phi_drift", f.drift);
+    }
+    let last: Vec<f64> = t_phi
+        .iter()
+        .zip(&phi)
+        .filter(|(t, _)| **t >= end - 20.0)
+        .map(|(_, p)| *p)
+        .collect();
+    v.insert("phi_end", mean_std(&last).0);
     let (tv, pv) = run.during("phi_volume");
     if let Some(f) = fit_phi(&tv, &pv) {
         v.insert("phi_c_volume", f.phi_c);
@@ -361,6 +394,7 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
         seed: run.seed,
         values: v,
         phi_fit,
+        phi_drift,
         tail,
     }
 }

@@ -8,7 +8,7 @@
 
 use crate::observe::columns::name;
 use crate::report::analysis::{Group, RunAnalysis};
-use crate::report::fit::{Model, PhiOfTime, Rational, Reciprocal};
+use crate::report::fit::{Model, PhiOfTime, PhiWithDrift, Rational, Reciprocal};
 use crate::report::load::RunData;
 use crate::report::paper;
 use crate::report::plot::{BLACK_RGB, Curve, Figure, Mark, friction_colour};
@@ -179,7 +179,9 @@ pub fn z_c(inp: &Inputs) -> Figure {
     inp.mu_panel("Fig. 3b: critical coordination number", "z_c", "Z_c")
 }
 
-/// Fig. 3c: φ(t) (centre count) with the fitted max(φ0 (1 − α t), φ_c) per μ_p.
+/// Fig. 3c: φ(t) (centre count) with the fit per μ_p that says what φ does after t_c:
+/// max(φ0 (1 − α t), φ_k + s (t − t_k)), a plateau where s = 0 (the paper's model) and a
+/// drift otherwise ([`PhiWithDrift`]); the paper's flat model where that fit failed.
 pub fn phi(inp: &Inputs) -> Figure {
     let mut f = inp.time_panel(
         "Fig. 3c: packing fraction in the control cuboid",
@@ -193,6 +195,8 @@ pub fn phi(inp: &Inputs) -> Figure {
         if !(phi0.is_finite() && alpha.is_finite() && phi_c.is_finite()) {
             continue;
         }
+        let (phi_k, t_k, drift) = (p("phi_k"), p("t_k"), p("phi_drift"));
+        let sloped = phi_k.is_finite() && t_k.is_finite() && drift.is_finite();
         let end = g
             .runs
             .iter()
@@ -200,10 +204,16 @@ pub fn phi(inp: &Inputs) -> Figure {
             .fold(0.0, f64::max);
         // Each fit in its μ_p's colour; one legend entry says what the dashes are.
         let first = !f.curves.iter().any(|c| c.mark == Mark::Dashed);
+        let points = if sloped {
+            let q = [phi0, alpha, phi_k - drift * t_k, drift];
+            curve_of(|t| PhiWithDrift.value(t, &q), (0.0, end))
+        } else {
+            curve_of(|t| PhiOfTime.value(t, &[phi0, alpha, phi_c]), (0.0, end))
+        };
         f.curves.push(Curve {
-            label: first.then(|| "fitted φ = max(φ0 (1 − α t*), φ_c)".into()),
+            label: first.then(|| "fitted φ = max(φ0 (1 − α t*), φ_k + s (t* − t_k))".into()),
             colour: friction_colour(g.mu),
-            points: curve_of(|t| PhiOfTime.value(t, &[phi0, alpha, phi_c]), (0.0, end)),
+            points,
             mark: Mark::Dashed,
         });
     }

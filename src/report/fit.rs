@@ -189,6 +189,74 @@ pub fn fit_phi(t: &[f64], phi: &[f64]) -> Option<PhiFit> {
     })
 }
 
+/// φ(t) = max(φ0 (1 − α t), c + s t): the first regime's decrease, then a straight line of
+/// slope s instead of the paper's flat plateau; parameters (φ0, α, c, s). With s = 0 it is
+/// [`PhiOfTime`]. The kink, where the lines meet, is at t_k = (φ0 − c)/(φ0 α + s), with
+/// φ_k = c + s t_k: the lowest φ of the fitted curve for s ≥ 0. It says what φ does after t_c
+/// (a plateau when s is zero within the seed scatter, a drift otherwise).
+pub struct PhiWithDrift;
+
+impl Model for PhiWithDrift {
+    const PARAMS: usize = 4;
+    fn value(&self, t: f64, p: &[f64]) -> f64 {
+        (p[0] * (1.0 - p[1] * t)).max(p[2] + p[3] * t)
+    }
+    fn gradient(&self, t: f64, p: &[f64], g: &mut [f64]) {
+        if p[0] * (1.0 - p[1] * t) >= p[2] + p[3] * t {
+            g.copy_from_slice(&[1.0 - p[1] * t, -p[0] * t, 0.0, 0.0]);
+        } else {
+            g.copy_from_slice(&[0.0, 0.0, 1.0, t]);
+        }
+    }
+}
+
+/// The fitted [`PhiWithDrift`] of one run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhiDriftFit {
+    /// φ0.
+    pub phi0: f64,
+    /// α per unit t*.
+    pub alpha: f64,
+    /// The kink t_k, t* since the start of extraction.
+    pub t_k: f64,
+    /// φ at the kink, φ_k.
+    pub phi_k: f64,
+    /// The slope after the kink, s, per unit t*.
+    pub drift: f64,
+    /// R² of the fit.
+    pub r_squared: f64,
+}
+
+impl PhiDriftFit {
+    /// The parameters of [`PhiWithDrift`], (φ0, α, c, s).
+    pub fn params(&self) -> [f64; 4] {
+        [
+            self.phi0,
+            self.alpha,
+            self.phi_k - self.drift * self.t_k,
+            self.drift,
+        ]
+    }
+}
+
+/// Fits [`PhiWithDrift`] to φ(t), starting from the paper's model fitted first (`flat`) with
+/// s = 0. None where the kink falls outside the data (no second line to fit).
+pub fn fit_phi_drift(t: &[f64], phi: &[f64], flat: &PhiFit) -> Option<PhiDriftFit> {
+    let p0 = [flat.phi0, flat.alpha, flat.phi_c, 0.0];
+    let f = fit(&PhiWithDrift, t, phi, None, &p0)?;
+    let [phi0, alpha, c, s] = [f.params[0], f.params[1], f.params[2], f.params[3]];
+    let t_k = (phi0 - c) / (phi0 * alpha + s);
+    let end = t.last().copied().unwrap_or(0.0);
+    (t_k.is_finite() && t_k > 0.0 && t_k < end).then_some(PhiDriftFit {
+        phi0,
+        alpha,
+        t_k,
+        phi_k: c + s * t_k,
+        drift: s,
+        r_squared: f.r_squared,
+    })
+}
+
 /// y = (p1 μ + p2)/(μ + q1): the paper's φ_c(μ_p); parameters (p1, p2, q1).
 pub struct Rational;
 
@@ -323,6 +391,38 @@ mod tests {
         assert!((f.t_c - t_c).abs() < 4.0, "{f:?}");
         assert!((f.phi_c - phi_c).abs() < 3e-4, "{f:?}");
         assert!(f.r_squared > 0.9, "{f:?}");
+    }
+
+    #[test]
+    fn the_drift_fit_recovers_a_rising_plateau_and_finds_none_on_a_flat_one() {
+        // The committed μ_p = 0.5 run's shape: φ0 = 0.652, α = 9e-4, a kink at t* = 160, then
+        // φ rising by 0.009 over the last 236 t* (s = 3.8e-5 per t*); noise σ = 2e-3 as
+        // above. The paper's flat fit puts φ_c at a mean over the rise, above the kink; the
+        // drift fit must find the kink's φ_k and s (standard error of s with 2360 points
+        // over 236 t*: σ/(√n · 68 t*) ≈ 6e-7; allow 5e-6).
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let (phi0, alpha, t_k, s) = (0.652, 9e-4, 160.0, 3.8e-5);
+        let phi_k = phi0 * (1.0 - alpha * t_k);
+        let p = [phi0, alpha, phi_k - s * t_k, s];
+        let t: Vec<f64> = (0..3960).map(|k| k as f64 * 0.1).collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|&x| PhiWithDrift.value(x, &p) + noise(&mut rng, 2e-3))
+            .collect();
+        let flat = fit_phi(&t, &y).unwrap();
+        assert!(flat.phi_c > phi_k + 1e-3, "{flat:?}");
+        let f = fit_phi_drift(&t, &y, &flat).unwrap();
+        assert!((f.drift - s).abs() < 5e-6, "{f:?}");
+        assert!((f.phi_k - phi_k).abs() < 5e-4, "{f:?}");
+        assert!((f.t_k - t_k).abs() < 6.0, "{f:?}");
+        // A flat plateau: s comes back zero within the same error.
+        let q = [phi0, alpha, phi_k, 0.0];
+        let y: Vec<f64> = t
+            .iter()
+            .map(|&x| PhiWithDrift.value(x, &q) + noise(&mut rng, 2e-3))
+            .collect();
+        let f = fit_phi_drift(&t, &y, &fit_phi(&t, &y).unwrap()).unwrap();
+        assert!(f.drift.abs() < 5e-6, "{f:?}");
     }
 
     #[test]

@@ -265,6 +265,20 @@ fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
         &|m| Some(paper::phi_c(m)),
         "",
     );
+    per(
+        &mut out,
+        "phi_k",
+        "φ at the kink of the fit with a drift after t_c (paper: its φ_c fit)",
+        &|m| Some(paper::phi_c(m)),
+        "",
+    );
+    per(
+        &mut out,
+        "phi_drift",
+        "drift of φ after the kink, s (per t*; paper: a plateau, s = 0)",
+        &none,
+        "0",
+    );
     let n = runs.len();
     let fit_rows = |out: &mut Vec<Row>,
                     name: &str,
