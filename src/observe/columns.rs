@@ -33,6 +33,10 @@ pub mod name {
     pub const N_K: &str = "n_k";
     /// Peak N_K since the previous row.
     pub const N_K_PEAK: &str = "n_k_peak";
+    /// N_K with the rotational kinetic energy included.
+    pub const N_K_ROTATION: &str = "n_k_rotation";
+    /// Its peak per row.
+    pub const N_K_ROTATION_PEAK: &str = "n_k_rotation_peak";
     /// z_cm, m.
     pub const Z_CM_M: &str = "z_cm_m";
     /// z_cm / d.
@@ -301,6 +305,8 @@ pub const TABLE: &[Entry] = {
         }),
         count(INSERTED, |o| o.flow.inserted as f64),
         count(NOT_INSERTED, |o| o.flow.not_inserted as f64),
+        count(N_K_ROTATION, |o| o.sample.n_k_rotation as f64),
+        count(N_K_ROTATION_PEAK, |o| o.sample.n_k_rotation_peak as f64),
         // For criteria only: the energy per particle in J and the energy unit m g d.
         Entry {
             column: None,
@@ -480,7 +486,8 @@ mod tests {
                 "removed"
             ]
         );
-        assert_eq!(header().len(), 39);
+        assert_eq!(header().len(), 41);
+        assert_eq!(header().last(), Some(&name::N_K_ROTATION_PEAK));
         assert!(is_column("zeta_mean_strong") && !is_column("mgd"));
     }
 }

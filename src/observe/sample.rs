@@ -44,6 +44,13 @@ pub struct Sample {
     /// Largest N_K seen at the peak checks since the previous row (protocol §4: N_K is a
     /// transient shorter than an extraction interval; see `peak_every_steps`).
     pub n_k_peak: usize,
+    /// N_K counted with the whole kinetic energy, K = ½ m v² + ½ I ω² > K_c, now (the paper
+    /// says only "kinetic energy"; absent in rows written before it was recorded).
+    #[serde(default)]
+    pub n_k_rotation: usize,
+    /// Largest [`Sample::n_k_rotation`] at the peak checks since the previous row.
+    #[serde(default)]
+    pub n_k_rotation_peak: usize,
     /// Height of the centre of mass, m.
     pub z_cm: f64,
     /// Height of the highest sphere top max(z + R), m.
@@ -110,6 +117,23 @@ pub fn count_fast(v: &[Velocity], m: &[Mass], r: &[Radius], g: f64) -> usize {
         .zip(m)
         .zip(r)
         .filter(|((v, m), r)| 0.5 * m.0 * v.0.length_squared() > m.0 * g * 2.0 * r.0 / 5.0)
+        .count()
+}
+
+/// N_K with rotation: particles whose K = ½ m v² + ½ I ω² exceeds K_c = m g d / 5.
+pub fn count_fast_rotating(
+    v: &[Velocity],
+    w: &[AngularVelocity],
+    m: &[Mass],
+    i: &[Inertia],
+    r: &[Radius],
+    g: f64,
+) -> usize {
+    (0..v.len())
+        .filter(|&k| {
+            0.5 * m[k].0 * v[k].0.length_squared() + 0.5 * i[k].0 * w[k].0.length_squared()
+                > m[k].0 * g * 2.0 * r[k].0 / 5.0
+        })
         .count()
 }
 
@@ -193,6 +217,8 @@ pub fn measure(
         kinetic_energy: ke,
         n_k: count_fast(v, m, r, g),
         n_k_peak: 0,
+        n_k_rotation: count_fast_rotating(v, w, m, inertia, r, g),
+        n_k_rotation_peak: 0,
         z_cm,
         top: if n > 0 { top } else { 0.0 },
         coordination: z.particles,
@@ -347,6 +373,9 @@ pub struct SampleBuffer {
     pub chains: ChainCriterion,
     /// Largest N_K since the last row.
     pub peak: usize,
+    /// Largest N_K with rotation since the last row.
+    #[serde(default)]
+    pub peak_rotation: usize,
     /// Rows not yet written.
     pub rows: Vec<Sample>,
     /// Distributions of the detail rows, not yet written.
@@ -392,9 +421,11 @@ pub fn record_samples(
         return;
     };
     let chunk = it.find(|c| !c.0.is_empty());
-    if peak && let Some((_, v, _, m, _, r, _)) = chunk {
+    if peak && let Some((_, v, w, m, i, r, _)) = chunk {
         let nk = count_fast(v, m, r, g);
         buffer.peak = buffer.peak.max(nk);
+        let nk = count_fast_rotating(v, w, m, i, r, g);
+        buffer.peak_rotation = buffer.peak_rotation.max(nk);
     }
     if row {
         let (x, v, w, m, i, r, mat) = chunk.unwrap_or((&[], &[], &[], &[], &[], &[], &[]));
@@ -419,6 +450,8 @@ pub fn record_samples(
         s.step = clock.step;
         s.n_k_peak = buffer.peak.max(s.n_k);
         buffer.peak = 0;
+        s.n_k_rotation_peak = buffer.peak_rotation.max(s.n_k_rotation);
+        buffer.peak_rotation = 0;
         buffer.rows.push(s);
         let mut walls_now = Vec::new();
         crate::world::walls_by_index(&mut walls_now, wall_query);
@@ -451,6 +484,29 @@ pub fn record_samples(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn n_k_with_rotation_counts_a_sphere_that_only_spins() {
+        // 1 mm glass: m = 1.309e-6 kg, I = 2/5 m R², K_c = m g d / 5 = 2.57e-9 J. A sphere at
+        // rest spinning at ω with ½ I ω² = 2 K_c, another moving at v with ½ m v² = 2 K_c, a
+        // third with K_c/4 in each.
+        let (m, r, g): (f64, f64, f64) = (1.309e-6, 5e-4, 9.81);
+        let inertia = 0.4 * m * r * r;
+        let k_c = m * g * 2.0 * r / 5.0;
+        let spin = (4.0 * k_c / inertia).sqrt();
+        let speed = (4.0 * k_c / m).sqrt();
+        let v = [
+            DVec3::ZERO,
+            DVec3::X * speed,
+            DVec3::X * speed / 8f64.sqrt(),
+        ]
+        .map(Velocity);
+        let w = [DVec3::Z * spin, DVec3::ZERO, DVec3::Z * spin / 8f64.sqrt()].map(AngularVelocity);
+        let (mm, ii, rr) = ([Mass(m); 3], [Inertia(inertia); 3], [Radius(r); 3]);
+        assert_eq!(count_fast(&v, &mm, &rr, g), 1);
+        // The third has K_c/4 + K_c/4: below K_c with rotation too.
+        assert_eq!(count_fast_rotating(&v, &w, &mm, &ii, &rr, g), 2);
+    }
 
     #[test]
     fn cuboid_counts_centres_inside_only() {

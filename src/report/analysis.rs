@@ -200,6 +200,14 @@ pub const QUANTITIES: &[Quantity] = &[
         label: "N_K peak per interval (plateau)",
     },
     Quantity {
+        key: "nk_rotation_0",
+        label: "N_K with rotation, peak per interval, first 20 t*",
+    },
+    Quantity {
+        key: "nk_rotation_c",
+        label: "N_K with rotation, peak per interval (plateau)",
+    },
+    Quantity {
         key: "zcm_0",
         label: "z_cm at t* = 0 (d)",
     },
@@ -316,6 +324,7 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
         ("chains_c", name::CHAINS),
         ("chain_intensity_c", name::CHAIN_MEAN_INTENSITY_STAR),
         ("nk_c", name::N_K_PEAK),
+        ("nk_rotation_c", name::N_K_ROTATION_PEAK),
     ] {
         v.insert(key, plateau(col).0);
     }
@@ -330,14 +339,19 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
     }
     let (_, viol) = run.during("zeta_violations");
     v.insert("zeta_violations", viol.iter().copied().fold(0.0, f64::max));
-    let (tk, nk) = run.during("n_k_peak");
-    let first: Vec<f64> = tk
-        .iter()
-        .zip(&nk)
-        .filter(|(t, _)| **t < 20.0)
-        .map(|(_, n)| *n)
-        .collect();
-    v.insert("nk_0", mean_std(&first).0);
+    for (key, col) in [
+        ("nk_0", name::N_K_PEAK),
+        ("nk_rotation_0", name::N_K_ROTATION_PEAK),
+    ] {
+        let (tk, nk) = run.during(col);
+        let first: Vec<f64> = tk
+            .iter()
+            .zip(&nk)
+            .filter(|(t, _)| **t < 20.0)
+            .map(|(_, n)| *n)
+            .collect();
+        v.insert(key, mean_std(&first).0);
+    }
 
     // z_cm: the rise to its maximum, then the late fall after max(t_max, t_c).
     let (tz, z) = run.during(name::Z_CM_D);

@@ -462,6 +462,13 @@ fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
     );
     per(
         &mut out,
+        "nk_rotation_c",
+        "N_K with rotation after t_c",
+        &none,
+        "grows, then saturates",
+    );
+    per(
+        &mut out,
         "zcm_rise",
         "z_cm slope before its maximum (d per t*)",
         &none,

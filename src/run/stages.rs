@@ -114,6 +114,7 @@ pub fn sample_now_with_species(
     let kinds = plan.measured_species();
     let (mut s, species) = sample_world_with_species(sim.world_mut(), g, cuboid.as_ref(), &kinds);
     s.n_k_peak = s.n_k;
+    s.n_k_rotation_peak = s.n_k_rotation;
     (s, species)
 }
 
