@@ -27,28 +27,34 @@ QUANTITIES = [
     ("late z_cm slope", "late z_cm slope (d per t*)", ".5f"),
 ]
 
-if len(sys.argv) < 2:
-    sys.exit(__doc__)
-variants = []
-for arg in sys.argv[1:]:
-    name, path = arg.split("=", 1)
-    values = {}
-    for r in csv.DictReader(open(path)):
-        if r["section"] in ("paper", "per_mu") and r["quantity"] not in values:
-            try:
-                values[r["quantity"]] = float(r["ours"])
-            except ValueError:
-                pass
-    variants.append((name, values))
-print("| quantity | " + " | ".join(n for n, _ in variants) + " |")
-print("|---|" + "---|" * len(variants))
-base = variants[0][1]
-for label, key, fmt in QUANTITIES:
-    cells = []
-    for k, (_, v) in enumerate(variants):
-        x = v.get(key, float("nan"))
-        cell = f"{x:{fmt}}"
-        if k > 0 and key in base and x == x:
-            cell += f" ({x - base[key]:+{fmt}})"
-        cells.append(cell)
-    print(f"| {label} | " + " | ".join(cells) + " |")
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    variants = []
+    for arg in sys.argv[1:]:
+        name, path = arg.split("=", 1)
+        values = {}
+        for r in csv.DictReader(open(path)):
+            if r["section"] in ("paper", "per_mu") and r["quantity"] not in values:
+                try:
+                    values[r["quantity"]] = float(r["ours"])
+                except ValueError:
+                    pass
+        variants.append((name, values))
+    print("| quantity | " + " | ".join(n for n, _ in variants) + " |")
+    print("|---|" + "---|" * len(variants))
+    base = variants[0][1]
+    for label, key, fmt in QUANTITIES:
+        cells = []
+        for k, (_, v) in enumerate(variants):
+            x = v.get(key, float("nan"))
+            cell = f"{x:{fmt}}"
+            if k > 0 and key in base and x == x:
+                cell += f" ({x - base[key]:+{fmt}})"
+            cells.append(cell)
+        print(f"| {label} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()

@@ -7,7 +7,8 @@ use std::collections::BTreeMap;
 
 use crate::observe::columns::name;
 use crate::report::fit::{
-    ExponentialLog, PhiDriftFit, PhiFit, fit, fit_phi, fit_phi_drift, fit_tail, line,
+    ExponentialLog, Model, PhiFit, PhiRelaxationFit, PhiWithRelaxation, fit, fit_phi,
+    fit_phi_relaxation, fit_tail, line,
 };
 use crate::report::load::RunData;
 
@@ -31,8 +32,8 @@ pub struct RunAnalysis {
     pub values: BTreeMap<&'static str, f64>,
     /// The φ(t) fit (centre count).
     pub phi_fit: Option<PhiFit>,
-    /// The same data fitted with a sloped line after the kink (centre count).
-    pub phi_drift: Option<PhiDriftFit>,
+    /// The same data fitted with a relaxation after the kink (centre count).
+    pub phi_relaxation: Option<PhiRelaxationFit>,
     /// c(t): (t*, c) per normal-force histogram during extraction.
     pub tail: Vec<(f64, f64)>,
 }
@@ -101,15 +102,23 @@ pub const QUANTITIES: &[Quantity] = &[
     },
     Quantity {
         key: "phi_k",
-        label: "φ at the kink of the fit with a drift, max(φ0 (1 − α t), φ_k + s (t − t_k))",
+        label: "φ_k: φ at the kink of the fit with a relaxation after it",
     },
     Quantity {
         key: "t_k",
-        label: "t_k: the kink of the fit with a drift",
+        label: "t_k: the kink of the fit with a relaxation",
     },
     Quantity {
-        key: "phi_drift",
-        label: "s: the drift of φ after the kink (per t*; 0 for the paper's plateau)",
+        key: "phi_delta",
+        label: "Δ: the change of φ from the kink to the end of the run (0 for the paper's plateau)",
+    },
+    Quantity {
+        key: "phi_tau",
+        label: "τ: the time scale of that change (t*; none where it exceeds the run: a drift)",
+    },
+    Quantity {
+        key: "phi_late",
+        label: "φ_k + Δ: φ of the fit with a relaxation at the end of the run",
     },
     Quantity {
         key: "phi_end",
@@ -296,11 +305,19 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
     if let Some(below) = first_candidates(run) {
         v.insert("alpha_predicted", run.n_e as f64 / (below * run.dt_e));
     }
-    let phi_drift = phi_fit.and_then(|f| fit_phi_drift(&t_phi, &phi, &f));
-    if let Some(f) = phi_drift {
+    let phi_relaxation = phi_fit.and_then(|f| fit_phi_relaxation(&t_phi, &phi, &f));
+    if let Some(f) = phi_relaxation {
+        // Where τ exceeds the time left after the kink the data show a drift, not its end:
+        // Δ and τ then trade off (only Δ/τ is fixed), so the change is read within the run.
+        let late = PhiWithRelaxation.value(end, &f.params());
         v.insert("phi_k", f.phi_k);
         v.insert("t_k", f.t_k);
-        v.insert("phi_drift", f.drift);
+        v.insert("phi_delta", late - f.phi_k);
+        v.insert(
+            "phi_tau",
+            if f.tau < end - f.t_k { f.tau } else { f64::NAN },
+        );
+        v.insert("phi_late", late);
     }
     let last: Vec<f64> = t_phi
         .iter()
@@ -408,7 +425,7 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
         seed: run.seed,
         values: v,
         phi_fit,
-        phi_drift,
+        phi_relaxation,
         tail,
     }
 }

@@ -8,7 +8,7 @@
 
 use crate::observe::columns::name;
 use crate::report::analysis::{Group, RunAnalysis};
-use crate::report::fit::{Model, PhiOfTime, PhiWithDrift, Rational, Reciprocal};
+use crate::report::fit::{Model, PhiOfTime, Rational, Reciprocal};
 use crate::report::load::RunData;
 use crate::report::paper;
 use crate::report::plot::{BLACK_RGB, Curve, Figure, Mark, friction_colour};
@@ -179,9 +179,10 @@ pub fn z_c(inp: &Inputs) -> Figure {
     inp.mu_panel("Fig. 3b: critical coordination number", "z_c", "Z_c")
 }
 
-/// Fig. 3c: φ(t) (centre count) with the fit per μ_p that says what φ does after t_c:
-/// max(φ0 (1 − α t), φ_k + s (t − t_k)), a plateau where s = 0 (the paper's model) and a
-/// drift otherwise ([`PhiWithDrift`]); the paper's flat model where that fit failed.
+/// Fig. 3c: φ(t) (centre count) with the fit per μ_p that says what φ does after t_c: the
+/// decrease to φ_k at the kink t_k, then φ_k + Δ (1 − e^(−(t − t_k)/τ)) ([`PhiWithRelaxation`](crate::report::fit::PhiWithRelaxation);
+/// Δ = 0 is the paper's plateau; a straight drift where τ exceeds the run); the paper's
+/// flat model where that fit failed.
 pub fn phi(inp: &Inputs) -> Figure {
     let mut f = inp.time_panel(
         "Fig. 3c: packing fraction in the control cuboid",
@@ -195,8 +196,8 @@ pub fn phi(inp: &Inputs) -> Figure {
         if !(phi0.is_finite() && alpha.is_finite() && phi_c.is_finite()) {
             continue;
         }
-        let (phi_k, t_k, drift) = (p("phi_k"), p("t_k"), p("phi_drift"));
-        let sloped = phi_k.is_finite() && t_k.is_finite() && drift.is_finite();
+        let (phi_k, t_k, delta, tau) = (p("phi_k"), p("t_k"), p("phi_delta"), p("phi_tau"));
+        let relaxed = phi_k.is_finite() && t_k.is_finite() && delta.is_finite();
         let end = g
             .runs
             .iter()
@@ -204,14 +205,33 @@ pub fn phi(inp: &Inputs) -> Figure {
             .fold(0.0, f64::max);
         // Each fit in its μ_p's colour; one legend entry says what the dashes are.
         let first = !f.curves.iter().any(|c| c.mark == Mark::Dashed);
-        let points = if sloped {
-            let q = [phi0, alpha, phi_k - drift * t_k, drift];
-            curve_of(|t| PhiWithDrift.value(t, &q), (0.0, end))
+        let points = if relaxed {
+            // Δ is the change up to the end of the run; τ is absent where the change is a
+            // drift (the shape is then a straight line from the kink).
+            let shape = |t: f64| {
+                let u = (t - t_k) / (end - t_k);
+                if tau.is_finite() {
+                    (1.0 - (-(t - t_k) / tau).exp()) / (1.0 - (-(end - t_k) / tau).exp())
+                } else {
+                    u
+                }
+            };
+            curve_of(
+                |t| {
+                    if t < t_k {
+                        (phi0 * (1.0 - alpha * t)).max(phi_k)
+                    } else {
+                        phi_k + delta * shape(t)
+                    }
+                },
+                (0.0, end),
+            )
         } else {
             curve_of(|t| PhiOfTime.value(t, &[phi0, alpha, phi_c]), (0.0, end))
         };
         f.curves.push(Curve {
-            label: first.then(|| "fitted φ = max(φ0 (1 − α t*), φ_k + s (t* − t_k))".into()),
+            label: first
+                .then(|| "fit: φ0 (1 − α t*), then φ_k + Δ (1 − exp(−(t* − t_k)/τ))".into()),
             colour: friction_colour(g.mu),
             points,
             mark: Mark::Dashed,

@@ -189,30 +189,53 @@ pub fn fit_phi(t: &[f64], phi: &[f64]) -> Option<PhiFit> {
     })
 }
 
-/// φ(t) = max(φ0 (1 − α t), c + s t): the first regime's decrease, then a straight line of
-/// slope s instead of the paper's flat plateau; parameters (φ0, α, c, s). With s = 0 it is
-/// [`PhiOfTime`]. The kink, where the lines meet, is at t_k = (φ0 − c)/(φ0 α + s), with
-/// φ_k = c + s t_k: the lowest φ of the fitted curve for s ≥ 0. It says what φ does after t_c
-/// (a plateau when s is zero within the seed scatter, a drift otherwise).
-pub struct PhiWithDrift;
+/// φ(t) after the kink, as the runs show it: the first regime's decrease φ0 (1 − α t) down to
+/// φ_k at t_k = (1 − φ_k/φ0)/α, then a relaxation φ_k + Δ (1 − e^(−(t − t_k)/τ)) up (Δ > 0) or
+/// down to the late plateau φ_k + Δ; parameters (φ0, α, φ_k, Δ, τ). With Δ = 0 it is the
+/// paper's [`PhiOfTime`] (a flat plateau from t_c = t_k on); with τ much longer than the run
+/// it is a straight drift of slope Δ/τ. Continuous at t_k.
+pub struct PhiWithRelaxation;
 
-impl Model for PhiWithDrift {
-    const PARAMS: usize = 4;
+impl PhiWithRelaxation {
+    fn kink(p: &[f64]) -> f64 {
+        (1.0 - p[2] / p[0]) / p[1]
+    }
+}
+
+impl Model for PhiWithRelaxation {
+    const PARAMS: usize = 5;
     fn value(&self, t: f64, p: &[f64]) -> f64 {
-        (p[0] * (1.0 - p[1] * t)).max(p[2] + p[3] * t)
+        let t_k = Self::kink(p);
+        if t < t_k {
+            p[0] * (1.0 - p[1] * t)
+        } else {
+            p[2] + p[3] * (1.0 - (-(t - t_k) / p[4]).exp())
+        }
     }
     fn gradient(&self, t: f64, p: &[f64], g: &mut [f64]) {
-        if p[0] * (1.0 - p[1] * t) >= p[2] + p[3] * t {
-            g.copy_from_slice(&[1.0 - p[1] * t, -p[0] * t, 0.0, 0.0]);
+        let [phi0, alpha, phi_k, delta, tau] = [p[0], p[1], p[2], p[3], p[4]];
+        let t_k = Self::kink(p);
+        if t < t_k {
+            g.copy_from_slice(&[1.0 - alpha * t, -phi0 * t, 0.0, 0.0, 0.0]);
         } else {
-            g.copy_from_slice(&[0.0, 0.0, 1.0, t]);
+            let u = (t - t_k) / tau;
+            let e = (-u).exp();
+            // ∂φ/∂t_k = −Δ e/τ, and t_k depends on φ0, α and φ_k.
+            let d_tk = -delta * e / tau;
+            g.copy_from_slice(&[
+                d_tk * phi_k / (phi0 * phi0 * alpha),
+                d_tk * (-t_k / alpha),
+                1.0 + d_tk * (-1.0 / (phi0 * alpha)),
+                1.0 - e,
+                -delta * e * u / tau,
+            ]);
         }
     }
 }
 
-/// The fitted [`PhiWithDrift`] of one run.
+/// The fitted [`PhiWithRelaxation`] of one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PhiDriftFit {
+pub struct PhiRelaxationFit {
     /// φ0.
     pub phi0: f64,
     /// α per unit t*.
@@ -221,38 +244,41 @@ pub struct PhiDriftFit {
     pub t_k: f64,
     /// φ at the kink, φ_k.
     pub phi_k: f64,
-    /// The slope after the kink, s, per unit t*.
-    pub drift: f64,
+    /// The change after the kink, Δ (the late plateau is φ_k + Δ).
+    pub delta: f64,
+    /// Its time scale τ, t*.
+    pub tau: f64,
     /// R² of the fit.
     pub r_squared: f64,
 }
 
-impl PhiDriftFit {
-    /// The parameters of [`PhiWithDrift`], (φ0, α, c, s).
-    pub fn params(&self) -> [f64; 4] {
-        [
-            self.phi0,
-            self.alpha,
-            self.phi_k - self.drift * self.t_k,
-            self.drift,
-        ]
+impl PhiRelaxationFit {
+    /// The parameters of [`PhiWithRelaxation`], (φ0, α, φ_k, Δ, τ).
+    pub fn params(&self) -> [f64; 5] {
+        [self.phi0, self.alpha, self.phi_k, self.delta, self.tau]
     }
 }
 
-/// Fits [`PhiWithDrift`] to φ(t), starting from the paper's model fitted first (`flat`) with
-/// s = 0. None where the kink falls outside the data (no second line to fit).
-pub fn fit_phi_drift(t: &[f64], phi: &[f64], flat: &PhiFit) -> Option<PhiDriftFit> {
-    let p0 = [flat.phi0, flat.alpha, flat.phi_c, 0.0];
-    let f = fit(&PhiWithDrift, t, phi, None, &p0)?;
-    let [phi0, alpha, c, s] = [f.params[0], f.params[1], f.params[2], f.params[3]];
-    let t_k = (phi0 - c) / (phi0 * alpha + s);
-    let end = t.last().copied().unwrap_or(0.0);
-    (t_k.is_finite() && t_k > 0.0 && t_k < end).then_some(PhiDriftFit {
-        phi0,
-        alpha,
+/// Fits [`PhiWithRelaxation`] to φ(t), starting from the paper's model fitted first (`flat`):
+/// φ_k at its φ_c, Δ from the mean of the last fifth minus φ_c, τ a fifth of the time after
+/// t_c. None where the kink falls outside the data or τ is not positive.
+pub fn fit_phi_relaxation(t: &[f64], phi: &[f64], flat: &PhiFit) -> Option<PhiRelaxationFit> {
+    let n = t.len();
+    let end = t.last().copied()?;
+    let tail = &phi[n - n / 5..];
+    let late = tail.iter().sum::<f64>() / tail.len() as f64;
+    let tau0 = ((end - flat.t_c) / 5.0).max(1.0);
+    let p0 = [flat.phi0, flat.alpha, flat.phi_c, late - flat.phi_c, tau0];
+    let f = fit(&PhiWithRelaxation, t, phi, None, &p0)?;
+    let p = &f.params;
+    let t_k = PhiWithRelaxation::kink(p);
+    (t_k.is_finite() && t_k > 0.0 && t_k < end && p[4] > 0.0).then_some(PhiRelaxationFit {
+        phi0: p[0],
+        alpha: p[1],
         t_k,
-        phi_k: c + s * t_k,
-        drift: s,
+        phi_k: p[2],
+        delta: p[3],
+        tau: p[4],
         r_squared: f.r_squared,
     })
 }
@@ -394,35 +420,56 @@ mod tests {
     }
 
     #[test]
-    fn the_drift_fit_recovers_a_rising_plateau_and_finds_none_on_a_flat_one() {
-        // The committed μ_p = 0.5 run's shape: φ0 = 0.652, α = 9e-4, a kink at t* = 160, then
-        // φ rising by 0.009 over the last 236 t* (s = 3.8e-5 per t*); noise σ = 2e-3 as
-        // above. The paper's flat fit puts φ_c at a mean over the rise, above the kink; the
-        // drift fit must find the kink's φ_k and s (standard error of s with 2360 points
-        // over 236 t*: σ/(√n · 68 t*) ≈ 6e-7; allow 5e-6).
+    fn the_relaxation_fit_recovers_a_rise_after_the_kink_and_none_on_a_flat_plateau() {
+        // The committed μ_p = 0.5 runs' shape: φ0 = 0.652, α = 8.75e-4, the lowest φ 0.550 at
+        // the kink, then a rise by Δ = 0.010 with τ = 40 t* to a late plateau of 0.560; noise
+        // σ = 2e-3 as above. The paper's flat model puts φ_c between the two; this fit must
+        // find φ_k, Δ and τ. Standard errors with 2400 points after the kink: ~1e-4 on φ_k
+        // and Δ, a few t* on τ; allow about 5σ.
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let (phi0, alpha, t_k, s) = (0.652, 9e-4, 160.0, 3.8e-5);
-        let phi_k = phi0 * (1.0 - alpha * t_k);
-        let p = [phi0, alpha, phi_k - s * t_k, s];
+        let (phi0, alpha, phi_k, delta, tau) = (0.652, 8.75e-4, 0.550, 0.010, 40.0);
+        let p = [phi0, alpha, phi_k, delta, tau];
         let t: Vec<f64> = (0..3960).map(|k| k as f64 * 0.1).collect();
         let y: Vec<f64> = t
             .iter()
-            .map(|&x| PhiWithDrift.value(x, &p) + noise(&mut rng, 2e-3))
+            .map(|&x| PhiWithRelaxation.value(x, &p) + noise(&mut rng, 2e-3))
             .collect();
         let flat = fit_phi(&t, &y).unwrap();
-        assert!(flat.phi_c > phi_k + 1e-3, "{flat:?}");
-        let f = fit_phi_drift(&t, &y, &flat).unwrap();
-        assert!((f.drift - s).abs() < 5e-6, "{f:?}");
-        assert!((f.phi_k - phi_k).abs() < 5e-4, "{f:?}");
-        assert!((f.t_k - t_k).abs() < 6.0, "{f:?}");
-        // A flat plateau: s comes back zero within the same error.
-        let q = [phi0, alpha, phi_k, 0.0];
+        assert!(flat.phi_c > phi_k + 3e-3, "{flat:?}");
+        let f = fit_phi_relaxation(&t, &y, &flat).unwrap();
+        assert!((f.phi_k - phi_k).abs() < 1e-3, "{f:?}");
+        assert!((f.delta - delta).abs() < 1e-3, "{f:?}");
+        assert!((f.tau - tau).abs() < 15.0, "{f:?}");
+        let t_k = (1.0 - phi_k / phi0) / alpha;
+        assert!((f.t_k - t_k).abs() < 5.0, "{f:?}");
+        // The analytic gradient against central differences, on both sides of the kink.
+        for x in [50.0, t_k + 10.0, 300.0] {
+            let mut g = [0.0; 5];
+            PhiWithRelaxation.gradient(x, &p, &mut g);
+            for k in 0..5 {
+                let h = 1e-6 * p[k];
+                let (mut a, mut b) = (p, p);
+                a[k] += h;
+                b[k] -= h;
+                let num =
+                    (PhiWithRelaxation.value(x, &a) - PhiWithRelaxation.value(x, &b)) / (2.0 * h);
+                assert!(
+                    (g[k] - num).abs() <= 1e-6 * (1.0 + num.abs()),
+                    "t {x}, p{k}: {} {num}",
+                    g[k]
+                );
+            }
+        }
+        // A flat plateau: Δ comes back zero within the same error.
+        let q = [phi0, alpha, phi_k, 0.0, tau];
         let y: Vec<f64> = t
             .iter()
-            .map(|&x| PhiWithDrift.value(x, &q) + noise(&mut rng, 2e-3))
+            .map(|&x| PhiWithRelaxation.value(x, &q) + noise(&mut rng, 2e-3))
             .collect();
-        let f = fit_phi_drift(&t, &y, &fit_phi(&t, &y).unwrap()).unwrap();
-        assert!(f.drift.abs() < 5e-6, "{f:?}");
+        // (τ is then undetermined, and the fit may give up on it: no relaxation found.)
+        if let Some(f) = fit_phi_relaxation(&t, &y, &fit_phi(&t, &y).unwrap()) {
+            assert!(f.delta.abs() < 1e-3, "{f:?}");
+        }
     }
 
     #[test]

@@ -268,16 +268,23 @@ fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
     per(
         &mut out,
         "phi_k",
-        "φ at the kink of the fit with a drift after t_c (paper: its φ_c fit)",
+        "φ_k at the kink of the fit with a relaxation after t_c (paper: its φ_c fit)",
         &|m| Some(paper::phi_c(m)),
         "",
     );
     per(
         &mut out,
-        "phi_drift",
-        "drift of φ after the kink, s (per t*; paper: a plateau, s = 0)",
+        "phi_delta",
+        "Δ: the change of φ from the kink to the end (paper: a plateau, Δ = 0)",
         &none,
         "0",
+    );
+    per(
+        &mut out,
+        "phi_late",
+        "φ_k + Δ: φ of that fit at the end (paper: its φ_c fit)",
+        &|m| Some(paper::phi_c(m)),
+        "",
     );
     let n = runs.len();
     let fit_rows = |out: &mut Vec<Row>,
