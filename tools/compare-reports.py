@@ -30,7 +30,9 @@ def load(path):
     out = {}
     with open(path) as f:
         for row in csv.DictReader(f):
-            if row["section"] != "paper":
+            if row["section"] not in ("paper", "per_mu"):
+                continue
+            if (row["quantity"], row["mu"]) in out:
                 continue
             try:
                 mean, sd, n = float(row["ours"]), float(row["spread"]), int(row["n"])
@@ -60,16 +62,19 @@ def main():
             # other set's spread.
             sa2 = sa if ka > 1 and sa > 0 else sb
             sb2 = sb if kb > 1 and sb > 0 else sa
-            if sa2 <= 0 and sb2 <= 0:
-                continue  # no spread to judge by
-            bound = 2 * math.sqrt(sa2**2 / ka + sb2**2 / kb)
-            ok = abs(mb - ma) <= bound
-            within += ok
-            total += 1
             cell = lambda m, s, k: f"{m:{fmt}} ± {s:{fmt}} ({k})" if k > 1 else f"{m:{fmt}} (1)"
+            if sa2 <= 0 and sb2 <= 0:
+                verdict = "– (no spread: one run each)"
+            else:
+                bound = 2 * math.sqrt(sa2**2 / ka + sb2**2 / kb)
+                ok = abs(mb - ma) <= bound
+                within += ok
+                total += 1
+                verdict = f"{'yes' if ok else 'no'} (bound {bound:{fmt}})"
             print(f"| {short} | {mu} | {cell(ma, sa, ka)} | {cell(mb, sb, kb)} | "
-                  f"{mb - ma:+{fmt}} | {'yes' if ok else 'no'} (bound {bound:{fmt}}) |")
-    print(f"\n{within} of {total} differences lie within the seed scatter.")
+                  f"{mb - ma:+{fmt}} | {verdict} |")
+    if total:
+        print(f"\n{within} of {total} differences lie within the seed scatter.")
 
 
 if __name__ == "__main__":
