@@ -94,7 +94,12 @@ impl Console {
                     now.coordination,
                     now.kinetic_energy / now.particles.max(1) as f64 / scales.mgd()
                 ));
-                if let Some(check) = report.stability.filter(|c| c.failing() > 0) {
+                // A stage of no steps (set_contact, set_wall) leaves the packing as the stage
+                // before it did: its check would only repeat that warning.
+                if let Some(check) = report
+                    .stability
+                    .filter(|c| c.failing() > 0 && report.steps > 0)
+                {
                     // Edge and wall spheres that fail spin up until their rolling contacts
                     // slip: a local artefact, reported, not refused (see observe::stability).
                     self.say(&format!("warning: {}", check.describe()));
