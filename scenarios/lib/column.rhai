@@ -133,6 +133,10 @@ fn pour_friction(p, mu) {
     } catch (e) {
         throw `${e}; make the table with calibrate-pour.rhai, or set prep_friction (≥ 0)`;
     }
+    if !("prep_friction" in t) || !("phi0" in t) {
+        throw `${p.calibration} has no prep_friction or no phi0 column: it is not a table `
+            + `that calibrate-pour.rhai wrote (its columns: ${t.keys()})`;
+    }
     let f = t.prep_friction;
     let phi = t.phi0;
     for i in 1..f.len() {

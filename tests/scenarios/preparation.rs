@@ -98,7 +98,7 @@ fn the_paper_scenario_pours_with_the_calibrated_friction() {
 }
 
 #[test]
-fn a_calibration_that_does_not_fall_is_refused_at_its_row() {
+fn a_bad_calibration_is_refused_at_its_row() {
     let out = fresh_dir("paper-bad-calibration");
     let table = out.join("bad.csv");
     std::fs::write(
@@ -114,6 +114,19 @@ fn a_calibration_that_does_not_fall_is_refused_at_its_row() {
     .unwrap_err()
     .to_string();
     assert!(err.contains("row 3") && err.contains("0.64"), "{err}");
+    // A table without the calibration's columns is named as such.
+    std::fs::write(&table, "f,phi0\n0,0.652\n").unwrap();
+    let err = run_file(
+        &scenario("paper.rhai"),
+        env(
+            &fresh_dir("paper-bad-columns"),
+            1,
+            &["particles=150", "width_d=6", "mu=0.5", &set],
+        ),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("no prep_friction"), "{err}");
     // Off the paper's sweep there is no φ0 to aim at: the error says what to set.
     let err = run_file(
         &scenario("paper.rhai"),
