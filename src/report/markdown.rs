@@ -156,6 +156,10 @@ pub fn markdown(
          centre count, the paper's definition), by Levenberg–Marquardt; t_c = (1 − φ_c/φ0)/α is \
          where the line meets the plateau. docs/protocol.md §5 reads the paper's formula this way (its φ0 is \
          the initial packing fraction).\n\
+         - **φ after the kink:** the same rows fitted with φ0 (1 − α t) down to φ_k at t_k, \
+         then φ_k + Δ (1 − e^(−(t − t_k)/τ)) (Δ = 0 is the paper's plateau): Δ is the change from \
+         the kink to the end of the run, and τ is left out where it exceeds the run (a drift). \
+         Fig. 3c draws this fit.\n\
          - **Plateaus** (Z_c, ζ_c, G^ζ_c, G^F_c, c, N_K): the mean over all rows after t_c (after \
          the last third of the run when φ(t) could not be fitted).\n\
          - **Z** counts particle–particle contacts over all particles; with wall contacts and \
