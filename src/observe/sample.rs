@@ -15,7 +15,7 @@ use crate::observe::coordination::coordination;
 use crate::observe::distributions::{Distributions, distributions};
 use crate::observe::force_chains::{chain_stats, find_chains_in};
 use crate::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters_in};
-use crate::observe::kinetic_energy::kinetic_energy;
+use crate::observe::kinetic_energy::{count_fast, count_fast_rotating, kinetic_energy};
 use crate::observe::packing_fraction::{phi_centres, phi_volume};
 use crate::observe::region::Cuboid;
 use crate::observe::species::{SpeciesSample, species_samples};
@@ -110,32 +110,6 @@ pub enum ChainCriterion {
 
 /// Largest turn between branch vectors along a force chain (protocol §4: 30°).
 pub const CHAIN_ANGLE: f64 = std::f64::consts::PI / 6.0;
-
-/// N_K over slices: ½ m v² > m g d / 5 with d = 2R.
-pub fn count_fast(v: &[Velocity], m: &[Mass], r: &[Radius], g: f64) -> usize {
-    v.iter()
-        .zip(m)
-        .zip(r)
-        .filter(|((v, m), r)| 0.5 * m.0 * v.0.length_squared() > m.0 * g * 2.0 * r.0 / 5.0)
-        .count()
-}
-
-/// N_K with rotation: particles whose K = ½ m v² + ½ I ω² exceeds K_c = m g d / 5.
-pub fn count_fast_rotating(
-    v: &[Velocity],
-    w: &[AngularVelocity],
-    m: &[Mass],
-    i: &[Inertia],
-    r: &[Radius],
-    g: f64,
-) -> usize {
-    (0..v.len())
-        .filter(|&k| {
-            0.5 * m[k].0 * v[k].0.length_squared() + 0.5 * i[k].0 * w[k].0.length_squared()
-                > m[k].0 * g * 2.0 * r[k].0 / 5.0
-        })
-        .count()
-}
 
 /// Everything of a [`Sample`] but the time stamp and the peak, from plain data; `friction` is
 /// μ_p of the particle pairs (for ζ). Without `detail` the costlier observables (φ by volume,
@@ -484,29 +458,6 @@ pub fn record_samples(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn n_k_with_rotation_counts_a_sphere_that_only_spins() {
-        // 1 mm glass: m = 1.309e-6 kg, I = 2/5 m R², K_c = m g d / 5 = 2.57e-9 J. A sphere at
-        // rest spinning at ω with ½ I ω² = 2 K_c, another moving at v with ½ m v² = 2 K_c, a
-        // third with K_c/4 in each.
-        let (m, r, g): (f64, f64, f64) = (1.309e-6, 5e-4, 9.81);
-        let inertia = 0.4 * m * r * r;
-        let k_c = m * g * 2.0 * r / 5.0;
-        let spin = (4.0 * k_c / inertia).sqrt();
-        let speed = (4.0 * k_c / m).sqrt();
-        let v = [
-            DVec3::ZERO,
-            DVec3::X * speed,
-            DVec3::X * speed / 8f64.sqrt(),
-        ]
-        .map(Velocity);
-        let w = [DVec3::Z * spin, DVec3::ZERO, DVec3::Z * spin / 8f64.sqrt()].map(AngularVelocity);
-        let (mm, ii, rr) = ([Mass(m); 3], [Inertia(inertia); 3], [Radius(r); 3]);
-        assert_eq!(count_fast(&v, &mm, &rr, g), 1);
-        // The third has K_c/4 + K_c/4: below K_c with rotation too.
-        assert_eq!(count_fast_rotating(&v, &w, &mm, &ii, &rr, g), 2);
-    }
 
     #[test]
     fn cuboid_counts_centres_inside_only() {
