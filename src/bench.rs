@@ -1,6 +1,6 @@
 //! `unjam bench`: times S steps on a settled packing of N spheres with the paper's parameters
-//! (protocol §1; built once by filling the 24 d × 24 d box and settling it to KE < 1e-5 N m g d,
-//! then cached), for one or several schedule variants side by side, and reports
+//! (protocol §1; built once by filling the 24 d × 24 d box, or a wider one, and settling it to
+//! KE < 1e-5 N m g d, then cached), for one or several schedule variants side by side, and reports
 //! particle-steps/s, ns per particle-step, rebuilds and the wall time per schedule stage.
 //! Reads the cache folder; writes the packing there when it is missing.
 
@@ -114,6 +114,9 @@ pub struct BenchOptions {
     /// Size spread s of the packing: diameters uniform in [(1 − s) d, (1 + s) d] (0: the
     /// paper's one size).
     pub size_spread: f64,
+    /// Lateral box size in diameters (the paper: 24). A wider box holds a larger N in a
+    /// column as tall as the paper's: 24 √(N / 30 000) d keeps its height.
+    pub width_d: f64,
 }
 
 /// The timing of one variant.
@@ -202,18 +205,26 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             opts.size_spread
         )));
     }
+    if !(opts.width_d >= 4.0 && opts.width_d <= 1000.0) {
+        return Err(UnjamError::invalid(format!(
+            "--width {}: the box side must lie in [4, 1000] diameters",
+            opts.width_d
+        )));
+    }
     let col = Column {
         size_spread: opts.size_spread,
+        width_d: opts.width_d,
         ..column(opts.particles, opts.mu, opts.threads)
     };
-    let path = if opts.size_spread == 0.0 {
-        packing_path(&opts.cache, opts.particles, opts.mu)
-    } else {
-        opts.cache.join(format!(
-            "packing-{}-mu{}-spread{}.bin",
-            opts.particles, opts.mu, opts.size_spread
-        ))
-    };
+    let mut name = format!("packing-{}-mu{}", opts.particles, opts.mu);
+    if opts.size_spread != 0.0 {
+        name += &format!("-spread{}", opts.size_spread);
+    }
+    if opts.width_d != Column::default().width_d {
+        name += &format!("-width{}", opts.width_d);
+    }
+    // The paper's box and size: `packing_path`, the name the criterion benches use.
+    let path = opts.cache.join(name + ".bin");
     std::fs::create_dir_all(&opts.cache)
         .map_err(|e| UnjamError::invalid(format!("{}: {e}", opts.cache.display())))?;
     let criterion = SettleCriterion {
@@ -326,8 +337,13 @@ pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "unjam bench: {} spheres{}, μ_p = {}, {} steps × {} repetition(s), {} thread(s)",
+        "unjam bench: {} spheres{}{}, μ_p = {}, {} steps × {} repetition(s), {} thread(s)",
         opts.particles,
+        if opts.width_d != Column::default().width_d {
+            format!(" in a {0} d × {0} d box", opts.width_d)
+        } else {
+            String::new()
+        },
         if opts.size_spread > 0.0 {
             format!(
                 " (diameters uniform in [{}, {}] d)",

@@ -133,7 +133,7 @@ enum Command {
     /// once and cached), for one or several schedule variants side by side: particle-steps/s,
     /// ns per particle-step and the wall time per schedule stage.
     Bench {
-        /// Spheres in the paper's 24 d × 24 d box.
+        /// Spheres in the box (the paper's 24 d × 24 d unless --width).
         #[arg(long, default_value_t = 30_000)]
         particles: usize,
         /// Timed steps (after 200 warm-up steps).
@@ -160,6 +160,11 @@ enum Command {
         /// size; 0.2: the polydisperse bench, [0.8, 1.2] d).
         #[arg(long, default_value_t = 0.0)]
         size_spread: f64,
+        /// Lateral box size in diameters (the paper: 24). 24 √(N / 30 000) keeps the
+        /// paper's column height at other N (76 for 300 000); a new width builds its own
+        /// packing.
+        #[arg(long, default_value_t = 24.0, value_name = "D")]
+        width: f64,
         /// Folder of the cached settled packings (default: $UNJAM_CACHE, else
         /// $XDG_CACHE_HOME/unjam, else ~/.cache/unjam).
         #[arg(long, value_name = "DIR")]
@@ -222,13 +227,14 @@ fn main() -> ExitCode {
             repeat,
             cache,
             size_spread,
+            width,
         }) => bench(
             particles,
             steps,
             threads,
             mu,
             &variants,
-            (repeat, size_spread),
+            (repeat, size_spread, width),
             cache,
         ),
         None => run(cli),
@@ -386,7 +392,7 @@ fn bench(
     threads: Option<usize>,
     mu: f64,
     variants: &[String],
-    (repeat, size_spread): (usize, f64),
+    (repeat, size_spread, width_d): (usize, f64, f64),
     cache: Option<PathBuf>,
 ) -> Result<(), Failure> {
     let cache = cache.unwrap_or_else(unjam::bench::default_cache);
@@ -402,6 +408,7 @@ fn bench(
         cache,
         repeat,
         size_spread,
+        width_d,
     };
     let results = unjam::bench::bench(&opts, &mut |line| eprintln!("unjam bench: {line}"))?;
     print!("{}", unjam::bench::format_results(&opts, &results));

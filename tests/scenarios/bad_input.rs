@@ -230,6 +230,7 @@ fn cases() -> Vec<Case> {
         cli("render --time NaN", &["!", "render", ".", "--time", "NaN"], 1, &["--time NaN"]),
         cli("render --time negative", &["!", "render", ".", "--time", "-1"], 1, &["--time"]),
         cli("bench with zero particles", &["!", "bench", "--particles", "0"], 1, &["--particles"]),
+        cli("bench in a box too narrow", &["!", "bench", "--width", "2"], 1, &["--width 2"]),
     ]
 }
 
