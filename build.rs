@@ -7,8 +7,12 @@ fn main() {
     if let Ok(head) = std::fs::read_to_string(".git/HEAD")
         && let Some(branch) = head.trim().strip_prefix("ref: ")
     {
-        println!("cargo:rerun-if-changed=.git/{branch}");
-        println!("cargo:rerun-if-changed=.git/packed-refs");
+        // Only files that exist: cargo reruns a build script at every build for a missing one.
+        for file in [format!(".git/{branch}"), ".git/packed-refs".to_string()] {
+            if std::path::Path::new(&file).exists() {
+                println!("cargo:rerun-if-changed={file}");
+            }
+        }
     }
     let out = std::process::Command::new("git")
         .args(["describe", "--always", "--dirty", "--abbrev=12"])
