@@ -168,10 +168,12 @@ impl NeighborList {
     }
 
     /// Rows per block of the contact stage: four times the fullest layer of cells (in cell
-    /// order a neighbour lies at most about two layers of rows away, so nearly every pair stays
+    /// order a neighbour lies at most about one layer of rows away, so nearly every pair stays
     /// within its block or the next, and few go to the serial far phase), clamped to
-    /// [`MIN_BLOCK_ROWS`, `BLOCK_ROWS`]. Small systems thus still split into several blocks and
-    /// run on several threads. A function of the state only, never of the thread count.
+    /// [`MIN_BLOCK_ROWS`, `BLOCK_ROWS`], but never under two layers. Small systems thus still
+    /// split into several blocks and run on several threads, and a wide box (a layer of more
+    /// than `BLOCK_ROWS / 2` rows: 300 000 spheres in 76 d × 76 d) does not send most of its
+    /// pairs to the serial far phase. A function of the state only, never of the thread count.
     pub(super) fn block_rows(&self) -> usize {
         let [nx, ny, nz] = self.grid.dims;
         let layer = nx * ny;
@@ -182,7 +184,9 @@ impl NeighborList {
             })
             .max()
             .unwrap_or(0);
-        (4 * fullest).clamp(MIN_BLOCK_ROWS, BLOCK_ROWS)
+        (4 * fullest)
+            .clamp(MIN_BLOCK_ROWS, BLOCK_ROWS)
+            .max(2 * fullest)
     }
 
     /// Calls `f(run)` for each run of rows that may pair with the row in slot `p` of
