@@ -85,7 +85,89 @@ def tables(rows):
             f"{v('⟨F⟩* at t* = 0')} → {v('⟨F⟩* after t_c')} | "
             f"{v('λ of P(L) ∝ exp(−L/λ)')} | {v('contacts with ζ > 1')} |"
         )
+    out.append("")
+    out.extend(agreement(rows, mus))
     return "\n".join(out)
+
+
+# The paper's numbers counted against ours: (report quantity, tolerance). The paper gives a
+# scatter only for the tail exponent (0.8 ± 0.1); elsewhere a number agrees when it lies within
+# 2 % of the paper's.
+COUNTED = [
+    ("H0 (d)", "2 %"),
+    ("φ0 of the φ(t) fit (paper: implied φ_c/(1 − α t_c))", "2 %"),
+    ("α (per t*)", "2 %"),
+    ("t_c (Table 1)", "2 %"),
+    ("φ_c (paper: its rational fit)", "2 %"),
+    ("Z_c without rattlers (paper: on Song's line Z = 2√3 φ_c/(1 − φ_c))", "2 %"),
+    ("ζ_c (paper: its fit p0/(μ + q0))", "2 %"),
+    ("G^F_c (paper: 0.284 for all μ_p)", "2 %"),
+    ("tail exponent c after t_c (paper: 0.8 ± 0.1)", "± 0.1"),
+    ("late z_cm slope (d per t*)", "2 %"),
+]
+
+
+def number(text):
+    try:
+        x = float(text)
+    except (TypeError, ValueError):
+        return None
+    return x if x == x else None  # NaN: not measured
+
+
+def within(ours, paper, tolerance):
+    if tolerance == "± 0.1":
+        return abs(ours - paper) <= 0.1
+    return abs(ours - paper) <= 0.02 * abs(paper)
+
+
+def agreement(rows, mus):
+    """How many of the paper's numbers ours reproduce, and Table 1's t_c within the seed
+    scatter plus 3 %."""
+    out = ["How many of the paper's numbers ours reproduce (the paper's own scatter where it "
+           "gives one, else within 2 % of its value; our per-μ_p mean over the seeds):",
+           "",
+           "| quantity | tolerance | within | μ_p outside |",
+           "|---|---|---|---|"]
+    total, hits = 0, 0
+    for q, tol in COUNTED:
+        n, k, outside = 0, 0, []
+        for mu in mus:
+            r = rows.get(("paper", q), {}).get(mu)
+            if r is None:
+                continue
+            ours, paper = number(r["ours"]), number(r["paper"])
+            if ours is None or paper is None:
+                continue
+            n += 1
+            if within(ours, paper, tol):
+                k += 1
+            else:
+                outside.append(mu)
+        if n:
+            label = q.split(" (paper")[0]
+            out.append(f"| {label} | {tol} | {k} of {n} | {', '.join(outside) or '–'} |")
+            total, hits = total + n, hits + k
+    out.append("")
+    out.append(f"In all, {hits} of {total} numbers lie within the tolerance.")
+    tc = rows.get(("paper", "t_c (Table 1)"), {})
+    ok, n, worst = 0, 0, []
+    for mu in mus:
+        r = tc.get(mu)
+        if r is None:
+            continue
+        ours, paper = number(r["ours"]), number(r["paper"])
+        spread = number(r["spread"]) or 0.0
+        if ours is None or paper is None:
+            continue
+        n += 1
+        if abs(ours - paper) <= spread + 0.03 * paper:
+            ok += 1
+        else:
+            worst.append(f"{mu} ({(ours - paper) / paper:+.1%})")
+    out.append(f"Table 1's t_c lies within our seed scatter plus 3 % at {ok} of {n} μ_p"
+               + (f"; outside: {', '.join(worst)}." if worst else "."))
+    return out
 
 
 def main():
