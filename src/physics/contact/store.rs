@@ -80,16 +80,16 @@ fn touching_states<'a>(
         .map(|(k, (s, _))| (k, s))
 }
 
-/// Most rows per block of the contact stage. The broadphase picks the block size from the
-/// state alone (see `NeighborList::block_rows`): the work split, and so every sum, is the same
-/// for any thread count.
+/// Most rows per block of the contact stage, unless two layers of cells hold more. The
+/// broadphase picks the block size from the state alone (see `NeighborList::block_rows`): the
+/// work split, and so every sum, is the same for any thread count.
 pub const BLOCK_ROWS: usize = 2048;
 
 /// Particle–particle candidate pairs within the cut-off R_i + R_j + skin, with history.
 ///
-/// Particles are sorted in cell order and cut into blocks of at most [`BLOCK_ROWS`] rows. Within the
-/// pairs of each block (those whose i lies in it) come first the pairs whose j lies in the
-/// same block, then those reaching into the previous block, the next block, and anything
+/// Particles are sorted in cell order and cut into blocks of at most [`BLOCK_ROWS`] rows (or
+/// two layers of cells, where those hold more). Within the pairs of each block (those whose i
+/// lies in it) come first the pairs whose j lies in the same block, then those reaching into the previous block, the next block, and anything
 /// farther (`block_pairs`). The contact stage adds forces straight into the particles, one task
 /// per block (each owns blocks b and b + 1; an odd task waits for its two even neighbours),
 /// then the far pairs — no two running tasks touch the same particle, and every particle sums
