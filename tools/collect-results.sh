@@ -7,7 +7,8 @@
 #   unjam report results/paper --out results/paper/report
 #   tools/collect-results.sh results/studies/silo runs/silo     # then: unjam studies
 #
-# Each run folder (one holding manifest.ron, one or two levels down) lands in DEST/<run name>.
+# Each run folder (one holding manifest.ron, one or two levels down) lands in DEST/<run name>,
+# with series.csv and distributions.csv gzipped (series.csv.gz, distributions.csv.gz).
 # An output folder's session record (session.ron: the script and its --set values, and the
 # script's copy scenario.rhai) and its own tables (NAME.csv) land in DEST.
 set -euo pipefail
@@ -35,6 +36,14 @@ for src in "$@"; do
         cp "$run/manifest.ron" "$dest/$name/"
         for f in "$run"/*.csv; do
             [ -f "$f" ] && cp "$f" "$dest/$name/"
+        done
+        # The two long tables gzipped (the report, plot and studies read NAME.csv.gz where
+        # NAME.csv is absent); -n leaves the name and time out, so the bytes follow the data.
+        for f in series.csv distributions.csv; do
+            if [ -f "$dest/$name/$f" ]; then
+                rm -f "$dest/$name/$f.gz"
+                gzip -9n "$dest/$name/$f"
+            fi
         done
         echo "$run → $dest/$name" >&2
     done < <(find "$src" -maxdepth 2 -name manifest.ron | sort)

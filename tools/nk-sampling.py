@@ -5,10 +5,13 @@ value at each 1 ms row, and the value only at the rows just before each extracti
 (every 0.02 s: what a sampler tied to the extraction would see, protocol §4). Means over the first
 20 t* of extraction and after t_c (t_c from `unjam report`'s report.csv), seeds pooled.
 
-    python3 tools/nk-sampling.py results/paper/report/report.csv results/paper/mu*/series.csv
+    python3 tools/nk-sampling.py results/paper/report/report.csv results/paper/mu*/series.csv*
+
+(a series.csv.gz, as committed result folders keep it, is read as well)
 """
 import collections
 import csv
+import gzip
 import sys
 
 if len(sys.argv) < 3:
@@ -19,7 +22,8 @@ for r in csv.DictReader(open(sys.argv[1])):
         tc[r["mu"]] = float(r["ours"])
 acc = collections.defaultdict(list)
 for path in sys.argv[2:]:
-    rows = [r for r in csv.DictReader(open(path)) if r["stage"] == "3"]
+    f = gzip.open(path, "rt") if path.endswith(".gz") else open(path)
+    rows = [r for r in csv.DictReader(f) if r["stage"] == "3"]
     if not rows:
         continue
     mu = path.split("/")[-2].split("-")[0].removeprefix("mu")

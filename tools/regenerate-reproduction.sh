@@ -21,7 +21,12 @@ runs=()
 for r in results/paper/mu*-seed*; do
     name=$(basename "$r")
     for d in "$root"/*/"$name"; do
-        if [ -f "$d/contacts.pvd" ] && cmp -s "$d/series.csv" "$r/series.csv"; then
+        if [ -f "$r/series.csv.gz" ]; then
+            same() { zcat "$r/series.csv.gz" | cmp -s "$d/series.csv" -; }
+        else
+            same() { cmp -s "$d/series.csv" "$r/series.csv"; }
+        fi
+        if [ -f "$d/contacts.pvd" ] && same; then
             runs+=("$d")
         fi
     done

@@ -50,9 +50,11 @@ fn mask_unmeasured_counts(series: &mut Table) {
 }
 
 impl Table {
-    /// Reads a CSV file with a header line.
+    /// Reads a CSV file with a header line (or its gzipped copy `path.gz`, see
+    /// [`open_table`](crate::io::compressed::open_table)).
     pub fn read(path: &Path) -> Result<Self> {
-        let mut r = csv::Reader::from_path(path).map_err(|e| err(path, e))?;
+        let file = crate::io::compressed::open_table(path).map_err(|e| err(path, e))?;
+        let mut r = csv::Reader::from_reader(file);
         let columns: Vec<String> = r
             .headers()
             .map_err(|e| err(path, e))?
@@ -350,10 +352,11 @@ pub fn load_run(dir: &Path) -> Result<RunData> {
 }
 
 fn read_distributions(path: &Path, t0: f64) -> Result<Vec<DistRow>> {
-    if !path.exists() {
+    if !crate::io::compressed::table_exists(path) {
         return Ok(Vec::new());
     }
-    let mut r = csv::Reader::from_path(path).map_err(|e| err(path, e))?;
+    let file = crate::io::compressed::open_table(path).map_err(|e| err(path, e))?;
+    let mut r = csv::Reader::from_reader(file);
     let mut out = Vec::new();
     for (line, rec) in r.records().enumerate() {
         let bad = |what: &str| err(path, format!("line {}: {what}", line + 2));
