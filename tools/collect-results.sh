@@ -7,8 +7,9 @@
 #   unjam report results/paper --out results/paper/report
 #   tools/collect-results.sh results/studies/silo runs/silo     # then: unjam studies
 #
-# Each run folder (one holding manifest.ron, one or two levels down) lands in DEST/<run name>,
-# with series.csv and distributions.csv gzipped (series.csv.gz, distributions.csv.gz).
+# Each run folder (one holding manifest.ron: the folder given, or one up to two levels below
+# it, as ROOT/point/run of tools/sweep-local.sh) lands in DEST/<run name>, with series.csv and
+# distributions.csv gzipped (series.csv.gz, distributions.csv.gz).
 # An output folder's session record (session.ron: the script and its --set values, and the
 # script's copy scenario.rhai) and its own tables (NAME.csv) land in DEST.
 set -euo pipefail
@@ -46,5 +47,5 @@ for src in "$@"; do
             fi
         done
         echo "$run → $dest/$name" >&2
-    done < <(find "$src" -maxdepth 2 -name manifest.ron | sort)
+    done < <(find -L "$src" -maxdepth 3 -name manifest.ron | sort)
 done
