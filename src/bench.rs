@@ -178,9 +178,28 @@ pub fn default_cache() -> PathBuf {
         .unwrap_or_else(|| std::env::temp_dir().join("unjam-cache"))
 }
 
-/// The cache file of the settled packing.
+/// The cache file of the settled packing in the paper's box, one size.
 pub fn packing_path(cache: &Path, particles: usize, mu: f64) -> PathBuf {
-    cache.join(format!("packing-{particles}-mu{mu}.bin"))
+    packing_file(cache, particles, mu, 0.0, Column::default().width_d)
+}
+
+/// The cache file of the settled packing with size spread `size_spread` in a box `width_d`
+/// diameters wide; each departure from the paper's box and size adds to the name.
+pub fn packing_file(
+    cache: &Path,
+    particles: usize,
+    mu: f64,
+    size_spread: f64,
+    width_d: f64,
+) -> PathBuf {
+    let mut name = format!("packing-{particles}-mu{mu}");
+    if size_spread != 0.0 {
+        name += &format!("-spread{size_spread}");
+    }
+    if width_d != Column::default().width_d {
+        name += &format!("-width{width_d}");
+    }
+    cache.join(name + ".bin")
 }
 
 /// The fastest repetition: (s per step, rebuilds, stage times, (pairs, touching)).
@@ -216,15 +235,13 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         width_d: opts.width_d,
         ..column(opts.particles, opts.mu, opts.threads)
     };
-    let mut name = format!("packing-{}-mu{}", opts.particles, opts.mu);
-    if opts.size_spread != 0.0 {
-        name += &format!("-spread{}", opts.size_spread);
-    }
-    if opts.width_d != Column::default().width_d {
-        name += &format!("-width{}", opts.width_d);
-    }
-    // The paper's box and size: `packing_path`, the name the criterion benches use.
-    let path = opts.cache.join(name + ".bin");
+    let path = packing_file(
+        &opts.cache,
+        opts.particles,
+        opts.mu,
+        opts.size_spread,
+        opts.width_d,
+    );
     std::fs::create_dir_all(&opts.cache)
         .map_err(|e| UnjamError::invalid(format!("{}: {e}", opts.cache.display())))?;
     let criterion = SettleCriterion {
@@ -399,6 +416,20 @@ pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn packing_names_keep_the_caches_already_built() {
+        let c = Path::new("/c");
+        let name = |p: PathBuf| p.file_name().unwrap().to_string_lossy().into_owned();
+        assert_eq!(
+            name(packing_path(c, 30_000, 0.5)),
+            "packing-30000-mu0.5.bin"
+        );
+        let spread = packing_file(c, 30_000, 0.5, 0.2, 24.0);
+        assert_eq!(name(spread), "packing-30000-mu0.5-spread0.2.bin");
+        let wide = packing_file(c, 300_000, 0.5, 0.0, 76.0);
+        assert_eq!(name(wide), "packing-300000-mu0.5-width76.bin");
+    }
 
     #[test]
     fn variants_parse_and_refuse_nonsense() {
