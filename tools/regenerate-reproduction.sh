@@ -21,12 +21,8 @@ runs=()
 for r in results/paper/mu*-seed*; do
     name=$(basename "$r")
     for d in "$root"/*/"$name"; do
-        if [ -f "$r/series.csv.gz" ]; then
-            same() { zcat "$r/series.csv.gz" | cmp -s "$d/series.csv" -; }
-        else
-            same() { cmp -s "$d/series.csv" "$r/series.csv"; }
-        fi
-        if [ -f "$d/contacts.pvd" ] && same; then
+        # The committed copy is series.csv or series.csv.gz; zcat -f reads either.
+        if [ -f "$d/contacts.pvd" ] && zcat -f "$r"/series.csv* | cmp -s "$d/series.csv" -; then
             runs+=("$d")
         fi
     done

@@ -13,13 +13,19 @@ pub fn kinetic_energy(particles: impl Iterator<Item = (DVec3, DVec3, f64, f64)>)
         .sum()
 }
 
+/// K_c = m g d / 5 with d = 2R (J): the energy of a fall by d/5, N_K's threshold.
+#[inline]
+fn fall_energy(m: f64, r: f64, g: f64) -> f64 {
+    m * g * 2.0 * r / 5.0
+}
+
 /// N_K (protocol §4; Salinas et al.): the particles whose translational K = ½ m v² exceeds
 /// K_c = m g d / 5 (J, the energy of a fall by d/5), each with its own m and d = 2R; g in m/s².
 pub fn count_fast(v: &[Velocity], m: &[Mass], r: &[Radius], g: f64) -> usize {
     v.iter()
         .zip(m)
         .zip(r)
-        .filter(|((v, m), r)| 0.5 * m.0 * v.0.length_squared() > m.0 * g * 2.0 * r.0 / 5.0)
+        .filter(|((v, m), r)| 0.5 * m.0 * v.0.length_squared() > fall_energy(m.0, r.0, g))
         .count()
 }
 
@@ -36,7 +42,7 @@ pub fn count_fast_rotating(
     (0..v.len())
         .filter(|&k| {
             0.5 * m[k].0 * v[k].0.length_squared() + 0.5 * i[k].0 * w[k].0.length_squared()
-                > m[k].0 * g * 2.0 * r[k].0 / 5.0
+                > fall_energy(m[k].0, r[k].0, g)
         })
         .count()
 }
