@@ -86,5 +86,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     time("whole sample", 20, || {
         sample_world(sim.world_mut(), 9.81, Some(&cuboid))
     });
+    // Recorded beside the costlier observables of a row (the `stability_*` columns).
+    time("whole-sphere stability", 20, || {
+        sim.whole_sphere_stability()
+    });
     Ok(())
 }

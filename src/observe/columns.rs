@@ -9,6 +9,7 @@
 //! one [`Entry`] here (and, if it is new, one constant in [`name`]).
 
 use crate::observe::sample::Sample;
+use crate::observe::stability::StabilityCheck;
 use crate::units::ReducedUnits;
 
 /// The column names of `series.csv`, as constants for the readers of the file (`report/`).
@@ -95,6 +96,18 @@ pub mod name {
     pub const INSERTED: &str = "inserted";
     /// Spheres an insertion batch found no room for so far.
     pub const NOT_INSERTED: &str = "not_inserted";
+    /// Spheres without a wall contact that fail the whole-sphere stability check.
+    pub const STABILITY_FAILING_BULK: &str = "stability_failing_bulk";
+    /// Failing spheres with one wall contact.
+    pub const STABILITY_FAILING_WALL: &str = "stability_failing_wall";
+    /// Failing spheres with two or more wall contacts (edges and corners).
+    pub const STABILITY_FAILING_EDGE: &str = "stability_failing_edge";
+    /// All failing spheres / N.
+    pub const STABILITY_FAILING_FRACTION: &str = "stability_failing_fraction";
+    /// The largest λ of a sphere's block (stable below 4).
+    pub const STABILITY_LAMBDA_MAX: &str = "stability_lambda_max";
+    /// Height of that sphere's centre / d.
+    pub const STABILITY_WORST_Z_D: &str = "stability_worst_z_d";
 }
 
 /// The scales of a run's reduced units (d is the diameter of the run's first spheres) and its
@@ -197,6 +210,22 @@ const fn count(column: &'static str, value: fn(&Observables) -> f64) -> Entry {
         count: true,
         value,
     }
+}
+
+/// A column of the whole-sphere stability check (in the CSV only).
+const fn checked(column: &'static str, value: fn(&Observables) -> f64) -> Entry {
+    Entry {
+        column: Some(column),
+        key: None,
+        unit: "",
+        count: false,
+        value,
+    }
+}
+
+/// `f` of the row's whole-sphere check, NaN on a row without one.
+fn check_value(o: &Observables, f: fn(&StabilityCheck) -> f64) -> f64 {
+    o.sample.stability.as_ref().map_or(f64::NAN, f)
 }
 
 fn per_particle(s: &Sample) -> f64 {
@@ -307,6 +336,37 @@ pub const TABLE: &[Entry] = {
         count(NOT_INSERTED, |o| o.flow.not_inserted as f64),
         count(N_K_ROTATION, |o| o.sample.n_k_rotation as f64),
         count(N_K_ROTATION_PEAK, |o| o.sample.n_k_rotation_peak as f64),
+        // The whole-sphere stability check, on the rows that measure the costlier observables
+        // (NaN on the others; in the CSV only).
+        checked(STABILITY_FAILING_BULK, |o| {
+            check_value(o, |c| c.failing_bulk as f64)
+        }),
+        checked(STABILITY_FAILING_WALL, |o| {
+            check_value(o, |c| c.failing_wall as f64)
+        }),
+        checked(STABILITY_FAILING_EDGE, |o| {
+            check_value(o, |c| c.failing_edge as f64)
+        }),
+        checked(STABILITY_FAILING_FRACTION, |o| {
+            check_value(o, StabilityCheck::failing_fraction)
+        }),
+        checked(STABILITY_LAMBDA_MAX, |o| {
+            check_value(o, |c| c.worst.map_or(f64::NAN, |w| w.lambda))
+        }),
+        Entry {
+            column: Some(STABILITY_WORST_Z_D),
+            key: None,
+            unit: "d",
+            count: false,
+            value: |o| {
+                let z = o
+                    .sample
+                    .stability
+                    .and_then(|c| c.worst)
+                    .map(|w| w.position.z);
+                z.map_or(f64::NAN, |z| o.scales.units.length(z))
+            },
+        },
         // For criteria only: the energy per particle in J and the energy unit m g d.
         Entry {
             column: None,
@@ -466,9 +526,62 @@ mod tests {
             flow: FlowCounts::default(),
         };
         let (h, r) = (header(), row(&o));
-        for c in [name::RATTLERS, name::CHAINS] {
+        for c in [
+            name::RATTLERS,
+            name::CHAINS,
+            name::STABILITY_FAILING_BULK,
+            name::STABILITY_FAILING_FRACTION,
+            name::STABILITY_LAMBDA_MAX,
+            name::STABILITY_WORST_Z_D,
+        ] {
             assert!(r[h.iter().position(|x| *x == c).unwrap()].is_nan(), "{c}");
         }
+    }
+
+    #[test]
+    fn the_stability_columns_come_from_the_rows_check() {
+        use crate::observe::stability::{Site, WorstSphere};
+        let check = StabilityCheck {
+            dt: 1e-5,
+            spheres: 1000,
+            bulk: 900,
+            failing_bulk: 3,
+            failing_wall: 5,
+            failing_edge: 2,
+            worst: Some(WorstSphere {
+                id: 17,
+                lambda: 5.4,
+                position: glam::DVec3::new(0.0, 0.0, 0.004),
+                site: Site::Edge,
+                sphere_contacts: 2,
+                wall_contacts: 2,
+                limit: 8.1e-6,
+            }),
+        };
+        let s = Sample {
+            stability: Some(check),
+            ..sample()
+        };
+        let sc = scales();
+        let o = Observables {
+            sample: &s,
+            stage: 1,
+            removed: 0,
+            scales: &sc,
+            walls: &[],
+            species: &[],
+            species_names: &[],
+            flow: FlowCounts::default(),
+        };
+        let (h, r) = (header(), row(&o));
+        let at = |name: &str| r[h.iter().position(|x| *x == name).unwrap()];
+        assert_eq!(at(name::STABILITY_FAILING_BULK), 3.0);
+        assert_eq!(at(name::STABILITY_FAILING_WALL), 5.0);
+        assert_eq!(at(name::STABILITY_FAILING_EDGE), 2.0);
+        assert_eq!(at(name::STABILITY_FAILING_FRACTION), 0.01);
+        assert_eq!(at(name::STABILITY_LAMBDA_MAX), 5.4);
+        // 4 mm over the paper's d = 1 mm.
+        assert!((at(name::STABILITY_WORST_Z_D) - 4.0).abs() < 1e-12);
     }
 
     #[test]
@@ -486,8 +599,11 @@ mod tests {
                 "removed"
             ]
         );
-        assert_eq!(header().len(), 41);
-        assert_eq!(header().last(), Some(&name::N_K_ROTATION_PEAK));
+        // New columns are appended: the 41 of the runs before the stability columns keep
+        // their places.
+        assert_eq!(header().len(), 47);
+        assert_eq!(header()[40], name::N_K_ROTATION_PEAK);
+        assert_eq!(header().last(), Some(&name::STABILITY_WORST_Z_D));
         assert!(is_column("zeta_mean_strong") && !is_column("mgd"));
     }
 }

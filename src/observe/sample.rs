@@ -1,6 +1,7 @@
 //! The time-series sample: every cheap observable of protocol §4 at one instant, computed from
 //! plain slices (positions, velocities, masses, radii, the contact lists). Reads the particle
-//! table and the contact stores; the recording system [`record_samples`] pushes rows into
+//! table, the contact stores, the walls and the materials; the recording system
+//! [`record_samples`] pushes rows into
 //! [`SampleBuffer`] on its trigger, for the writers to drain.
 
 use bevy_ecs::prelude::*;
@@ -19,12 +20,13 @@ use crate::observe::kinetic_energy::{count_fast, count_fast_rotating, kinetic_en
 use crate::observe::packing_fraction::{phi_centres, phi_volume};
 use crate::observe::region::Cuboid;
 use crate::observe::species::{SpeciesSample, species_samples};
+use crate::observe::stability::{self, StabilityCheck};
 use crate::physics::contact::WallLoad;
 use crate::physics::contact::{ContactStore, WallContactStore};
 use crate::trigger::Periodic;
 use crate::world::{
-    AngularVelocity, Gravity, Inertia, Mass, MaterialId, Materials, Particle, PeriodicBox,
-    Position, Radius, SimClock, Velocity, Wall, WallIndex,
+    AngularVelocity, Gravity, Inertia, Mass, MaterialId, Materials, Particle, ParticleId,
+    PeriodicBox, Position, Radius, SimClock, Velocity, Wall, WallIndex,
 };
 
 /// One row of the time series, SI units.
@@ -93,6 +95,11 @@ pub struct Sample {
     pub chain_gini: f64,
     /// Largest particle speed |v|, m/s.
     pub max_speed: f64,
+    /// The whole-sphere stability check of the contacts touching now (see
+    /// [`observe::stability`](crate::observe::stability)): on the rows that measure the
+    /// costlier observables; None on the others and in rows written before it was recorded.
+    #[serde(default)]
+    pub stability: Option<StabilityCheck>,
 }
 
 /// The force-chain criterion of the chain observables.
@@ -216,12 +223,14 @@ pub fn measure(
         chain_mean_intensity: chains.mean_intensity,
         chain_gini: chains.intensity_gini,
         max_speed: vmax_sq.sqrt(),
+        stability: None,
     };
     (sample, dist)
 }
 
-/// A [`Sample`] of `world` now (time and step from its clock; no peak), reading the particle
-/// table as contiguous slices: for use between steps.
+/// A [`Sample`] of `world` now with every observable but the whole-sphere stability check
+/// (time and step from its clock; no peak), reading the particle table as contiguous slices:
+/// for use between steps.
 pub fn sample_world(world: &mut World, g: f64, cuboid: Option<&Cuboid>) -> Sample {
     sample_world_with_species(world, g, cuboid, &[]).0
 }
@@ -246,7 +255,7 @@ pub fn sample_world_with_species(
         .contiguous_iter(world)
         .ok()
         .and_then(|mut it| it.find(|c| !c.0.is_empty()));
-    let (x, v, w, m, i, r, mat) = chunk.unwrap_or((&[], &[], &[], &[], &[], &[], &[]));
+    let (x, v, w, m, i, r, mat, _) = chunk.unwrap_or((&[], &[], &[], &[], &[], &[], &[], &[]));
     let (mut s, _) = measure(
         x,
         v,
@@ -330,6 +339,7 @@ type ParticleSlices = (
     &'static Inertia,
     &'static Radius,
     &'static MaterialId,
+    &'static ParticleId,
 );
 
 /// The recorder's settings and its output rows.
@@ -368,7 +378,8 @@ pub struct SampleBuffer {
 }
 
 /// System (`Observe` slot): when `rows_at` fires, pushes a [`Sample`] of the state after the
-/// step (with the costlier observables when `details_at` fires too); when `peaks_at` fires,
+/// step (with the costlier observables and the whole-sphere stability check when `details_at`
+/// fires too); when `peaks_at` fires,
 /// tracks the peak of N_K.
 #[allow(clippy::type_complexity, clippy::too_many_arguments)]
 pub fn record_samples(
@@ -395,15 +406,17 @@ pub fn record_samples(
         return;
     };
     let chunk = it.find(|c| !c.0.is_empty());
-    if peak && let Some((_, v, w, m, i, r, _)) = chunk {
+    if peak && let Some((_, v, w, m, i, r, _, _)) = chunk {
         let nk = count_fast(v, m, r, g);
         buffer.peak = buffer.peak.max(nk);
         let nk = count_fast_rotating(v, w, m, i, r, g);
         buffer.peak_rotation = buffer.peak_rotation.max(nk);
     }
     if row {
-        let (x, v, w, m, i, r, mat) = chunk.unwrap_or((&[], &[], &[], &[], &[], &[], &[]));
+        let (x, v, w, m, i, r, mat, id) = chunk.unwrap_or((&[], &[], &[], &[], &[], &[], &[], &[]));
         let cuboid = buffer.cuboid;
+        let mut walls_now = Vec::new();
+        crate::world::walls_by_index(&mut walls_now, wall_query);
         let (mut s, dist) = measure(
             x,
             v,
@@ -426,9 +439,26 @@ pub fn record_samples(
         buffer.peak = 0;
         s.n_k_rotation_peak = buffer.peak_rotation.max(s.n_k_rotation);
         buffer.peak_rotation = 0;
+        if detail {
+            let p = stability::Particles {
+                position: x,
+                radius: r,
+                mass: m,
+                inertia: i,
+                id,
+                material: mat,
+            };
+            let inputs = stability::sphere_inputs(
+                p,
+                &pairs,
+                &walls,
+                &walls_now,
+                &materials,
+                periodic.as_ref(),
+            );
+            s.stability = Some(stability::check(&inputs, clock.dt));
+        }
         buffer.rows.push(s);
-        let mut walls_now = Vec::new();
-        crate::world::walls_by_index(&mut walls_now, wall_query);
         buffer
             .wall_loads
             .push(crate::observe::wall_loads::wall_loads(

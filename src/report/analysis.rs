@@ -217,6 +217,18 @@ pub const QUANTITIES: &[Quantity] = &[
         label: "N_K with rotation, peak per interval (plateau)",
     },
     Quantity {
+        key: "stability_failing_0",
+        label: "spheres failing the whole-sphere stability check, fraction at t* = 0",
+    },
+    Quantity {
+        key: "stability_failing_c",
+        label: "spheres failing the whole-sphere stability check, fraction after t_c",
+    },
+    Quantity {
+        key: "stability_bulk_max",
+        label: "bulk spheres failing the whole-sphere stability check, most at once",
+    },
+    Quantity {
         key: "zcm_0",
         label: "z_cm at t* = 0 (d)",
     },
@@ -369,6 +381,22 @@ pub fn analyse(run: &RunData) -> RunAnalysis {
             .collect();
         v.insert(key, mean_std(&first).0);
     }
+
+    // The whole-sphere stability check, on the rows that measured it: the failing fraction at
+    // the start and after t_c, and the most bulk spheres failing at once during extraction.
+    v.insert(
+        "stability_failing_0",
+        run.at_start(name::STABILITY_FAILING_FRACTION),
+    );
+    v.insert(
+        "stability_failing_c",
+        plateau(name::STABILITY_FAILING_FRACTION).0,
+    );
+    let (_, bulk) = run.during(name::STABILITY_FAILING_BULK);
+    v.insert(
+        "stability_bulk_max",
+        bulk.iter().copied().fold(f64::NAN, f64::max),
+    );
 
     // z_cm: the rise to its maximum, then the late fall after max(t_max, t_c).
     let (tz, z) = run.during(name::Z_CM_D);

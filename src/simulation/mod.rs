@@ -388,43 +388,7 @@ impl Simulation {
     /// [`observe::stability`](crate::observe::stability)): each sphere's 6 × 6 block of its
     /// contacts' springs and dashpots at this Δt.
     pub fn whole_sphere_stability(&mut self) -> crate::observe::stability::StabilityCheck {
-        use crate::observe::stability::{Particles, check, sphere_inputs};
-        let dt = self.dt();
-        let mut walls = Vec::new();
-        let mut wq = self.world.query::<(&Wall, &crate::world::WallIndex)>();
-        crate::world::walls_by_index(&mut walls, wq.iter(&self.world));
-        let mut q = self.world.query_filtered::<(
-            &Position,
-            &Radius,
-            &Mass,
-            &Inertia,
-            &ParticleId,
-            &MaterialId,
-        ), With<Particle>>();
-        let chunk = q
-            .contiguous_iter(&self.world)
-            .ok()
-            .and_then(|mut it| it.find(|c| !c.0.is_empty()));
-        let (position, radius, mass, inertia, id, material) =
-            chunk.unwrap_or((&[], &[], &[], &[], &[], &[]));
-        let inputs = sphere_inputs(
-            Particles {
-                position,
-                radius,
-                mass,
-                inertia,
-                id,
-                material,
-            },
-            self.world.resource::<ContactStore>(),
-            self.world.resource::<WallContactStore>(),
-            &walls,
-            self.world.resource::<Materials>(),
-            self.world
-                .get_resource::<PeriodicBox>()
-                .filter(|p| p.is_periodic()),
-        );
-        check(&inputs, dt)
+        crate::observe::stability::check_world(&mut self.world)
     }
 
     fn check_time_step(&mut self) -> Result<()> {

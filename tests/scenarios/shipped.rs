@@ -156,6 +156,43 @@ fn the_whole_sphere_check_records_the_settled_packing_and_refuses_an_unstable_bu
         2,
         "the fixed cases are in the manifest"
     );
+    // The series repeats the check on every row with the costlier observables (every 1000
+    // steps) and only there; at the settle's last step (a criterion check, so such a row) it
+    // finds what the stage record found.
+    let series = read_csv(&out.join("mu0.5-seed1/series.csv"));
+    for row in &series {
+        let detail = (row["step"] as u64).is_multiple_of(1000) && row["step"] > 0.0;
+        assert_eq!(
+            !row["stability_lambda_max"].is_nan(),
+            detail,
+            "at step {}",
+            row["step"]
+        );
+        if detail {
+            let failing = row["stability_failing_bulk"]
+                + row["stability_failing_wall"]
+                + row["stability_failing_edge"];
+            assert_eq!(
+                row["stability_failing_fraction"],
+                failing / row["particles"]
+            );
+        }
+    }
+    let settle_end: u64 = m
+        .stages
+        .iter()
+        .take_while(|s| s.name != "extract")
+        .map(|s| s.steps)
+        .sum();
+    let row = series
+        .iter()
+        .find(|r| r["step"] as u64 == settle_end)
+        .expect("a row at the settle's end");
+    assert_eq!(row["stability_failing_bulk"], check.failing_bulk as f64);
+    assert_eq!(row["stability_failing_wall"], check.failing_wall as f64);
+    assert_eq!(row["stability_failing_edge"], check.failing_edge as f64);
+    assert_eq!(row["stability_lambda_max"], worst.lambda);
+    assert_eq!(row["stability_worst_z_d"], worst.position.z / 1e-3);
 
     // γ_t = γ_r = γ_n (the sensitivity variant that never settled): most bulk spheres fail,
     // and the run stops after its settle with the reason.

@@ -1,14 +1,17 @@
 //! The whole-sphere check over a packing: every sphere's block from the contacts touching now,
 //! the failing spheres by site and the worst one. Reads the contact lists, the particles'
-//! columns, the walls, the materials and the periodic box; writes nothing.
+//! columns, the walls, the materials and the periodic box (as slices, or from a `World` by
+//! [`check_world`]); writes nothing.
 
+use bevy_ecs::prelude::*;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use super::{LIMIT, SphereBlock, gershgorin};
 use crate::physics::contact::{ContactStore, WallContactStore};
 use crate::world::{
-    Inertia, Mass, MaterialId, Materials, ParticleId, PeriodicBox, Position, Radius, Wall,
+    Inertia, Mass, MaterialId, Materials, Particle, ParticleId, PeriodicBox, Position, Radius,
+    SimClock, Wall, WallIndex,
 };
 
 /// Where a sphere sits: its wall contacts (none: bulk; one: against a wall; more: in an edge
@@ -284,4 +287,45 @@ pub fn sphere_inputs(
         out[r].wall_contacts += 1;
     }
     out
+}
+
+/// The check of `world` now: its particles, contact lists, walls, materials and periodic box at
+/// its clock's Δt.
+pub fn check_world(world: &mut World) -> StabilityCheck {
+    let dt = world.resource::<SimClock>().dt;
+    let mut walls = Vec::new();
+    let mut wq = world.query::<(&Wall, &WallIndex)>();
+    crate::world::walls_by_index(&mut walls, wq.iter(world));
+    let mut q = world.query_filtered::<(
+        &Position,
+        &Radius,
+        &Mass,
+        &Inertia,
+        &ParticleId,
+        &MaterialId,
+    ), With<Particle>>();
+    let chunk = q
+        .contiguous_iter(world)
+        .ok()
+        .and_then(|mut it| it.find(|c| !c.0.is_empty()));
+    let (position, radius, mass, inertia, id, material) =
+        chunk.unwrap_or((&[], &[], &[], &[], &[], &[]));
+    let inputs = sphere_inputs(
+        Particles {
+            position,
+            radius,
+            mass,
+            inertia,
+            id,
+            material,
+        },
+        world.resource::<ContactStore>(),
+        world.resource::<WallContactStore>(),
+        &walls,
+        world.resource::<Materials>(),
+        world
+            .get_resource::<PeriodicBox>()
+            .filter(|p| p.is_periodic()),
+    );
+    check(&inputs, dt)
 }

@@ -43,7 +43,9 @@ mod check;
 #[cfg(test)]
 mod tests;
 
-pub use check::{Particles, Site, SphereInput, StabilityCheck, WorstSphere, check, sphere_inputs};
+pub use check::{
+    Particles, Site, SphereInput, StabilityCheck, WorstSphere, check, check_world, sphere_inputs,
+};
 
 use glam::DVec3;
 
