@@ -19,8 +19,14 @@ MUS=${MUS:-"0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9"}
 SEEDS=${SEEDS:-"1"}
 JOBS=${JOBS:-$(nproc)}
 ROOT=${ROOT:-runs/paper-local}
-unjam=${UNJAM:-target/release/unjam}
-[ -x "$unjam" ] || cargo build --release
+# UNJAM names a binary to use as it is; otherwise this checkout's is built (or brought up to
+# date) first.
+if [ -n "${UNJAM:-}" ]; then
+    unjam=$UNJAM
+else
+    unjam=target/release/unjam
+    cargo build --release --quiet
+fi
 mkdir -p "$ROOT"
 
 run_point() {

@@ -150,7 +150,7 @@ fn pour_friction(p, mu) {
         if phi[i] <= target && target <= phi[i - 1] {
             let s = (phi[i - 1] - target) / (phi[i - 1] - phi[i]);
             let chosen = f[i - 1] + s * (f[i] - f[i - 1]);
-            print(`μ_p = ${mu}: pour friction ${chosen} for the paper's φ0 = ${target} (${p.calibration})`);
+            print(`μ_p = ${mu}: pour friction ${chosen} for the paper's φ0 = ${target} (from ${p.calibration}, relative to the scenario's folder)`);
             return chosen;
         }
     }
