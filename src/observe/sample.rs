@@ -1,8 +1,8 @@
 //! The time-series sample: every cheap observable of protocol §4 at one instant, computed from
 //! plain slices (positions, velocities, masses, radii, the contact lists). Reads the particle
 //! table, the contact stores, the walls and the materials; the recording system
-//! [`record_samples`] pushes rows into
-//! [`SampleBuffer`] on its trigger, for the writers to drain.
+//! [`record_samples`] pushes rows into [`SampleBuffer`] on its trigger, for the writers to
+//! drain.
 
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -379,8 +379,7 @@ pub struct SampleBuffer {
 
 /// System (`Observe` slot): when `rows_at` fires, pushes a [`Sample`] of the state after the
 /// step (with the costlier observables and the whole-sphere stability check when `details_at`
-/// fires too); when `peaks_at` fires,
-/// tracks the peak of N_K.
+/// fires too); when `peaks_at` fires, tracks the peak of N_K.
 #[allow(clippy::type_complexity, clippy::too_many_arguments)]
 pub fn record_samples(
     clock: Res<SimClock>,
