@@ -443,6 +443,21 @@ mod tests {
         }
     }
 
+    /// The observables of `s` in stage `stage` with `removed` spheres removed, no walls, one
+    /// species and no flow.
+    fn view<'a>(s: &'a Sample, sc: &'a Scales, stage: usize, removed: u64) -> Observables<'a> {
+        Observables {
+            sample: s,
+            stage,
+            removed,
+            scales: sc,
+            walls: &[],
+            species: &[],
+            species_names: &[],
+            flow: FlowCounts::default(),
+        }
+    }
+
     fn sample() -> Sample {
         Sample {
             time: 0.25,
@@ -466,16 +481,7 @@ mod tests {
     #[test]
     fn header_row_and_criterion_values_agree() {
         let (s, sc) = (sample(), scales());
-        let o = Observables {
-            sample: &s,
-            stage: 2,
-            removed: 30,
-            scales: &sc,
-            walls: &[],
-            species: &[],
-            species_names: &[],
-            flow: FlowCounts::default(),
-        };
+        let o = view(&s, &sc, 2, 30);
         let (h, r) = (header(), row(&o));
         assert_eq!(h.len(), r.len());
         let mut names = h.clone();
@@ -515,16 +521,7 @@ mod tests {
             ..sample()
         };
         let sc = scales();
-        let o = Observables {
-            sample: &s,
-            stage: 0,
-            removed: 0,
-            scales: &sc,
-            walls: &[],
-            species: &[],
-            species_names: &[],
-            flow: FlowCounts::default(),
-        };
+        let o = view(&s, &sc, 0, 0);
         let (h, r) = (header(), row(&o));
         for c in [
             name::RATTLERS,
@@ -563,16 +560,7 @@ mod tests {
             ..sample()
         };
         let sc = scales();
-        let o = Observables {
-            sample: &s,
-            stage: 1,
-            removed: 0,
-            scales: &sc,
-            walls: &[],
-            species: &[],
-            species_names: &[],
-            flow: FlowCounts::default(),
-        };
+        let o = view(&s, &sc, 1, 0);
         let (h, r) = (header(), row(&o));
         let at = |name: &str| r[h.iter().position(|x| *x == name).unwrap()];
         assert_eq!(at(name::STABILITY_FAILING_BULK), 3.0);
