@@ -212,7 +212,8 @@ const fn count(column: &'static str, value: fn(&Observables) -> f64) -> Entry {
     }
 }
 
-/// A column of the whole-sphere stability check (in the CSV only).
+/// A column of the whole-sphere stability check (in the CSV only; a pure number unless the
+/// entry sets its unit).
 const fn checked(column: &'static str, value: fn(&Observables) -> f64) -> Entry {
     Entry {
         column: Some(column),
@@ -354,18 +355,11 @@ pub const TABLE: &[Entry] = {
             check_value(o, |c| c.worst.map_or(f64::NAN, |w| w.lambda))
         }),
         Entry {
-            column: Some(STABILITY_WORST_Z_D),
-            key: None,
             unit: "d",
-            count: false,
-            value: |o| {
-                let z = o
-                    .sample
-                    .stability
-                    .and_then(|c| c.worst)
-                    .map(|w| w.position.z);
-                z.map_or(f64::NAN, |z| o.scales.units.length(z))
-            },
+            ..checked(STABILITY_WORST_Z_D, |o| {
+                let z = check_value(o, |c| c.worst.map_or(f64::NAN, |w| w.position.z));
+                o.scales.units.length(z)
+            })
         },
         // For criteria only: the energy per particle in J and the energy unit m g d.
         Entry {
