@@ -1,33 +1,38 @@
 #!/bin/bash
-# The paper's data set from a finished sweep, in one command:
+# The paper's data set from the finished final sweep, in one command:
 #
-#   tools/paper-dataset.sh RUNS
+#   tools/paper-dataset.sh [STAGE]          # STAGE: results/final-sweep unless given
+#   PARTIAL=1 tools/paper-dataset.sh        # also when points are still missing
 #
-# RUNS/paper holds the sweep with the paper's preparation and RUNS/frictionless (optional)
-# the one with the frictionless pour, as tools/sweep-local.sh writes them:
-#
-#   ROOT=RUNS/paper SEEDS="1 2 3" tools/sweep-local.sh
-#   ROOT=RUNS/frictionless MUS="0.2 0.5 0.9" SEEDS="1 2 3" tools/sweep-local.sh --set prep_friction=0
-#
-# Replaces results/paper/mu*-seed* with the finished runs of RUNS/paper and
-# results/paper-frictionless/ with those of RUNS/frictionless (light outputs, the long tables
-# gzipped), then regenerates results/paper/report, the page's tables and snapshot studies
-# (tools/regenerate-reproduction.sh RUNS/paper) and the table that sets the two preparations
-# side by side (tools/compare-reports.py; into the page between its `preparation` markers
-# where it has them, else printed).
+# STAGE/paper holds the points with the paper's preparation and STAGE/frictionless those
+# with the frictionless pour, each already collected with its snapshot studies, as
+# tools/final-sweep.sh commits them. This moves them into results/paper/mu*-seed* (replacing
+# the runs there) and results/paper-frictionless/, reports both, regenerates the page's
+# tables and snapshot studies (tools/regenerate-reproduction.sh) and writes the table that
+# sets the two preparations side by side (tools/compare-reports.py) between the page's
+# `preparation` markers. The stage is left empty; commit the result as one change.
 set -euo pipefail
-runs=${1:?usage: tools/paper-dataset.sh RUNS}
+stage=${1:-results/final-sweep}
 cd "$(dirname "$0")/.."
-[ -d "$runs/paper" ] || { echo "tools/paper-dataset.sh: no folder $runs/paper" >&2; exit 1; }
+[ -d "$stage/paper" ] || { echo "tools/paper-dataset.sh: no folder $stage/paper" >&2; exit 1; }
+paper=$(find "$stage/paper" -mindepth 2 -maxdepth 2 -name manifest.ron | wc -l)
+frictionless=$(find "$stage/frictionless" -mindepth 2 -maxdepth 2 -name manifest.ron 2>/dev/null | wc -l)
+echo "$stage: $paper of 24 points with the paper's preparation, $frictionless of 9 frictionless" >&2
+if [ "$paper" -lt 24 ] && [ "${PARTIAL:-0}" != 1 ]; then
+    echo "tools/paper-dataset.sh: the sweep is not finished (PARTIAL=1 makes the data set anyway)" >&2
+    exit 1
+fi
 cargo build --release --quiet --bin unjam
 rm -rf results/paper/mu*-seed*
-tools/collect-results.sh results/paper "$runs/paper"
-if [ -d "$runs/frictionless" ]; then
+mv "$stage"/paper/mu*-seed* results/paper/
+if [ "$frictionless" -gt 0 ]; then
     rm -rf results/paper-frictionless
-    tools/collect-results.sh results/paper-frictionless "$runs/frictionless"
+    mkdir -p results/paper-frictionless
+    mv "$stage"/frictionless/mu*-seed* results/paper-frictionless/
     ./target/release/unjam report results/paper-frictionless --out results/paper-frictionless/report
 fi
-tools/regenerate-reproduction.sh "$runs/paper"
+rmdir "$stage"/paper "$stage"/frictionless "$stage" 2>/dev/null || true
+tools/regenerate-reproduction.sh
 if [ -f results/paper-frictionless/report/report.csv ]; then
     mkdir -p target
     python3 tools/compare-reports.py \
@@ -38,11 +43,8 @@ import re
 p = "docs/paper-reproduction.md"
 s = open(p).read()
 table = open("target/preparation.md").read()
-if "<!-- preparation:begin -->" in s:
-    s = re.sub(r"(<!-- preparation:begin -->\n).*?(<!-- preparation:end -->)",
-               lambda m: m.group(1) + table + m.group(2), s, flags=re.S)
-    open(p, "w").write(s)
-else:
-    print(table)
+s = re.sub(r"(<!-- preparation:begin -->\n).*?(<!-- preparation:end -->)",
+           lambda m: m.group(1) + table + m.group(2), s, flags=re.S)
+open(p, "w").write(s)
 PY
 fi

@@ -1,25 +1,33 @@
 #!/bin/bash
-# Regenerates everything docs/paper-reproduction.md shows from the committed light results
-# and, for the snapshot studies, the run folders that still hold their snapshots:
+# Regenerates everything docs/paper-reproduction.md shows from the committed light results:
 #
-#   tools/regenerate-reproduction.sh RUNS_ROOT
+#   tools/regenerate-reproduction.sh [RUNS_ROOT]
 #
-# RUNS_ROOT holds the full run folders (with snapshots), e.g. runs/ of a sweep: a folder
-# RUNS_ROOT/*/NAME is read by the examples when results/paper/NAME holds a copy of its
-# series.csv (so a sensitivity run of the same name is not mixed in).
+# The snapshot studies (chains and the ζ and Z conventions) come from each run's own
+# results/paper/NAME/chain-criteria.csv and snapshot-conventions.csv where it has them
+# (tools/final-sweep.sh writes them while the snapshots exist); for a run without them, from a
+# run folder RUNS_ROOT/*/NAME that still holds its snapshots and whose series.csv is the
+# committed copy's (so a sensitivity run of the same name is not mixed in).
 # Writes results/paper/report/, results/paper/chain-criteria.csv,
 # results/paper/snapshot-conventions.csv and the generated blocks of the page (between its
 # tables, chains, zeta, coordination and sensitivity markers).
 set -euo pipefail
-root=${1:?usage: tools/regenerate-reproduction.sh RUNS_ROOT}
+root=${1:-}
 cd "$(dirname "$0")/.."
 cargo build --release --quiet --bin unjam --example chain_criteria --example snapshot_conventions
 rm -rf results/paper/report
 ./target/release/unjam report results/paper --out results/paper/report
 python3 tools/reproduction-tables.py results/paper/report/report.csv --write docs/paper-reproduction.md
+# Per run: its own study tables, else its snapshots.
 runs=()
+own=()
 for r in results/paper/mu*-seed*; do
     name=$(basename "$r")
+    if [ -f "$r/chain-criteria.csv" ] && [ -f "$r/snapshot-conventions.csv" ]; then
+        own+=("$r")
+        continue
+    fi
+    [ -n "$root" ] || continue
     for d in "$root"/*/"$name"; do
         # The committed copy is series.csv or series.csv.gz; zcat -f reads either.
         if [ -f "$d/contacts.pvd" ] && zcat -f "$r"/series.csv* | cmp -s "$d/series.csv" -; then
@@ -27,8 +35,24 @@ for r in results/paper/mu*-seed*; do
         fi
     done
 done
-./target/release/examples/chain_criteria "${runs[@]}" > results/paper/chain-criteria.csv
-./target/release/examples/snapshot_conventions "${runs[@]}" > results/paper/snapshot-conventions.csv
+if [ ${#runs[@]} -eq 0 ] && [ ${#own[@]} -eq 0 ]; then
+    echo "no run has its snapshot studies or snapshots: the committed study tables are kept" >&2
+fi
+for study in chain_criteria:chain-criteria snapshot_conventions:snapshot-conventions; do
+    [ ${#runs[@]} -gt 0 ] || [ ${#own[@]} -gt 0 ] || break
+    example=${study%%:*} table=results/paper/${study#*:}.csv
+    {
+        if [ ${#runs[@]} -gt 0 ]; then
+            ./target/release/examples/$example "${runs[@]}"
+        else
+            head -n 1 "${own[0]:?no run has its snapshot studies}/$(basename "$table")"
+        fi
+        for r in "${own[@]}"; do tail -n +2 "$r/$(basename "$table")"; done
+    } > "$table.tmp"
+    # One header, then the rows in the runs' order.
+    { head -n 1 "$table.tmp"; tail -n +2 "$table.tmp" | LC_ALL=C sort -t, -k1,1 -s; } > "$table"
+    rm "$table.tmp"
+done
 python3 tools/snapshot-tables.py chains results/paper/chain-criteria.csv \
     results/paper/report/report.csv > target/chains.md
 python3 tools/snapshot-tables.py conventions results/paper/snapshot-conventions.csv \
@@ -52,4 +76,4 @@ for tag, table in [("chains", open("target/chains.md").read()), ("zeta", zeta + 
                lambda m: m.group(1) + table + m.group(2), s, flags=re.S)
 open(p, "w").write(s)
 PY
-echo "regenerated from ${#runs[@]} run folders with snapshots" >&2
+echo "snapshot studies: ${#own[@]} runs' own tables, ${#runs[@]} run folders with snapshots" >&2
