@@ -45,8 +45,16 @@ def m(mu, crit, when, field):
 
 mus = sorted(tc, key=float)
 if kind == "chains":
-    print("| μ_p | paper: chains t* = 0 → after t_c | paper: G^F | Peters: chains | Peters: G^F | Peters: mean length | paper's rule in the φ cuboid: chains | in the cuboid: G^F |")
-    print("|---|---|---|---|---|---|---|---|")
+    # The two other readings of G^F are shown only where the table has them.
+    extra = [("paper_total", "gini_f", ".3f"), ("paper_triads", "chains", ".0f"),
+             ("paper_triads", "gini_f", ".3f")]
+    extra = [e for e in extra if any(k[1] == e[0] for k in agg)]
+    heads = {("paper_total", "gini_f"): "paper's chains, total F: G^F",
+             ("paper_triads", "chains"): "triad clusters: chains",
+             ("paper_triads", "gini_f"): "triad clusters: G^F"}
+    print("| μ_p | paper: chains t* = 0 → after t_c | paper: G^F | Peters: chains | Peters: G^F | Peters: mean length | paper's rule in the φ cuboid: chains | in the cuboid: G^F |"
+          + "".join(f" {heads[e[:2]]} |" for e in extra))
+    print("|---|---|---|---|---|---|---|---|" + "---|" * len(extra))
     for mu in mus:
         cells = [
             f"{m(mu, c, 'start', f):{fmt}} → {m(mu, c, 'after', f):{fmt}}"
@@ -54,6 +62,7 @@ if kind == "chains":
                               ("peters", "chains", ".0f"), ("peters", "gini_f", ".3f"),
                               ("peters", "mean_length", ".2f"),
                               ("paper_cuboid", "chains", ".0f"), ("paper_cuboid", "gini_f", ".3f")]
+            + extra
         ]
         print(f"| {mu} | " + " | ".join(cells) + " |")
     sys.exit()
