@@ -1,10 +1,9 @@
 //! The force-chain statistics of a finished run by both chain criteria, from its contact
 //! snapshots: the paper's (contact directions within 30°, forces above the mean) and Peters et
 //! al.'s (2005: principal stress directions within 45°), side by side per snapshot; and the
-//! paper's rule on the contacts inside the run's φ cuboid only (`paper_cuboid`). Two more
-//! readings of the paper's G^F: its chains with the total normal force along each chain as the
-//! intensity instead of the mean (`paper_total`), and every aligned triad joined into possibly
-//! branched clusters (`paper_triads`, [`unjam::observe::force_chains_triads`]).
+//! paper's rule on the contacts inside the run's φ cuboid only (`paper_cuboid`); and the paper's
+//! chains with the total normal force along each chain as the intensity instead of the mean
+//! (`paper_total`), another reading of its G^F.
 //!
 //!   cargo run --release --example chain_criteria -- RUN_DIR [RUN_DIR...] > chains.csv
 //!
@@ -18,7 +17,6 @@ use std::path::Path;
 use glam::DVec3;
 use unjam::observe::force_chains::{Chain, chain_stats, find_chains};
 use unjam::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters};
-use unjam::observe::force_chains_triads::find_triad_clusters;
 use unjam::observe::sample::CHAIN_ANGLE;
 use unjam::report::load::{for_each_contact_snapshot, load_run};
 
@@ -65,13 +63,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     particles: c.particles.clone(),
                 })
                 .collect();
-            let triads = find_triad_clusters(&centres, &touching, CHAIN_ANGLE);
             for (name, chains) in [
                 ("paper", &paper),
                 ("peters", &peters),
                 ("paper_cuboid", &cuboid_chains),
                 ("paper_total", &total),
-                ("paper_triads", &triads),
             ] {
                 print_row(&run.name, run.mu, t_star, name, chains);
             }

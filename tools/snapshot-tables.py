@@ -45,13 +45,10 @@ def m(mu, crit, when, field):
 
 mus = sorted(tc, key=float)
 if kind == "chains":
-    # The two other readings of G^F are shown only where the table has them.
-    extra = [("paper_total", "gini_f", ".3f"), ("paper_triads", "chains", ".0f"),
-             ("paper_triads", "gini_f", ".3f")]
+    # The total-force reading of G^F is shown only where the table has it.
+    extra = [("paper_total", "gini_f", ".3f")]
     extra = [e for e in extra if any(k[1] == e[0] for k in agg)]
-    heads = {("paper_total", "gini_f"): "paper's chains, total F: G^F",
-             ("paper_triads", "chains"): "triad clusters: chains",
-             ("paper_triads", "gini_f"): "triad clusters: G^F"}
+    heads = {("paper_total", "gini_f"): "paper's chains, total F: G^F"}
     print("| μ_p | paper: chains t* = 0 → after t_c | paper: G^F | Peters: chains | Peters: G^F | Peters: mean length | paper's rule in the φ cuboid: chains | in the cuboid: G^F |"
           + "".join(f" {heads[e[:2]]} |" for e in extra))
     print("|---|---|---|---|---|---|---|---|" + "---|" * len(extra))

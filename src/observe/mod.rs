@@ -10,7 +10,6 @@ pub mod coordination;
 pub mod distributions;
 pub mod force_chains;
 pub mod force_chains_peters;
-pub mod force_chains_triads;
 pub mod gini;
 pub mod kinetic_energy;
 pub mod packing_fraction;
