@@ -491,6 +491,16 @@ pub struct Group {
     pub runs: Vec<usize>,
     /// Mean and spread (sample standard deviation over seeds; 0 for one seed) by key.
     pub values: BTreeMap<&'static str, (f64, f64)>,
+    /// How many of the runs have a finite value, by key (fewer than `runs` where older runs
+    /// lack a column).
+    pub counts: BTreeMap<&'static str, usize>,
+}
+
+impl Group {
+    /// The number of runs behind `values[key]` (0 for a key not analysed).
+    pub fn count(&self, key: &str) -> usize {
+        self.counts.get(key).copied().unwrap_or(0)
+    }
 }
 
 /// Groups analyses by μ_p (to 1e-9), in increasing μ_p.
@@ -503,6 +513,7 @@ pub fn group(runs: &[RunAnalysis]) -> Vec<Group> {
                 mu: r.mu,
                 runs: vec![k],
                 values: BTreeMap::new(),
+                counts: BTreeMap::new(),
             }),
         }
     }
@@ -515,7 +526,49 @@ pub fn group(runs: &[RunAnalysis]) -> Vec<Group> {
                 .map(|&k| runs[k].values.get(q.key).copied().unwrap_or(f64::NAN))
                 .collect();
             g.values.insert(q.key, mean_std(&vals));
+            g.counts
+                .insert(q.key, vals.iter().filter(|v| v.is_finite()).count());
         }
     }
     groups
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(mu: f64, seed: u64, values: &[(&'static str, f64)]) -> RunAnalysis {
+        RunAnalysis {
+            name: format!("mu{mu}-seed{seed}"),
+            mu,
+            seed,
+            values: values.iter().copied().collect(),
+            phi_fit: None,
+            phi_relaxation: None,
+            tail: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_group_counts_only_the_runs_that_measured_a_quantity() {
+        // Three seeds at μ_p = 0.5; the first predates the stability columns (NaN there).
+        let runs = [
+            run(0.5, 1, &[("t_c", 140.0), ("stability_failing_0", f64::NAN)]),
+            run(0.5, 2, &[("t_c", 142.0), ("stability_failing_0", 0.05)]),
+            run(0.5, 3, &[("t_c", 144.0), ("stability_failing_0", 0.07)]),
+            run(0.9, 1, &[("t_c", 150.0)]),
+        ];
+        let groups = group(&runs);
+        assert_eq!(groups.len(), 2);
+        let g = &groups[0];
+        assert_eq!(
+            (g.runs.len(), g.count("t_c"), g.count("stability_failing_0")),
+            (3, 3, 2)
+        );
+        let (m, s) = g.values["stability_failing_0"];
+        assert!((m - 0.06).abs() < 1e-12 && (s - 2e-4f64.sqrt()).abs() < 1e-12);
+        // A run without the key at all counts as not measured.
+        assert_eq!(groups[1].count("stability_failing_0"), 0);
+        assert_eq!(groups[1].count("t_c"), 1);
+    }
 }

@@ -220,7 +220,7 @@ fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
                 label,
                 mu_str(g.mu),
                 g.values[key],
-                g.runs.len(),
+                g.count(key),
                 paper(g.mu),
                 text,
             ));
@@ -341,7 +341,7 @@ fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
             "Z_c without rattlers (paper: on Song's line Z = 2√3 φ_c/(1 − φ_c))",
             mu_str(g.mu),
             g.values["z_c_no_rattlers"],
-            g.runs.len(),
+            g.count("z_c_no_rattlers"),
             phi_c.is_finite().then(|| paper::song_z(phi_c)),
             "–",
         ));
@@ -503,7 +503,7 @@ fn rows(runs: &[RunData], groups: &[Group], fits: &MuFits) -> Vec<Row> {
                 q.label,
                 mu_str(g.mu),
                 g.values[q.key],
-                g.runs.len(),
+                g.count(q.key),
                 None,
                 "",
             ));
