@@ -9,9 +9,9 @@
 //! particle. Every contact then has at most one link per end, so chains are unbranched paths
 //! (a side branch is not followed; the chain goes on straight). Ties go to the lower contact
 //! index, so the result depends on the state only. For equal spheres the rule seldom has to
-//! choose: two spheres touching a third but not each other sit at least 60° apart seen from
-//! its centre, so at most one of them lies within 30° of the incoming branch vector (the
-//! paper's "excludes branches"). Only overlaps make room for a second one.
+//! choose: two spheres touching a third sit at least 60° apart seen from its centre (less
+//! only by their overlaps), so at most one of them lies within 30° of the incoming branch
+//! vector unless both lie at 30° to within the overlaps (the paper's "excludes branches").
 //!
 //! Peters et al. (2005) define chains from particle stress tensors instead (the most
 //! compressive principal stress above the mean, its direction within an angle of the branch
