@@ -31,6 +31,7 @@ if [ "$frictionless" -gt 0 ]; then
     mv "$stage"/frictionless/mu*-seed* results/paper-frictionless/
     ./target/release/unjam report results/paper-frictionless --out results/paper-frictionless/report
 fi
+rm -f "$stage/README.md"
 rmdir "$stage"/paper "$stage"/frictionless "$stage" 2>/dev/null || true
 tools/regenerate-reproduction.sh
 if [ -f results/paper-frictionless/report/report.csv ]; then
