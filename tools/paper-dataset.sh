@@ -44,8 +44,12 @@ import re
 p = "docs/paper-reproduction.md"
 s = open(p).read()
 table = open("target/preparation.md").read()
-s = re.sub(r"(<!-- preparation:begin -->\n).*?(<!-- preparation:end -->)",
-           lambda m: m.group(1) + table + m.group(2), s, flags=re.S)
-open(p, "w").write(s)
+if "<!-- preparation:begin -->" not in s:
+    # Without the page's markers the table is printed for placing by hand.
+    print(table)
+else:
+    s = re.sub(r"(<!-- preparation:begin -->\n).*?(<!-- preparation:end -->)",
+               lambda m: m.group(1) + table + m.group(2), s, flags=re.S)
+    open(p, "w").write(s)
 PY
 fi
