@@ -3,7 +3,8 @@
 //! al.'s (2005: principal stress directions within 45°), side by side per snapshot; and the
 //! paper's rule on the contacts inside the run's φ cuboid only (`paper_cuboid`); and the paper's
 //! chains with the total normal force along each chain as the intensity instead of the mean
-//! (`paper_total`), another reading of its G^F.
+//! (`paper_total`), and with the mean contact-force magnitude |f| = (f_n² + f_t²)^½ along it
+//! (`paper_magnitude`), two other readings of its G^F.
 //!
 //!   cargo run --release --example chain_criteria -- RUN_DIR [RUN_DIR...] > chains.csv
 //!
@@ -36,6 +37,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let pairs = contacts.array("connectivity")?;
             // f_n in ρ d³ g: both criteria are unchanged by the force unit.
             let f_n = contacts.array("normal_force_star")?;
+            // |f| in the same unit: f_t scaled by the snapshot's f_n*/f_n.
+            let f_n_si = contacts.array("normal_force")?;
+            let f_t_si = contacts.array("tangential_force")?;
+            let magnitude: std::collections::HashMap<(u32, u32), f64> = pairs
+                .chunks_exact(2)
+                .zip(f_n.iter().zip(f_n_si.iter().zip(f_t_si)))
+                .map(|(p, (&star, (&si, &ft)))| {
+                    let unit = if si > 0.0 { star / si } else { 0.0 };
+                    let key = (p[0].min(p[1]) as u32, p[0].max(p[1]) as u32);
+                    (key, star.hypot(ft * unit))
+                })
+                .collect();
             let touching: Vec<(u32, u32, f64)> = pairs
                 .chunks_exact(2)
                 .zip(f_n)
@@ -63,11 +76,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     particles: c.particles.clone(),
                 })
                 .collect();
+            // F as the mean |f| over the chain's contacts: the same chains, whose contacts
+            // were chosen by f_n (the paper's condition 2).
+            let by_magnitude: Vec<Chain> = paper
+                .iter()
+                .map(|c| {
+                    let sum: f64 = c
+                        .particles
+                        .windows(2)
+                        .map(|w| magnitude[&(w[0].min(w[1]), w[0].max(w[1]))])
+                        .sum();
+                    Chain {
+                        intensity: sum / (c.particles.len() - 1) as f64,
+                        particles: c.particles.clone(),
+                    }
+                })
+                .collect();
             for (name, chains) in [
                 ("paper", &paper),
                 ("peters", &peters),
                 ("paper_cuboid", &cuboid_chains),
                 ("paper_total", &total),
+                ("paper_magnitude", &by_magnitude),
             ] {
                 print_row(&run.name, run.mu, t_star, name, chains);
             }

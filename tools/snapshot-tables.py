@@ -7,7 +7,8 @@ report.csv; seeds pooled).
     python3 tools/snapshot-tables.py conventions results/paper/snapshot-conventions.csv results/paper/report/report.csv
 
 `chains`: examples/chain_criteria (the paper's chain rule against Peters et al.'s, and the
-paper's rule inside the φ cuboid only).
+paper's rule inside the φ cuboid only), then G^F_c of the paper's chains under each reading of
+a chain's intensity that the rows hold (mean f_n, mean contact-force magnitude, total f_n).
 `conventions`: examples/snapshot_conventions. First ⟨ζ⟩ averaged over all contacts, the strong
 network, force weighted, ..., each column beside the paper's fit ζ_c = p0/(μ_p + q0), with our
 own fit of that form per column and its largest distance from the paper's fit. Then Z over the
@@ -45,13 +46,8 @@ def m(mu, crit, when, field):
 
 mus = sorted(tc, key=float)
 if kind == "chains":
-    # The total-force reading of G^F is shown only where the table has it.
-    extra = [("paper_total", "gini_f", ".3f")]
-    extra = [e for e in extra if any(k[1] == e[0] for k in agg)]
-    heads = {("paper_total", "gini_f"): "paper's chains, total F: G^F"}
-    print("| μ_p | paper: chains t* = 0 → after t_c | paper: G^F | Peters: chains | Peters: G^F | Peters: mean length | paper's rule in the φ cuboid: chains | in the cuboid: G^F |"
-          + "".join(f" {heads[e[:2]]} |" for e in extra))
-    print("|---|---|---|---|---|---|---|---|" + "---|" * len(extra))
+    print("| μ_p | paper: chains t* = 0 → after t_c | paper: G^F | Peters: chains | Peters: G^F | Peters: mean length | paper's rule in the φ cuboid: chains | in the cuboid: G^F |")
+    print("|---|---|---|---|---|---|---|---|")
     for mu in mus:
         cells = [
             f"{m(mu, c, 'start', f):{fmt}} → {m(mu, c, 'after', f):{fmt}}"
@@ -59,9 +55,20 @@ if kind == "chains":
                               ("peters", "chains", ".0f"), ("peters", "gini_f", ".3f"),
                               ("peters", "mean_length", ".2f"),
                               ("paper_cuboid", "chains", ".0f"), ("paper_cuboid", "gini_f", ".3f")]
-            + extra
         ]
         print(f"| {mu} | " + " | ".join(cells) + " |")
+    # The paper's chains with other readings of a chain's intensity, where the rows have them
+    # (runs studied before a reading was added lack its rows).
+    readings = [("paper", "mean f_n (ours)"), ("paper_magnitude", "mean force magnitude (f_n² + f_t²)^½"),
+                ("paper_total", "total f_n along the chain")]
+    readings = [r for r in readings if any(k[1] == r[0] for k in agg)]
+    if len(readings) > 1:
+        print()
+        print("| μ_p | " + " | ".join(f"G^F_c, intensity = {h}" for _, h in readings) + " |")
+        print("|---|" + "---|" * len(readings))
+        for mu in mus:
+            print(f"| {mu} | " + " | ".join(f"{m(mu, c, 'after', 'gini_f'):.3f}" for c, _ in readings)
+                  + " |")
     sys.exit()
 
 
