@@ -4,7 +4,10 @@
 //! paper's rule on the contacts inside the run's φ cuboid only (`paper_cuboid`); and the paper's
 //! chains with the total normal force along each chain as the intensity instead of the mean
 //! (`paper_total`), and with the mean contact-force magnitude |f| = (f_n² + f_t²)^½ along it
-//! (`paper_magnitude`), two other readings of its G^F.
+//! (`paper_magnitude`), two other readings of its G^F; and the paper's rule with its f̄ read as
+//! the mean over the particles of each particle's mean contact force (`paper_particle_mean`)
+//! instead of the mean over contacts; and, for the sensitivity to f̄, the paper's rule with
+//! f̄ taken 10 % below and above the contact mean (`paper_0.9mean`, `paper_1.1mean`).
 //!
 //!   cargo run --release --example chain_criteria -- RUN_DIR [RUN_DIR...] > chains.csv
 //!
@@ -16,7 +19,9 @@
 use std::path::Path;
 
 use glam::DVec3;
-use unjam::observe::force_chains::{Chain, chain_stats, find_chains};
+use unjam::observe::force_chains::{
+    Chain, chain_stats, find_chains, find_chains_above, particle_mean_normal_force,
+};
 use unjam::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters};
 use unjam::observe::sample::CHAIN_ANGLE;
 use unjam::report::load::{for_each_contact_snapshot, load_run};
@@ -55,7 +60,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .map(|(p, &f)| (p[0] as u32, p[1] as u32, f))
                 .collect();
             let paper = find_chains(&centres, &touching, CHAIN_ANGLE);
+            let per_particle = find_chains_above(
+                &centres,
+                &touching,
+                CHAIN_ANGLE,
+                particle_mean_normal_force(centres.len(), &touching),
+                None,
+            );
             let peters = find_chains_peters(&centres, radii, &touching, PETERS_ANGLE);
+            let contact_mean = {
+                let loaded: Vec<f64> = f_n.iter().copied().filter(|&f| f > 0.0).collect();
+                loaded.iter().sum::<f64>() / loaded.len() as f64
+            };
+            let below =
+                find_chains_above(&centres, &touching, CHAIN_ANGLE, 0.9 * contact_mean, None);
+            let above =
+                find_chains_above(&centres, &touching, CHAIN_ANGLE, 1.1 * contact_mean, None);
             // The paper's rule on the contacts between spheres centred in the φ cuboid only
             // (the mean force that selects chain contacts is then the cuboid's).
             let inside = |k: u32| {
@@ -98,6 +118,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 ("paper_cuboid", &cuboid_chains),
                 ("paper_total", &total),
                 ("paper_magnitude", &by_magnitude),
+                ("paper_particle_mean", &per_particle),
+                ("paper_0.9mean", &below),
+                ("paper_1.1mean", &above),
             ] {
                 print_row(&run.name, run.mu, t_star, name, chains);
             }

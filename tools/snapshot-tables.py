@@ -7,8 +7,8 @@ report.csv; seeds pooled).
     python3 tools/snapshot-tables.py conventions results/paper/snapshot-conventions.csv results/paper/report/report.csv
 
 `chains`: examples/chain_criteria (the paper's chain rule against Peters et al.'s, and the
-paper's rule inside the φ cuboid only), then G^F_c of the paper's chains under each reading of
-a chain's intensity that the rows hold (mean f_n, mean contact-force magnitude, total f_n).
+paper's rule inside the φ cuboid only), then G^F_c under each reading of the paper's
+f̄ and chain intensity that the rows hold (f̄ per particle, mean force magnitude, total f_n).
 `conventions`: examples/snapshot_conventions. First ⟨ζ⟩ averaged over all contacts, the strong
 network, force weighted, ..., each column beside the paper's fit ζ_c = p0/(μ_p + q0), with our
 own fit of that form per column and its largest distance from the paper's fit. Then Z over the
@@ -57,14 +57,18 @@ if kind == "chains":
                               ("paper_cuboid", "chains", ".0f"), ("paper_cuboid", "gini_f", ".3f")]
         ]
         print(f"| {mu} | " + " | ".join(cells) + " |")
-    # The paper's chains with other readings of a chain's intensity, where the rows have them
+    # G^F_c by other readings of the paper's threshold f̄ and of a chain's intensity, where the rows have them
     # (runs studied before a reading was added lack its rows).
-    readings = [("paper", "mean f_n (ours)"), ("paper_magnitude", "mean force magnitude (f_n² + f_t²)^½"),
-                ("paper_total", "total f_n along the chain")]
+    readings = [("paper", "the paper's rule as ours"),
+                ("paper_particle_mean", "f̄ as the mean over particles of their mean f_n"),
+                ("paper_0.9mean", "f̄ 10 % below the contact mean"),
+                ("paper_1.1mean", "f̄ 10 % above it"),
+                ("paper_magnitude", "intensity as the mean force magnitude (f_n² + f_t²)^½"),
+                ("paper_total", "intensity as the total f_n along the chain")]
     readings = [r for r in readings if any(k[1] == r[0] for k in agg)]
     if len(readings) > 1:
         print()
-        print("| μ_p | " + " | ".join(f"G^F_c, intensity = {h}" for _, h in readings) + " |")
+        print("| μ_p | " + " | ".join(f"G^F_c: {h}" for _, h in readings) + " |")
         print("|---|" + "---|" * len(readings))
         for mu in mus:
             print(f"| {mu} | " + " | ".join(f"{m(mu, c, 'after', 'gini_f'):.3f}" for c, _ in readings)

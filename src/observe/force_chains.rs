@@ -46,16 +46,60 @@ pub fn find_chains_in(
     max_angle: f64,
     periodic: Option<&PeriodicBox>,
 ) -> Vec<Chain> {
-    let branch = |from: u32, to: u32| {
-        let d = x[to as usize] - x[from as usize];
-        periodic.map_or(d, |p| p.minimum_image(d))
-    };
     let positive: Vec<f64> = contacts.iter().map(|c| c.2).filter(|&f| f > 0.0).collect();
     if positive.is_empty() {
         return Vec::new();
     }
     let mean = positive.iter().sum::<f64>() / positive.len() as f64;
-    let strong: Vec<(u32, u32, f64)> = contacts.iter().copied().filter(|c| c.2 > mean).collect();
+    find_chains_above(x, contacts, max_angle, mean, periodic)
+}
+
+/// The mean normal force "for all the particles" read per particle: each particle with a
+/// loaded contact (f_n > 0) takes the mean f_n of its contacts, and f̄ is the mean of those over
+/// the particles, N. It weights a contact by 1/Z of each of its two particles, where the
+/// contact mean of [`find_chains`] weights every contact alike; NaN without loaded contacts.
+pub fn particle_mean_normal_force(particles: usize, contacts: &[(u32, u32, f64)]) -> f64 {
+    let mut sum = vec![0.0; particles];
+    let mut count = vec![0u32; particles];
+    for &(a, b, f) in contacts.iter().filter(|c| c.2 > 0.0) {
+        for p in [a as usize, b as usize] {
+            sum[p] += f;
+            count[p] += 1;
+        }
+    }
+    let (total, loaded) = sum
+        .iter()
+        .zip(&count)
+        .filter(|(_, z)| **z > 0)
+        .fold((0.0, 0usize), |(t, n), (s, &z)| {
+            (t + s / f64::from(z), n + 1)
+        });
+    if loaded == 0 {
+        f64::NAN
+    } else {
+        total / loaded as f64
+    }
+}
+
+/// The paper's chains with the strong contacts taken as those with f_n > `threshold` (N)
+/// instead of the contact mean: [`find_chains_in`] passes the mean, and other readings of
+/// the paper's f̄ (such as [`particle_mean_normal_force`]) pass theirs.
+pub fn find_chains_above(
+    x: &[DVec3],
+    contacts: &[(u32, u32, f64)],
+    max_angle: f64,
+    threshold: f64,
+    periodic: Option<&PeriodicBox>,
+) -> Vec<Chain> {
+    let branch = |from: u32, to: u32| {
+        let d = x[to as usize] - x[from as usize];
+        periodic.map_or(d, |p| p.minimum_image(d))
+    };
+    let strong: Vec<(u32, u32, f64)> = contacts
+        .iter()
+        .copied()
+        .filter(|c| c.2 > 0.0 && c.2 > threshold)
+        .collect();
     let n = x.len();
     // CSR: strong contacts per particle.
     let mut start = vec![0usize; n + 1];
@@ -207,6 +251,30 @@ mod tests {
         x.push(DVec3::new(51.0, 0.0, 0.0));
         c.push((n as u32, n as u32 + 1, 0.1));
         (x, c)
+    }
+
+    #[test]
+    fn the_per_particle_mean_weights_each_contact_by_its_particles_coordination() {
+        // 0–1 (1 N), 1–2 (3 N), 2–3 (3 N): the particles' means are 1, 2, 3 and 3 N, whose
+        // mean is 2.25 N; the contact mean is 7/3 N.
+        let c = [(0, 1, 1.0), (1, 2, 3.0), (2, 3, 3.0)];
+        assert_eq!(particle_mean_normal_force(5, &c), 2.25);
+        assert!(particle_mean_normal_force(2, &[(0, 1, 0.0)]).is_nan());
+    }
+
+    #[test]
+    fn a_lower_threshold_admits_a_contact_the_mean_excludes() {
+        // The column carries 2 N; one more contact 3–4 at 1.5 N lies below the mean (with the
+        // far weak pair) and ends the chain at 3 unless the threshold is below 1.5 N.
+        let (x, mut c) = column(5);
+        c[3].2 = 1.5;
+        let len = |chains: Vec<Chain>| chains.iter().map(|c| c.particles.len()).max();
+        assert_eq!(len(find_chains(&x, &c, DEG30)), Some(4));
+        assert_eq!(len(find_chains_above(&x, &c, DEG30, 1.0, None)), Some(5));
+        assert_eq!(
+            find_chains(&x, &c, DEG30),
+            find_chains_above(&x, &c, DEG30, (3.0 * 2.0 + 1.5 + 0.1) / 5.0, None)
+        );
     }
 
     #[test]
