@@ -4,7 +4,9 @@
     python3 tools/reproduction-tables.py results/paper/report/report.csv
 
 The page embeds the output between the markers `<!-- tables:begin -->` and
-`<!-- tables:end -->`; `--write docs/paper-reproduction.md` replaces that block in place.
+`<!-- tables:end -->`, and the table of φ after t_c (the fit with a relaxation after the kink)
+between `<!-- relaxation:begin -->` and `<!-- relaxation:end -->`;
+`--write docs/paper-reproduction.md` replaces both blocks in place.
 Every number is copied as report.csv writes it (four significant figures), never recomputed.
 """
 import csv
@@ -170,18 +172,46 @@ def agreement(rows, mus):
     return out
 
 
+def relaxation(rows, mus):
+    """φ after t_c: the kink and the rise of the fit with a relaxation, beside the paper's
+    φ_c fit and our flat plateau."""
+    P = "paper"
+    kink = "φ_k at the kink of the fit with a relaxation after t_c (paper: its φ_c fit)"
+    rise = "Δ: the change of φ from the kink to the end (paper: a plateau, Δ = 0)"
+    end = "φ_k + Δ: φ of that fit at the end (paper: its φ_c fit)"
+    flat = "φ_c (paper: its rational fit)"
+    out = ["| μ_p | t_k (t*) | φ_k (the minimum) | the paper's φ_c fit | φ_k − the paper's | "
+           "Δ, to the end of the run | φ_k + Δ | the flat plateau's φ_c |",
+           "|" + "---|" * 8]
+    for mu in mus:
+        v = lambda q, f="ours", s=P: val(rows, s, q, mu, f)
+        out.append(
+            f"| {mu} | {v('t_k: the kink of the fit with a relaxation', s='per_mu')} | {v(kink)} | "
+            f"{v(kink, 'paper')} | {v(kink, 'difference')} | {v(rise)} | {v(end)} | {v(flat)} |"
+        )
+    return "\n".join(out)
+
+
+def replace_block(page, tag, text):
+    begin, end = f"<!-- {tag}:begin -->", f"<!-- {tag}:end -->"
+    a, b = page.index(begin) + len(begin), page.index(end)
+    return page[:a] + "\n" + text + "\n" + page[b:]
+
+
 def main():
     args = sys.argv[1:]
     if not args:
         sys.exit(__doc__)
-    text = tables(load(args[0]))
+    rows = load(args[0])
+    mus = sorted({mu for q in rows.values() for mu in q if mu != "all"}, key=float)
+    text, phi = tables(rows), relaxation(rows, mus)
     if len(args) == 3 and args[1] == "--write":
-        page = open(args[2]).read()
-        begin, end = "<!-- tables:begin -->", "<!-- tables:end -->"
-        a, b = page.index(begin) + len(begin), page.index(end)
-        open(args[2], "w").write(page[:a] + "\n" + text + "\n" + page[b:])
+        page = replace_block(open(args[2]).read(), "tables", text)
+        if "<!-- relaxation:begin -->" in page:
+            page = replace_block(page, "relaxation", phi)
+        open(args[2], "w").write(page)
     else:
-        print(text)
+        print(text + "\n\n" + phi)
 
 
 if __name__ == "__main__":
