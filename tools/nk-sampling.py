@@ -2,8 +2,10 @@
 """N_K (particles with K > m g d / 5) by how it is sampled, from committed series.csv files:
 the peak over the 0.1 ms checks of each 1 ms row (what the report plots), the instantaneous
 value at each 1 ms row, and the value only at the rows just before each extraction event
-(every 0.02 s: what a sampler tied to the extraction would see, protocol §4). Means over the first
-20 t* of extraction and after t_c (t_c from `unjam report`'s report.csv), seeds pooled.
+(every 0.02 s: what a sampler tied to the extraction would see, protocol §4); and, where the
+series record it (`n_k_rotation_peak`), the peak per row with the rotational energy counted
+too. Means over the first 20 t* of extraction and after t_c (t_c from `unjam report`'s
+report.csv), seeds pooled.
 
     python3 tools/nk-sampling.py results/paper/report/report.csv results/paper/mu*/series.csv*
 
@@ -39,6 +41,9 @@ for path in sys.argv[2:]:
             continue
         acc[(mu, when, "peak")].append(float(r["n_k_peak"]))
         acc[(mu, when, "row")].append(float(r["n_k"]))
+        rot = float(r.get("n_k_rotation_peak") or "nan")
+        if rot == rot:
+            acc[(mu, when, "rotation")].append(rot)
         # The row just before an event: its time is within one row (0.1 t*) below a multiple of Δt_e.
         phase = (t / dt_e) % 1.0
         if phase > 1.0 - 0.0999 / dt_e:
@@ -50,8 +55,12 @@ def mean(k):
     return sum(v) / len(v) if v else float("nan")
 
 
-print("| μ_p | peak per 1 ms row: first 20 t* → after t_c | instantaneous, every 1 ms | only before each extraction (every 20 ms) |")
-print("|---|---|---|---|")
+samplings = ["peak", "row", "event"] + (["rotation"] if any(k[2] == "rotation" for k in acc) else [])
+heads = {"peak": "peak per 1 ms row: first 20 t* → after t_c", "row": "instantaneous, every 1 ms",
+         "event": "only before each extraction (every 20 ms)",
+         "rotation": "peak per 1 ms row, rotation counted too"}
+print("| μ_p | " + " | ".join(heads[s] for s in samplings) + " |")
+print("|---|" + "---|" * len(samplings))
 for mu in sorted({k[0] for k in acc}, key=float):
-    cells = [f"{mean((mu, 'first', s)):.3f} → {mean((mu, 'after', s)):.2f}" for s in ("peak", "row", "event")]
+    cells = [f"{mean((mu, 'first', s)):.3f} → {mean((mu, 'after', s)):.2f}" for s in samplings]
     print(f"| {mu} | " + " | ".join(cells) + " |")

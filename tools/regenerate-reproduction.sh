@@ -10,7 +10,7 @@
 # committed copy's (so a sensitivity run of the same name is not mixed in).
 # Writes results/paper/report/, results/paper/chain-criteria.csv,
 # results/paper/snapshot-conventions.csv and the generated blocks of the page (between its
-# tables, chains, zeta, coordination and sensitivity markers).
+# tables, relaxation, chains, zeta, coordination, sensitivity and nk markers).
 set -euo pipefail
 root=${1:-}
 cd "$(dirname "$0")/.."
@@ -64,6 +64,8 @@ for v in base base-s2 dt2 lammps damp1 damphalf rest0.5 wall0 current; do
     [ -f "$sens/$v/report.csv" ] && args+=("$v=$sens/$v/report.csv")
 done
 python3 tools/sensitivity-table.py "${args[@]}" > target/sensitivity.md
+python3 tools/nk-sampling.py results/paper/report/report.csv results/paper/mu*/series.csv* \
+    > target/nk.md
 python3 - <<'PY'
 import re
 p = "docs/paper-reproduction.md"
@@ -71,7 +73,8 @@ s = open(p).read()
 zeta, coordination = open("target/conventions.md").read().strip().split("\n\n")
 for tag, table in [("chains", open("target/chains.md").read()), ("zeta", zeta + "\n"),
                    ("coordination", coordination + "\n"),
-                   ("sensitivity", open("target/sensitivity.md").read())]:
+                   ("sensitivity", open("target/sensitivity.md").read()),
+                   ("nk", open("target/nk.md").read())]:
     s = re.sub(rf"(<!-- {tag}:begin -->\n).*?(<!-- {tag}:end -->)",
                lambda m: m.group(1) + table + m.group(2), s, flags=re.S)
 open(p, "w").write(s)
