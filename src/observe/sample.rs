@@ -14,7 +14,9 @@ use crate::observe::contact_forces::{
 };
 use crate::observe::coordination::coordination;
 use crate::observe::distributions::{Distributions, distributions};
-use crate::observe::force_chains::{chain_stats, find_chains_in};
+use crate::observe::force_chains::{
+    chain_stats, find_chains_above, find_chains_in, particle_mean_normal_force,
+};
 use crate::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters_in};
 use crate::observe::kinetic_energy::{count_fast, count_fast_rotating, kinetic_energy};
 use crate::observe::packing_fraction::{phi_centres, phi_volume};
@@ -109,6 +111,11 @@ pub enum ChainCriterion {
     /// 30° ([`crate::observe::force_chains`]).
     #[default]
     Paper,
+    /// The paper's rule with its "mean value for all the particles" read per particle: the
+    /// threshold is the mean over the particles of each one's mean contact force
+    /// ([`crate::observe::force_chains::particle_mean_normal_force`]), 4–8 % below the contact
+    /// mean in the paper's packings.
+    PaperParticleMean,
     /// Peters et al. (2005): particles above the mean most compressive principal stress,
     /// principal directions within 45° of the branch vector
     /// ([`crate::observe::force_chains_peters`]).
@@ -174,6 +181,10 @@ pub fn measure(
             .collect();
         match criterion {
             ChainCriterion::Paper => find_chains_in(&centres, &touching, CHAIN_ANGLE, periodic),
+            ChainCriterion::PaperParticleMean => {
+                let threshold = particle_mean_normal_force(n, &touching);
+                find_chains_above(&centres, &touching, CHAIN_ANGLE, threshold, periodic)
+            }
             ChainCriterion::Peters => {
                 let radii: Vec<f64> = r.iter().map(|r| r.0).collect();
                 find_chains_peters_in(&centres, &radii, &touching, PETERS_ANGLE, periodic)

@@ -291,11 +291,12 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             r.building("sample", |b| {
                 let chains = match o.string("chains")?.as_deref() {
                     None | Some("paper") => ChainCriterion::Paper,
+                    Some("paper_particle_mean") => ChainCriterion::PaperParticleMean,
                     Some("peters") => ChainCriterion::Peters,
                     Some(other) => {
                         return fail(
                             "sample",
-                            format!("`chains` = \"{other}\": use \"paper\" (protocol §4) or \"peters\" (Peters et al. 2005)"),
+                            format!("`chains` = \"{other}\": use \"paper\" (protocol §4), \"paper_particle_mean\" (its threshold as the mean over particles) or \"peters\" (Peters et al. 2005)"),
                         );
                     }
                 };

@@ -174,7 +174,7 @@ fn a_syntax_error_has_its_place() {
 fn both_chain_criteria_find_chains_in_a_settled_column() {
     // 60 spheres poured for 0.06 s: a few layers at rest under gravity carry chains by both
     // criteria; the criterion is recorded in the plan.
-    for criterion in ["paper", "peters"] {
+    for criterion in ["paper", "paper_particle_mean", "peters"] {
         let out = fresh_dir(&format!("chains-{criterion}"));
         let script = format!(
             "{TINY_BOX}
@@ -188,10 +188,10 @@ fn both_chain_criteria_find_chains_in_a_settled_column() {
         assert!(last["chains"] > 0.0, "{criterion}: no chain at the end");
         assert!(last["chain_mean_length"] >= 3.0, "{criterion}");
         let manifest = std::fs::read_to_string(out.join("tiny/manifest.ron")).unwrap();
-        let want = if criterion == "paper" {
-            "Paper"
-        } else {
-            "Peters"
+        let want = match criterion {
+            "paper" => "Paper",
+            "paper_particle_mean" => "PaperParticleMean",
+            _ => "Peters",
         };
         assert!(manifest.contains(&format!("chains: {want}")), "{criterion}");
     }
