@@ -20,7 +20,8 @@ use std::path::Path;
 
 use glam::DVec3;
 use unjam::observe::force_chains::{
-    Chain, chain_stats, find_chains, find_chains_above, particle_mean_normal_force,
+    Chain, chain_stats, contact_mean_normal_force, find_chains, find_chains_above,
+    particle_mean_normal_force,
 };
 use unjam::observe::force_chains_peters::{PETERS_ANGLE, find_chains_peters};
 use unjam::observe::sample::CHAIN_ANGLE;
@@ -68,10 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 None,
             );
             let peters = find_chains_peters(&centres, radii, &touching, PETERS_ANGLE);
-            let contact_mean = {
-                let loaded: Vec<f64> = f_n.iter().copied().filter(|&f| f > 0.0).collect();
-                loaded.iter().sum::<f64>() / loaded.len() as f64
-            };
+            let contact_mean = contact_mean_normal_force(&touching);
             let below =
                 find_chains_above(&centres, &touching, CHAIN_ANGLE, 0.9 * contact_mean, None);
             let above =

@@ -32,8 +32,7 @@ def val(rows, section, quantity, mu, field="ours"):
     return v
 
 
-def tables(rows):
-    mus = sorted({mu for q in rows.values() for mu in q if mu != "all"}, key=float)
+def tables(rows, mus):
     seeds = {mu: rows[("paper", "t_c (Table 1)")][mu]["n"] for mu in mus}
     P = "paper"
     out = []
@@ -204,7 +203,7 @@ def main():
         sys.exit(__doc__)
     rows = load(args[0])
     mus = sorted({mu for q in rows.values() for mu in q if mu != "all"}, key=float)
-    text, phi = tables(rows), relaxation(rows, mus)
+    text, phi = tables(rows, mus), relaxation(rows, mus)
     if len(args) == 3 and args[1] == "--write":
         page = replace_block(open(args[2]).read(), "tables", text)
         if "<!-- relaxation:begin -->" in page:

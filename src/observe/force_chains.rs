@@ -46,12 +46,18 @@ pub fn find_chains_in(
     max_angle: f64,
     periodic: Option<&PeriodicBox>,
 ) -> Vec<Chain> {
-    let positive: Vec<f64> = contacts.iter().map(|c| c.2).filter(|&f| f > 0.0).collect();
-    if positive.is_empty() {
-        return Vec::new();
-    }
-    let mean = positive.iter().sum::<f64>() / positive.len() as f64;
+    let mean = contact_mean_normal_force(contacts);
     find_chains_above(x, contacts, max_angle, mean, periodic)
+}
+
+/// The paper's threshold f̄ as [`find_chains`] takes it: the mean f_n over the contacts with
+/// f_n > 0, N; NaN without loaded contacts (then no contact is strong).
+pub fn contact_mean_normal_force(contacts: &[(u32, u32, f64)]) -> f64 {
+    let (sum, n) = contacts
+        .iter()
+        .filter(|c| c.2 > 0.0)
+        .fold((0.0, 0usize), |(s, n), c| (s + c.2, n + 1));
+    if n == 0 { f64::NAN } else { sum / n as f64 }
 }
 
 /// The mean normal force "for all the particles" read per particle: each particle with a
