@@ -16,7 +16,9 @@ stage=${1:-results/final-sweep}
 cd "$(dirname "$0")/.."
 [ -d "$stage/paper" ] || { echo "tools/paper-dataset.sh: no folder $stage/paper" >&2; exit 1; }
 paper=$(find "$stage/paper" -mindepth 2 -maxdepth 2 -name manifest.ron | wc -l)
-frictionless=$(find "$stage/frictionless" -mindepth 2 -maxdepth 2 -name manifest.ron 2>/dev/null | wc -l)
+frictionless=0
+[ -d "$stage/frictionless" ] &&
+    frictionless=$(find "$stage/frictionless" -mindepth 2 -maxdepth 2 -name manifest.ron | wc -l)
 echo "$stage: $paper of 24 points with the paper's preparation, $frictionless of 9 frictionless" >&2
 if [ "$paper" -lt 24 ] && [ "${PARTIAL:-0}" != 1 ]; then
     echo "tools/paper-dataset.sh: the sweep is not finished (PARTIAL=1 makes the data set anyway)" >&2
