@@ -260,27 +260,50 @@ impl PhiRelaxationFit {
 }
 
 /// Fits [`PhiWithRelaxation`] to φ(t), starting from the paper's model fitted first (`flat`):
-/// φ_k at its φ_c, Δ from the mean of the last fifth minus φ_c, τ a fifth of the time after
-/// t_c. None where the kink falls outside the data or τ is not positive.
+/// φ_k at its φ_c, Δ from the mean of the last fifth minus φ_c, and τ from a fifth of the time
+/// after t_c, then a half, twice, a quarter and four times that. The kink makes the least
+/// squares piecewise smooth, so one start can step to τ < 0 and stall there (it did on the
+/// final sweep's μ_p = 0.6, seed 2, `tests/data/phi-relaxation-mu0.6-seed2.csv`); of the
+/// starts whose fit is valid, the one with the highest R² is kept, the earliest on a tie, so
+/// the result is deterministic. None where no start gives a kink inside the data, τ > 0 and a
+/// finite R².
 pub fn fit_phi_relaxation(t: &[f64], phi: &[f64], flat: &PhiFit) -> Option<PhiRelaxationFit> {
     let n = t.len();
     let end = t.last().copied()?;
     let tail = &phi[n - n / 5..];
     let late = tail.iter().sum::<f64>() / tail.len() as f64;
     let tau0 = ((end - flat.t_c) / 5.0).max(1.0);
-    let p0 = [flat.phi0, flat.alpha, flat.phi_c, late - flat.phi_c, tau0];
-    let f = fit(&PhiWithRelaxation, t, phi, None, &p0)?;
-    let p = &f.params;
-    let t_k = PhiWithRelaxation::kink(p);
-    (t_k.is_finite() && t_k > 0.0 && t_k < end && p[4] > 0.0).then_some(PhiRelaxationFit {
-        phi0: p[0],
-        alpha: p[1],
-        t_k,
-        phi_k: p[2],
-        delta: p[3],
-        tau: p[4],
-        r_squared: f.r_squared,
-    })
+    let mut best: Option<PhiRelaxationFit> = None;
+    for scale in [1.0, 0.5, 2.0, 0.25, 4.0] {
+        let p0 = [
+            flat.phi0,
+            flat.alpha,
+            flat.phi_c,
+            late - flat.phi_c,
+            tau0 * scale,
+        ];
+        let Some(f) = fit(&PhiWithRelaxation, t, phi, None, &p0) else {
+            continue;
+        };
+        let p = &f.params;
+        let t_k = PhiWithRelaxation::kink(p);
+        let valid = t_k.is_finite() && t_k > 0.0 && t_k < end && p[4] > 0.0;
+        if !valid || !f.r_squared.is_finite() {
+            continue;
+        }
+        if best.is_none_or(|b| f.r_squared > b.r_squared) {
+            best = Some(PhiRelaxationFit {
+                phi0: p[0],
+                alpha: p[1],
+                t_k,
+                phi_k: p[2],
+                delta: p[3],
+                tau: p[4],
+                r_squared: f.r_squared,
+            });
+        }
+    }
+    best
 }
 
 /// y = (p1 μ + p2)/(μ + q1): the paper's φ_c(μ_p); parameters (p1, p2, q1).
@@ -417,6 +440,30 @@ mod tests {
         assert!((f.t_c - t_c).abs() < 4.0, "{f:?}");
         assert!((f.phi_c - phi_c).abs() < 3e-4, "{f:?}");
         assert!(f.r_squared > 0.9, "{f:?}");
+    }
+
+    #[test]
+    fn the_relaxation_fit_does_not_hang_on_one_start() {
+        // A full-scale series on which the first start alone steps to τ < 0 (R² = −∞) and
+        // gives no fit. Starts at 0.25–4 times that τ (30–70 t* here) all reach the same
+        // minimum, so it is found: t_k 162.1 t*, φ_k 0.5391, Δ 0.0152, τ 102 t*, R² 0.9933
+        // (the values at full precision; the file rounds φ to 1e-6, which moves them by less
+        // than the tolerances below, a tenth of the seed scatter of t_k and φ_k).
+        let text = include_str!("../../tests/data/phi-relaxation-mu0.6-seed2.csv");
+        let phi: Vec<f64> = text
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| l.parse().unwrap())
+            .collect();
+        let step = 1e-3 / (1e-3_f64 / 9.81).sqrt();
+        let t: Vec<f64> = (0..phi.len()).map(|k| k as f64 * step).collect();
+        let flat = fit_phi(&t, &phi).unwrap();
+        let f = fit_phi_relaxation(&t, &phi, &flat).expect("a relaxation fit");
+        assert!((f.t_k - 162.11).abs() < 0.5, "{f:?}");
+        assert!((f.phi_k - 0.53906).abs() < 2e-4, "{f:?}");
+        assert!((f.delta - 0.01525).abs() < 2e-4, "{f:?}");
+        assert!((f.tau - 101.6).abs() < 2.0, "{f:?}");
+        assert!(f.r_squared > 0.993, "{f:?}");
     }
 
     #[test]
