@@ -14,8 +14,9 @@
 # single-thread process, $JOBS side by side (see tools/sweep-local.sh for why), in
 # runs/final/<preparation>/mu<μ>-seed<s>/, and resumes from its last checkpoint there when the
 # folder exists. When a point finishes, its light outputs (tools/collect-results.sh) and its
-# snapshot studies (chain-criteria.csv, snapshot-conventions.csv, from the snapshots, which are
-# not kept) go to results/final-sweep/<preparation>/mu<μ>-seed<s>/, and that folder alone is
+# snapshot studies (chain-criteria.csv, snapshot-conventions.csv, removal-origin.csv and
+# phi-profile.csv, from the snapshots, which are not kept) go to
+# results/final-sweep/<preparation>/mu<μ>-seed<s>/, and that folder alone is
 # committed. A point whose folder is there is skipped; the run folder (snapshots, checkpoints)
 # stays under runs/ for as long as this machine keeps it. When all 33 are there,
 # `tools/paper-dataset.sh results/final-sweep` makes the data set, the report and the page.
@@ -31,12 +32,13 @@ ONLY=${ONLY:-.}
 EXTRA=${EXTRA:-}
 STAGE=${STAGE:-results/final-sweep}
 RUNS=${RUNS:-runs/final}
-cargo build --release --quiet --bin unjam --example chain_criteria --example snapshot_conventions
+cargo build --release --quiet --bin unjam --example chain_criteria --example snapshot_conventions \
+    --example removal_origin --example phi_profile
 mkdir -p "$RUNS" "$STAGE"
 commit=$(git rev-parse --short=7 HEAD)
 unjam="$RUNS/unjam-$commit"
 [ -x "$unjam" ] || cp target/release/unjam "$unjam"
-for e in chain_criteria snapshot_conventions; do
+for e in chain_criteria snapshot_conventions removal_origin phi_profile; do
     cp target/release/examples/$e "$RUNS/$e"
 done
 
@@ -74,7 +76,9 @@ run_point() {
     tools/collect-results.sh "$tmp" "$run" 2>/dev/null &&
         [ -f "$tmp/$name/manifest.ron" ] &&
         "$RUNS/chain_criteria" "$run" >"$tmp/$name/chain-criteria.csv" &&
-        "$RUNS/snapshot_conventions" "$run" >"$tmp/$name/snapshot-conventions.csv" ||
+        "$RUNS/snapshot_conventions" "$run" >"$tmp/$name/snapshot-conventions.csv" &&
+        "$RUNS/removal_origin" "$run" >"$tmp/$name/removal-origin.csv" &&
+        "$RUNS/phi_profile" --slab 5.75 "$run" >"$tmp/$name/phi-profile.csv" ||
         { echo "$prep $name: could not collect $run" >&2; return 1; }
     mkdir -p "$STAGE/$prep"
     mv "$tmp/$name" "$dest"
