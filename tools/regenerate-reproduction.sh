@@ -8,9 +8,12 @@
 # (tools/final-sweep.sh writes them while the snapshots exist); for a run without them, from a
 # run folder RUNS_ROOT/*/NAME that still holds its snapshots and whose series.csv is the
 # committed copy's (so a sensitivity run of the same name is not mixed in).
+# The runs' extraction studies (removal-origin.csv, phi-profile.csv), where they kept them,
+# are joined into one table each and summarised by tools/extraction-tables.py.
 # Writes results/paper/report/, results/paper/chain-criteria.csv,
-# results/paper/snapshot-conventions.csv and the generated blocks of the page (between its
-# tables, relaxation, chains, zeta, coordination, sensitivity and nk markers).
+# results/paper/snapshot-conventions.csv, results/paper/removal-origin.csv,
+# results/paper/phi-profile.csv and the generated blocks of the page (between its tables,
+# relaxation, chains, zeta, coordination, sensitivity, nk, origin and profile markers).
 set -euo pipefail
 root=${1:-}
 cd "$(dirname "$0")/.."
@@ -53,6 +56,20 @@ for study in chain_criteria:chain-criteria snapshot_conventions:snapshot-convent
     { head -n 1 "$table.tmp"; tail -n +2 "$table.tmp" | LC_ALL=C sort -t, -k1,1 -s; } > "$table"
     rm "$table.tmp"
 done
+# The extraction studies (where the removed spheres came from, φ by slab), from the runs that
+# kept them: one header, then each run's rows.
+for study in removal-origin phi-profile; do
+    files=(results/paper/mu*-seed*/"$study".csv)
+    [ -f "${files[0]}" ] || continue
+    { head -n 1 "${files[0]}"; for f in "${files[@]}"; do tail -n +2 "$f"; done; } \
+        > "results/paper/$study.csv"
+done
+rm -f target/origin.md target/profile.md
+if [ -f results/paper/removal-origin.csv ]; then
+    python3 tools/extraction-tables.py origin results/paper/removal-origin.csv > target/origin.md
+    python3 tools/extraction-tables.py profile results/paper/phi-profile.csv \
+        results/paper/report/report.csv > target/profile.md
+fi
 python3 tools/snapshot-tables.py chains results/paper/chain-criteria.csv \
     results/paper/report/report.csv > target/chains.md
 python3 tools/snapshot-tables.py conventions results/paper/snapshot-conventions.csv \
@@ -67,6 +84,7 @@ python3 tools/sensitivity-table.py "${args[@]}" > target/sensitivity.md
 python3 tools/nk-sampling.py results/paper/report/report.csv results/paper/mu*/series.csv* \
     > target/nk.md
 python3 - <<'PY'
+import os
 import re
 p = "docs/paper-reproduction.md"
 s = open(p).read()
@@ -74,7 +92,9 @@ zeta, coordination = open("target/conventions.md").read().strip().split("\n\n")
 for tag, table in [("chains", open("target/chains.md").read()), ("zeta", zeta + "\n"),
                    ("coordination", coordination + "\n"),
                    ("sensitivity", open("target/sensitivity.md").read()),
-                   ("nk", open("target/nk.md").read())]:
+                   ("nk", open("target/nk.md").read())] + [
+                      (tag, open(f"target/{tag}.md").read()) for tag in ("origin", "profile")
+                      if os.path.exists(f"target/{tag}.md")]:
     s = re.sub(rf"(<!-- {tag}:begin -->\n).*?(<!-- {tag}:end -->)",
                lambda m: m.group(1) + table + m.group(2), s, flags=re.S)
 open(p, "w").write(s)
