@@ -10,7 +10,9 @@
 # the runs there) and results/paper-frictionless/, reports both, regenerates the page's
 # tables and snapshot studies (tools/regenerate-reproduction.sh) and writes the table that
 # sets the two preparations side by side (tools/compare-reports.py) between the page's
-# `preparation` markers. The stage is left empty; commit the result as one change.
+# `preparation` markers, and the frictionless runs' φ profile (tools/extraction-tables.py)
+# between its `profile-frictionless` markers. The stage is left empty; commit the result as one
+# change.
 set -euo pipefail
 stage=${1:-results/final-sweep}
 cd "$(dirname "$0")/.."
@@ -32,6 +34,12 @@ if [ "$frictionless" -gt 0 ]; then
     mkdir -p results/paper-frictionless
     mv "$stage"/frictionless/mu*-seed* results/paper-frictionless/
     ./target/release/unjam report results/paper-frictionless --out results/paper-frictionless/report
+    for study in removal-origin phi-profile; do
+        files=(results/paper-frictionless/mu*-seed*/"$study".csv)
+        [ -f "${files[0]}" ] || continue
+        { head -n 1 "${files[0]}"; for f in "${files[@]}"; do tail -n +2 "$f"; done; } \
+            > "results/paper-frictionless/$study.csv"
+    done
 fi
 rm -f "$stage/README.md"
 rmdir "$stage"/paper "$stage"/frictionless "$stage" 2>/dev/null || true
@@ -41,17 +49,27 @@ if [ -f results/paper-frictionless/report/report.csv ]; then
     python3 tools/compare-reports.py \
         "paper's preparation=results/paper/report/report.csv" \
         "frictionless pour=results/paper-frictionless/report/report.csv" > target/preparation.md
+    rm -f target/profile-frictionless.md
+    if [ -f results/paper-frictionless/phi-profile.csv ]; then
+        python3 tools/extraction-tables.py profile results/paper-frictionless/phi-profile.csv \
+            results/paper-frictionless/report/report.csv > target/profile-frictionless.md
+    fi
     python3 - <<'PY'
+import os
 import re
 p = "docs/paper-reproduction.md"
 s = open(p).read()
-table = open("target/preparation.md").read()
-if "<!-- preparation:begin -->" not in s:
-    # Without the page's markers the table is printed for placing by hand.
-    print(table)
-else:
-    s = re.sub(r"(<!-- preparation:begin -->\n).*?(<!-- preparation:end -->)",
-               lambda m: m.group(1) + table + m.group(2), s, flags=re.S)
-    open(p, "w").write(s)
+for tag, path in [("preparation", "target/preparation.md"),
+                  ("profile-frictionless", "target/profile-frictionless.md")]:
+    if not os.path.exists(path):
+        continue
+    table = open(path).read()
+    if f"<!-- {tag}:begin -->" not in s:
+        # Without the page's markers the table is printed for placing by hand.
+        print(table)
+    else:
+        s = re.sub(rf"(<!-- {tag}:begin -->\n).*?(<!-- {tag}:end -->)",
+                   lambda m: m.group(1) + table + m.group(2), s, flags=re.S)
+open(p, "w").write(s)
 PY
 fi
