@@ -73,10 +73,13 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 Ok(p) => p,
                 Err(no) => return fail("particles", &no.why),
             };
+            let names = b.spec.material_names();
             Ok(particles
                 .iter()
                 .map(|p| {
                     let mut m = Map::new();
+                    let species = names.get(p.material as usize).cloned().unwrap_or_default();
+                    m.insert("species".into(), species.into());
                     m.insert("id".into(), (p.id as i64).into());
                     m.insert("position".into(), from_vec3(p.position));
                     m.insert("velocity".into(), from_vec3(p.velocity));

@@ -490,16 +490,18 @@ impl Simulation {
             &AngularVelocity,
             &Radius,
             &Mass,
+            &MaterialId,
         ), With<Particle>>();
         let mut out: Vec<ParticleState> = q
             .iter(&self.world)
-            .map(|(id, x, v, w, r, m)| ParticleState {
+            .map(|(id, x, v, w, r, m, k)| ParticleState {
                 id: id.0,
                 position: x.0,
                 velocity: v.0,
                 angular_velocity: w.0,
                 radius: r.0,
                 mass: m.0,
+                material: k.0,
             })
             .collect();
         out.sort_by_key(|p| p.id);
@@ -557,6 +559,8 @@ pub struct ParticleState {
     pub radius: f64,
     /// Mass, kg.
     pub mass: f64,
+    /// Its material (species): the index into the run's material table.
+    pub material: u16,
 }
 
 impl Simulation {

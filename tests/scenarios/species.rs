@@ -1,7 +1,7 @@
 //! Species through a script: two materials of spheres and a third of the walls, pair
 //! constants, per-species columns that add up to the whole, a criterion that reads one
-//! species, `set_contact` on one pair, the species in the snapshots, the same run on any
-//! thread count, and a killed run resumed byte for byte.
+//! species, `set_contact` on one pair, the species in the snapshots and in `r.particles()`,
+//! the same run on any thread count, and a killed run resumed byte for byte.
 
 use unjam::run::manifest::Manifest;
 
@@ -100,4 +100,34 @@ fn a_run_of_species_is_the_same_on_any_thread_count_and_after_a_resume() {
         &cut.join("mix"),
         "2 threads, killed and resumed",
     );
+}
+
+#[test]
+fn the_final_particles_name_their_species() {
+    // Two fills of different species and sizes: `r.particles()` must give each sphere its
+    // fill's species, so a script can split a final state by species (12 steel of 2 mm, 30
+    // glass of 1 mm).
+    let out = fresh_dir("species-particles");
+    let text = r#"
+let d = 1e-3;
+let r = new_run("two", #{ dt: 1e-5, seed: 1 });
+r.material(#{ name: "glass", density: 2500.0, collision_time: 5e-5, restitution: 0.5, friction: 0.5 });
+r.material(#{ name: "steel", density: 7800.0, collision_time: 5e-5, restitution: 0.7, friction: 0.3 });
+r.open_box(#{ width: 6.0 * d });
+r.fill(#{ count: 30, diameter: d, species: "glass", lo: [0.0, 0.0, 0.0], hi: [6e-3, 6e-3, 0.01] });
+r.fill(#{ count: 12, diameter: 2.0 * d, species: "steel", lo: [0.0, 0.0, 0.01], hi: [6e-3, 6e-3, 0.03] });
+r.run_for(#{ steps: 5 });
+r.execute();
+let out = #{ glass: 0, steel: 0, glass_big: 0, steel_small: 0 };
+for p in r.particles() {
+    out[p.species] += 1;
+    if p.species == "glass" && p.radius > 0.75 * d { out.glass_big += 1; }
+    if p.species == "steel" && p.radius < 0.75 * d { out.steel_small += 1; }
+}
+out
+"#;
+    let m = run_text(&out, text, &[]).unwrap().cast::<rhai::Map>();
+    let n = |k: &str| m[k].as_int().unwrap();
+    assert_eq!((n("glass"), n("steel")), (30, 12), "{m:?}");
+    assert_eq!((n("glass_big"), n("steel_small")), (0, 0), "{m:?}");
 }
