@@ -14,8 +14,8 @@
 # single-thread process, $JOBS side by side (see tools/sweep-local.sh for why), in
 # runs/final/<preparation>/mu<μ>-seed<s>/, and resumes from its last checkpoint there when the
 # folder exists. When a point finishes, its light outputs (tools/collect-results.sh) and its
-# snapshot studies (chain-criteria.csv, snapshot-conventions.csv, removal-origin.csv and
-# phi-profile.csv, from the snapshots, which are not kept) go to
+# snapshot studies (chain-criteria.csv, snapshot-conventions.csv, removal-origin.csv,
+# phi-profile.csv and coordination-gap.csv, from the snapshots, which are not kept) go to
 # results/final-sweep/<preparation>/mu<μ>-seed<s>/, and that folder alone is
 # committed. A point whose folder is there is skipped; the run folder (snapshots, checkpoints)
 # stays under runs/ for as long as this machine keeps it. When all 33 are there,
@@ -33,12 +33,12 @@ EXTRA=${EXTRA:-}
 STAGE=${STAGE:-results/final-sweep}
 RUNS=${RUNS:-runs/final}
 cargo build --release --quiet --bin unjam --example chain_criteria --example snapshot_conventions \
-    --example removal_origin --example phi_profile
+    --example removal_origin --example phi_profile --example coordination_gap
 mkdir -p "$RUNS" "$STAGE"
 commit=$(git rev-parse --short=7 HEAD)
 unjam="$RUNS/unjam-$commit"
 [ -x "$unjam" ] || cp target/release/unjam "$unjam"
-for e in chain_criteria snapshot_conventions removal_origin phi_profile; do
+for e in chain_criteria snapshot_conventions removal_origin phi_profile coordination_gap; do
     cp target/release/examples/$e "$RUNS/$e"
 done
 
@@ -78,7 +78,8 @@ run_point() {
         "$RUNS/chain_criteria" "$run" >"$tmp/$name/chain-criteria.csv" &&
         "$RUNS/snapshot_conventions" "$run" >"$tmp/$name/snapshot-conventions.csv" &&
         "$RUNS/removal_origin" "$run" >"$tmp/$name/removal-origin.csv" &&
-        "$RUNS/phi_profile" --slab 5.75 "$run" >"$tmp/$name/phi-profile.csv" ||
+        "$RUNS/phi_profile" --slab 5.75 "$run" >"$tmp/$name/phi-profile.csv" &&
+        "$RUNS/coordination_gap" "$run" >"$tmp/$name/coordination-gap.csv" ||
         { echo "$prep $name: could not collect $run" >&2; return 1; }
     mkdir -p "$STAGE/$prep"
     mv "$tmp/$name" "$dest"

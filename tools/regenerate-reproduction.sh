@@ -8,12 +8,14 @@
 # (tools/final-sweep.sh writes them while the snapshots exist); for a run without them, from a
 # run folder RUNS_ROOT/*/NAME that still holds its snapshots and whose series.csv is the
 # committed copy's (so a sensitivity run of the same name is not mixed in).
-# The runs' extraction studies (removal-origin.csv, phi-profile.csv), where they kept them,
-# are joined into one table each and summarised by tools/extraction-tables.py.
+# The runs' extraction studies (removal-origin.csv, phi-profile.csv) and near-contact counts
+# (coordination-gap.csv), where they kept them, are joined into one table each and summarised
+# by tools/extraction-tables.py and tools/snapshot-tables.py gap.
 # Writes results/paper/report/, results/paper/chain-criteria.csv,
 # results/paper/snapshot-conventions.csv, results/paper/removal-origin.csv,
-# results/paper/phi-profile.csv and the generated blocks of the page (between its tables,
-# relaxation, chains, zeta, coordination, sensitivity, nk, origin and profile markers).
+# results/paper/phi-profile.csv, results/paper/coordination-gap.csv and the generated blocks
+# of the page (between its tables, relaxation, chains, zeta, coordination, gap, sensitivity,
+# nk, origin and profile markers).
 set -euo pipefail
 root=${1:-}
 cd "$(dirname "$0")/.."
@@ -58,7 +60,7 @@ for study in chain_criteria:chain-criteria snapshot_conventions:snapshot-convent
 done
 # The extraction studies (where the removed spheres came from, φ by slab), from the runs that
 # kept them: one header, then each run's rows.
-for study in removal-origin phi-profile; do
+for study in removal-origin phi-profile coordination-gap; do
     files=(results/paper/mu*-seed*/"$study".csv)
     [ -f "${files[0]}" ] || continue
     { head -n 1 "${files[0]}"; for f in "${files[@]}"; do tail -n +2 "$f"; done; } \
@@ -69,6 +71,11 @@ if [ -f results/paper/removal-origin.csv ]; then
     python3 tools/extraction-tables.py origin results/paper/removal-origin.csv > target/origin.md
     python3 tools/extraction-tables.py profile results/paper/phi-profile.csv \
         results/paper/report/report.csv > target/profile.md
+fi
+rm -f target/gap.md
+if [ -f results/paper/coordination-gap.csv ]; then
+    python3 tools/snapshot-tables.py gap results/paper/coordination-gap.csv \
+        results/paper/report/report.csv > target/gap.md
 fi
 python3 tools/snapshot-tables.py chains results/paper/chain-criteria.csv \
     results/paper/report/report.csv > target/chains.md
@@ -93,7 +100,7 @@ for tag, table in [("chains", open("target/chains.md").read()), ("zeta", zeta + 
                    ("coordination", coordination + "\n"),
                    ("sensitivity", open("target/sensitivity.md").read()),
                    ("nk", open("target/nk.md").read())] + [
-                      (tag, open(f"target/{tag}.md").read()) for tag in ("origin", "profile")
+                      (tag, open(f"target/{tag}.md").read()) for tag in ("origin", "profile", "gap")
                       if os.path.exists(f"target/{tag}.md")]:
     s = re.sub(rf"(<!-- {tag}:begin -->\n).*?(<!-- {tag}:end -->)",
                lambda m: m.group(1) + table + m.group(2), s, flags=re.S)

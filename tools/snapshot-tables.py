@@ -5,6 +5,7 @@ report.csv; seeds pooled).
 
     python3 tools/snapshot-tables.py chains results/paper/chain-criteria.csv results/paper/report/report.csv
     python3 tools/snapshot-tables.py conventions results/paper/snapshot-conventions.csv results/paper/report/report.csv
+    python3 tools/snapshot-tables.py gap results/paper/coordination-gap.csv results/paper/report/report.csv
 
 `chains`: examples/chain_criteria (the paper's chain rule against Peters et al.'s, and the
 paper's rule inside the φ cuboid only), then G^F_c under each reading of the paper's
@@ -13,12 +14,14 @@ f̄ and chain intensity that the rows hold (f̄ per particle, mean force magnitu
 network, force weighted, ..., each column beside the paper's fit ζ_c = p0/(μ_p + q0), with our
 own fit of that form per column and its largest distance from the paper's fit. Then Z over the
 column and in the φ cuboid (with and without rattlers) beside Song et al.'s line at our φ_c.
+`gap`: examples/coordination_gap. Z in the φ cuboid counting every neighbour closer than a
+surface gap g (g = 0: the contacts that carry force), beside Song et al.'s line at our φ_c.
 """
 import collections
 import csv
 import sys
 
-if len(sys.argv) != 4 or sys.argv[1] not in ("chains", "conventions"):
+if len(sys.argv) != 4 or sys.argv[1] not in ("chains", "conventions", "gap"):
     sys.exit(__doc__)
 kind, rows_csv, report_csv = sys.argv[1:]
 tc, phi_c = {}, {}
@@ -97,6 +100,18 @@ def fit(xs, ys):
         q0 += (aa * br - ab * ar) / det
     return p0, q0
 
+
+if kind == "gap":
+    gaps = [c for c in next(csv.reader(open(rows_csv))) if c.startswith("z_gap_")]
+    print("| μ_p | φ_c | Song's line 2√3 φ_c/(1 − φ_c) | "
+          + " | ".join("Z of the touching pairs (gap < 0)" if float(c[len("z_gap_"):]) == 0
+                       else f"Z with gap < {c[len('z_gap_'):]} d" for c in gaps) + " |")
+    print("|---|---|---|" + "---|" * len(gaps))
+    for mu in mus:
+        f = phi_c[mu]
+        print(f"| {mu} | {f:.4f} | {2 * 3 ** 0.5 * f / (1 - f):.3f} | "
+              + " | ".join(f"{m(mu, '', 'after', c):.3f}" for c in gaps) + " |")
+    sys.exit()
 
 cols = ["all", "strong", "weak", "force_weighted", "cuboid", "not_sliding", "median"]
 paper = {mu: 0.4747 / (float(mu) + 0.4417) for mu in mus}
