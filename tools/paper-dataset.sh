@@ -34,12 +34,7 @@ if [ "$frictionless" -gt 0 ]; then
     mkdir -p results/paper-frictionless
     mv "$stage"/frictionless/mu*-seed* results/paper-frictionless/
     ./target/release/unjam report results/paper-frictionless --out results/paper-frictionless/report
-    for study in removal-origin phi-profile; do
-        files=(results/paper-frictionless/mu*-seed*/"$study".csv)
-        [ -f "${files[0]}" ] || continue
-        { head -n 1 "${files[0]}"; for f in "${files[@]}"; do tail -n +2 "$f"; done; } \
-            > "results/paper-frictionless/$study.csv"
-    done
+    tools/join-run-tables.sh results/paper-frictionless removal-origin phi-profile coordination-gap
 fi
 rm -f "$stage/README.md"
 rmdir "$stage"/paper "$stage"/frictionless "$stage" 2>/dev/null || true

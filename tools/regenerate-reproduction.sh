@@ -58,14 +58,10 @@ for study in chain_criteria:chain-criteria snapshot_conventions:snapshot-convent
     { head -n 1 "$table.tmp"; tail -n +2 "$table.tmp" | LC_ALL=C sort -t, -k1,1 -s; } > "$table"
     rm "$table.tmp"
 done
-# The extraction studies (where the removed spheres came from, φ by slab), from the runs that
+# The extraction studies (where the removed spheres came from, φ by slab) and the near-contact
+# counts, from the runs that
 # kept them: one header, then each run's rows.
-for study in removal-origin phi-profile coordination-gap; do
-    files=(results/paper/mu*-seed*/"$study".csv)
-    [ -f "${files[0]}" ] || continue
-    { head -n 1 "${files[0]}"; for f in "${files[@]}"; do tail -n +2 "$f"; done; } \
-        > "results/paper/$study.csv"
-done
+tools/join-run-tables.sh results/paper removal-origin phi-profile coordination-gap
 rm -f target/origin.md target/profile.md
 if [ -f results/paper/removal-origin.csv ]; then
     python3 tools/extraction-tables.py origin results/paper/removal-origin.csv > target/origin.md
