@@ -59,8 +59,7 @@ for study in chain_criteria:chain-criteria snapshot_conventions:snapshot-convent
     rm "$table.tmp"
 done
 # The extraction studies (where the removed spheres came from, φ by slab) and the near-contact
-# counts, from the runs that
-# kept them: one header, then each run's rows.
+# counts, from the runs that kept them.
 tools/join-run-tables.sh results/paper removal-origin phi-profile coordination-gap
 rm -f target/origin.md target/profile.md
 if [ -f results/paper/removal-origin.csv ]; then
