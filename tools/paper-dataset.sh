@@ -11,7 +11,8 @@
 # tables and snapshot studies (tools/regenerate-reproduction.sh) and writes the table that
 # sets the two preparations side by side (tools/compare-reports.py) between the page's
 # `preparation` markers, and the frictionless runs' φ profile (tools/extraction-tables.py)
-# between its `profile-frictionless` markers. The stage is left empty; commit the result as one
+# between its `profile-frictionless` markers. The renders a seed-1 run keeps become the page's
+# docs/figures/paper-mu<μ>-{start,tc,end}.png. The stage is left empty; commit the result as one
 # change.
 set -euo pipefail
 stage=${1:-results/final-sweep}
@@ -36,6 +37,14 @@ if [ "$frictionless" -gt 0 ]; then
     ./target/release/unjam report results/paper-frictionless --out results/paper-frictionless/report
     tools/join-run-tables.sh results/paper-frictionless removal-origin phi-profile coordination-gap
 fi
+# The page's renders: the cut-open columns some runs keep (render-start, -tc, -end).
+for r in results/paper/mu*-seed1; do
+    for when in start tc end; do
+        [ -f "$r/render-$when.png" ] || continue
+        mu=$(basename "$r" | sed 's/-seed1$//')
+        cp "$r/render-$when.png" "docs/figures/paper-$mu-$when.png"
+    done
+done
 rm -f "$stage/README.md"
 rmdir "$stage"/paper "$stage"/frictionless "$stage" 2>/dev/null || true
 tools/regenerate-reproduction.sh
