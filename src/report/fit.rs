@@ -444,9 +444,10 @@ mod tests {
 
     #[test]
     fn the_relaxation_fit_does_not_hang_on_one_start() {
-        // A full-scale series on which the first start alone steps to τ < 0 (R² = −∞) and
-        // gives no fit. Starts at 0.25–4 times that τ (30–70 t* here) all reach the same
-        // minimum, so it is found: t_k 162.1 t*, φ_k 0.5391, Δ 0.0152, τ 102 t*, R² 0.9933
+        // A full-scale series on which the first start alone (τ = 51 t*) steps to τ < 0
+        // (R² = −∞) and gives no fit. The other starts span 13–200 t*; those from about 20 t*
+        // up reach one minimum, and it has the best R²: t_k 162.1 t*, φ_k 0.5391, Δ 0.0152,
+        // τ 102 t*, R² 0.9933
         // (the values at full precision; the file rounds φ to 1e-6, which moves them by less
         // than the tolerances below, a tenth of the seed scatter of t_k and φ_k).
         let text = include_str!("../../tests/data/phi-relaxation-mu0.6-seed2.csv");
