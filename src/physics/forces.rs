@@ -23,7 +23,7 @@ use crate::physics::contact::{
 };
 use crate::physics::tasks::{Across, BlockTasks, Rows, TaskWork, Waiting, task_fn};
 use crate::world::{
-    AngularVelocity, Fault, Force, Gravity, Mass, MaterialId, Materials, Particle, PeriodicBox,
+    AngularVelocity, ContactParams, Fault, Force, Gravity, Mass, MaterialId, Materials, Particle, PeriodicBox,
     Position, Radius, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall, WallIndex,
 };
 
@@ -52,6 +52,7 @@ fn accumulate_wall_contacts(
         vel,
         ang,
         rad,
+        mass,
         mat,
         table,
         n_mat,
@@ -78,6 +79,8 @@ fn accumulate_wall_contacts(
                 continue;
             };
             let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
+            // The wall is infinitely heavy: m* = m.
+            let g = if p.has_lanes() { g } else { g.with_mass(mass[r].0) };
             let f = evaluate(&g, p, &mut st.tangential, &mut st.rolling, dt);
             out.force[o].0 += f.force;
             out.torque[o].0 += f.torque_i;
@@ -115,6 +118,7 @@ pub fn accumulate_contact_forces(
             &Velocity,
             &AngularVelocity,
             &Radius,
+            &Mass,
             &MaterialId,
             &mut Force,
             &mut Torque,
@@ -136,7 +140,7 @@ pub fn accumulate_contact_forces(
         Ok(it) => single_chunk(it, |c| c.0.len()),
         Err(e) => Err(UnjamError::new(ErrorKind::Layout, e.to_string())),
     };
-    let (pos, vel, ang, rad, mat, mut force, mut torque) = match chunk {
+    let (pos, vel, ang, rad, mass, mat, mut force, mut torque) = match chunk {
         Ok(Some(c)) => c,
         Ok(None) => return,
         Err(e) => {
@@ -176,8 +180,10 @@ pub fn accumulate_contact_forces(
         vel,
         ang,
         rad,
+        mass,
         mat,
         table,
+        all_lanes: table.iter().all(ContactParams::has_lanes),
         n_mat,
         dt,
         kernel: *kernel,

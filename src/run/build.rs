@@ -121,21 +121,26 @@ pub fn build(
     }
     let stability = sim.stability();
     let worst_cases = worst_cases(&mut sim, spec.dt);
-    let collision = |m_eff: f64| {
-        contact.collision(m_eff).map(|c| Collision {
+    let d0 = spec.mean_diameter().unwrap_or(dmin);
+    let speed = (2.0 * 9.81 * d0).sqrt();
+    let collision = |m_eff: f64, r_eff: f64| {
+        contact.collision_at(m_eff, r_eff, speed).map(|c| Collision {
             effective_mass: c.effective_mass,
             collision_time: c.collision_time,
             restitution: c.restitution,
+            impact_speed: (!contact.has_lanes()).then_some(speed),
         })
     };
+    let laws = describe_laws(sim.materials(), sim.contact_kernel());
     let derived = Derived {
         contact,
         particle_mass: mass,
-        pair: collision(0.5 * mass),
-        wall: collision(mass),
+        pair: collision(0.5 * mass, 0.25 * d0),
+        wall: collision(mass, 0.5 * d0),
         stability_limit: stability.limit,
         stiffest: stability.stiffest,
         worst_cases,
+        laws,
         materials: table,
     };
     if spec.dt >= derived.stability_limit {
@@ -151,6 +156,34 @@ pub fn build(
     install(&mut sim)?;
     sim.world_mut().resource_mut::<Flow>().outflows = spec.outflows.clone();
     Ok((sim, derived, mass))
+}
+
+/// One line per pair of materials: its laws, and the kernel that evaluates its
+/// particle–particle contacts (the batched one where the laws have lanes, else the scalar
+/// law); particle–wall contacts always go through the scalar law.
+fn describe_laws(
+    materials: &crate::world::Materials,
+    kernel: crate::physics::contact::ContactKernel,
+) -> Vec<String> {
+    let n = materials.len() as u16;
+    let mut out = Vec::new();
+    for a in 0..n {
+        for b in a..n {
+            let p = materials.pair(a, b);
+            let k = if p.has_lanes() {
+                kernel.name()
+            } else {
+                "scalar".into()
+            };
+            out.push(format!(
+                "{}–{}: {}, {k} kernel (walls: scalar)",
+                materials.name(a),
+                materials.name(b),
+                p.model.describe()
+            ));
+        }
+    }
+    out
 }
 
 /// The whole-sphere check of [`stability::worst_cases`] for the smallest sphere present
@@ -169,12 +202,15 @@ fn worst_cases(sim: &mut Simulation, dt: f64) -> Vec<WorstCase> {
     };
     let mut wq = world.query::<&Wall>();
     let wall_material = wq.iter(world).next().map_or(mat, |w| w.material);
+    let fraction = world
+        .resource::<crate::world::Guards>()
+        .max_overlap_fraction;
     let materials = sim.materials();
     let (sphere, wall) = (
         *materials.pair(mat, mat),
         *materials.pair(mat, wall_material),
     );
-    stability::worst_cases(&sphere, &wall, r)
+    stability::worst_cases(&sphere, &wall, r, m, fraction)
         .into_iter()
         .map(|(case, block)| WorstCase {
             case: case.to_string(),

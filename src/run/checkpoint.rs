@@ -17,8 +17,10 @@ use crate::run::outputs::OutputState;
 use crate::run::stages::Stages;
 
 /// Version of the checkpoint layout (3: triggers, split run state, checksum; 4: the
-/// recorder's pending wall loads; 5: wall shapes, motion and servos, outflow and insertion).
-pub const CHECKPOINT_VERSION: u32 = 6;
+/// recorder's pending wall loads; 5: wall shapes, motion and servos, outflow and insertion;
+/// 6: the species' material table; 7: the contact laws of each pair and the Hertz–Mindlin
+/// constants in it).
+pub const CHECKPOINT_VERSION: u32 = 7;
 
 /// The file name of a run's checkpoint.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";

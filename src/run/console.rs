@@ -136,29 +136,49 @@ fn progress_bar(quiet: bool, name: &str, planned: u64) -> ProgressBar {
 /// The constants of a new run: the contact law, t_col and e, the stability margin.
 pub fn print_header(spec: &RunSpec, d: &Derived, n: usize) {
     let c = &d.contact;
+    let law = match c.model.normal {
+        crate::world::NormalLaw::Linear => format!(
+            "k = {} N/m, γ_n = {} N s/m, k_t = {:.6} N/m, γ_t = {:.6e} N s/m, μ_p = {}, \
+             k_r = {:.6} N/m, γ_r = {:.6e} N s/m, μ_r = {} (arm {:?})",
+            c.normal_stiffness,
+            c.normal_damping,
+            c.tangential_stiffness,
+            c.tangential_damping,
+            c.sliding_friction,
+            c.rolling_stiffness,
+            c.rolling_damping,
+            c.rolling_friction,
+            c.rolling_arm
+        ),
+        crate::world::NormalLaw::Hertz => format!(
+            "{}: E* = {:.6e} Pa, G* = {:.6e} Pa, e = {}, damping coefficient {:.6}, μ_p = {}",
+            c.model.describe(),
+            c.contact_modulus,
+            c.contact_shear_modulus,
+            c.restitution,
+            c.hertz_damping,
+            c.sliding_friction
+        ),
+    };
     eprintln!(
-        "[{}] {n} particles, {} walls, dt = {:e} s; contact: k = {} N/m, γ_n = {} N s/m, k_t = {:.6} N/m, \
-         γ_t = {:.6e} N s/m, μ_p = {}, k_r = {:.6} N/m, γ_r = {:.6e} N s/m, μ_r = {} (arm {:?})",
+        "[{}] {n} particles, {} walls, dt = {:e} s; contact: {law}",
         spec.name,
         spec.walls.len(),
         spec.dt,
-        c.normal_stiffness,
-        c.normal_damping,
-        c.tangential_stiffness,
-        c.tangential_damping,
-        c.sliding_friction,
-        c.rolling_stiffness,
-        c.rolling_damping,
-        c.rolling_friction,
-        c.rolling_arm
     );
+    for line in &d.laws {
+        eprintln!("[{}]   laws {line}", spec.name);
+    }
     for (what, col) in [("particle–particle", d.pair), ("particle–wall", d.wall)] {
         match col {
             Some(c) => eprintln!(
-                "[{}]   {what}: t_col = {:.4e} s ({:.1} steps), e = {:.3}",
+                "[{}]   {what}: t_col = {:.4e} s ({:.1} steps){}, e = {:.3}",
                 spec.name,
                 c.collision_time,
                 c.collision_time / spec.dt,
+                c.impact_speed
+                    .map(|v| format!(" at an impact of {v:.3} m/s"))
+                    .unwrap_or_default(),
                 c.restitution
             ),
             None => eprintln!("[{}]   {what}: overdamped (no rebound)", spec.name),

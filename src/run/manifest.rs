@@ -32,6 +32,11 @@ pub struct Collision {
     pub collision_time: f64,
     /// Normal restitution.
     pub restitution: f64,
+    /// The impact speed the collision is taken at, m/s (a nonlinear law's t_col depends on
+    /// it: √(2 g d), a fall through one diameter of the run's first spheres; None for the
+    /// linear law, whose t_col and e do not).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub impact_speed: Option<f64>,
 }
 
 /// Constants derived from the parameters.
@@ -53,6 +58,10 @@ pub struct Derived {
     /// exists (see [`observe::stability::worst_cases`](crate::observe::stability::worst_cases)).
     #[serde(default)]
     pub worst_cases: Vec<WorstCase>,
+    /// The laws of every pair of materials and the kernel that evaluates them, one line per
+    /// pair: `"glass–glass: linear/linear/spring, batched-avx2 kernel (walls: scalar)"`.
+    #[serde(default)]
+    pub laws: Vec<String>,
     /// The whole material table, names and constants of every pair (runs with more than
     /// one material; `contact` is that of the first material with itself).
     #[serde(default, skip_serializing_if = "Option::is_none")]

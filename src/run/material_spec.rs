@@ -5,8 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::Result;
-use crate::world::{ContactParams, RollingArm};
+use crate::error::{Result, UnjamError};
+use crate::world::{ContactModel, ContactParams, NormalLaw, RollingArm, RollingLaw, TangentialLaw};
 
 /// How the normal spring–dashpot is given.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -26,6 +26,26 @@ pub enum NormalSpec {
         /// e.
         restitution: f64,
     },
+    /// Hertz's law from the material's elastic constants, with the damping that gives the
+    /// restitution e at every impact speed ([`hertz`](crate::physics::contact::hertz)).
+    Hertz {
+        /// E, Pa.
+        young_modulus: f64,
+        /// ν.
+        poisson_ratio: f64,
+        /// e.
+        restitution: f64,
+    },
+}
+
+impl NormalSpec {
+    /// The law this spec gives.
+    pub fn law(&self) -> NormalLaw {
+        match self {
+            NormalSpec::Hertz { .. } => NormalLaw::Hertz,
+            _ => NormalLaw::Linear,
+        }
+    }
 }
 
 /// The particle (and wall) material of a run.
@@ -58,6 +78,12 @@ pub struct MaterialSpec {
     /// Rolling friction of the walls, likewise; `None`: the spheres' μ_r.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_rolling_friction: Option<f64>,
+    /// The tangential law (`linear` with the linear normal law, `mindlin` with Hertz).
+    #[serde(default)]
+    pub tangential: TangentialLaw,
+    /// The rolling law.
+    #[serde(default)]
+    pub rolling: RollingLaw,
 }
 
 impl MaterialSpec {
@@ -79,11 +105,64 @@ impl MaterialSpec {
             clip_normal_force: false,
             wall_friction: None,
             wall_rolling_friction: None,
+            tangential: match normal.law() {
+                NormalLaw::Linear => TangentialLaw::Linear,
+                NormalLaw::Hertz => TangentialLaw::Mindlin,
+            },
+            rolling: match normal.law() {
+                NormalLaw::Linear => RollingLaw::Spring,
+                NormalLaw::Hertz => RollingLaw::None,
+            },
         }
+    }
+
+    /// The laws of this material's contacts.
+    pub fn model(&self) -> ContactModel {
+        ContactModel {
+            normal: self.normal.law(),
+            tangential: self.tangential,
+            rolling: self.rolling,
+        }
+    }
+
+    /// Refuses a combination of laws whose constants this material cannot give: the linear
+    /// tangential spring and the rolling spring take their stiffness from k, which Hertz's
+    /// law does not have, and Mindlin's takes G* from E and ν, which the linear law does not.
+    pub fn check_model(&self) -> Result<()> {
+        let model = self.model();
+        let refuse = |what: &str| {
+            Err(UnjamError::invalid(format!(
+                "the laws {}: {what}",
+                model.describe()
+            )))
+        };
+        match (model.normal, model.tangential) {
+            (NormalLaw::Hertz, TangentialLaw::Linear) => {
+                return refuse(
+                    "`tangential: \"linear\"` takes k_t as a ratio of a constant k, which the \
+                     Hertz normal law does not have: use `tangential: \"mindlin\"`",
+                );
+            }
+            (NormalLaw::Linear, TangentialLaw::Mindlin) => {
+                return refuse(
+                    "`tangential: \"mindlin\"` takes G* from `young_modulus` and \
+                     `poisson_ratio`: use it with `normal: \"hertz\"`",
+                );
+            }
+            _ => {}
+        }
+        if model.normal == NormalLaw::Hertz && model.rolling == RollingLaw::Spring {
+            return refuse(
+                "the rolling spring takes k_r as a ratio of a constant k, which the Hertz \
+                 normal law does not have: use `rolling: \"none\"`",
+            );
+        }
+        Ok(())
     }
 
     /// The contact constants for spheres of mass `mass` (kg; used by the collision form).
     pub fn contact(&self, mass: f64) -> Result<ContactParams> {
+        self.check_model()?;
         let (k, g) = match self.normal {
             NormalSpec::Constants { stiffness, damping } => (stiffness, damping),
             NormalSpec::Collision {
@@ -93,8 +172,14 @@ impl MaterialSpec {
                 let p = ContactParams::from_collision_time(collision_time, restitution, mass)?;
                 (p.normal_stiffness, p.normal_damping)
             }
+            NormalSpec::Hertz {
+                young_modulus,
+                poisson_ratio,
+                restitution,
+            } => return self.hertz_contact(young_modulus, poisson_ratio, restitution),
         };
         let mut p = ContactParams::linear(k, g);
+        p.model = self.model();
         p.tangential_stiffness = self.tangential_stiffness_ratio * k;
         p.tangential_damping = self.tangential_damping_ratio * g;
         p.rolling_stiffness = self.rolling_stiffness_ratio * k;
@@ -107,6 +192,18 @@ impl MaterialSpec {
         Ok(p)
     }
 
+    /// The self-contact of a Hertz material: E* = E/(2(1 − ν²)), G* = E/(4(2 − ν)(1 + ν)),
+    /// the damping for e, this material's friction, laws, arm and clip.
+    fn hertz_contact(&self, young: f64, poisson: f64, restitution: f64) -> Result<ContactParams> {
+        let mut p = ContactParams::hertz_mindlin((young, poisson), None, 1.0, self.friction)?;
+        p.model = self.model();
+        p.rolling_arm = self.rolling_arm;
+        p.clip_normal_force = self.clip_normal_force;
+        p.set_restitution(restitution)?;
+        p.validate()?;
+        Ok(p)
+    }
+
     /// The sphere–wall constants when the walls have a friction of their own (the spheres'
     /// `contact` with `wall_friction` and `wall_rolling_friction` in place of μ_p and μ_r);
     /// `None` when the walls are the spheres' material.
@@ -115,6 +212,11 @@ impl MaterialSpec {
             return Ok(None);
         }
         let mut p = self.contact(mass)?;
+        if p.model.rolling == RollingLaw::None && self.wall_rolling_friction.is_some() {
+            return Err(UnjamError::invalid(
+                "`wall_rolling_friction` needs the rolling spring (`rolling: \"spring\"`)",
+            ));
+        }
         p.sliding_friction = self.wall_friction.unwrap_or(self.friction);
         p.rolling_friction = self.wall_rolling_friction.unwrap_or(self.rolling_friction);
         p.validate()?;
@@ -183,8 +285,27 @@ impl PairSpec {
             base.normal_damping,
             0.4,
         ));
+        let ratios_given = self.normal.is_some()
+            || self.tangential_stiffness_ratio.is_some()
+            || self.tangential_damping_ratio.is_some()
+            || self.rolling_stiffness_ratio.is_some()
+            || self.rolling_damping_ratio.is_some();
+        if ratios_given && base.model.normal != NormalLaw::Linear {
+            return Err(UnjamError::invalid(format!(
+                "the pair's laws are {}: a pair can change only `friction` (and \
+                 `rolling_friction` with the rolling spring); the linear law's constants do not \
+                 apply",
+                base.model.describe()
+            )));
+        }
         let (k, g) = match self.normal {
             None => (base.normal_stiffness, base.normal_damping),
+            Some(NormalSpec::Hertz { .. }) => {
+                return Err(UnjamError::invalid(
+                    "a pair's Hertz constants follow from its two materials' young_modulus and \
+                     poisson_ratio",
+                ));
+            }
             Some(NormalSpec::Constants { stiffness, damping }) => (stiffness, damping),
             Some(NormalSpec::Collision {
                 collision_time,
@@ -194,11 +315,6 @@ impl PairSpec {
                 (c.normal_stiffness, c.normal_damping)
             }
         };
-        let ratios_given = self.normal.is_some()
-            || self.tangential_stiffness_ratio.is_some()
-            || self.tangential_damping_ratio.is_some()
-            || self.rolling_stiffness_ratio.is_some()
-            || self.rolling_damping_ratio.is_some();
         if ratios_given {
             p.normal_stiffness = k;
             p.normal_damping = g;
@@ -211,6 +327,12 @@ impl PairSpec {
             p.sliding_friction = f;
         }
         if let Some(f) = self.rolling_friction {
+            if base.model.rolling != RollingLaw::Spring {
+                return Err(UnjamError::invalid(format!(
+                    "`rolling_friction` = {f}: the pair's laws ({}) have no rolling spring",
+                    base.model.describe()
+                )));
+            }
             p.rolling_friction = f;
         }
         p.validate()?;

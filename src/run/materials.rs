@@ -109,11 +109,19 @@ impl RunSpec {
                 f64::INFINITY
             });
         }
+        let mix = |j: usize, k: usize| {
+            ContactParams::mix(&own[j], &own[k]).map_err(|e| {
+                UnjamError::invalid(format!(
+                    "materials \"{}\" and \"{}\": {}",
+                    names[j], names[k], e.message
+                ))
+            })
+        };
         let mut table = Materials::uniform(&names[0], own[0]);
         for k in 1..names.len() {
             table.add(&names[k], own[k]);
             for j in 0..k {
-                table.set_pair(j as u16, k as u16, ContactParams::mix(&own[j], &own[k]))?;
+                table.set_pair(j as u16, k as u16, mix(j, k)?)?;
             }
         }
         for pair in &self.pairs {
@@ -143,7 +151,7 @@ impl RunSpec {
                 let k = table.add("walls", w);
                 // The walls' friction with the later species: mixed with theirs.
                 for j in 1..k {
-                    table.set_pair(j, k, ContactParams::mix(&own[j as usize], &w))?;
+                    table.set_pair(j, k, ContactParams::mix(&own[j as usize], &w)?)?;
                 }
                 k
             }

@@ -10,7 +10,17 @@ use crate::run::plan::{MaterialSpec, NormalSpec, PairSpec, SpeciesSpec};
 use crate::scenario::api::RunHandle;
 use crate::scenario::checks::material_pair;
 use crate::scenario::options::{Opts, Required, ScriptResult, fail};
-use crate::world::RollingArm;
+use crate::world::contact_model::parse_part;
+use crate::world::{NormalLaw, RollingArm, RollingLaw, TangentialLaw};
+
+/// The options of the Hertz normal law and of the choice of laws (`material` only).
+const PARTS: [&str; 5] = [
+    "normal",
+    "tangential",
+    "rolling",
+    "young_modulus",
+    "poisson_ratio",
+];
 
 /// The options of the contact law, which `material` and `pair` both take.
 const LAW: [&str; 10] = [
@@ -39,12 +49,31 @@ pub fn register(engine: &mut Engine) {
                 "wall_friction",
                 "wall_rolling_friction",
             ];
-            let o = Opts::new("material", options, &[&own[..], &LAW[..]].concat())?;
+            let o = Opts::new("material", options, &[&own[..], &LAW[..], &PARTS[..]].concat())?;
             let density = o
                 .positive("density", "kg/m³")?
                 .or_missing("material", "missing `density` (kg/m³)")?;
-            let normal = normal_law(&o, "material")?
-                .or_missing("material", "give `stiffness` (N/m) and `damping` (N s/m), or `collision_time` (s) and `restitution`")?;
+            let part = |key: &str| o.string(key);
+            let law = match part("normal")?.as_deref() {
+                None => NormalLaw::Linear,
+                Some(name) => parse_part(NormalLaw::REGISTRY, "normal", name)
+                    .map_err(|e| format!("material: {e}"))?,
+            };
+            let normal = match law {
+                NormalLaw::Linear => {
+                    for key in ["young_modulus", "poisson_ratio"] {
+                        if o.has(key) {
+                            return fail(
+                                "material",
+                                format!("`{key}` belongs to `normal: \"hertz\"`; the linear law takes `stiffness` and `damping`, or `collision_time` and `restitution`"),
+                            );
+                        }
+                    }
+                    normal_law(&o, "material")?
+                        .or_missing("material", "give `stiffness` (N/m) and `damping` (N s/m), or `collision_time` (s) and `restitution`")?
+                }
+                NormalLaw::Hertz => hertz_law(&o)?,
+            };
             let ratio = |k: &str, d: f64| -> ScriptResult<f64> {
                 Ok(o.non_negative(k, "")?.unwrap_or(d))
             };
@@ -67,6 +96,23 @@ pub fn register(engine: &mut Engine) {
             let rolling_friction = o.non_negative("rolling_friction", "")?.unwrap_or(0.0);
             // The defaults are `MaterialSpec::new`'s.
             let base = MaterialSpec::new(density, normal, friction, rolling_friction);
+            let tangential = match part("tangential")?.as_deref() {
+                None => base.tangential,
+                Some(name) => parse_part(TangentialLaw::REGISTRY, "tangential", name)
+                    .map_err(|e| format!("material: {e}"))?,
+            };
+            let rolling = match part("rolling")?.as_deref() {
+                None => base.rolling,
+                Some(name) => parse_part(RollingLaw::REGISTRY, "rolling", name)
+                    .map_err(|e| format!("material: {e}"))?,
+            };
+            if rolling == RollingLaw::None {
+                for key in ["rolling_friction", "rolling_stiffness_ratio", "rolling_damping_ratio", "rolling_arm", "wall_rolling_friction"] {
+                    if o.has(key) {
+                        return fail("material", format!("`{key}` belongs to the rolling spring, and this material has `rolling: \"none\"`"));
+                    }
+                }
+            }
             let m = MaterialSpec {
                 tangential_stiffness_ratio: ratio(
                     "tangential_stiffness_ratio",
@@ -82,9 +128,13 @@ pub fn register(engine: &mut Engine) {
                 clip_normal_force: o.bool("clip_normal_force")?.unwrap_or(false),
                 wall_friction: o.non_negative("wall_friction", "")?,
                 wall_rolling_friction: o.non_negative("wall_rolling_friction", "")?,
+                tangential,
+                rolling,
                 ..base
             };
-            if let NormalSpec::Constants { .. } = m.normal {
+            m.check_model().map_err(|e| format!("material: {e}"))?;
+            // The collision form needs a mass (known at the build); the others are checked now.
+            if !matches!(m.normal, NormalSpec::Collision { .. }) {
                 m.contact(1.0).map_err(|e| format!("material: {e}"))?;
             }
             let name = o.string("name")?;
@@ -179,6 +229,51 @@ pub fn register(engine: &mut Engine) {
             })
         },
     );
+}
+
+/// The Hertz law of `o`: E, ν and e, each required; the linear law's constants refused.
+fn hertz_law(o: &Opts) -> ScriptResult<NormalSpec> {
+    const LINEAR_ONLY: [&str; 6] = [
+        "stiffness",
+        "damping",
+        "collision_time",
+        "tangential_stiffness_ratio",
+        "tangential_damping_ratio",
+        "rolling_stiffness_ratio",
+    ];
+    for key in LINEAR_ONLY.iter().chain(&["rolling_damping_ratio"]) {
+        if o.has(key) {
+            return fail(
+                "material",
+                format!(
+                    "`{key}` belongs to the linear law; `normal: \"hertz\"` takes \
+                     `young_modulus` (Pa), `poisson_ratio` and `restitution`"
+                ),
+            );
+        }
+    }
+    let young_modulus = o
+        .positive("young_modulus", "Pa")?
+        .or_missing("material", "`normal: \"hertz\"` needs `young_modulus` (Pa)")?;
+    let poisson_ratio = o
+        .f64("poisson_ratio")?
+        .or_missing("material", "`normal: \"hertz\"` needs `poisson_ratio` (ν, in (−1, 0.5))")?;
+    let restitution = o
+        .f64("restitution")?
+        .or_missing("material", "`normal: \"hertz\"` needs `restitution` (e, in (0, 1])")?;
+    crate::world::material::check_elastic(young_modulus, poisson_ratio)
+        .map_err(|e| format!("material: {}", e.message))?;
+    if !(restitution > 0.0 && restitution <= 1.0) {
+        return fail(
+            "material",
+            format!("`restitution` = {restitution} must lie in (0, 1]"),
+        );
+    }
+    Ok(NormalSpec::Hertz {
+        young_modulus,
+        poisson_ratio,
+        restitution,
+    })
 }
 
 /// The normal law of `o`: k and γ_n, or t_col and e; None when neither is given.

@@ -352,6 +352,8 @@ impl Simulation {
         }
         let mut wq = self.world.query::<&Wall>();
         let wall_materials: Vec<u16> = wq.iter(&self.world).map(|w| w.material).collect();
+        // Nonlinear laws are checked at the deepest overlap the guard lets through.
+        let fraction = self.world.resource::<crate::world::Guards>().max_overlap_fraction;
         let mut best = StabilityReport {
             limit: f64::INFINITY,
             stiffest: "no contact".into(),
@@ -370,14 +372,24 @@ impl Simulation {
             let name_a = materials.name(a as u16);
             for (b, pb) in least.iter().enumerate().skip(a) {
                 let Some(partner) = *pb else { continue };
-                let mode =
-                    materials
-                        .pair(a as u16, b as u16)
-                        .stability_limit(m, r, i, Some(partner));
+                let overlap = fraction * r.min(partner.1);
+                let mode = materials.pair(a as u16, b as u16).stability_limit(
+                    m,
+                    r,
+                    i,
+                    Some(partner),
+                    overlap,
+                );
                 consider(mode, &|| format!("{name_a}–{}", materials.name(b as u16)));
             }
             for &w in &wall_materials {
-                let mode = materials.pair(a as u16, w).stability_limit(m, r, i, None);
+                let mode = materials.pair(a as u16, w).stability_limit(
+                    m,
+                    r,
+                    i,
+                    None,
+                    fraction * r,
+                );
                 consider(mode, &|| format!("{name_a}–wall({})", materials.name(w)));
             }
         }
@@ -422,9 +434,14 @@ impl Simulation {
         self.initialize_schedules()
     }
 
-    /// Chooses how the contact stage evaluates particle pairs (the default is
+    /// How the contact stage evaluates particle pairs (the default is
     /// [`ContactKernel::default`](crate::physics::contact::ContactKernel): batched, on AVX2
     /// where the machine has it; every choice gives the same bits).
+    pub fn contact_kernel(&self) -> crate::physics::contact::ContactKernel {
+        *self.world.resource::<crate::physics::contact::ContactKernel>()
+    }
+
+    /// Chooses the kernel of the particle–particle contacts (both give the same bits).
     pub fn set_contact_kernel(&mut self, kernel: crate::physics::contact::ContactKernel) {
         self.world.insert_resource(kernel);
     }

@@ -1,13 +1,15 @@
-//! Materials and contact parameters: one [`ContactParams`] per material pair (walls have a
+//! Contact parameters: one [`ContactParams`] per material pair (walls have a
 //! material too), the MercuryDPM rule that derives k and γ from (t_col, e), and the explicit
 //! stability limit of every contact mode.
 //!
 //! Data only; read by the contact systems in [`physics`](crate::physics).
 
-use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
+use crate::world::contact_model::{
+    ContactModel, NormalLaw, RollingLaw, TangentialLaw, hertz_damping_for,
+};
 
 /// Which lever arm turns the rolling-resistance "force" into a torque.
 ///
@@ -48,6 +50,13 @@ impl RollingArm {
 /// | `rolling_stiffness` | k_r | N/m |
 /// | `rolling_damping` | γ_r | N s/m |
 /// | `rolling_friction` | μ_r | – |
+/// | `contact_modulus` | E* (Hertz) | Pa |
+/// | `contact_shear_modulus` | G* (Mindlin) | Pa |
+/// | `restitution` | e (Hertz damping) | – |
+/// | `hertz_damping` | c, γ = c √(m* k_tan) | – |
+///
+/// Which law each part uses is [`model`](Self::model); a law reads only its own fields (the
+/// linear normal law k and γ_n, Hertz E*, e and c, Mindlin G*).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ContactParams {
     /// k, N/m.
@@ -71,6 +80,20 @@ pub struct ContactParams {
     /// Clip the normal force at zero (no attraction at the end of a damped contact). Off by
     /// default, as in MercuryDPM's `LinearViscoelasticNormalSpecies`.
     pub clip_normal_force: bool,
+    /// The law of each part.
+    pub model: ContactModel,
+    /// E* of the pair, Pa: 1/E* = (1 − ν_i²)/E_i + (1 − ν_j²)/E_j (Hertz; 0 otherwise).
+    pub contact_modulus: f64,
+    /// G* of the pair, Pa: 1/G* = 2(2 − ν_i)(1 + ν_i)/E_i + 2(2 − ν_j)(1 + ν_j)/E_j
+    /// (Mindlin; 0 otherwise).
+    pub contact_shear_modulus: f64,
+    /// The normal restitution e the Hertz damping is calibrated to (1 for the linear law,
+    /// whose e follows from k and γ_n).
+    pub restitution: f64,
+    /// The Hertz damping coefficient c (dimensionless): γ_n = c √(m* k_n(δ)) and
+    /// γ_t = c √(m* k_t(δ)), from [`restitution`](Self::restitution) by
+    /// [`hertz_damping_for`].
+    pub hertz_damping: f64,
 }
 
 /// The paper's contact constants (protocol §1) with μ_p = 0.5: k = 2032.23 N/m,
@@ -107,7 +130,91 @@ impl ContactParams {
             rolling_friction: 0.0,
             rolling_arm: RollingArm::MercuryDpm,
             clip_normal_force: false,
+            model: ContactModel::LINEAR,
+            contact_modulus: 0.0,
+            contact_shear_modulus: 0.0,
+            restitution: 1.0,
+            hertz_damping: 0.0,
         }
+    }
+
+    /// Hertz–Mindlin for two materials of Young's moduli E (Pa) and Poisson ratios ν each,
+    /// with restitution e and sliding friction μ_p (no rolling resistance): E* and G* of the
+    /// pair as in the fields' table, the damping coefficient from e
+    /// ([`hertz_damping_for`]). `b = None` is a pair of equal materials.
+    pub fn hertz_mindlin(
+        a: (f64, f64),
+        b: Option<(f64, f64)>,
+        restitution: f64,
+        sliding_friction: f64,
+    ) -> Result<Self> {
+        let (e_a, nu_a) = a;
+        let (e_b, nu_b) = b.unwrap_or(a);
+        for (e, nu) in [(e_a, nu_a), (e_b, nu_b)] {
+            check_elastic(e, nu)?;
+        }
+        let mut p = Self::linear(0.0, 0.0);
+        p.model = ContactModel::HERTZ_MINDLIN;
+        p.contact_modulus = 1.0 / ((1.0 - nu_a * nu_a) / e_a + (1.0 - nu_b * nu_b) / e_b);
+        p.contact_shear_modulus = 1.0
+            / (2.0 * (2.0 - nu_a) * (1.0 + nu_a) / e_a + 2.0 * (2.0 - nu_b) * (1.0 + nu_b) / e_b);
+        p.sliding_friction = sliding_friction;
+        p.set_restitution(restitution)?;
+        Ok(p)
+    }
+
+    /// Sets the restitution e of the Hertz damping and its coefficient c.
+    pub fn set_restitution(&mut self, restitution: f64) -> Result<()> {
+        self.hertz_damping = hertz_damping_for(restitution, self.clip_normal_force)
+            .map_err(UnjamError::invalid)?;
+        self.restitution = restitution;
+        Ok(())
+    }
+
+    /// Whether the batched kernel has lanes for this pair's laws (else the scalar kernel
+    /// evaluates it).
+    #[inline]
+    pub fn has_lanes(&self) -> bool {
+        self.model.has_lanes()
+    }
+
+    /// The tangent stiffnesses of the normal, tangential and rolling modes at overlap `overlap`
+    /// (m) of a contact of effective radius `r_eff` (m), N/m: k, k_t, k_r for the linear laws;
+    /// dF/dδ = 2 E* √(R* δ) and 8 G* √(R* δ) for Hertz and Mindlin.
+    pub fn stiffness_at(&self, overlap: f64, r_eff: f64) -> [f64; 3] {
+        let root = (r_eff * overlap.max(0.0)).sqrt();
+        let normal = match self.model.normal {
+            NormalLaw::Linear => self.normal_stiffness,
+            NormalLaw::Hertz => 2.0 * self.contact_modulus * root,
+        };
+        let tangential = match self.model.tangential {
+            TangentialLaw::Linear => self.tangential_stiffness,
+            TangentialLaw::Mindlin => 8.0 * self.contact_shear_modulus * root,
+        };
+        let rolling = match self.model.rolling {
+            RollingLaw::Spring => self.rolling_stiffness,
+            RollingLaw::None => 0.0,
+        };
+        [normal, tangential, rolling]
+    }
+
+    /// The dashpots of the three modes at that overlap for effective mass `m_eff` (kg),
+    /// N s/m: γ_n, γ_t, γ_r for the linear laws; c √(m* k) for Hertz and Mindlin.
+    pub fn damping_at(&self, overlap: f64, r_eff: f64, m_eff: f64) -> [f64; 3] {
+        let [kn, kt, _] = self.stiffness_at(overlap, r_eff);
+        let normal = match self.model.normal {
+            NormalLaw::Linear => self.normal_damping,
+            NormalLaw::Hertz => self.hertz_damping * (m_eff * kn).sqrt(),
+        };
+        let tangential = match self.model.tangential {
+            TangentialLaw::Linear => self.tangential_damping,
+            TangentialLaw::Mindlin => self.hertz_damping * (m_eff * kt).sqrt(),
+        };
+        let rolling = match self.model.rolling {
+            RollingLaw::Spring => self.rolling_damping,
+            RollingLaw::None => 0.0,
+        };
+        [normal, tangential, rolling]
     }
 
     /// MercuryDPM's rule for a collision of duration `collision_time` (s) and restitution
@@ -152,9 +259,21 @@ impl ContactParams {
 
     /// The default constants of a contact between two materials: the harmonic mean
     /// 2 a b / (a + b) of each constant (0 where either is 0), MercuryDPM's rule for a mixed
-    /// species (`BaseSpecies::average`). The rolling arm and the normal-force clip must be the
-    /// same for both; they are taken from `a`.
-    pub fn mix(a: &Self, b: &Self) -> Self {
+    /// species (`BaseSpecies::average`). For Hertz and Mindlin the same mean of the two
+    /// materials' self-contact E* and G* is exact: 1/E*_ab = (1 − ν_a²)/E_a + (1 − ν_b²)/E_b
+    /// = 1/(2 E*_aa) + 1/(2 E*_bb), and likewise for G*. The restitution of the Hertz damping
+    /// is the harmonic mean of the two, and its coefficient is found again for it. Both must
+    /// use the same laws ([`ContactModel`]), the same rolling arm and the same normal-force
+    /// clip; otherwise the pair has no mixed model and must be given (`pair`).
+    pub fn mix(a: &Self, b: &Self) -> Result<Self> {
+        if a.model != b.model {
+            return Err(UnjamError::invalid(format!(
+                "their laws ({} and {}) differ, and unlike laws have no mixed model: give \
+                 materials that touch the same `normal`, `tangential` and `rolling` laws",
+                a.model.describe(),
+                b.model.describe()
+            )));
+        }
         let h = |x: f64, y: f64| {
             if x == 0.0 || y == 0.0 {
                 0.0
@@ -164,7 +283,7 @@ impl ContactParams {
                 2.0 / (1.0 / x + 1.0 / y)
             }
         };
-        Self {
+        let mut p = Self {
             normal_stiffness: h(a.normal_stiffness, b.normal_stiffness),
             normal_damping: h(a.normal_damping, b.normal_damping),
             tangential_stiffness: h(a.tangential_stiffness, b.tangential_stiffness),
@@ -175,7 +294,16 @@ impl ContactParams {
             rolling_friction: h(a.rolling_friction, b.rolling_friction),
             rolling_arm: a.rolling_arm,
             clip_normal_force: a.clip_normal_force,
+            model: a.model,
+            contact_modulus: h(a.contact_modulus, b.contact_modulus),
+            contact_shear_modulus: h(a.contact_shear_modulus, b.contact_shear_modulus),
+            restitution: h(a.restitution, b.restitution),
+            hertz_damping: a.hertz_damping,
+        };
+        if a.model.normal == NormalLaw::Hertz && a.restitution != b.restitution {
+            p.set_restitution(p.restitution)?;
         }
+        Ok(p)
     }
 
     /// The MercuryDPM driver convention for equal normal and tangential restitution
@@ -210,18 +338,25 @@ impl ContactParams {
                 )));
             }
         }
-        if self.normal_stiffness <= 0.0 {
+        if self.model.normal == NormalLaw::Linear && self.normal_stiffness <= 0.0 {
             return Err(UnjamError::invalid(
                 "contact parameter normal_stiffness k must be > 0 N/m",
             ));
         }
-        if self.sliding_friction > 0.0 && self.tangential_stiffness <= 0.0 {
+        if self.sliding_friction > 0.0
+            && self.model.tangential == TangentialLaw::Linear
+            && self.tangential_stiffness <= 0.0
+        {
             return Err(UnjamError::invalid(format!(
                 "sliding_friction μ_p = {} needs tangential_stiffness k_t > 0 (the history spring)",
                 self.sliding_friction
             )));
         }
-        if self.rolling_friction > 0.0 && self.rolling_stiffness <= 0.0 {
+        self.validate_nonlinear()?;
+        if self.rolling_friction > 0.0
+            && self.model.rolling == RollingLaw::Spring
+            && self.rolling_stiffness <= 0.0
+        {
             return Err(UnjamError::invalid(format!(
                 "rolling_friction μ_r = {} needs rolling_stiffness k_r > 0",
                 self.rolling_friction
@@ -230,8 +365,78 @@ impl ContactParams {
         Ok(())
     }
 
+    /// The checks of the Hertz and Mindlin constants: E* > 0 and e in its range for Hertz,
+    /// G* > 0 for Mindlin, every one finite.
+    fn validate_nonlinear(&self) -> Result<()> {
+        let finite = [
+            ("contact_modulus E*", self.contact_modulus, "Pa"),
+            ("contact_shear_modulus G*", self.contact_shear_modulus, "Pa"),
+            ("hertz_damping c", self.hertz_damping, ""),
+        ];
+        for (name, value, unit) in finite {
+            if !value.is_finite() || value < 0.0 {
+                return Err(UnjamError::invalid(format!(
+                    "contact parameter {name} = {value} {unit} must be finite and ≥ 0"
+                )));
+            }
+        }
+        if self.model.normal == NormalLaw::Hertz {
+            if self.contact_modulus <= 0.0 {
+                return Err(UnjamError::invalid(
+                    "the Hertz normal law needs a contact modulus E* > 0 (young_modulus)",
+                ));
+            }
+            if !(self.restitution > 0.0 && self.restitution <= 1.0) {
+                return Err(UnjamError::invalid(format!(
+                    "restitution e = {} must lie in (0, 1]",
+                    self.restitution
+                )));
+            }
+        }
+        if self.model.tangential == TangentialLaw::Mindlin
+            && self.sliding_friction > 0.0
+            && self.contact_shear_modulus <= 0.0
+        {
+            return Err(UnjamError::invalid(
+                "the Mindlin tangential law needs a shear modulus G* > 0 (young_modulus and \
+                 poisson_ratio)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Duration and restitution of a head-on collision of effective mass `effective_mass`
+    /// (kg) and effective radius `effective_radius` (m) at impact speed `speed` (m/s). The
+    /// linear law's do not depend on the radius and the speed ([`collision`](Self::collision));
+    /// Hertz's e does not either, its t_col = T(c) δ₀/v with δ₀ = (m* v²/K)^{2/5},
+    /// K = 4/3 E* √R* ([`hertz_collision`](crate::world::contact_model::hertz_collision)).
+    pub fn collision_at(
+        &self,
+        effective_mass: f64,
+        effective_radius: f64,
+        speed: f64,
+    ) -> Option<CollisionReport> {
+        match self.model.normal {
+            NormalLaw::Linear => self.collision(effective_mass),
+            NormalLaw::Hertz => {
+                let (e, t) = crate::world::contact_model::hertz_collision(
+                    self.hertz_damping,
+                    self.clip_normal_force,
+                )?;
+                let k = 4.0 / 3.0 * self.contact_modulus * effective_radius.sqrt();
+                let d0 = (effective_mass * speed * speed / k).powf(0.4);
+                Some(CollisionReport {
+                    effective_mass,
+                    collision_time: t * d0 / speed,
+                    restitution: e,
+                })
+            }
+        }
+    }
+
     /// Duration and restitution of a head-on collision with effective mass `effective_mass`
-    /// (m/2 for two equal particles, m against a wall); `None` if overdamped.
+    /// (m/2 for two equal particles, m against a wall) under the linear law; `None` if
+    /// overdamped.
     pub fn collision(&self, effective_mass: f64) -> Option<CollisionReport> {
         let w0_sq = self.normal_stiffness / effective_mass;
         let eta = self.normal_damping / (2.0 * effective_mass);
@@ -255,6 +460,9 @@ impl ContactParams {
     /// rolling (1/M = a² Σ 1/I). For the central-difference / velocity-Verlet scheme the
     /// limit is Δt < 2/ω₀ (√(1 + ζ²) − ζ), ω₀ = √(k/M), ζ = γ/(2√(kM)) (Belytschko et al.,
     /// *Nonlinear Finite Elements*, §6.3), which reduces to 2/ω₀ without damping (protocol §1).
+    /// A nonlinear law (Hertz, Mindlin) enters with its tangent stiffness and its dashpot at
+    /// the overlap `overlap` (m; the run passes the largest overlap its guard lets through, so
+    /// that every contact short of a blow-up is stable). The linear laws ignore it.
     /// Returns the limit (s) and the name of the mode that sets it.
     pub fn stability_limit(
         &self,
@@ -262,6 +470,7 @@ impl ContactParams {
         r: f64,
         inertia: f64,
         partner: Option<(f64, f64, f64)>,
+        overlap: f64,
     ) -> (f64, &'static str) {
         let (inv_m, inv_t, inv_i, r_eff) = match partner {
             Some((mj, rj, ij)) => (
@@ -273,25 +482,12 @@ impl ContactParams {
             None => (1.0 / m, 1.0 / m + r * r / inertia, 1.0 / inertia, r),
         };
         let a = self.rolling_arm.arm(r_eff);
+        let [kn, kt, kr] = self.stiffness_at(overlap, r_eff);
+        let [gn, gt, gr] = self.damping_at(overlap, r_eff, 1.0 / inv_m);
         let modes = [
-            (
-                "normal",
-                self.normal_stiffness,
-                self.normal_damping,
-                1.0 / inv_m,
-            ),
-            (
-                "tangential",
-                self.tangential_stiffness,
-                self.tangential_damping,
-                1.0 / inv_t,
-            ),
-            (
-                "rolling",
-                self.rolling_stiffness,
-                self.rolling_damping,
-                1.0 / (a * a * inv_i),
-            ),
+            ("normal", kn, gn, 1.0 / inv_m),
+            ("tangential", kt, gt, 1.0 / inv_t),
+            ("rolling", kr, gr, 1.0 / (a * a * inv_i)),
         ];
         let mut best = (f64::INFINITY, "none");
         for (name, k, gamma, mass) in modes {
@@ -309,113 +505,20 @@ impl ContactParams {
     }
 }
 
-/// The material table: names and one [`ContactParams`] per unordered pair of materials
-/// (particle species and wall materials share one index space).
-#[derive(Resource, Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Materials {
-    names: Vec<String>,
-    table: Vec<ContactParams>,
-}
-
-impl Default for Materials {
-    /// One material, `"glass"`, with the paper's constants ([`ContactParams::default`]).
-    fn default() -> Self {
-        Self::uniform("glass", ContactParams::default())
+/// Refuses a Young's modulus E (Pa) or a Poisson ratio ν out of range: E finite and > 0,
+/// −1 < ν < 0.5 (the range of an isotropic elastic solid).
+pub fn check_elastic(young_modulus: f64, poisson_ratio: f64) -> Result<()> {
+    if !(young_modulus.is_finite() && young_modulus > 0.0) {
+        return Err(UnjamError::invalid(format!(
+            "young_modulus E = {young_modulus} Pa must be finite and > 0"
+        )));
     }
-}
-
-impl Materials {
-    /// Index of the spheres' material. A run has one sphere material (species are a later
-    /// extension); walls with a friction of their own are a second material, 1. Every place
-    /// that means "the spheres' material" says `Materials::SPHERES`.
-    pub const SPHERES: u16 = 0;
-
-    /// A single material whose self-contact (and wall contact) uses `params`.
-    pub fn uniform(name: &str, params: ContactParams) -> Self {
-        Self {
-            names: vec![name.to_string()],
-            table: vec![params],
-        }
+    if !(poisson_ratio > -1.0 && poisson_ratio < 0.5) {
+        return Err(UnjamError::invalid(format!(
+            "poisson_ratio ν = {poisson_ratio} must lie in (−1, 0.5)"
+        )));
     }
-
-    /// Adds a material whose contacts with every existing material (and itself) use `params`;
-    /// returns its index.
-    pub fn add(&mut self, name: &str, params: ContactParams) -> u16 {
-        let n = self.names.len();
-        let mut table = Vec::with_capacity((n + 1) * (n + 1));
-        for a in 0..=n {
-            for b in 0..=n {
-                table.push(if a < n && b < n {
-                    self.table[a * n + b]
-                } else {
-                    params
-                });
-            }
-        }
-        self.names.push(name.to_string());
-        self.table = table;
-        n as u16
-    }
-
-    /// Number of materials.
-    pub fn len(&self) -> usize {
-        self.names.len()
-    }
-
-    /// True if there is no material.
-    pub fn is_empty(&self) -> bool {
-        self.names.is_empty()
-    }
-
-    /// Name of material `id`.
-    pub fn name(&self, id: u16) -> &str {
-        &self.names[id as usize]
-    }
-
-    /// Sets the parameters of the pair (a, b) (and (b, a)).
-    pub fn set_pair(&mut self, a: u16, b: u16, params: ContactParams) -> Result<()> {
-        params.validate()?;
-        let n = self.len();
-        if a as usize >= n || b as usize >= n {
-            return Err(UnjamError::invalid(format!(
-                "material pair ({a}, {b}) does not exist: there are {n} materials"
-            )));
-        }
-        self.table[a as usize * n + b as usize] = params;
-        self.table[b as usize * n + a as usize] = params;
-        Ok(())
-    }
-
-    /// Parameters of the pair (a, b).
-    #[inline]
-    pub fn pair(&self, a: u16, b: u16) -> &ContactParams {
-        &self.table[a as usize * self.names.len() + b as usize]
-    }
-
-    /// Parameters of the spheres with themselves.
-    pub fn spheres(&self) -> &ContactParams {
-        self.pair(Self::SPHERES, Self::SPHERES)
-    }
-
-    /// The dense table, row-major `[a * len + b]`, for the hot loops.
-    pub fn table(&self) -> &[ContactParams] {
-        &self.table
-    }
-
-    /// Checks every pair's parameters.
-    pub fn validate(&self) -> Result<()> {
-        for a in 0..self.len() {
-            for b in a..self.len() {
-                self.pair(a as u16, b as u16).validate().map_err(|e| {
-                    UnjamError::invalid(format!(
-                        "materials {} – {}: {}",
-                        self.names[a], self.names[b], e.message
-                    ))
-                })?;
-            }
-        }
-        Ok(())
-    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -468,7 +571,7 @@ mod tests {
         let mut p = ContactParams::linear(2032.23, 0.0);
         p.rolling_arm = RollingArm::MercuryDpm;
         let i = 0.4 * PAPER_MASS * 0.25e-6;
-        let (limit, mode) = p.stability_limit(PAPER_MASS, 5e-4, i, Some((PAPER_MASS, 5e-4, i)));
+        let (limit, mode) = p.stability_limit(PAPER_MASS, 5e-4, i, Some((PAPER_MASS, 5e-4, i)), 0.0);
         // protocol §1: 2/ω₀ = 3.6e-5 s for the pair.
         assert_eq!(mode, "normal");
         assert!((limit - 3.59e-5).abs() < 1e-7, "{limit}");
@@ -480,7 +583,7 @@ mod tests {
         // stiffer than the pair's normal mode (ω² = 2k/m).
         let p = ContactParams::default();
         let i = 0.4 * PAPER_MASS * 0.25e-6;
-        let (limit, mode) = p.stability_limit(PAPER_MASS, 5e-4, i, None);
+        let (limit, mode) = p.stability_limit(PAPER_MASS, 5e-4, i, None, 0.0);
         assert_eq!(mode, "rolling");
         let w0 = (4.0 * p.normal_stiffness / PAPER_MASS).sqrt();
         assert!(limit < 2.0 / w0 && limit > 0.7 * 2.0 / w0);
@@ -504,14 +607,14 @@ mod tests {
         let mut b = ContactParams::linear(4.0 * a.normal_stiffness, a.normal_damping)
             .with_mercury_ratios(0.25, 0.0);
         b.rolling_arm = a.rolling_arm;
-        let m = ContactParams::mix(&a, &b);
+        let m = ContactParams::mix(&a, &b).unwrap();
         // 2 k (4k) / (5k) = 1.6 k; equal damping stays bit for bit; μ: 2·0.5·0.25/0.75 = 1/3;
         // a zero rolling friction on one side gives zero.
         assert!((m.normal_stiffness / a.normal_stiffness - 1.6).abs() < 1e-12);
         assert_eq!(m.normal_damping, a.normal_damping);
         assert!((m.sliding_friction - 1.0 / 3.0).abs() < 1e-12);
         assert_eq!(m.rolling_friction, 0.0);
-        assert_eq!(ContactParams::mix(&a, &a), a);
+        assert_eq!(ContactParams::mix(&a, &a).unwrap(), a);
     }
 
     #[test]

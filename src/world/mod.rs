@@ -1,12 +1,16 @@
 //! Data only: the components, bundles and resources a step reads and writes. No systems here.
 
+pub mod contact_model;
 pub mod material;
+pub mod materials;
 pub mod particle;
 pub mod periodic;
 pub mod resources;
 pub mod wall;
 
-pub use material::{CollisionReport, ContactParams, Materials, RollingArm};
+pub use contact_model::{ContactModel, NormalLaw, RollingLaw, TangentialLaw};
+pub use material::{CollisionReport, ContactParams, RollingArm};
+pub use materials::Materials;
 pub use particle::{
     AngularVelocity, Force, Inertia, Mass, MaterialId, Particle, ParticleBundle, ParticleId,
     Position, Radius, Torque, Velocity,

@@ -7,7 +7,7 @@ use bevy_ecs::prelude::*;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-use super::{LIMIT, SphereBlock, gershgorin};
+use super::{At, LIMIT, SphereBlock, gershgorin};
 use crate::physics::contact::{ContactStore, WallContactStore};
 use crate::world::{
     Inertia, Mass, MaterialId, Materials, Particle, ParticleId, PeriodicBox, Position, Radius,
@@ -265,11 +265,18 @@ pub fn sphere_inputs(
         let (ra, rb) = (p.radius[a].0, p.radius[b].0);
         let overlap = ra + rb - dist;
         let params = materials.pair(p.material[a].0, p.material[b].0);
-        let rolling_arm = params.rolling_arm.arm(pairs.effective_radius(k));
-        out[a].block.add(n, ra - 0.5 * overlap, rolling_arm, params);
+        let r_eff = pairs.effective_radius(k);
+        let rolling_arm = params.rolling_arm.arm(r_eff);
+        let (ma, mb) = (p.mass[a].0, p.mass[b].0);
+        let at = At {
+            overlap,
+            effective_radius: r_eff,
+            effective_mass: ma * mb / (ma + mb),
+        };
+        out[a].block.add(n, ra - 0.5 * overlap, rolling_arm, params, at);
         out[b]
             .block
-            .add(-n, rb - 0.5 * overlap, rolling_arm, params);
+            .add(-n, rb - 0.5 * overlap, rolling_arm, params, at);
     }
     for (k, _) in wall_pairs.touching_states() {
         let r = wall_pairs.row(k) as usize;
@@ -281,9 +288,14 @@ pub fn sphere_inputs(
         let overlap = radius - gap;
         let params = materials.pair(p.material[r].0, wall.material);
         let rolling_arm = params.rolling_arm.arm(radius);
+        let at = At {
+            overlap,
+            effective_radius: radius,
+            effective_mass: p.mass[r].0,
+        };
         out[r]
             .block
-            .add(-outward, radius - 0.5 * overlap, rolling_arm, params);
+            .add(-outward, radius - 0.5 * overlap, rolling_arm, params, at);
         out[r].wall_contacts += 1;
     }
     out

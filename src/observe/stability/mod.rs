@@ -86,20 +86,42 @@ fn add_modes(m: &mut Mat6, n: [f64; 3], arm: f64, rolling_arm: f64, kn: f64, kt:
     }
 }
 
+/// Where a contact stands, for the laws whose stiffness depends on it (Hertz, Mindlin): its
+/// overlap δ (m), effective radius R* (m) and effective mass m* (kg). The linear laws ignore
+/// it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct At {
+    /// δ, m.
+    pub overlap: f64,
+    /// R*, m.
+    pub effective_radius: f64,
+    /// m*, kg.
+    pub effective_mass: f64,
+}
+
+impl At {
+    /// A contact whose stiffness does not depend on where it stands (the linear laws).
+    pub const LINEAR: Self = Self {
+        overlap: 0.0,
+        effective_radius: 0.0,
+        effective_mass: 0.0,
+    };
+}
+
 impl SphereBlock {
     /// Adds one sticking contact with unit normal `n` (towards the partner), contact arm
-    /// `arm` = R − δ/2 (m), rolling arm `rolling_arm` (m) and constants `p`.
-    pub fn add(&mut self, n: DVec3, arm: f64, rolling_arm: f64, p: &ContactParams) {
+    /// `arm` = R − δ/2 (m), rolling arm `rolling_arm` (m) and constants `p`, with the tangent
+    /// stiffnesses and dashpots of the contact standing `at`
+    /// ([`ContactParams::stiffness_at`], [`ContactParams::damping_at`]).
+    pub fn add(&mut self, n: DVec3, arm: f64, rolling_arm: f64, p: &ContactParams, at: At) {
         // A sliding or rolling spring exerts nothing without its friction coefficient.
         let on = |mu: f64, x: f64| if mu > 0.0 { x } else { 0.0 };
         let (mt, mr) = (p.sliding_friction, p.rolling_friction);
         let n = n.to_array();
-        let springs = (
-            p.normal_stiffness,
-            p.tangential_stiffness,
-            p.rolling_stiffness,
-        );
-        let dashpots = (p.normal_damping, p.tangential_damping, p.rolling_damping);
+        let [kn, kt, kr] = p.stiffness_at(at.overlap, at.effective_radius);
+        let [gn, gt, gr] = p.damping_at(at.overlap, at.effective_radius, at.effective_mass);
+        let springs = (kn, kt, kr);
+        let dashpots = (gn, gt, gr);
         for (m, (normal, sliding, rolling)) in [(&mut self.k, springs), (&mut self.c, dashpots)] {
             let (sliding, rolling) = (on(mt, sliding), on(mr, rolling));
             add_modes(m, n, arm, rolling_arm, normal, sliding, rolling);
@@ -224,6 +246,8 @@ pub fn worst_cases(
     sphere: &ContactParams,
     wall: &ContactParams,
     radius: f64,
+    mass: f64,
+    overlap_fraction: f64,
 ) -> [(&'static str, SphereBlock); 2] {
     let sticking = |p: &ContactParams| ContactParams {
         sliding_friction: if p.tangential_stiffness > 0.0 {
@@ -237,12 +261,23 @@ pub fn worst_cases(
     let (sphere, wall) = (&sticking(sphere), &sticking(wall));
     let sphere_arm = sphere.rolling_arm.arm(0.5 * radius);
     let wall_arm = wall.rolling_arm.arm(radius);
+    // Nonlinear laws at the deepest overlap the guard lets through.
+    let against_wall = At {
+        overlap: overlap_fraction * radius,
+        effective_radius: radius,
+        effective_mass: mass,
+    };
+    let against_sphere = At {
+        overlap: overlap_fraction * radius,
+        effective_radius: 0.5 * radius,
+        effective_mass: 0.5 * mass,
+    };
     let mut corner = SphereBlock::default();
     for n in [DVec3::NEG_Z, DVec3::NEG_X, DVec3::NEG_Y] {
-        corner.add(n, radius, wall_arm, wall);
+        corner.add(n, radius, wall_arm, wall, against_wall);
     }
     for n in [DVec3::X, DVec3::Y] {
-        corner.add(n, radius, sphere_arm, sphere);
+        corner.add(n, radius, sphere_arm, sphere, against_sphere);
     }
     let mut bulk = SphereBlock::default();
     for (a, b) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
@@ -251,7 +286,7 @@ pub fn worst_cases(
             DVec3::new(a, 0.0, b),
             DVec3::new(0.0, a, b),
         ] {
-            bulk.add(n.normalize(), radius, sphere_arm, sphere);
+            bulk.add(n.normalize(), radius, sphere_arm, sphere, against_sphere);
         }
     }
     [

@@ -60,7 +60,7 @@ fn the_closed_form_blocks_equal_the_jacobian_products() {
     let (arm, ra) = (4.9e-4, 2.5e-4);
     let p = paper();
     let mut b = SphereBlock::default();
-    b.add(n, arm, ra, &p);
+    b.add(n, arm, ra, &p, At::LINEAR);
     let v = n.to_array();
     let skew = [[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]];
     let mut rows: Vec<([f64; 6], f64)> = vec![([v[0], v[1], v[2], 0.0, 0.0, 0.0], 0.0)];
@@ -92,7 +92,7 @@ fn the_closed_form_blocks_equal_the_jacobian_products() {
 fn a_single_wall_contact_passes_and_matches_its_two_mode_analysis() {
     let p = paper();
     let mut b = SphereBlock::default();
-    b.add(DVec3::NEG_Z, RADIUS, wall_arm(), &p);
+    b.add(DVec3::NEG_Z, RADIUS, wall_arm(), &p, At::LINEAR);
     // With C = βK, A = (Δt² + 2βΔt) M^-1/2 K M^-1/2. One contact splits into the normal
     // mode and, per tangent direction, the sliding translation u coupled to the rotation θ
     // about the other tangent: K̃ = [[k_t/m, −k_t a/√(mI)], [−k_t a/√(mI), (k_t a² +
@@ -117,9 +117,9 @@ fn a_single_wall_contact_passes_and_matches_its_two_mode_analysis() {
 fn an_edge_sphere_with_one_neighbour_fails_at_the_paper_step_and_passes_at_half() {
     let p = paper();
     let mut b = SphereBlock::default();
-    b.add(DVec3::NEG_Z, RADIUS, wall_arm(), &p);
-    b.add(DVec3::NEG_X, RADIUS, wall_arm(), &p);
-    b.add(DVec3::X, RADIUS, sphere_arm(), &p);
+    b.add(DVec3::NEG_Z, RADIUS, wall_arm(), &p, At::LINEAR);
+    b.add(DVec3::NEG_X, RADIUS, wall_arm(), &p, At::LINEAR);
+    b.add(DVec3::X, RADIUS, sphere_arm(), &p, At::LINEAR);
     assert!(lambda(&b, DT) >= LIMIT, "λ = {}", lambda(&b, DT));
     assert!(!b.passes(MASS, INERTIA, DT));
     assert!(lambda(&b, 0.5 * DT) < LIMIT, "λ = {}", lambda(&b, 0.5 * DT));
@@ -145,8 +145,8 @@ fn the_bulk_passes_with_mercury_ratios_and_fails_with_equal_dampings() {
     equal.rolling_damping = p.normal_damping;
     let (mut b, mut e) = (SphereBlock::default(), SphereBlock::default());
     for n in dirs {
-        b.add(n, RADIUS, sphere_arm(), &p);
-        e.add(n, RADIUS, sphere_arm(), &equal);
+        b.add(n, RADIUS, sphere_arm(), &p, At::LINEAR);
+        e.add(n, RADIUS, sphere_arm(), &equal, At::LINEAR);
     }
     assert!(b.passes(MASS, INERTIA, DT), "λ = {}", lambda(&b, DT));
     assert!(!e.passes(MASS, INERTIA, DT), "λ = {}", lambda(&e, DT));
@@ -161,8 +161,8 @@ fn the_bisected_limit_is_the_closed_form_with_mercury_ratios() {
     undamped.rolling_damping = 0.0;
     let (mut b, mut k) = (SphereBlock::default(), SphereBlock::default());
     for n in [DVec3::NEG_Z, DVec3::X, DVec3::new(0.0, 0.6, 0.8)] {
-        b.add(n, RADIUS, sphere_arm(), &p);
-        k.add(n, RADIUS, sphere_arm(), &undamped);
+        b.add(n, RADIUS, sphere_arm(), &p, At::LINEAR);
+        k.add(n, RADIUS, sphere_arm(), &undamped, At::LINEAR);
     }
     // λ_K: with no damping and Δt = 1 s, A is M^-1/2 K M^-1/2 itself.
     let lambda_k = lambda(&k, 1.0);
@@ -184,12 +184,12 @@ fn the_check_counts_failing_spheres_by_site_and_names_the_worst() {
         wall_contacts: walls,
     };
     let mut edge = SphereBlock::default();
-    edge.add(DVec3::NEG_Z, RADIUS, wall_arm(), &p);
-    edge.add(DVec3::NEG_X, RADIUS, wall_arm(), &p);
-    edge.add(DVec3::X, RADIUS, sphere_arm(), &p);
+    edge.add(DVec3::NEG_Z, RADIUS, wall_arm(), &p, At::LINEAR);
+    edge.add(DVec3::NEG_X, RADIUS, wall_arm(), &p, At::LINEAR);
+    edge.add(DVec3::X, RADIUS, sphere_arm(), &p, At::LINEAR);
     let mut single = SphereBlock::default();
-    single.add(DVec3::NEG_Z, RADIUS, wall_arm(), &p);
-    let [(_, corner), (_, bulk)] = worst_cases(&p, &p, RADIUS);
+    single.add(DVec3::NEG_Z, RADIUS, wall_arm(), &p, At::LINEAR);
+    let [(_, corner), (_, bulk)] = worst_cases(&p, &p, RADIUS, 1.0, 0.25);
     let inputs = [
         sphere(single, 1, 0),
         sphere(edge.clone(), 2, 1),

@@ -3,8 +3,12 @@
 //! particles through a `Sink` — the scalar reference loop, and the batched loop that
 //! evaluates [`LANES`] pairs at once with [`evaluate_lanes`], compiled for AVX2 and AVX-512F
 //! and picked at run time ([`ContactKernel`]). Both add in pair order, so they give the same
-//! sums and the same bits. Reads positions, velocities, radii, materials, the pair lists and
-//! the periodic box; writes the pairs' history and forces.
+//! sums and the same bits. A pair whose laws have no lanes
+//! ([`ContactParams::has_lanes`]) is evaluated by the scalar law inside the batched loop, in
+//! its place in pair order (the lanes gathered before it are flushed first), so a run may mix
+//! both and still sum every particle's contacts in list order. Reads positions, velocities,
+//! radii, masses, materials, the pair lists and the periodic box; writes the pairs' history
+//! and forces.
 //!
 //! The contact stage ([`accumulate_contact_forces`](crate::physics::forces::accumulate_contact_forces))
 //! calls `PairInputs::run` once per run of pairs of a block task.
@@ -15,7 +19,7 @@ use crate::physics::broadphase::split_at_ends;
 use crate::physics::contact::batch::{LANES, PairBatch, evaluate_lanes};
 use crate::physics::contact::{ContactGeometry, ContactKernel, ContactState, Isa, evaluate};
 use crate::world::{
-    AngularVelocity, ContactParams, MaterialId, PeriodicBox, Position, Radius, Velocity,
+    AngularVelocity, ContactParams, Mass, MaterialId, PeriodicBox, Position, Radius, Velocity,
 };
 
 /// (overlap fraction, pair index) of the deepest contact; ties go to the lower index so the
@@ -62,8 +66,12 @@ pub(crate) struct PairInputs<'a> {
     pub(crate) vel: &'a [Velocity],
     pub(crate) ang: &'a [AngularVelocity],
     pub(crate) rad: &'a [Radius],
+    /// Masses: read only by the laws whose damping scales with m* (Hertz, Mindlin).
+    pub(crate) mass: &'a [Mass],
     pub(crate) mat: &'a [MaterialId],
     pub(crate) table: &'a [ContactParams],
+    /// Whether every entry of `table` has lanes (then the batched loop never looks).
+    pub(crate) all_lanes: bool,
     pub(crate) n_mat: usize,
     pub(crate) dt: f64,
     pub(crate) kernel: ContactKernel,
@@ -72,6 +80,46 @@ pub(crate) struct PairInputs<'a> {
 }
 
 impl PairInputs<'_> {
+    /// The constants of the pair of rows a and b.
+    #[inline(always)]
+    fn params(&self, a: usize, b: usize) -> &ContactParams {
+        &self.table[self.mat[a].0 as usize * self.n_mat + self.mat[b].0 as usize]
+    }
+
+    /// The scalar law on pair `k` (rows a, b) with history `st`, if it touches: the forces and
+    /// the overlap fraction. m* is computed only for laws that read it.
+    #[inline(always)]
+    fn scalar_pair(
+        &self,
+        k: usize,
+        a: usize,
+        b: usize,
+        st: &mut ContactState,
+    ) -> Option<(crate::physics::contact::ContactForces, f64)> {
+        let (ra, rb) = (self.rad[a].0, self.rad[b].0);
+        let g = ContactGeometry::separated(
+            self.separation(a, b),
+            ra,
+            rb,
+            self.r_eff[k],
+            self.vel[a].0,
+            self.vel[b].0,
+            self.ang[a].0,
+            self.ang[b].0,
+        )?;
+        let p = self.params(a, b);
+        let g = if p.has_lanes() {
+            g
+        } else {
+            let (ma, mb) = (self.mass[a].0, self.mass[b].0);
+            g.with_mass(ma * mb / (ma + mb))
+        };
+        let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, self.dt);
+        st.normal_force = out.normal_force;
+        st.tangential_force_sq = out.tangential_force_sq;
+        Some((out, g.overlap / ra.min(rb)))
+    }
+
     /// The separation x_b − x_a of rows a and b (to the nearest image in a periodic box).
     #[inline(always)]
     fn separation(&self, a: usize, b: usize) -> DVec3 {
@@ -176,6 +224,19 @@ fn run_batched<S: Sink>(
             let o = o as usize;
             let k = first + o;
             let (a, b) = (inputs.i[k] as usize, inputs.j[k] as usize);
+            if !inputs.all_lanes && !inputs.params(a, b).has_lanes() {
+                // No lanes for this pair's laws: the lanes gathered so far first, then this
+                // pair by the scalar law, so the sums keep pair order.
+                if m > 0 {
+                    flush(&mut lanes, m, states, sink, &mut deepest);
+                    m = 0;
+                }
+                if let Some((out, fraction)) = inputs.scalar_pair(k, a, b, &mut states[o]) {
+                    sink.add(a, b, out.force, (out.torque_i, out.torque_j));
+                    deepest = deeper(deepest, (fraction, k));
+                }
+                continue;
+            }
             let d = inputs.separation(a, b);
             let st = &states[o];
             let batch = &mut lanes.batch;
@@ -300,31 +361,16 @@ impl PairInputs<'_> {
         for (o, (st, touching)) in pieces.enumerate() {
             let k = first + o;
             let (a, b) = (self.i[k] as usize, self.j[k] as usize);
-            let (ra, rb) = (self.rad[a].0, self.rad[b].0);
-            let geometry = ContactGeometry::separated(
-                self.separation(a, b),
-                ra,
-                rb,
-                self.r_eff[k],
-                self.vel[a].0,
-                self.vel[b].0,
-                self.ang[a].0,
-                self.ang[b].0,
-            );
-            let Some(g) = geometry else {
+            let Some((out, fraction)) = self.scalar_pair(k, a, b, st) else {
                 if *touching {
                     *st = ContactState::default();
                     *touching = false;
                 }
                 continue;
             };
-            let p = &self.table[self.mat[a].0 as usize * self.n_mat + self.mat[b].0 as usize];
-            let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, self.dt);
             sink.add(a, b, out.force, (out.torque_i, out.torque_j));
-            st.normal_force = out.normal_force;
-            st.tangential_force_sq = out.tangential_force_sq;
             *touching = true;
-            deepest = deeper(deepest, (g.overlap / ra.min(rb), k));
+            deepest = deeper(deepest, (fraction, k));
         }
         deepest
     }

@@ -1,24 +1,28 @@
 //! Contact stage: geometry of a touching pair, the contact law (normal + tangential + rolling
-//! parts, one file each), and the pair-keyed [`ContactStore`] that keeps each contact's history.
+//! parts, one file per law, chosen per pair by [`ContactModel`](crate::world::ContactModel)), and the pair-keyed [`ContactStore`] that keeps each contact's history.
 //!
 //! Reads positions, velocities and angular velocities; writes per-contact forces and history.
 //! A wall is a partner of infinite mass and infinite radius, so particle–particle and
 //! particle–wall contacts go through the same [`evaluate`].
 
 pub mod batch;
+pub mod hertz;
 pub mod kernel;
 pub mod linear_spring_dashpot;
+pub mod mindlin;
 pub mod rolling_resistance;
 pub mod store;
 pub mod tangential_spring;
 
+pub use hertz::HertzParams;
 pub use linear_spring_dashpot::NormalParams;
+pub use mindlin::MindlinParams;
 pub use rolling_resistance::RollingParams;
 pub use tangential_spring::TangentialParams;
 
 use glam::DVec3;
 
-use crate::world::{ContactParams, Wall};
+use crate::world::{ContactParams, NormalLaw, RollingLaw, TangentialLaw, Wall};
 
 pub use batch::{ContactKernel, Isa};
 pub use store::{
@@ -45,6 +49,11 @@ pub struct ContactGeometry {
     pub angular_i: DVec3,
     /// ω_j, rad/s (zero for a wall).
     pub angular_j: DVec3,
+    /// m* = m_i m_j/(m_i + m_j) (m_i against a wall), kg: read only by the laws whose
+    /// damping scales with the mass (Hertz, Mindlin). NaN until set with
+    /// [`with_mass`](Self::with_mass), so that a law that needs it and was not given it
+    /// fails the finite-state check instead of running undamped.
+    pub effective_mass: f64,
 }
 
 /// What a contact does to its two partners in one step.
@@ -113,7 +122,15 @@ impl ContactGeometry {
             relative_velocity: vi - vj,
             angular_i: wi,
             angular_j: wj,
+            effective_mass: f64::NAN,
         })
+    }
+
+    /// The same geometry with the pair's effective mass m* (kg).
+    #[inline(always)]
+    pub fn with_mass(mut self, effective_mass: f64) -> Self {
+        self.effective_mass = effective_mass;
+        self
     }
 
     /// Geometry of sphere i (centre `x`, radius `r`) against `wall`, or `None` if apart. The
@@ -144,6 +161,7 @@ impl ContactGeometry {
             relative_velocity,
             angular_i: w,
             angular_j: wall.angular_velocity,
+            effective_mass: f64::NAN,
         })
     }
 }
@@ -154,11 +172,14 @@ pub fn effective_radius(ri: f64, rj: f64) -> f64 {
     ri * rj / (ri + rj)
 }
 
-/// The paper's contact law (protocol §1, MercuryDPM conventions), one step:
+/// The contact law of the pair, one step, part by part as `p.model` says. The paper's
+/// (protocol §1, MercuryDPM conventions):
 /// [`normal_force`](linear_spring_dashpot::normal_force) f_n = kδ + γ_n v_n along −n on i;
 /// [`tangential_force`](tangential_spring::tangential_force) from the history spring ξ_t with
 /// |F_t| ≤ μ_p |f_n| at the contact point; [`rolling_torque`](rolling_resistance::rolling_torque)
-/// from the rolling spring ξ_r with |F_r| ≤ μ_r |f_n|.
+/// from the rolling spring ξ_r with |F_r| ≤ μ_r |f_n|. Hertz
+/// ([`hertz::normal_force`]) and Mindlin ([`mindlin::spring_at`], on the same history spring)
+/// replace the normal and tangential parts; rolling `none` exerts no torque and keeps ξ_r = 0.
 ///
 /// The contact point moves with velocity v_ij = v_i − v_j + (a_i ω_i + a_j ω_j) × n relative to
 /// j; v_n = v_ij·n, v_t = v_ij − v_n n. Torques: a_i n × F_t on i, a_j n × F_t on j, plus ±M_r.
@@ -174,7 +195,16 @@ pub fn evaluate(
     let n = g.normal;
     let v_contact = g.relative_velocity + (g.arm_i * g.angular_i + g.arm_j * g.angular_j).cross(n);
     let v_n = v_contact.dot(n);
-    let f_n = linear_spring_dashpot::normal_force(&NormalParams::of(p), g.overlap, v_n);
+    let f_n = match p.model.normal {
+        NormalLaw::Linear => linear_spring_dashpot::normal_force(&NormalParams::of(p), g.overlap, v_n),
+        NormalLaw::Hertz => hertz::normal_force(
+            &HertzParams::of(p),
+            g.overlap,
+            g.effective_radius,
+            g.effective_mass,
+            v_n,
+        ),
+    };
     if p.clip_normal_force && f_n == 0.0 {
         // Clipped to zero (the dashpot pulls harder than the spring pushes): no force at all,
         // and the history springs are left as they were, as MercuryDPM does, rather than
@@ -189,23 +219,31 @@ pub fn evaluate(
     }
     let f_abs = f_n.abs();
     let v_t = v_contact - v_n * n;
-    let f_t = tangential_spring::tangential_force(
-        tangential,
-        n,
-        v_t,
-        &TangentialParams::of(p),
-        f_abs,
-        dt,
-    );
-    let m_r = rolling_resistance::rolling_torque(
-        rolling,
-        n,
-        g.angular_i - g.angular_j,
-        g.effective_radius,
-        &RollingParams::of(p),
-        f_abs,
-        dt,
-    );
+    let spring = match p.model.tangential {
+        TangentialLaw::Linear => TangentialParams::of(p),
+        TangentialLaw::Mindlin => mindlin::spring_at(
+            &MindlinParams::of(p),
+            g.overlap,
+            g.effective_radius,
+            g.effective_mass,
+        ),
+    };
+    let f_t = tangential_spring::tangential_force(tangential, n, v_t, &spring, f_abs, dt);
+    let m_r = match p.model.rolling {
+        RollingLaw::Spring => rolling_resistance::rolling_torque(
+            rolling,
+            n,
+            g.angular_i - g.angular_j,
+            g.effective_radius,
+            &RollingParams::of(p),
+            f_abs,
+            dt,
+        ),
+        RollingLaw::None => {
+            *rolling = DVec3::ZERO;
+            DVec3::ZERO
+        }
+    };
     let n_cross_ft = n.cross(f_t);
     ContactForces {
         force: f_t - f_n * n,
