@@ -7,7 +7,7 @@ use bevy_ecs::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
-use crate::world::ContactParams;
+use crate::world::material::ContactParams;
 
 /// The material table: names and one [`ContactParams`] per unordered pair of materials
 /// (particle species and wall materials share one index space).
