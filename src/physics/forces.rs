@@ -23,8 +23,9 @@ use crate::physics::contact::{
 };
 use crate::physics::tasks::{Across, BlockTasks, Rows, TaskWork, Waiting, task_fn};
 use crate::world::{
-    AngularVelocity, ContactParams, Fault, Force, Gravity, Mass, MaterialId, Materials, Particle, PeriodicBox,
-    Position, Radius, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall, WallIndex,
+    AngularVelocity, ContactParams, Fault, Force, Gravity, Mass, MaterialId, Materials, Particle,
+    PeriodicBox, Position, Radius, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall,
+    WallIndex,
 };
 
 /// The particle–wall candidates of a block: the walls by index, and per particle row the
@@ -80,7 +81,11 @@ fn accumulate_wall_contacts(
             };
             let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
             // The wall is infinitely heavy: m* = m.
-            let g = if p.has_lanes() { g } else { g.with_mass(mass[r].0) };
+            let g = if p.has_lanes() {
+                g
+            } else {
+                g.with_mass(mass[r].0)
+            };
             let f = evaluate(&g, p, &mut st.tangential, &mut st.rolling, dt);
             out.force[o].0 += f.force;
             out.torque[o].0 += f.torque_i;

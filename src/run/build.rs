@@ -124,12 +124,14 @@ pub fn build(
     let d0 = spec.mean_diameter().unwrap_or(dmin);
     let speed = (2.0 * 9.81 * d0).sqrt();
     let collision = |m_eff: f64, r_eff: f64| {
-        contact.collision_at(m_eff, r_eff, speed).map(|c| Collision {
-            effective_mass: c.effective_mass,
-            collision_time: c.collision_time,
-            restitution: c.restitution,
-            impact_speed: (!contact.has_lanes()).then_some(speed),
-        })
+        contact
+            .collision_at(m_eff, r_eff, speed)
+            .map(|c| Collision {
+                effective_mass: c.effective_mass,
+                collision_time: c.collision_time,
+                restitution: c.restitution,
+                impact_speed: (!contact.has_lanes()).then_some(speed),
+            })
     };
     let laws = describe_laws(sim.materials(), sim.contact_kernel());
     let derived = Derived {

@@ -255,12 +255,14 @@ fn hertz_law(o: &Opts) -> ScriptResult<NormalSpec> {
     let young_modulus = o
         .positive("young_modulus", "Pa")?
         .or_missing("material", "`normal: \"hertz\"` needs `young_modulus` (Pa)")?;
-    let poisson_ratio = o
-        .f64("poisson_ratio")?
-        .or_missing("material", "`normal: \"hertz\"` needs `poisson_ratio` (ν, in (−1, 0.5))")?;
-    let restitution = o
-        .f64("restitution")?
-        .or_missing("material", "`normal: \"hertz\"` needs `restitution` (e, in (0, 1])")?;
+    let poisson_ratio = o.f64("poisson_ratio")?.or_missing(
+        "material",
+        "`normal: \"hertz\"` needs `poisson_ratio` (ν, in (−1, 0.5))",
+    )?;
+    let restitution = o.f64("restitution")?.or_missing(
+        "material",
+        "`normal: \"hertz\"` needs `restitution` (e, in (0, 1])",
+    )?;
     crate::world::material::check_elastic(young_modulus, poisson_ratio)
         .map_err(|e| format!("material: {}", e.message))?;
     if !(restitution > 0.0 && restitution <= 1.0) {

@@ -353,7 +353,10 @@ impl Simulation {
         let mut wq = self.world.query::<&Wall>();
         let wall_materials: Vec<u16> = wq.iter(&self.world).map(|w| w.material).collect();
         // Nonlinear laws are checked at the deepest overlap the guard lets through.
-        let fraction = self.world.resource::<crate::world::Guards>().max_overlap_fraction;
+        let fraction = self
+            .world
+            .resource::<crate::world::Guards>()
+            .max_overlap_fraction;
         let mut best = StabilityReport {
             limit: f64::INFINITY,
             stiffest: "no contact".into(),
@@ -383,13 +386,9 @@ impl Simulation {
                 consider(mode, &|| format!("{name_a}–{}", materials.name(b as u16)));
             }
             for &w in &wall_materials {
-                let mode = materials.pair(a as u16, w).stability_limit(
-                    m,
-                    r,
-                    i,
-                    None,
-                    fraction * r,
-                );
+                let mode = materials
+                    .pair(a as u16, w)
+                    .stability_limit(m, r, i, None, fraction * r);
                 consider(mode, &|| format!("{name_a}–wall({})", materials.name(w)));
             }
         }
@@ -438,7 +437,9 @@ impl Simulation {
     /// [`ContactKernel::default`](crate::physics::contact::ContactKernel): batched, on AVX2
     /// where the machine has it; every choice gives the same bits).
     pub fn contact_kernel(&self) -> crate::physics::contact::ContactKernel {
-        *self.world.resource::<crate::physics::contact::ContactKernel>()
+        *self
+            .world
+            .resource::<crate::physics::contact::ContactKernel>()
     }
 
     /// Chooses the kernel of the particle–particle contacts (both give the same bits).

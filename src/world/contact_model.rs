@@ -21,7 +21,10 @@ pub fn parse_part<T: Copy>(registry: Registry<T>, part: &str, name: &str) -> Res
         .find(|(n, _, _)| *n == name)
         .map(|(_, law, _)| *law)
         .ok_or_else(|| {
-            let known: Vec<String> = registry.iter().map(|(n, _, _)| format!("\"{n}\"")).collect();
+            let known: Vec<String> = registry
+                .iter()
+                .map(|(n, _, _)| format!("\"{n}\""))
+                .collect();
             format!(
                 "`{part}` = \"{name}\" is not a known {part} law (known: {})",
                 known.join(", ")
@@ -51,7 +54,11 @@ pub enum NormalLaw {
 impl NormalLaw {
     /// The script names of the normal laws.
     pub const REGISTRY: Registry<Self> = &[
-        ("linear", NormalLaw::Linear, "linear spring–dashpot, k and γ_n"),
+        (
+            "linear",
+            NormalLaw::Linear,
+            "linear spring–dashpot, k and γ_n",
+        ),
         (
             "hertz",
             NormalLaw::Hertz,
@@ -263,7 +270,10 @@ mod tests {
             assert_eq!(law.name(), *name);
         }
         for (name, law, _) in TangentialLaw::REGISTRY {
-            assert_eq!(parse_part(TangentialLaw::REGISTRY, "tangential", name), Ok(*law));
+            assert_eq!(
+                parse_part(TangentialLaw::REGISTRY, "tangential", name),
+                Ok(*law)
+            );
             assert_eq!(law.name(), *name);
         }
         for (name, law, _) in RollingLaw::REGISTRY {
@@ -275,7 +285,10 @@ mod tests {
     #[test]
     fn an_unknown_name_is_refused_with_the_known_ones() {
         let e = parse_part(NormalLaw::REGISTRY, "normal", "hooke").unwrap_err();
-        assert!(e.contains("\"hooke\"") && e.contains("\"linear\", \"hertz\""), "{e}");
+        assert!(
+            e.contains("\"hooke\"") && e.contains("\"linear\", \"hertz\""),
+            "{e}"
+        );
     }
 
     #[test]

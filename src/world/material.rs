@@ -165,8 +165,8 @@ impl ContactParams {
 
     /// Sets the restitution e of the Hertz damping and its coefficient c.
     pub fn set_restitution(&mut self, restitution: f64) -> Result<()> {
-        self.hertz_damping = hertz_damping_for(restitution, self.clip_normal_force)
-            .map_err(UnjamError::invalid)?;
+        self.hertz_damping =
+            hertz_damping_for(restitution, self.clip_normal_force).map_err(UnjamError::invalid)?;
         self.restitution = restitution;
         Ok(())
     }
@@ -571,7 +571,8 @@ mod tests {
         let mut p = ContactParams::linear(2032.23, 0.0);
         p.rolling_arm = RollingArm::MercuryDpm;
         let i = 0.4 * PAPER_MASS * 0.25e-6;
-        let (limit, mode) = p.stability_limit(PAPER_MASS, 5e-4, i, Some((PAPER_MASS, 5e-4, i)), 0.0);
+        let (limit, mode) =
+            p.stability_limit(PAPER_MASS, 5e-4, i, Some((PAPER_MASS, 5e-4, i)), 0.0);
         // protocol §1: 2/ω₀ = 3.6e-5 s for the pair.
         assert_eq!(mode, "normal");
         assert!((limit - 3.59e-5).abs() < 1e-7, "{limit}");

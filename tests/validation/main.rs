@@ -2,6 +2,7 @@
 
 mod bidisperse_bed;
 mod binary_collision_restitution;
+mod chung_ooi;
 mod common;
 mod curved_walls;
 mod determinism;

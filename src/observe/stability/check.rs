@@ -273,7 +273,9 @@ pub fn sphere_inputs(
             effective_radius: r_eff,
             effective_mass: ma * mb / (ma + mb),
         };
-        out[a].block.add(n, ra - 0.5 * overlap, rolling_arm, params, at);
+        out[a]
+            .block
+            .add(n, ra - 0.5 * overlap, rolling_arm, params, at);
         out[b]
             .block
             .add(-n, rb - 0.5 * overlap, rolling_arm, params, at);

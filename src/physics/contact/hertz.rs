@@ -43,7 +43,13 @@ impl HertzParams {
 /// e is e itself rather than the approximation of Tsuji's β formula. Not clipped unless
 /// `p.clip` (the calibration follows the same choice).
 #[inline(always)]
-pub fn normal_force(p: &HertzParams, overlap: f64, r_eff: f64, m_eff: f64, normal_speed: f64) -> f64 {
+pub fn normal_force(
+    p: &HertzParams,
+    overlap: f64,
+    r_eff: f64,
+    m_eff: f64,
+    normal_speed: f64,
+) -> f64 {
     let root = (r_eff * overlap).sqrt();
     let elastic = 4.0 / 3.0 * p.modulus * root * overlap;
     let f = if p.damping == 0.0 {
@@ -93,7 +99,10 @@ mod tests {
         let still = normal_force(&p, 1e-6, 1e-3, 1e-3, 0.0);
         assert!(normal_force(&p, 1e-6, 1e-3, 1e-3, 1.0) > still);
         assert!(normal_force(&p, 1e-9, 1e-3, 1e-3, -10.0) < 0.0);
-        assert_eq!(normal_force(&law(1e9, 0.5, true), 1e-9, 1e-3, 1e-3, -10.0), 0.0);
+        assert_eq!(
+            normal_force(&law(1e9, 0.5, true), 1e-9, 1e-3, 1e-3, -10.0),
+            0.0
+        );
     }
 
     #[test]

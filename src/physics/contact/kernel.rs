@@ -375,3 +375,180 @@ impl PairInputs<'_> {
         deepest
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::{ContactModel, NormalLaw, RollingArm, RollingLaw, TangentialLaw};
+
+    /// Records every addition in order.
+    #[derive(Default)]
+    struct Record(Vec<(usize, usize, [u64; 9])>);
+
+    impl Sink for Record {
+        fn add(&mut self, a: usize, b: usize, f: DVec3, (ti, tj): (DVec3, DVec3)) {
+            let mut bits = [0; 9];
+            for (k, v) in [f, ti, tj].iter().flat_map(|v| v.to_array()).enumerate() {
+                bits[k] = v.to_bits();
+            }
+            self.0.push((a, b, bits));
+        }
+    }
+
+    /// A small deterministic generator (xorshift).
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Every combination of registered laws whose constants a material can give, with every
+    /// constant away from its default.
+    fn every_combination(rng: &mut Rng) -> Vec<ContactParams> {
+        let mut out = Vec::new();
+        for &(_, normal, _) in NormalLaw::REGISTRY {
+            for &(_, tangential, _) in TangentialLaw::REGISTRY {
+                for &(_, rolling, _) in RollingLaw::REGISTRY {
+                    let mut p = match normal {
+                        NormalLaw::Linear => {
+                            ContactParams::linear(1000.0 + 2000.0 * rng.next(), 0.02 * rng.next())
+                                .with_mercury_ratios(0.2 + 0.5 * rng.next(), 0.1 * rng.next())
+                        }
+                        NormalLaw::Hertz => ContactParams::hertz_mindlin(
+                            (1e7 * (1.0 + rng.next()), 0.1 + 0.3 * rng.next()),
+                            Some((2e7 * (1.0 + rng.next()), 0.2 + 0.2 * rng.next())),
+                            1.0,
+                            0.2 + 0.5 * rng.next(),
+                        )
+                        .unwrap(),
+                    };
+                    p.model = ContactModel {
+                        normal,
+                        tangential,
+                        rolling,
+                    };
+                    if normal == NormalLaw::Hertz {
+                        p.set_restitution(0.3 + 0.6 * rng.next()).unwrap();
+                    }
+                    p.rolling_arm = RollingArm::Lammps;
+                    if p.validate().is_ok() {
+                        out.push(p);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn every_combination_gives_the_same_bits_in_the_batched_and_the_scalar_kernel() {
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        let table = every_combination(&mut rng);
+        assert!(table.len() >= 3, "{} combinations", table.len());
+        // One material per combination, each touching only itself (a diagonal table: the
+        // off-diagonal entries are never used).
+        let n_mat = table.len();
+        let mut full = vec![table[0]; n_mat * n_mat];
+        for (k, p) in table.iter().enumerate() {
+            full[k * n_mat + k] = *p;
+        }
+        // Pairs of spheres, touching or nearly, of random materials, in random order.
+        let n = 400;
+        let (mut pos, mut vel, mut ang, mut rad, mut mass, mut mat) =
+            (vec![], vec![], vec![], vec![], vec![], vec![]);
+        let v = |rng: &mut Rng, s: f64| {
+            DVec3::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5) * s
+        };
+        for k in 0..n {
+            let r = 5e-4 * (0.8 + 0.4 * rng.next());
+            let x = if k % 2 == 0 {
+                v(&mut rng, 1.0)
+            } else {
+                let prev: DVec3 = pos.last().map(|p: &Position| p.0).unwrap();
+                let rp = rad.last().map(|r: &Radius| r.0).unwrap();
+                prev + v(&mut rng, 1.0).normalize() * (r + rp) * (0.99 + 0.015 * rng.next())
+            };
+            pos.push(Position(x));
+            vel.push(Velocity(v(&mut rng, 0.2)));
+            ang.push(AngularVelocity(v(&mut rng, 100.0)));
+            rad.push(Radius(r));
+            mass.push(Mass(2500.0 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r));
+            mat.push(MaterialId(if k % 2 == 0 {
+                (rng.next() * n_mat as f64) as u16 % n_mat as u16
+            } else {
+                mat.last().map(|m: &MaterialId| m.0).unwrap()
+            }));
+        }
+        let (i, j): (Vec<u32>, Vec<u32>) = (0..n as u32 / 2).map(|k| (2 * k, 2 * k + 1)).unzip();
+        let r_eff: Vec<f64> = i
+            .iter()
+            .zip(&j)
+            .map(|(&a, &b)| {
+                let (a, b) = (rad[a as usize].0, rad[b as usize].0);
+                a * b / (a + b)
+            })
+            .collect();
+        let mut states = vec![ContactState::default(); i.len()];
+        for s in &mut states {
+            s.tangential = v(&mut rng, 1e-6);
+            s.rolling = v(&mut rng, 1e-6);
+        }
+        let run = |kernel: ContactKernel| {
+            let inputs = PairInputs {
+                i: &i,
+                j: &j,
+                r_eff: &r_eff,
+                pos: &pos,
+                vel: &vel,
+                ang: &ang,
+                rad: &rad,
+                mass: &mass,
+                mat: &mat,
+                table: &full,
+                all_lanes: full.iter().all(ContactParams::has_lanes),
+                n_mat,
+                dt: 1e-6,
+                kernel,
+                periodic: None,
+            };
+            let mut st = states.clone();
+            let mut touching = vec![true; st.len()];
+            let mut sink = Record::default();
+            let deepest = inputs.run(
+                0,
+                StateSlice {
+                    state: &mut st,
+                    touching: &mut touching,
+                },
+                &mut sink,
+            );
+            let bits: Vec<[u64; 8]> = st
+                .iter()
+                .map(|s| {
+                    let mut b = [0; 8];
+                    for (k, x) in s
+                        .tangential
+                        .to_array()
+                        .into_iter()
+                        .chain(s.rolling.to_array())
+                        .chain([s.normal_force, s.tangential_force_sq])
+                        .enumerate()
+                    {
+                        b[k] = x.to_bits();
+                    }
+                    b
+                })
+                .collect();
+            (sink.0, bits, touching, deepest.1)
+        };
+        let scalar = run(ContactKernel::Scalar);
+        assert!(scalar.0.len() > 100, "{} touching pairs", scalar.0.len());
+        for isa in Isa::available() {
+            assert_eq!(run(ContactKernel::Batched(isa)), scalar, "{}", isa.name());
+        }
+    }
+}

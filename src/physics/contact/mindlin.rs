@@ -90,6 +90,9 @@ mod tests {
         };
         let k_n = 2.0 * e_star * (1e-3f64 * 1e-6).sqrt();
         let ratio = spring_at(&p, 1e-6, 1e-3, 1.0).stiffness / k_n;
-        assert!((ratio - 2.0 * (1.0 - nu) / (2.0 - nu)).abs() < 1e-12, "{ratio}");
+        assert!(
+            (ratio - 2.0 * (1.0 - nu) / (2.0 - nu)).abs() < 1e-12,
+            "{ratio}"
+        );
     }
 }

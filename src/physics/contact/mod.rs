@@ -196,7 +196,9 @@ pub fn evaluate(
     let v_contact = g.relative_velocity + (g.arm_i * g.angular_i + g.arm_j * g.angular_j).cross(n);
     let v_n = v_contact.dot(n);
     let f_n = match p.model.normal {
-        NormalLaw::Linear => linear_spring_dashpot::normal_force(&NormalParams::of(p), g.overlap, v_n),
+        NormalLaw::Linear => {
+            linear_spring_dashpot::normal_force(&NormalParams::of(p), g.overlap, v_n)
+        }
         NormalLaw::Hertz => hertz::normal_force(
             &HertzParams::of(p),
             g.overlap,
