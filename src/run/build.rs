@@ -142,6 +142,7 @@ pub fn build(
         stability_limit: stability.limit,
         stiffest: stability.stiffest,
         worst_cases,
+        rayleigh_time_step: spec.rayleigh_time_step(),
         laws,
         materials: table,
     };

@@ -191,6 +191,13 @@ pub fn print_header(spec: &RunSpec, d: &Derived, n: usize) {
         d.stiffest,
         spec.dt / d.stability_limit
     );
+    if let Some(t) = d.rayleigh_time_step {
+        eprintln!(
+            "[{}]   Rayleigh time step {t:.4e} s (dt is {:.2} of it)",
+            spec.name,
+            spec.dt / t
+        );
+    }
     for w in &d.worst_cases {
         let verdict = if w.lambda < crate::observe::stability::LIMIT {
             "passes"

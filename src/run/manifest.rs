@@ -58,6 +58,10 @@ pub struct Derived {
     /// exists (see [`observe::stability::worst_cases`](crate::observe::stability::worst_cases)).
     #[serde(default)]
     pub worst_cases: Vec<WorstCase>,
+    /// The Rayleigh time step of the smallest sphere of a Hertz material, s (for comparison
+    /// with other codes; the check uses `stability_limit`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rayleigh_time_step: Option<f64>,
     /// The laws of every pair of materials and the kernel that evaluates them, one line per
     /// pair: `"glass–glass: linear/linear/spring, batched-avx2 kernel (walls: scalar)"`.
     #[serde(default)]

@@ -160,6 +160,31 @@ impl RunSpec {
         Ok((table, walls))
     }
 
+    /// The Rayleigh time step π R √(ρ/G)/(0.1631 ν + 0.8766) (G = E/(2(1 + ν))) of the
+    /// smallest sphere of each Hertz material with spheres, the least of them (s), as Yade
+    /// and LIGGGHTS users quote it; None without a Hertz material.
+    pub fn rayleigh_time_step(&self) -> Option<f64> {
+        let r = 0.5 * self.min_diameter()?;
+        (0..=self.species.len() as u16)
+            .filter(|&k| self.has_spheres_of(k))
+            .filter_map(|k| match self.material_spec(k)?.normal {
+                crate::run::material_spec::NormalSpec::Hertz {
+                    young_modulus,
+                    poisson_ratio,
+                    ..
+                } => {
+                    let g = young_modulus / (2.0 * (1.0 + poisson_ratio));
+                    let rho = self.density_of(k);
+                    Some(
+                        std::f64::consts::PI * r * (rho / g).sqrt()
+                            / (0.1631 * poisson_ratio + 0.8766),
+                    )
+                }
+                _ => None,
+            })
+            .reduce(f64::min)
+    }
+
     /// The material and the reference mass of its spheres, or an error saying what is
     /// missing.
     pub fn contact(&self) -> Result<(MaterialSpec, ContactParams, f64)> {

@@ -80,20 +80,31 @@ pub struct ContactParams {
     /// Clip the normal force at zero (no attraction at the end of a damped contact). Off by
     /// default, as in MercuryDPM's `LinearViscoelasticNormalSpecies`.
     pub clip_normal_force: bool,
-    /// The law of each part.
+    /// The law of each part. (The fields from here on default when a manifest written
+    /// before them is read: the paper's law, whose constants are the ones above.)
+    #[serde(default)]
     pub model: ContactModel,
     /// E* of the pair, Pa: 1/E* = (1 − ν_i²)/E_i + (1 − ν_j²)/E_j (Hertz; 0 otherwise).
+    #[serde(default)]
     pub contact_modulus: f64,
     /// G* of the pair, Pa: 1/G* = 2(2 − ν_i)(1 + ν_i)/E_i + 2(2 − ν_j)(1 + ν_j)/E_j
     /// (Mindlin; 0 otherwise).
+    #[serde(default)]
     pub contact_shear_modulus: f64,
     /// The normal restitution e the Hertz damping is calibrated to (1 for the linear law,
     /// whose e follows from k and γ_n).
+    #[serde(default = "elastic")]
     pub restitution: f64,
     /// The Hertz damping coefficient c (dimensionless): γ_n = c √(m* k_n(δ)) and
     /// γ_t = c √(m* k_t(δ)), from [`restitution`](Self::restitution) by
     /// [`hertz_damping_for`].
+    #[serde(default)]
     pub hertz_damping: f64,
+}
+
+/// The restitution of a manifest written before the Hertz law (serde's default).
+fn elastic() -> f64 {
+    1.0
 }
 
 /// The paper's contact constants (protocol §1) with μ_p = 0.5: k = 2032.23 N/m,
