@@ -172,6 +172,18 @@ pub fn register(engine: &mut Engine) {
                          of their own with `material: \"name\"` on the wall",
                     );
                 }
+                if m.model() != first.model() {
+                    return fail(
+                        "material",
+                        format!(
+                            "the laws of \"{name}\" ({}) differ from those of the run's first \
+                             material ({}): unlike laws have no mixed model, so every material \
+                             of a run uses the same `normal`, `tangential` and `rolling` laws",
+                            m.model().describe(),
+                            first.model().describe()
+                        ),
+                    );
+                }
                 if m.rolling_arm != first.rolling_arm
                     || m.clip_normal_force != first.clip_normal_force
                 {
