@@ -193,7 +193,7 @@ pub fn print_header(spec: &RunSpec, d: &Derived, n: usize) {
     );
     if let Some(t) = d.rayleigh_time_step {
         eprintln!(
-            "[{}]   Rayleigh time step {t:.4e} s (dt is {:.2} of it)",
+            "[{}]   Rayleigh time step {t:.4e} s (dt is {:.3} of it)",
             spec.name,
             spec.dt / t
         );
