@@ -106,6 +106,29 @@ fn collision_scenario_reproduces_the_analytic_restitution() {
 }
 
 #[test]
+fn chung_ooi_scenarios_rebound_as_hertz_theory_says() {
+    // The scripts of Chung & Ooi's tests 1–3 run end to end through the script API (the
+    // force-level comparison is tests/validation/chung_ooi.rs): elastic impacts rebound at
+    // the impact speed (the step is t_c/1000: 1e-6), and test 3's rebounds are the e asked
+    // (the dashpot's half-kick error, 1.1e-3 at e = 0.2; 2e-3 allowed).
+    for script in ["test1-two-spheres", "test2-sphere-on-plane"] {
+        let out = fresh_dir(&format!("shipped-{script}"));
+        let path = scenario(&format!("validation/chung-ooi/{script}.rhai"));
+        let d = run_file(&path, env(&out, 1, &[])).unwrap();
+        let rebound = float(&d, "rebound");
+        assert!((rebound - 1.0).abs() < 1e-5, "{script}: rebound {rebound}");
+    }
+    let out = fresh_dir("shipped-test3-restitution");
+    let path = scenario("validation/chung-ooi/test3-restitution.rhai");
+    let d = run_file(&path, env(&out, 1, &[])).unwrap();
+    let measured = d.into_array().expect("an array of five restitutions");
+    for (e, got) in [0.2, 0.4, 0.6, 0.8, 1.0].iter().zip(measured) {
+        let got = got.as_float().unwrap();
+        assert!((got / e - 1.0).abs() < 2e-3, "e {e}: measured {got}");
+    }
+}
+
+#[test]
 fn incline_scenario_rolls_without_slipping() {
     let out = fresh_dir("shipped-incline");
     let d = run_file(&scenario("validation/incline.rhai"), env(&out, 1, &[])).unwrap();
