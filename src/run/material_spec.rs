@@ -154,7 +154,7 @@ impl MaterialSpec {
         if model.normal == NormalLaw::Hertz && model.rolling == RollingLaw::Spring {
             return refuse(
                 "the rolling spring takes k_r as a ratio of a constant k, which the Hertz \
-                 normal law does not have: use `rolling: \"none\"`",
+                 normal law does not have: use `rolling: \"epsd2\"` or `\"none\"`",
             );
         }
         Ok(())
@@ -182,8 +182,10 @@ impl MaterialSpec {
         p.model = self.model();
         p.tangential_stiffness = self.tangential_stiffness_ratio * k;
         p.tangential_damping = self.tangential_damping_ratio * g;
-        p.rolling_stiffness = self.rolling_stiffness_ratio * k;
-        p.rolling_damping = self.rolling_damping_ratio * g;
+        if self.rolling == RollingLaw::Spring {
+            p.rolling_stiffness = self.rolling_stiffness_ratio * k;
+            p.rolling_damping = self.rolling_damping_ratio * g;
+        }
         p.sliding_friction = self.friction;
         p.rolling_friction = self.rolling_friction;
         p.rolling_arm = self.rolling_arm;
@@ -197,6 +199,7 @@ impl MaterialSpec {
     fn hertz_contact(&self, young: f64, poisson: f64, restitution: f64) -> Result<ContactParams> {
         let mut p = ContactParams::hertz_mindlin((young, poisson), None, 1.0, self.friction)?;
         p.model = self.model();
+        p.rolling_friction = self.rolling_friction;
         p.rolling_arm = self.rolling_arm;
         p.clip_normal_force = self.clip_normal_force;
         p.set_restitution(restitution)?;

@@ -106,6 +106,16 @@ pub fn register(engine: &mut Engine) {
                 Some(name) => parse_part(RollingLaw::REGISTRY, "rolling", name)
                     .map_err(|e| format!("material: {e}"))?,
             };
+            if rolling == RollingLaw::Epsd2 {
+                if !o.has("rolling_friction") {
+                    return fail("material", "`rolling: \"epsd2\"` needs `rolling_friction` (μ_r > 0)");
+                }
+                for key in ["rolling_stiffness_ratio", "rolling_damping_ratio", "rolling_arm"] {
+                    if o.has(key) {
+                        return fail("material", format!("`{key}` belongs to the rolling spring; `rolling: \"epsd2\"` takes only `rolling_friction` (its stiffness is 2.25 μ_r² R*² k_n, its arm R*)"));
+                    }
+                }
+            }
             if rolling == RollingLaw::None {
                 for key in ["rolling_friction", "rolling_stiffness_ratio", "rolling_damping_ratio", "rolling_arm", "wall_rolling_friction"] {
                     if o.has(key) {

@@ -114,6 +114,11 @@ pub enum RollingLaw {
     Spring,
     /// No rolling resistance.
     None,
+    /// LIGGGHTS's elastic–plastic spring–dashpot `epsd2` (Iwashita & Oda 1998; Ai, Chen,
+    /// Rotter & Ooi 2011, model C without its dashpot): a torsion spring of stiffness
+    /// 2.25 μ_r² R*² k_n with the cap μ_r R* |f_n|
+    /// ([`rolling_resistance::epsd2_torque`](crate::physics::contact::rolling_resistance::epsd2_torque)).
+    Epsd2,
 }
 
 impl RollingLaw {
@@ -125,6 +130,11 @@ impl RollingLaw {
             "rolling spring k_r, dashpot γ_r, cap μ_r |f_n|",
         ),
         ("none", RollingLaw::None, "no rolling resistance"),
+        (
+            "epsd2",
+            RollingLaw::Epsd2,
+            "elastic–plastic torsion spring 2.25 μ_r² R*² k_n, cap μ_r R* |f_n| (LIGGGHTS)",
+        ),
     ];
 
     /// The script name.

@@ -205,8 +205,33 @@ impl ContactParams {
         let rolling = match self.model.rolling {
             RollingLaw::Spring => self.rolling_stiffness,
             RollingLaw::None => 0.0,
+            // The spring 2.25 μ_r² k_n acts on the arm R*; the stability check applies the
+            // run's rolling arm, so it is rescaled to that arm.
+            RollingLaw::Epsd2 => {
+                let arm = self.rolling_arm.arm(r_eff);
+                let k =
+                    2.25 * self.rolling_friction.powi(2) * self.secant_stiffness(overlap, r_eff);
+                if arm > 0.0 {
+                    k * (r_eff / arm).powi(2)
+                } else {
+                    k
+                }
+            }
         };
         [normal, tangential, rolling]
+    }
+
+    /// The normal law's secant stiffness f_el/δ at overlap `overlap` (m) of a contact of
+    /// effective radius `r_eff` (m), N/m: k for the linear law, 4/3 E* √(R* δ) for Hertz (the
+    /// k_n of LIGGGHTS's `epsd2`).
+    #[inline]
+    pub fn secant_stiffness(&self, overlap: f64, r_eff: f64) -> f64 {
+        match self.model.normal {
+            NormalLaw::Linear => self.normal_stiffness,
+            NormalLaw::Hertz => {
+                4.0 / 3.0 * self.contact_modulus * (r_eff * overlap.max(0.0)).sqrt()
+            }
+        }
     }
 
     /// The dashpots of the three modes at that overlap for effective mass `m_eff` (kg),
@@ -223,7 +248,7 @@ impl ContactParams {
         };
         let rolling = match self.model.rolling {
             RollingLaw::Spring => self.rolling_damping,
-            RollingLaw::None => 0.0,
+            RollingLaw::None | RollingLaw::Epsd2 => 0.0,
         };
         [normal, tangential, rolling]
     }

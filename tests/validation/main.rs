@@ -7,6 +7,7 @@ mod common;
 mod curved_walls;
 mod determinism;
 mod energy_balance;
+mod epsd2_incline;
 mod guards;
 mod history_survives_removal;
 mod incline_friction;

@@ -255,7 +255,12 @@ pub fn worst_cases(
         } else {
             0.0
         },
-        rolling_friction: if p.rolling_stiffness > 0.0 { 1.0 } else { 0.0 },
+        // A rolling spring sticks at μ_r = 1; epsd2's stiffness is set by its own μ_r.
+        rolling_friction: match p.model.rolling {
+            crate::world::RollingLaw::Epsd2 => p.rolling_friction,
+            _ if p.rolling_stiffness > 0.0 => 1.0,
+            _ => 0.0,
+        },
         ..*p
     };
     let (sphere, wall) = (&sticking(sphere), &sticking(wall));

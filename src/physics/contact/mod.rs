@@ -179,7 +179,8 @@ pub fn effective_radius(ri: f64, rj: f64) -> f64 {
 /// |F_t| ≤ μ_p |f_n| at the contact point; [`rolling_torque`](rolling_resistance::rolling_torque)
 /// from the rolling spring ξ_r with |F_r| ≤ μ_r |f_n|. Hertz
 /// ([`hertz::normal_force`]) and Mindlin ([`mindlin::spring_at`], on the same history spring)
-/// replace the normal and tangential parts; rolling `none` exerts no torque and keeps ξ_r = 0.
+/// replace the normal and tangential parts; rolling `none` exerts no torque and keeps ξ_r = 0;
+/// rolling `epsd2` is [`rolling_resistance::epsd2_torque`].
 ///
 /// The contact point moves with velocity v_ij = v_i − v_j + (a_i ω_i + a_j ω_j) × n relative to
 /// j; v_n = v_ij·n, v_t = v_ij − v_n n. Torques: a_i n × F_t on i, a_j n × F_t on j, plus ±M_r.
@@ -245,6 +246,16 @@ pub fn evaluate(
             *rolling = DVec3::ZERO;
             DVec3::ZERO
         }
+        RollingLaw::Epsd2 => rolling_resistance::epsd2_torque(
+            rolling,
+            n,
+            g.angular_i - g.angular_j,
+            g.effective_radius,
+            p.rolling_friction,
+            p.secant_stiffness(g.overlap, g.effective_radius),
+            f_abs,
+            dt,
+        ),
     };
     let n_cross_ft = n.cross(f_t);
     ContactForces {

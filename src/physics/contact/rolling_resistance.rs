@@ -74,6 +74,55 @@ pub fn rolling_torque(
     arm * n.cross(f)
 }
 
+/// LIGGGHTS's `rolling_friction epsd2` (Iwashita & Oda, *J. Eng. Mech.* 124, 285 (1998);
+/// Ai, Chen, Rotter & Ooi, *Powder Technol.* 206, 269 (2011), their model C without the
+/// viscous part; Wensrich & Katterfeld 2012):
+///
+/// M_r ← M_r − k_R Δθ_r,  k_R = 2.25 μ_r² R*² k_n,  |M_r| ≤ μ_r R* |f_n|,
+///
+/// with Δθ_r = (ω_i − ω_j)_⊥ Δt the relative rolling rotation of the step (its part in the
+/// tangent plane) and k_n the normal law's stiffness f_el/δ (k for the linear law,
+/// 4/3 E* √(R* δ) for Hertz, as LIGGGHTS takes it). It is the capped spring of
+/// [`rolling_torque`] with the arm a = R* (a displacement ξ_r = R* θ_r and a "force"
+/// k_r ξ_r with k_r = 2.25 μ_r² k_n, capped at μ_r |f_n|, torque a n × F_r) and no dashpot.
+/// The spring holds the accumulated rotation (not LIGGGHTS's accumulated torque), so as
+/// k_n changes with δ the torque follows the current stiffness, as Mindlin's force does.
+///
+/// - `spring` (m): ξ_r, the contact's history; `normal_stiffness` (N/m): k_n;
+/// - `friction`: μ_r; `effective_radius` (m): R*; |f_n| (N), Δt (s).
+///
+/// A sphere held by it on an incline stays at rest below tan θ = μ_r (the torque
+/// m g R sin θ of the friction force then stays under the cap μ_r R m g cos θ). Returns the
+/// torque on i.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn epsd2_torque(
+    spring: &mut DVec3,
+    n: DVec3,
+    relative_angular_velocity: DVec3,
+    effective_radius: f64,
+    friction: f64,
+    normal_stiffness: f64,
+    normal_force_abs: f64,
+    dt: f64,
+) -> DVec3 {
+    let p = RollingParams {
+        stiffness: 2.25 * friction * friction * normal_stiffness,
+        damping: 0.0,
+        friction,
+        arm: RollingArm::Lammps,
+    };
+    rolling_torque(
+        spring,
+        n,
+        relative_angular_velocity,
+        effective_radius,
+        &p,
+        normal_force_abs,
+        dt,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -103,6 +152,23 @@ mod tests {
         );
         assert!(m.dot(w) < 0.0, "torque opposes the relative rotation");
         assert!(m.z.abs() < 1e-20, "no twisting torque");
+    }
+
+    #[test]
+    fn epsd2_is_a_torsion_spring_of_its_stiffness_capped_at_mu_r_r_fn() {
+        // A small relative rotation: M = k_R θ with k_R = 2.25 μ_r² R*² k_n.
+        let (mu, r, kn) = (0.2, 1e-3, 1000.0);
+        let mut xi = DVec3::ZERO;
+        let w = DVec3::new(0.0, 1.0, 0.0);
+        let dt = 1e-6;
+        let m = epsd2_torque(&mut xi, DVec3::Z, w, r, mu, kn, 1.0, dt);
+        let k_r = 2.25 * mu * mu * r * r * kn;
+        assert!((m.length() - k_r * dt).abs() < 1e-9 * k_r * dt, "{m}");
+        assert!(m.dot(w) < 0.0);
+        // A large one: capped at μ_r R* |f_n|.
+        let mut xi = DVec3::ZERO;
+        let m = epsd2_torque(&mut xi, DVec3::Z, w * 1e6, r, mu, kn, 1.0, dt);
+        assert!((m.length() - mu * r * 1.0).abs() < 1e-15, "{m}");
     }
 
     #[test]
