@@ -16,6 +16,7 @@ use rayon::prelude::*;
 
 use crate::error::{ErrorKind, UnjamError};
 use crate::physics::broadphase::{ROW_CHUNK, single_chunk, split_at_ends};
+use crate::physics::contact::batch::LaneLaw;
 use crate::physics::contact::kernel::{Deepest, PairInputs, StateSlice, deeper};
 use crate::physics::contact::{
     ContactGeometry, ContactKernel, ContactState, ContactStore, WallContactStore, WallLoad,
@@ -23,9 +24,8 @@ use crate::physics::contact::{
 };
 use crate::physics::tasks::{Across, BlockTasks, Rows, TaskWork, Waiting, task_fn};
 use crate::world::{
-    AngularVelocity, ContactParams, Fault, Force, Gravity, Mass, MaterialId, Materials, Particle,
-    PeriodicBox, Position, Radius, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall,
-    WallIndex,
+    AngularVelocity, Fault, Force, Gravity, Mass, MaterialId, Materials, Particle, PeriodicBox,
+    Position, Radius, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall, WallIndex,
 };
 
 /// The particle–wall candidates of a block: the walls by index, and per particle row the
@@ -81,7 +81,7 @@ fn accumulate_wall_contacts(
             };
             let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
             // The wall is infinitely heavy: m* = m.
-            let g = if p.has_lanes() {
+            let g = if !p.model.needs_mass() {
                 g
             } else {
                 g.with_mass(mass[r].0)
@@ -188,7 +188,7 @@ pub fn accumulate_contact_forces(
         mass,
         mat,
         table,
-        all_lanes: table.iter().all(ContactParams::has_lanes),
+        lane_law: LaneLaw::of_table(table),
         n_mat,
         dt,
         kernel: *kernel,

@@ -170,10 +170,17 @@ impl ContactModel {
         rolling: RollingLaw::None,
     };
 
-    /// Whether the batched SIMD kernel has lanes for this combination (only the paper's law
-    /// today); every other combination runs in the scalar kernel, pair by pair.
+    /// Whether the batched SIMD kernel has lanes for this combination (the paper's law and
+    /// Hertz–Mindlin without rolling resistance); every other combination runs in the scalar
+    /// law, pair by pair.
     pub fn has_lanes(&self) -> bool {
-        *self == Self::LINEAR
+        *self == Self::LINEAR || *self == Self::HERTZ_MINDLIN
+    }
+
+    /// Whether a law of this combination reads the pair's effective mass m* (Hertz's and
+    /// Mindlin's dashpots).
+    pub fn needs_mass(&self) -> bool {
+        self.normal == NormalLaw::Hertz || self.tangential == TangentialLaw::Mindlin
     }
 
     /// `normal/tangential/rolling`, e.g. `hertz/mindlin/none`.
@@ -335,10 +342,14 @@ mod tests {
     }
 
     #[test]
-    fn only_the_papers_combination_has_lanes() {
+    fn the_papers_combination_and_hertz_mindlin_have_lanes() {
         assert!(ContactModel::LINEAR.has_lanes());
         assert!(ContactModel::default().has_lanes());
-        assert!(!ContactModel::HERTZ_MINDLIN.has_lanes());
+        assert!(ContactModel::HERTZ_MINDLIN.has_lanes());
+        let mut rolling = ContactModel::LINEAR;
+        rolling.rolling = RollingLaw::Epsd2;
+        assert!(!rolling.has_lanes());
+        assert!(ContactModel::HERTZ_MINDLIN.needs_mass() && !ContactModel::LINEAR.needs_mass());
         assert_eq!(ContactModel::HERTZ_MINDLIN.describe(), "hertz/mindlin/none");
     }
 }

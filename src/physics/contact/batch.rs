@@ -62,6 +62,8 @@ pub struct PairBatch {
     pub tangential_force_sq: Lane,
     /// δ / min(R_i, R_j).
     pub overlap_fraction: Lane,
+    /// m* = m_i m_j/(m_i + m_j), kg (read by the Hertz–Mindlin lanes only).
+    pub m_eff: Lane,
 }
 
 /// One capped spring–dashpot's constants per lane (the sliding or the rolling spring).
@@ -92,6 +94,12 @@ pub struct LaneParams {
     pub rolling: LaneSpring,
     /// The rolling arm per R_eff (a = this × R_eff).
     pub arm: Lane,
+    /// E*, Pa (Hertz).
+    pub modulus: Lane,
+    /// G*, Pa (Mindlin).
+    pub shear_modulus: Lane,
+    /// The Hertz damping coefficient c.
+    pub hertz_damping: Lane,
 }
 
 impl LaneSpring {
@@ -121,6 +129,43 @@ struct Spring {
     back: f64,
     g: f64,
     mu: f64,
+}
+
+/// Which laws the batches of a contact stage evaluate, and whether every pair has them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LaneLaw {
+    /// The batches run [`evaluate_lanes_hertz`] (Hertz–Mindlin) rather than
+    /// [`evaluate_lanes`] (the paper's law).
+    pub hertz: bool,
+    /// Every entry of the material table has these laws: no pair needs to be asked.
+    pub uniform: bool,
+}
+
+impl LaneLaw {
+    /// The lane law of a material table: Hertz–Mindlin where every entry is, else the
+    /// paper's; uniform where every entry has it.
+    pub fn of_table(table: &[ContactParams]) -> Self {
+        let hertz = !table.is_empty()
+            && table
+                .iter()
+                .all(|p| p.model == crate::world::ContactModel::HERTZ_MINDLIN);
+        let uniform = hertz
+            || table
+                .iter()
+                .all(|p| p.model == crate::world::ContactModel::LINEAR);
+        Self { hertz, uniform }
+    }
+
+    /// Whether the batches evaluate the laws of `p` (else the scalar law does).
+    #[inline(always)]
+    pub fn covers(self, p: &ContactParams) -> bool {
+        p.model
+            == if self.hertz {
+                crate::world::ContactModel::HERTZ_MINDLIN
+            } else {
+                crate::world::ContactModel::LINEAR
+            }
+    }
 }
 
 /// A SIMD instruction set the batched contact stage is compiled for (chosen at run time).
@@ -240,6 +285,9 @@ impl PairBatch {
         q.tangential.set(l, &TangentialParams::of(p));
         q.rolling.set(l, &rolling.spring());
         q.arm[l] = rolling.arm.arm(1.0);
+        q.modulus[l] = p.contact_modulus;
+        q.shear_modulus[l] = p.contact_shear_modulus;
+        q.hertz_damping[l] = p.hertz_damping;
     }
 }
 
@@ -357,6 +405,90 @@ pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
     }
 }
 
+/// Hertz–Mindlin without rolling resistance
+/// ([`ContactModel::HERTZ_MINDLIN`](crate::world::ContactModel::HERTZ_MINDLIN)) on every lane of
+/// `b`: the arithmetic of [`evaluate`](super::evaluate) with
+/// [`hertz::normal_force`](super::hertz::normal_force) and
+/// [`mindlin::spring_at`](super::mindlin::spring_at), operation for operation, so that the
+/// bits are the scalar law's (the Coulomb caps and the zero-damping branches become blends).
+/// Reads the lanes' m* as well. `dt` is Δt, s.
+#[inline(always)]
+pub fn evaluate_lanes_hertz(b: &mut PairBatch, dt: f64) {
+    for l in 0..LANES {
+        let at = |a: &[Lane; 3]| [a[0][l], a[1][l], a[2][l]];
+        let dist = b.dist_sq[l].sqrt();
+        let inv = 1.0 / dist;
+        let d = at(&b.d);
+        let n = [d[0] * inv, d[1] * inv, d[2] * inv];
+        let (ri, rj) = (b.ri[l], b.rj[l]);
+        let overlap = (ri + rj) - dist;
+        let arm_i = ri - 0.5 * overlap;
+        let arm_j = rj - 0.5 * overlap;
+        let (wi, wj, v) = (at(&b.wi), at(&b.wj), at(&b.v));
+        let lever = [
+            arm_i * wi[0] + arm_j * wj[0],
+            arm_i * wi[1] + arm_j * wj[1],
+            arm_i * wi[2] + arm_j * wj[2],
+        ];
+        let spin = cross(lever, n);
+        let vc = [v[0] + spin[0], v[1] + spin[1], v[2] + spin[2]];
+        let v_n = (vc[0] * n[0]) + (vc[1] * n[1]) + (vc[2] * n[2]);
+        let q = &b.params;
+        let (modulus, c, m_eff, r_eff) = (q.modulus[l], q.hertz_damping[l], b.m_eff[l], b.r_eff[l]);
+        // hertz::normal_force
+        let root = (r_eff * overlap).sqrt();
+        let elastic = 4.0 / 3.0 * modulus * root * overlap;
+        let k_n = 2.0 * modulus * root;
+        let damped = elastic + c * (m_eff * k_n).sqrt() * v_n;
+        let f_lin = if c == 0.0 { elastic } else { damped };
+        let f_n = if q.clip[l] != 0.0 {
+            f_lin.max(0.0)
+        } else {
+            f_lin
+        };
+        let f_abs = f_n.abs();
+        let kept = q.clip[l] != 0.0 && f_n == 0.0;
+        let v_t = [vc[0] - v_n * n[0], vc[1] - v_n * n[1], vc[2] - v_n * n[2]];
+        // mindlin::spring_at
+        let k_t = 8.0 * q.shear_modulus[l] * (r_eff * overlap).sqrt();
+        let g_t = if c == 0.0 {
+            0.0
+        } else {
+            c * (m_eff * k_t).sqrt()
+        };
+        let spring = Spring {
+            k: k_t,
+            back: -1.0 / k_t,
+            g: g_t,
+            mu: q.tangential.friction[l],
+        };
+        let (f_t, xi_t) = capped_spring(at(&b.tangential), n, v_t, spring, f_abs, dt);
+        let nft = cross(n, f_t);
+        let old_t = at(&b.tangential);
+        for c in 0..3 {
+            // Rolling `none`: the scalar law adds a zero torque (+0.0 on i, −0.0 on j) and
+            // zeroes the rolling spring.
+            let (f, ti, tj) = (
+                f_t[c] - f_n * n[c],
+                arm_i * nft[c] + 0.0,
+                arm_j * nft[c] - 0.0,
+            );
+            b.force[c][l] = if kept { 0.0 } else { f };
+            b.torque_i[c][l] = if kept { 0.0 } else { ti };
+            b.torque_j[c][l] = if kept { 0.0 } else { tj };
+            b.tangential[c][l] = if kept { old_t[c] } else { xi_t[c] };
+            b.rolling[c][l] = if kept { b.rolling[c][l] } else { 0.0 };
+        }
+        b.normal_force[l] = f_n;
+        b.tangential_force_sq[l] = if kept {
+            0.0
+        } else {
+            (f_t[0] * f_t[0]) + (f_t[1] * f_t[1]) + (f_t[2] * f_t[2])
+        };
+        b.overlap_fraction[l] = overlap / ri.min(rj);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use glam::DVec3;
@@ -443,6 +575,119 @@ mod tests {
                     out.tangential_force_sq.to_bits()
                 );
                 assert_eq!(b.overlap_fraction[l].to_bits(), frac.to_bits());
+            }
+        }
+    }
+
+    /// As [`check_against_scalar`], for Hertz–Mindlin: random moduli, restitutions (1 among
+    /// them: no damping), frictions (0 among them), clipped and not, masses of each pair.
+    fn check_hertz_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
+        let mut rng = Rng(0x7f4a_7c15_9e37_79b9);
+        let dt = 1e-6;
+        // The damping of a few restitutions, clipped and not, found once (each is a
+        // bisection over integrated collisions).
+        let calibrated: Vec<[(f64, f64); 2]> = [0.25, 0.5, 0.8]
+            .iter()
+            .map(|&e| {
+                [false, true].map(|clip| {
+                    let c = crate::world::contact_model::hertz_damping_for(e, clip).unwrap();
+                    (e, c)
+                })
+            })
+            .collect();
+        for round in 0..300 {
+            let mut b = PairBatch::default();
+            let mut expected = Vec::new();
+            for l in 0..LANES {
+                let (ri, rj) = (
+                    5e-4 * (0.8 + 0.4 * rng.next()),
+                    5e-4 * (0.8 + 0.4 * rng.next()),
+                );
+                let dir = rng.vec(1.0).normalize();
+                let xi = rng.vec(1e-2);
+                let xj = xi + dir * (ri + rj) * (1.0 - 0.01 * rng.next());
+                let (vi, vj, wi, wj) = (rng.vec(0.3), rng.vec(0.3), rng.vec(50.0), rng.vec(50.0));
+                let clip = round % 2 == 0;
+                let (e, c) = if l % 4 == 0 {
+                    (1.0, 0.0)
+                } else {
+                    calibrated[(rng.next() * 3.0) as usize % 3][clip as usize]
+                };
+                let mu = if l % 5 == 0 { 0.0 } else { rng.next() };
+                let mut p = ContactParams::hertz_mindlin(
+                    (1e7 * (1.0 + 9.0 * rng.next()), 0.45 * rng.next()),
+                    Some((1e7 * (1.0 + 9.0 * rng.next()), 0.45 * rng.next())),
+                    1.0,
+                    mu,
+                )
+                .unwrap();
+                p.clip_normal_force = clip;
+                (p.restitution, p.hertz_damping) = (e, c);
+                let scale = if l % 2 == 0 { 1e-9 } else { 1e-5 };
+                let (mut t, mut r) = (rng.vec(scale), rng.vec(scale));
+                let r_eff = crate::physics::contact::effective_radius(ri, rj);
+                let (mi, mj) = (1e-6 * (0.5 + rng.next()), 1e-6 * (0.5 + rng.next()));
+                let m_eff = mi * mj / (mi + mj);
+                let g = ContactGeometry::spheres(xi, xj, ri, rj, r_eff, vi, vj, wi, wj)
+                    .unwrap()
+                    .with_mass(m_eff);
+                let d = xj - xi;
+                for c in 0..3 {
+                    b.d[c][l] = d[c];
+                    b.v[c][l] = (vi - vj)[c];
+                    b.wi[c][l] = wi[c];
+                    b.wj[c][l] = wj[c];
+                    b.tangential[c][l] = t[c];
+                    b.rolling[c][l] = r[c];
+                }
+                b.dist_sq[l] = d.length_squared();
+                (b.ri[l], b.rj[l], b.r_eff[l], b.m_eff[l]) = (ri, rj, r_eff, m_eff);
+                b.set_params(l, &p);
+                let out = evaluate(&g, &p, &mut t, &mut r, dt);
+                expected.push((out, t, r, g.overlap / ri.min(rj)));
+            }
+            run(&mut b, dt);
+            for (l, (out, t, r, frac)) in expected.iter().enumerate() {
+                let got = |a: &[Lane; 3]| DVec3::new(a[0][l], a[1][l], a[2][l]);
+                let bits = |v: DVec3| v.to_array().map(f64::to_bits);
+                assert_eq!(bits(got(&b.force)), bits(out.force), "force, lane {l}");
+                assert_eq!(bits(got(&b.torque_i)), bits(out.torque_i), "torque i");
+                assert_eq!(bits(got(&b.torque_j)), bits(out.torque_j), "torque j");
+                assert_eq!(bits(got(&b.tangential)), bits(*t), "tangential spring");
+                assert_eq!(bits(got(&b.rolling)), bits(*r), "rolling spring");
+                assert_eq!(b.normal_force[l].to_bits(), out.normal_force.to_bits());
+                assert_eq!(
+                    b.tangential_force_sq[l].to_bits(),
+                    out.tangential_force_sq.to_bits()
+                );
+                assert_eq!(b.overlap_fraction[l].to_bits(), frac.to_bits());
+            }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn hertz_avx2(b: &mut PairBatch, dt: f64) {
+        evaluate_lanes_hertz(b, dt)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn hertz_avx512(b: &mut PairBatch, dt: f64) {
+        evaluate_lanes_hertz(b, dt)
+    }
+
+    #[test]
+    #[allow(unsafe_code)]
+    fn hertz_lanes_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set() {
+        check_hertz_against_scalar(evaluate_lanes_hertz);
+        #[cfg(target_arch = "x86_64")]
+        for isa in Isa::available() {
+            match isa {
+                Isa::Baseline => {}
+                // SAFETY: `Isa::available` lists only instruction sets the CPU reports.
+                Isa::Avx2 => check_hertz_against_scalar(|b, dt| unsafe { hertz_avx2(b, dt) }),
+                Isa::Avx512 => check_hertz_against_scalar(|b, dt| unsafe { hertz_avx512(b, dt) }),
             }
         }
     }

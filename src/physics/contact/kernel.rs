@@ -3,8 +3,9 @@
 //! particles through a `Sink` — the scalar reference loop, and the batched loop that
 //! evaluates [`LANES`] pairs at once with [`evaluate_lanes`], compiled for AVX2 and AVX-512F
 //! and picked at run time ([`ContactKernel`]). Both add in pair order, so they give the same
-//! sums and the same bits. A pair whose laws have no lanes
-//! ([`ContactParams::has_lanes`]) is evaluated by the scalar law inside the batched loop, in
+//! sums and the same bits. The batches run the paper's law ([`evaluate_lanes`]) or, where
+//! every pair of the run is Hertz–Mindlin, [`evaluate_lanes_hertz`] ([`LaneLaw`]). A pair
+//! whose laws the batches do not run is evaluated by the scalar law inside the batched loop, in
 //! its place in pair order (the lanes gathered before it are flushed first), so a run may mix
 //! both and still sum every particle's contacts in list order. Reads positions, velocities,
 //! radii, masses, materials, the pair lists and the periodic box; writes the pairs' history
@@ -16,7 +17,9 @@
 use glam::DVec3;
 
 use crate::physics::broadphase::split_at_ends;
-use crate::physics::contact::batch::{LANES, PairBatch, evaluate_lanes};
+use crate::physics::contact::batch::{
+    LANES, LaneLaw, PairBatch, evaluate_lanes, evaluate_lanes_hertz,
+};
 use crate::physics::contact::{ContactGeometry, ContactKernel, ContactState, Isa, evaluate};
 use crate::world::{
     AngularVelocity, ContactParams, Mass, MaterialId, PeriodicBox, Position, Radius, Velocity,
@@ -70,8 +73,9 @@ pub(crate) struct PairInputs<'a> {
     pub(crate) mass: &'a [Mass],
     pub(crate) mat: &'a [MaterialId],
     pub(crate) table: &'a [ContactParams],
-    /// Whether every entry of `table` has lanes (then the batched loop never looks).
-    pub(crate) all_lanes: bool,
+    /// Which lanes the batches run, and whether every pair has them (then the batched loop
+    /// never asks).
+    pub(crate) lane_law: LaneLaw,
     pub(crate) n_mat: usize,
     pub(crate) dt: f64,
     pub(crate) kernel: ContactKernel,
@@ -108,7 +112,7 @@ impl PairInputs<'_> {
             self.ang[b].0,
         )?;
         let p = self.params(a, b);
-        let g = if p.has_lanes() {
+        let g = if !p.model.needs_mass() {
             g
         } else {
             let (ma, mb) = (self.mass[a].0, self.mass[b].0);
@@ -144,13 +148,13 @@ macro_rules! run_batched_on {
         #[doc = $doc]
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $feature)]
-        fn $name<S: Sink>(
+        fn $name<S: Sink, const HERTZ: bool>(
             inputs: &PairInputs,
             first: usize,
             states: StateSlice,
             sink: &mut S,
         ) -> Deepest {
-            run_batched(inputs, first, states, sink)
+            run_batched::<S, HERTZ>(inputs, first, states, sink)
         }
     };
 }
@@ -167,7 +171,7 @@ run_batched_on!(
 /// the particles lane by lane — in pair order, as the scalar loop does, so the sums and the
 /// bits are the same.
 #[inline(always)]
-fn run_batched<S: Sink>(
+fn run_batched<S: Sink, const HERTZ: bool>(
     inputs: &PairInputs,
     first: usize,
     StateSlice {
@@ -224,11 +228,11 @@ fn run_batched<S: Sink>(
             let o = o as usize;
             let k = first + o;
             let (a, b) = (inputs.i[k] as usize, inputs.j[k] as usize);
-            if !inputs.all_lanes && !inputs.params(a, b).has_lanes() {
+            if !inputs.lane_law.uniform && !inputs.lane_law.covers(inputs.params(a, b)) {
                 // No lanes for this pair's laws: the lanes gathered so far first, then this
                 // pair by the scalar law, so the sums keep pair order.
                 if m > 0 {
-                    flush(&mut lanes, m, states, sink, &mut deepest);
+                    flush::<S, HERTZ>(&mut lanes, m, states, sink, &mut deepest);
                     m = 0;
                 }
                 if let Some((out, fraction)) = inputs.scalar_pair(k, a, b, &mut states[o]) {
@@ -254,6 +258,10 @@ fn run_batched<S: Sink>(
             batch.ri[m] = inputs.rad[a].0;
             batch.rj[m] = inputs.rad[b].0;
             batch.r_eff[m] = inputs.r_eff[k];
+            if HERTZ {
+                let (ma, mb) = (inputs.mass[a].0, inputs.mass[b].0);
+                batch.m_eff[m] = ma * mb / (ma + mb);
+            }
             let entry = inputs.mat[a].0 as usize * inputs.n_mat + inputs.mat[b].0 as usize;
             if lanes.loaded[m] != entry {
                 batch.set_params(m, &inputs.table[entry]);
@@ -263,13 +271,13 @@ fn run_batched<S: Sink>(
             lanes.rows[m] = (a, b);
             m += 1;
             if m == LANES {
-                flush(&mut lanes, LANES, states, sink, &mut deepest);
+                flush::<S, HERTZ>(&mut lanes, LANES, states, sink, &mut deepest);
                 m = 0;
             }
         }
     }
     if m > 0 {
-        flush(&mut lanes, m, states, sink, &mut deepest);
+        flush::<S, HERTZ>(&mut lanes, m, states, sink, &mut deepest);
     }
     deepest
 }
@@ -305,7 +313,7 @@ struct Lanes<'a> {
 /// Evaluates the first `m` lanes and adds their forces and torques into the particles, lane by
 /// lane (pair order); stores each pair's new history and forces.
 #[inline(always)]
-fn flush<S: Sink>(
+fn flush<S: Sink, const HERTZ: bool>(
     lanes: &mut Lanes,
     m: usize,
     states: &mut [ContactState],
@@ -313,7 +321,11 @@ fn flush<S: Sink>(
     deepest: &mut Deepest,
 ) {
     let batch = &mut lanes.batch;
-    evaluate_lanes(batch, lanes.inputs.dt);
+    if HERTZ {
+        evaluate_lanes_hertz(batch, lanes.inputs.dt);
+    } else {
+        evaluate_lanes(batch, lanes.inputs.dt);
+    }
     let at = |a: &[[f64; LANES]; 3], l: usize| DVec3::new(a[0][l], a[1][l], a[2][l]);
     for l in 0..m {
         let (a, b) = lanes.rows[l];
@@ -342,14 +354,29 @@ impl PairInputs<'_> {
                 if std::arch::is_x86_feature_detected!("avx512f") =>
             {
                 // SAFETY: the CPU has just reported AVX-512F.
-                unsafe { run_avx512(self, first, states, sink) }
+                unsafe {
+                    if self.lane_law.hertz {
+                        run_avx512::<S, true>(self, first, states, sink)
+                    } else {
+                        run_avx512::<S, false>(self, first, states, sink)
+                    }
+                }
             }
             #[cfg(target_arch = "x86_64")]
             ContactKernel::Batched(Isa::Avx2) if std::arch::is_x86_feature_detected!("avx2") => {
                 // SAFETY: the CPU has just reported AVX2.
-                unsafe { run_avx2(self, first, states, sink) }
+                unsafe {
+                    if self.lane_law.hertz {
+                        run_avx2::<S, true>(self, first, states, sink)
+                    } else {
+                        run_avx2::<S, false>(self, first, states, sink)
+                    }
+                }
             }
-            ContactKernel::Batched(_) => run_batched(self, first, states, sink),
+            ContactKernel::Batched(_) if self.lane_law.hertz => {
+                run_batched::<S, true>(self, first, states, sink)
+            }
+            ContactKernel::Batched(_) => run_batched::<S, false>(self, first, states, sink),
         }
     }
 
@@ -447,8 +474,21 @@ mod tests {
     #[test]
     fn every_combination_gives_the_same_bits_in_the_batched_and_the_scalar_kernel() {
         let mut rng = Rng(0x2545_f491_4f6c_dd1d);
-        let table = every_combination(&mut rng);
-        assert!(table.len() >= 3, "{} combinations", table.len());
+        let mixed = every_combination(&mut rng);
+        assert!(mixed.len() >= 3, "{} combinations", mixed.len());
+        // Hertz–Mindlin alone (the batches run its lanes), then every combination together
+        // (the batches run the paper's lanes, the scalar law the others).
+        let hertz: Vec<ContactParams> = (0..3)
+            .flat_map(|_| every_combination(&mut rng))
+            .filter(|p| p.model == ContactModel::HERTZ_MINDLIN)
+            .collect();
+        assert!(LaneLaw::of_table(&hertz).hertz && !LaneLaw::of_table(&mixed).uniform);
+        for table in [hertz, mixed] {
+            same_bits_in_both_kernels(&table, &mut rng);
+        }
+    }
+
+    fn same_bits_in_both_kernels(table: &[ContactParams], rng: &mut Rng) {
         // One material per combination, each touching only itself (a diagonal table: the
         // off-diagonal entries are never used).
         let n_mat = table.len();
@@ -466,15 +506,15 @@ mod tests {
         for k in 0..n {
             let r = 5e-4 * (0.8 + 0.4 * rng.next());
             let x = if k % 2 == 0 {
-                v(&mut rng, 1.0)
+                v(rng, 1.0)
             } else {
                 let prev: DVec3 = pos.last().map(|p: &Position| p.0).unwrap();
                 let rp = rad.last().map(|r: &Radius| r.0).unwrap();
-                prev + v(&mut rng, 1.0).normalize() * (r + rp) * (0.99 + 0.015 * rng.next())
+                prev + v(rng, 1.0).normalize() * (r + rp) * (0.99 + 0.015 * rng.next())
             };
             pos.push(Position(x));
-            vel.push(Velocity(v(&mut rng, 0.2)));
-            ang.push(AngularVelocity(v(&mut rng, 100.0)));
+            vel.push(Velocity(v(rng, 0.2)));
+            ang.push(AngularVelocity(v(rng, 100.0)));
             rad.push(Radius(r));
             mass.push(Mass(2500.0 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r));
             mat.push(MaterialId(if k % 2 == 0 {
@@ -494,8 +534,8 @@ mod tests {
             .collect();
         let mut states = vec![ContactState::default(); i.len()];
         for s in &mut states {
-            s.tangential = v(&mut rng, 1e-6);
-            s.rolling = v(&mut rng, 1e-6);
+            s.tangential = v(rng, 1e-6);
+            s.rolling = v(rng, 1e-6);
         }
         let run = |kernel: ContactKernel| {
             let inputs = PairInputs {
@@ -509,7 +549,7 @@ mod tests {
                 mass: &mass,
                 mat: &mat,
                 table: &full,
-                all_lanes: full.iter().all(ContactParams::has_lanes),
+                lane_law: LaneLaw::of_table(&full),
                 n_mat,
                 dt: 1e-6,
                 kernel,
