@@ -335,11 +335,28 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 
-/// The contact law on every lane of `b` (lanes past the pairs filled hold stale but finite
-/// data or zeros; their results are ignored). `dt` is Δt, s.
-#[inline(always)]
-pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
-    for l in 0..LANES {
+/// The geometry and kinematics of lane `l`, as [`ContactGeometry::separated`] and the start
+/// of [`evaluate`](super::evaluate) compute them, operation for operation: the unit normal,
+/// the radii, the overlap, the arms R − δ/2, the spins, the contact point's relative velocity
+/// v_c and its normal part v_n.
+///
+/// [`ContactGeometry::separated`]: super::ContactGeometry::separated
+struct LaneContact {
+    n: [f64; 3],
+    ri: f64,
+    rj: f64,
+    overlap: f64,
+    arm_i: f64,
+    arm_j: f64,
+    wi: [f64; 3],
+    wj: [f64; 3],
+    vc: [f64; 3],
+    v_n: f64,
+}
+
+impl LaneContact {
+    #[inline(always)]
+    fn of(b: &PairBatch, l: usize) -> Self {
         let at = |a: &[Lane; 3]| [a[0][l], a[1][l], a[2][l]];
         let dist = b.dist_sq[l].sqrt();
         let inv = 1.0 / dist;
@@ -358,6 +375,39 @@ pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
         let spin = cross(lever, n);
         let vc = [v[0] + spin[0], v[1] + spin[1], v[2] + spin[2]];
         let v_n = (vc[0] * n[0]) + (vc[1] * n[1]) + (vc[2] * n[2]);
+        Self {
+            n,
+            ri,
+            rj,
+            overlap,
+            arm_i,
+            arm_j,
+            wi,
+            wj,
+            vc,
+            v_n,
+        }
+    }
+}
+
+/// The contact law on every lane of `b` (lanes past the pairs filled hold stale but finite
+/// data or zeros; their results are ignored). `dt` is Δt, s.
+#[inline(always)]
+pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
+    for l in 0..LANES {
+        let at = |a: &[Lane; 3]| [a[0][l], a[1][l], a[2][l]];
+        let LaneContact {
+            n,
+            ri,
+            rj,
+            overlap,
+            arm_i,
+            arm_j,
+            wi,
+            wj,
+            vc,
+            v_n,
+        } = LaneContact::of(b, l);
         let q = &b.params;
         let f_lin = q.normal_stiffness[l] * overlap + q.normal_damping[l] * v_n;
         let f_n = if q.clip[l] != 0.0 {
@@ -416,23 +466,17 @@ pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
 pub fn evaluate_lanes_hertz(b: &mut PairBatch, dt: f64) {
     for l in 0..LANES {
         let at = |a: &[Lane; 3]| [a[0][l], a[1][l], a[2][l]];
-        let dist = b.dist_sq[l].sqrt();
-        let inv = 1.0 / dist;
-        let d = at(&b.d);
-        let n = [d[0] * inv, d[1] * inv, d[2] * inv];
-        let (ri, rj) = (b.ri[l], b.rj[l]);
-        let overlap = (ri + rj) - dist;
-        let arm_i = ri - 0.5 * overlap;
-        let arm_j = rj - 0.5 * overlap;
-        let (wi, wj, v) = (at(&b.wi), at(&b.wj), at(&b.v));
-        let lever = [
-            arm_i * wi[0] + arm_j * wj[0],
-            arm_i * wi[1] + arm_j * wj[1],
-            arm_i * wi[2] + arm_j * wj[2],
-        ];
-        let spin = cross(lever, n);
-        let vc = [v[0] + spin[0], v[1] + spin[1], v[2] + spin[2]];
-        let v_n = (vc[0] * n[0]) + (vc[1] * n[1]) + (vc[2] * n[2]);
+        let LaneContact {
+            n,
+            ri,
+            rj,
+            overlap,
+            arm_i,
+            arm_j,
+            vc,
+            v_n,
+            ..
+        } = LaneContact::of(b, l);
         let q = &b.params;
         let (modulus, c, m_eff, r_eff) = (q.modulus[l], q.hertz_damping[l], b.m_eff[l], b.r_eff[l]);
         // hertz::normal_force
@@ -490,232 +534,4 @@ pub fn evaluate_lanes_hertz(b: &mut PairBatch, dt: f64) {
 }
 
 #[cfg(test)]
-mod tests {
-    use glam::DVec3;
-
-    use super::*;
-    use crate::physics::contact::{ContactGeometry, evaluate};
-    use crate::world::RollingArm;
-
-    /// A small deterministic generator (xorshift) for the random contacts.
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn sym(&mut self, scale: f64) -> f64 {
-            (2.0 * self.next() - 1.0) * scale
-        }
-        fn vec(&mut self, scale: f64) -> DVec3 {
-            DVec3::new(self.sym(scale), self.sym(scale), self.sym(scale))
-        }
-    }
-
-    /// Fills a batch with random touching contacts — sticking and sliding, clipped and not,
-    /// frictionless and frictional, both rolling arms — and checks every output bit against
-    /// the scalar law.
-    fn check_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
-        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-        let dt = 1e-5;
-        for round in 0..500 {
-            let mut b = PairBatch::default();
-            let mut expected = Vec::new();
-            for l in 0..LANES {
-                let (ri, rj) = (
-                    5e-4 * (0.8 + 0.4 * rng.next()),
-                    5e-4 * (0.8 + 0.4 * rng.next()),
-                );
-                let dir = rng.vec(1.0).normalize();
-                let xi = rng.vec(1e-2);
-                let xj = xi + dir * (ri + rj) * (1.0 - 0.02 * rng.next());
-                let (vi, vj, wi, wj) = (rng.vec(0.1), rng.vec(0.1), rng.vec(50.0), rng.vec(50.0));
-                let mut p = ContactParams::linear(2032.23, 0.0136)
-                    .with_mercury_ratios(if l % 4 == 0 { 0.0 } else { rng.next() }, 0.05);
-                p.clip_normal_force = round % 2 == 0;
-                p.rolling_arm = if l % 3 == 0 {
-                    RollingArm::Lammps
-                } else {
-                    RollingArm::MercuryDpm
-                };
-                // Springs from tiny (sticking) to large (sliding).
-                let scale = if l % 2 == 0 { 1e-9 } else { 1e-5 };
-                let (mut t, mut r) = (rng.vec(scale), rng.vec(scale));
-                let r_eff = crate::physics::contact::effective_radius(ri, rj);
-                let g = ContactGeometry::spheres(xi, xj, ri, rj, r_eff, vi, vj, wi, wj).unwrap();
-                let d = xj - xi;
-                for c in 0..3 {
-                    b.d[c][l] = d[c];
-                    b.v[c][l] = (vi - vj)[c];
-                    b.wi[c][l] = wi[c];
-                    b.wj[c][l] = wj[c];
-                    b.tangential[c][l] = t[c];
-                    b.rolling[c][l] = r[c];
-                }
-                b.dist_sq[l] = d.length_squared();
-                (b.ri[l], b.rj[l], b.r_eff[l]) = (ri, rj, r_eff);
-                b.set_params(l, &p);
-                let out = evaluate(&g, &p, &mut t, &mut r, dt);
-                expected.push((out, t, r, g.overlap / ri.min(rj)));
-            }
-            run(&mut b, dt);
-            for (l, (out, t, r, frac)) in expected.iter().enumerate() {
-                let got = |a: &[Lane; 3]| DVec3::new(a[0][l], a[1][l], a[2][l]);
-                let bits = |v: DVec3| v.to_array().map(f64::to_bits);
-                assert_eq!(bits(got(&b.force)), bits(out.force), "force, lane {l}");
-                assert_eq!(bits(got(&b.torque_i)), bits(out.torque_i), "torque i");
-                assert_eq!(bits(got(&b.torque_j)), bits(out.torque_j), "torque j");
-                assert_eq!(bits(got(&b.tangential)), bits(*t), "tangential spring");
-                assert_eq!(bits(got(&b.rolling)), bits(*r), "rolling spring");
-                assert_eq!(b.normal_force[l].to_bits(), out.normal_force.to_bits());
-                assert_eq!(
-                    b.tangential_force_sq[l].to_bits(),
-                    out.tangential_force_sq.to_bits()
-                );
-                assert_eq!(b.overlap_fraction[l].to_bits(), frac.to_bits());
-            }
-        }
-    }
-
-    /// As [`check_against_scalar`], for Hertz–Mindlin: random moduli, restitutions (1 among
-    /// them: no damping), frictions (0 among them), clipped and not, masses of each pair.
-    fn check_hertz_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
-        let mut rng = Rng(0x7f4a_7c15_9e37_79b9);
-        let dt = 1e-6;
-        // The damping of a few restitutions, clipped and not, found once (each is a
-        // bisection over integrated collisions).
-        let calibrated: Vec<[(f64, f64); 2]> = [0.25, 0.5, 0.8]
-            .iter()
-            .map(|&e| {
-                [false, true].map(|clip| {
-                    let c = crate::world::contact_model::hertz_damping_for(e, clip).unwrap();
-                    (e, c)
-                })
-            })
-            .collect();
-        for round in 0..300 {
-            let mut b = PairBatch::default();
-            let mut expected = Vec::new();
-            for l in 0..LANES {
-                let (ri, rj) = (
-                    5e-4 * (0.8 + 0.4 * rng.next()),
-                    5e-4 * (0.8 + 0.4 * rng.next()),
-                );
-                let dir = rng.vec(1.0).normalize();
-                let xi = rng.vec(1e-2);
-                let xj = xi + dir * (ri + rj) * (1.0 - 0.01 * rng.next());
-                let (vi, vj, wi, wj) = (rng.vec(0.3), rng.vec(0.3), rng.vec(50.0), rng.vec(50.0));
-                let clip = round % 2 == 0;
-                let (e, c) = if l % 4 == 0 {
-                    (1.0, 0.0)
-                } else {
-                    calibrated[(rng.next() * 3.0) as usize % 3][clip as usize]
-                };
-                let mu = if l % 5 == 0 { 0.0 } else { rng.next() };
-                let mut p = ContactParams::hertz_mindlin(
-                    (1e7 * (1.0 + 9.0 * rng.next()), 0.45 * rng.next()),
-                    Some((1e7 * (1.0 + 9.0 * rng.next()), 0.45 * rng.next())),
-                    1.0,
-                    mu,
-                )
-                .unwrap();
-                p.clip_normal_force = clip;
-                (p.restitution, p.hertz_damping) = (e, c);
-                let scale = if l % 2 == 0 { 1e-9 } else { 1e-5 };
-                let (mut t, mut r) = (rng.vec(scale), rng.vec(scale));
-                let r_eff = crate::physics::contact::effective_radius(ri, rj);
-                let (mi, mj) = (1e-6 * (0.5 + rng.next()), 1e-6 * (0.5 + rng.next()));
-                let m_eff = mi * mj / (mi + mj);
-                let g = ContactGeometry::spheres(xi, xj, ri, rj, r_eff, vi, vj, wi, wj)
-                    .unwrap()
-                    .with_mass(m_eff);
-                let d = xj - xi;
-                for c in 0..3 {
-                    b.d[c][l] = d[c];
-                    b.v[c][l] = (vi - vj)[c];
-                    b.wi[c][l] = wi[c];
-                    b.wj[c][l] = wj[c];
-                    b.tangential[c][l] = t[c];
-                    b.rolling[c][l] = r[c];
-                }
-                b.dist_sq[l] = d.length_squared();
-                (b.ri[l], b.rj[l], b.r_eff[l], b.m_eff[l]) = (ri, rj, r_eff, m_eff);
-                b.set_params(l, &p);
-                let out = evaluate(&g, &p, &mut t, &mut r, dt);
-                expected.push((out, t, r, g.overlap / ri.min(rj)));
-            }
-            run(&mut b, dt);
-            for (l, (out, t, r, frac)) in expected.iter().enumerate() {
-                let got = |a: &[Lane; 3]| DVec3::new(a[0][l], a[1][l], a[2][l]);
-                let bits = |v: DVec3| v.to_array().map(f64::to_bits);
-                assert_eq!(bits(got(&b.force)), bits(out.force), "force, lane {l}");
-                assert_eq!(bits(got(&b.torque_i)), bits(out.torque_i), "torque i");
-                assert_eq!(bits(got(&b.torque_j)), bits(out.torque_j), "torque j");
-                assert_eq!(bits(got(&b.tangential)), bits(*t), "tangential spring");
-                assert_eq!(bits(got(&b.rolling)), bits(*r), "rolling spring");
-                assert_eq!(b.normal_force[l].to_bits(), out.normal_force.to_bits());
-                assert_eq!(
-                    b.tangential_force_sq[l].to_bits(),
-                    out.tangential_force_sq.to_bits()
-                );
-                assert_eq!(b.overlap_fraction[l].to_bits(), frac.to_bits());
-            }
-        }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn hertz_avx2(b: &mut PairBatch, dt: f64) {
-        evaluate_lanes_hertz(b, dt)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
-    fn hertz_avx512(b: &mut PairBatch, dt: f64) {
-        evaluate_lanes_hertz(b, dt)
-    }
-
-    #[test]
-    #[allow(unsafe_code)]
-    fn hertz_lanes_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set() {
-        check_hertz_against_scalar(evaluate_lanes_hertz);
-        #[cfg(target_arch = "x86_64")]
-        for isa in Isa::available() {
-            match isa {
-                Isa::Baseline => {}
-                // SAFETY: `Isa::available` lists only instruction sets the CPU reports.
-                Isa::Avx2 => check_hertz_against_scalar(|b, dt| unsafe { hertz_avx2(b, dt) }),
-                Isa::Avx512 => check_hertz_against_scalar(|b, dt| unsafe { hertz_avx512(b, dt) }),
-            }
-        }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn lanes_avx2(b: &mut PairBatch, dt: f64) {
-        evaluate_lanes(b, dt)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
-    fn lanes_avx512(b: &mut PairBatch, dt: f64) {
-        evaluate_lanes(b, dt)
-    }
-
-    #[test]
-    #[allow(unsafe_code)]
-    fn lanes_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set() {
-        check_against_scalar(evaluate_lanes);
-        #[cfg(target_arch = "x86_64")]
-        for isa in Isa::available() {
-            match isa {
-                Isa::Baseline => {}
-                // SAFETY: `Isa::available` lists only instruction sets the CPU reports.
-                Isa::Avx2 => check_against_scalar(|b, dt| unsafe { lanes_avx2(b, dt) }),
-                Isa::Avx512 => check_against_scalar(|b, dt| unsafe { lanes_avx512(b, dt) }),
-            }
-        }
-    }
-}
+mod tests;

@@ -165,9 +165,9 @@ mod tests {
         let k_r = 2.25 * mu * mu * r * r * kn;
         assert!((m.length() - k_r * dt).abs() < 1e-9 * k_r * dt, "{m}");
         assert!(m.dot(w) < 0.0);
-        // A large one: capped at μ_r R* |f_n|.
+        // A large one (k_R θ = 9e-4 N m against the cap 2e-4): capped at μ_r R* |f_n|.
         let mut xi = DVec3::ZERO;
-        let m = epsd2_torque(&mut xi, DVec3::Z, w * 1e6, r, mu, kn, 1.0, dt);
+        let m = epsd2_torque(&mut xi, DVec3::Z, w * 1e7, r, mu, kn, 1.0, dt);
         assert!((m.length() - mu * r * 1.0).abs() < 1e-15, "{m}");
     }
 
