@@ -26,6 +26,11 @@ pub struct Variant {
     /// Rebuild the neighbour list at every step instead of when the Verlet skin requires it
     /// (`rebuild=every`: times the rebuild itself, as in a flowing packing).
     pub rebuild_every_step: bool,
+    /// Hertz–Mindlin instead of the paper's law (`law=hertz`), matched to the packing (see
+    /// [`hertz_matched`]).
+    pub hertz: bool,
+    /// A time step of its own, s (`dt=S`; default the packing's).
+    pub dt: Option<f64>,
 }
 
 impl Default for Variant {
@@ -35,6 +40,8 @@ impl Default for Variant {
             skin_d: 0.1,
             kernel: ContactKernel::default(),
             rebuild_every_step: false,
+            hertz: false,
+            dt: None,
         }
     }
 }
@@ -63,6 +70,21 @@ impl Variant {
                     v.skin_d = s;
                 }
                 "rebuild=every" => v.rebuild_every_step = true,
+                "law=hertz" => v.hertz = true,
+                "law=linear" => v.hertz = false,
+                p if p.starts_with("dt=") => {
+                    let dt: f64 = p[3..].parse().map_err(|_| {
+                        UnjamError::invalid(format!(
+                            "--variants: `{p}`: the step is a number of seconds"
+                        ))
+                    })?;
+                    if !(dt > 0.0 && dt.is_finite() && dt <= 1e-3) {
+                        return Err(UnjamError::invalid(format!(
+                            "--variants: `{p}`: the step must lie in (0, 1e-3] s"
+                        )));
+                    }
+                    v.dt = Some(dt);
+                }
                 "rebuild=verlet" => v.rebuild_every_step = false,
                 p if p.starts_with("kernel=") => {
                     v.kernel = ContactKernel::parse(&p[7..])
@@ -71,7 +93,7 @@ impl Variant {
                 other => {
                     return Err(UnjamError::invalid(format!(
                         "--variants: unknown variant `{other}` (use single, multi, skin=D, \
-                         kernel=K, rebuild=every|verlet, joined by +)"
+                         kernel=K, rebuild=every|verlet, law=linear|hertz, dt=S, joined by +)"
                     )));
                 }
             }
@@ -90,8 +112,54 @@ impl Variant {
         } else {
             ""
         };
-        format!("{e}+skin={}+{}{rebuild}", self.skin_d, self.kernel.name())
+        let law = if self.hertz { "+law=hertz" } else { "" };
+        let dt = self.dt.map(|d| format!("+dt={d:e}")).unwrap_or_default();
+        format!(
+            "{e}+skin={}+{}{rebuild}{law}{dt}",
+            self.skin_d,
+            self.kernel.name()
+        )
     }
+}
+
+/// The packing's material table turned Hertz–Mindlin (ν = 0.25, rolling none) at matched
+/// stiffness: the tangent stiffness 2 E* √(R* δ̄) at the mean overlap δ̄ of its touching
+/// pairs (from their normal forces, δ̄ = f̄_n/k) equals the linear k, with the linear law's
+/// pair restitution and friction. `radius` is the spheres' radius, `mass` their mass (m).
+pub fn hertz_matched(
+    sim: &crate::simulation::Simulation,
+    radius: f64,
+    mass: f64,
+) -> Result<crate::world::Materials> {
+    let linear = *sim.materials().spheres();
+    let store = sim
+        .world()
+        .resource::<crate::physics::contact::ContactStore>();
+    let (sum, count) = store
+        .touching_states()
+        .fold((0.0, 0usize), |(s, c), (_, st)| {
+            (s + st.normal_force.max(0.0), c + 1)
+        });
+    if count == 0 {
+        return Err(UnjamError::invalid(
+            "law=hertz: the packing has no contacts",
+        ));
+    }
+    let mean_overlap = sum / count as f64 / linear.normal_stiffness;
+    let r_eff = 0.5 * radius;
+    let e_star = linear.normal_stiffness / (2.0 * (r_eff * mean_overlap).sqrt());
+    // E* = E/(2(1 − ν²)) for two spheres of one material.
+    let nu = 0.25;
+    let young = 2.0 * (1.0 - nu * nu) * e_star;
+    let restitution = linear.collision(0.5 * mass).map_or(0.5, |c| c.restitution);
+    let p = ContactParams::hertz_mindlin((young, nu), None, restitution, linear.sliding_friction)?;
+    let mut table = sim.materials().clone();
+    for a in 0..table.len() as u16 {
+        for b in a..table.len() as u16 {
+            table.set_pair(a, b, p)?;
+        }
+    }
+    Ok(table)
 }
 
 /// What to time.
@@ -280,6 +348,15 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         let mut best: Option<Fastest> = None;
         for _ in 0..opts.repeat {
             let mut sim = col.settled_cached(&path, &criterion)?;
+            if let Some(dt) = v.dt {
+                let mut clock = sim.world_mut().resource_mut::<crate::world::SimClock>();
+                (clock.dt, clock.history_dt) = (dt, dt);
+            }
+            if v.hertz {
+                let m = 2500.0 * std::f64::consts::PI * col.diameter.powi(3) / 6.0;
+                let table = hertz_matched(&sim, 0.5 * col.diameter, m)?;
+                sim.set_materials(table)?;
+            }
             sim.set_executor(v.executor)?;
             sim.set_skin(v.skin_d * col.diameter)?;
             sim.set_contact_kernel(v.kernel);
