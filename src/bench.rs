@@ -26,8 +26,8 @@ pub struct Variant {
     /// Rebuild the neighbour list at every step instead of when the Verlet skin requires it
     /// (`rebuild=every`: times the rebuild itself, as in a flowing packing).
     pub rebuild_every_step: bool,
-    /// Hertz–Mindlin instead of the paper's law (`law=hertz`), matched to the packing (see
-    /// [`hertz_matched`]).
+    /// Hertz–Mindlin instead of the paper's law (`law=hertz`): a packing settled with it, its
+    /// constants matched to the linear packing (see [`hertz_matched`]), at [`HERTZ_DT`].
     pub hertz: bool,
     /// A time step of its own, s (`dt=S`; default the packing's).
     pub dt: Option<f64>,
@@ -122,15 +122,20 @@ impl Variant {
     }
 }
 
-/// The packing's material table turned Hertz–Mindlin (ν = 0.25, rolling none) at matched
-/// stiffness: the tangent stiffness 2 E* √(R* δ̄) at the mean overlap δ̄ of its touching
-/// pairs (from their normal forces, δ̄ = f̄_n/k) equals the linear k, with the linear law's
-/// pair restitution and friction. `radius` is the spheres' radius, `mass` their mass (m).
+/// The step of the Hertz–Mindlin packing, s: the Hertz check takes the tangent stiffness at
+/// the guard's deepest overlap (25 % of R), which the paper's 1e-5 s does not pass with the
+/// matched constants (their limit is 2.8e-6 s, set by the tangential mode).
+pub const HERTZ_DT: f64 = 2.5e-6;
+
+/// Hertz–Mindlin constants (ν = 0.25, rolling none) matched to the settled linear packing
+/// `sim`: the tangent stiffness 2 E* √(R* δ̄) at the mean overlap δ̄ of its touching pairs
+/// (from their normal forces, δ̄ = f̄_n/k) equals the linear k, with the linear law's pair
+/// restitution and friction. `radius` is the spheres' radius, `mass` their mass (m).
 pub fn hertz_matched(
     sim: &crate::simulation::Simulation,
     radius: f64,
     mass: f64,
-) -> Result<crate::world::Materials> {
+) -> Result<ContactParams> {
     let linear = *sim.materials().spheres();
     let store = sim
         .world()
@@ -152,14 +157,7 @@ pub fn hertz_matched(
     let nu = 0.25;
     let young = 2.0 * (1.0 - nu * nu) * e_star;
     let restitution = linear.collision(0.5 * mass).map_or(0.5, |c| c.restitution);
-    let p = ContactParams::hertz_mindlin((young, nu), None, restitution, linear.sliding_friction)?;
-    let mut table = sim.materials().clone();
-    for a in 0..table.len() as u16 {
-        for b in a..table.len() as u16 {
-            table.set_pair(a, b, p)?;
-        }
-    }
-    Ok(table)
+    ContactParams::hertz_mindlin((young, nu), None, restitution, linear.sliding_friction)
 }
 
 /// What to time.
@@ -342,20 +340,51 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         "packing ready in {:.1} s",
         t.elapsed().as_secs_f64()
     ));
+    // `law=hertz` times a packing settled with Hertz–Mindlin itself (cached beside the
+    // linear one): the linear packing is not at rest under the other law.
+    let hertz = match opts.variants.iter().any(|v| v.hertz) {
+        false => None,
+        true => {
+            let linear = col.settled_cached(&path, &criterion)?;
+            let m = col.density * std::f64::consts::PI * col.diameter.powi(3) / 6.0;
+            let contact = hertz_matched(&linear, 0.5 * col.diameter, m)?;
+            let hcol = Column {
+                contact,
+                dt: HERTZ_DT,
+                ..col.clone()
+            };
+            let stem = path
+                .file_stem()
+                .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+            let hpath = path.with_file_name(format!("{stem}-hertz.bin"));
+            if !hpath.exists() {
+                progress(&format!(
+                    "building the Hertz–Mindlin packing (E* matched to k at the mean overlap, \
+                     Δt = {HERTZ_DT:e} s; once, cached in {})",
+                    hpath.display()
+                ));
+            }
+            let t = Instant::now();
+            drop(hcol.settled_cached(&hpath, &criterion)?);
+            progress(&format!(
+                "Hertz–Mindlin packing ready in {:.1} s",
+                t.elapsed().as_secs_f64()
+            ));
+            Some((hcol, hpath))
+        }
+    };
     let mut out = Vec::new();
     for v in &opts.variants {
         let mut times = Vec::new();
         let mut best: Option<Fastest> = None;
         for _ in 0..opts.repeat {
-            let mut sim = col.settled_cached(&path, &criterion)?;
+            let mut sim = match (&hertz, v.hertz) {
+                (Some((hcol, hpath)), true) => hcol.settled_cached(hpath, &criterion)?,
+                _ => col.settled_cached(&path, &criterion)?,
+            };
             if let Some(dt) = v.dt {
                 let mut clock = sim.world_mut().resource_mut::<crate::world::SimClock>();
                 (clock.dt, clock.history_dt) = (dt, dt);
-            }
-            if v.hertz {
-                let m = 2500.0 * std::f64::consts::PI * col.diameter.powi(3) / 6.0;
-                let table = hertz_matched(&sim, 0.5 * col.diameter, m)?;
-                sim.set_materials(table)?;
             }
             sim.set_executor(v.executor)?;
             sim.set_skin(v.skin_d * col.diameter)?;
