@@ -6,7 +6,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
-use crate::world::{ContactModel, ContactParams, NormalLaw, RollingArm, RollingLaw, TangentialLaw};
+use crate::world::{
+    CohesionLaw, ContactModel, ContactParams, NormalLaw, RollingArm, RollingLaw, TangentialLaw,
+};
 
 /// How the normal spring–dashpot is given.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -84,6 +86,12 @@ pub struct MaterialSpec {
     /// The rolling law.
     #[serde(default)]
     pub rolling: RollingLaw,
+    /// The cohesion law.
+    #[serde(default)]
+    pub cohesion: CohesionLaw,
+    /// k_c of `sjkr` cohesion, J/m³.
+    #[serde(default)]
+    pub cohesion_energy_density: f64,
 }
 
 impl MaterialSpec {
@@ -113,6 +121,8 @@ impl MaterialSpec {
                 NormalLaw::Linear => RollingLaw::Spring,
                 NormalLaw::Hertz => RollingLaw::None,
             },
+            cohesion: CohesionLaw::None,
+            cohesion_energy_density: 0.0,
         }
     }
 
@@ -122,6 +132,7 @@ impl MaterialSpec {
             normal: self.normal.law(),
             tangential: self.tangential,
             rolling: self.rolling,
+            cohesion: self.cohesion,
         }
     }
 
@@ -190,6 +201,7 @@ impl MaterialSpec {
         p.rolling_friction = self.rolling_friction;
         p.rolling_arm = self.rolling_arm;
         p.clip_normal_force = self.clip_normal_force;
+        p.cohesion_energy_density = self.cohesion_energy_density;
         p.validate()?;
         Ok(p)
     }
@@ -202,6 +214,7 @@ impl MaterialSpec {
         p.rolling_friction = self.rolling_friction;
         p.rolling_arm = self.rolling_arm;
         p.clip_normal_force = self.clip_normal_force;
+        p.cohesion_energy_density = self.cohesion_energy_density;
         p.set_restitution(restitution)?;
         p.validate()?;
         Ok(p)

@@ -11,15 +11,17 @@ use crate::scenario::api::RunHandle;
 use crate::scenario::checks::material_pair;
 use crate::scenario::options::{Opts, Required, ScriptResult, fail};
 use crate::world::contact_model::parse_part;
-use crate::world::{NormalLaw, RollingArm, RollingLaw, TangentialLaw};
+use crate::world::{CohesionLaw, NormalLaw, RollingArm, RollingLaw, TangentialLaw};
 
 /// The options of the Hertz normal law and of the choice of laws (`material` only).
-const PARTS: [&str; 5] = [
+const PARTS: [&str; 7] = [
     "normal",
     "tangential",
     "rolling",
+    "cohesion",
     "young_modulus",
     "poisson_ratio",
+    "cohesion_energy_density",
 ];
 
 /// The options of the contact law, which `material` and `pair` both take.
@@ -106,6 +108,22 @@ pub fn register(engine: &mut Engine) {
                 Some(name) => parse_part(RollingLaw::REGISTRY, "rolling", name)
                     .map_err(|e| format!("material: {e}"))?,
             };
+            let cohesion = match part("cohesion")?.as_deref() {
+                None => CohesionLaw::None,
+                Some(name) => parse_part(CohesionLaw::REGISTRY, "cohesion", name)
+                    .map_err(|e| format!("material: {e}"))?,
+            };
+            let cohesion_energy_density = match cohesion {
+                CohesionLaw::None => {
+                    if o.has("cohesion_energy_density") {
+                        return fail("material", "`cohesion_energy_density` belongs to `cohesion: \"sjkr\"`");
+                    }
+                    0.0
+                }
+                CohesionLaw::Sjkr => o
+                    .positive("cohesion_energy_density", "J/m³")?
+                    .or_missing("material", "`cohesion: \"sjkr\"` needs `cohesion_energy_density` (k_c, J/m³)")?,
+            };
             if rolling == RollingLaw::Epsd2 {
                 if !o.has("rolling_friction") {
                     return fail("material", "`rolling: \"epsd2\"` needs `rolling_friction` (μ_r > 0)");
@@ -140,6 +158,8 @@ pub fn register(engine: &mut Engine) {
                 wall_rolling_friction: o.non_negative("wall_rolling_friction", "")?,
                 tangential,
                 rolling,
+                cohesion,
+                cohesion_energy_density,
                 ..base
             };
             m.check_model().map_err(|e| format!("material: {e}"))?;

@@ -143,6 +143,34 @@ impl RollingLaw {
     }
 }
 
+/// The cohesion part: an attraction added to the normal force while the spheres touch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum CohesionLaw {
+    /// No cohesion.
+    #[default]
+    None,
+    /// LIGGGHTS's simplified JKR, F = k_c A with A the contact area
+    /// ([`cohesion_sjkr`](crate::physics::contact::cohesion_sjkr)).
+    Sjkr,
+}
+
+impl CohesionLaw {
+    /// The script names of the cohesion laws.
+    pub const REGISTRY: Registry<Self> = &[
+        ("none", CohesionLaw::None, "no cohesion"),
+        (
+            "sjkr",
+            CohesionLaw::Sjkr,
+            "simplified JKR, F = k_c A while touching (LIGGGHTS cohesion sjkr)",
+        ),
+    ];
+
+    /// The script name.
+    pub fn name(self) -> &'static str {
+        name_of(Self::REGISTRY, &self)
+    }
+}
+
 /// The laws of one pair of materials, part by part.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct ContactModel {
@@ -152,6 +180,9 @@ pub struct ContactModel {
     pub tangential: TangentialLaw,
     /// Rolling part.
     pub rolling: RollingLaw,
+    /// Cohesion part.
+    #[serde(default)]
+    pub cohesion: CohesionLaw,
 }
 
 impl ContactModel {
@@ -160,6 +191,7 @@ impl ContactModel {
         normal: NormalLaw::Linear,
         tangential: TangentialLaw::Linear,
         rolling: RollingLaw::Spring,
+        cohesion: CohesionLaw::None,
     };
 
     /// Hertz–Mindlin without rolling resistance (LIGGGHTS's `hertz` with `tangential history`
@@ -168,6 +200,7 @@ impl ContactModel {
         normal: NormalLaw::Hertz,
         tangential: TangentialLaw::Mindlin,
         rolling: RollingLaw::None,
+        cohesion: CohesionLaw::None,
     };
 
     /// Whether the batched SIMD kernel has lanes for this combination (the paper's law and
@@ -183,10 +216,15 @@ impl ContactModel {
         self.normal == NormalLaw::Hertz || self.tangential == TangentialLaw::Mindlin
     }
 
-    /// `normal/tangential/rolling`, e.g. `hertz/mindlin/none`.
+    /// `normal/tangential/rolling`, e.g. `hertz/mindlin/none`, and `+cohesion` where there
+    /// is one (`linear/linear/spring+sjkr`).
     pub fn describe(&self) -> String {
+        let cohesion = match self.cohesion {
+            CohesionLaw::None => String::new(),
+            c => format!("+{}", c.name()),
+        };
         format!(
-            "{}/{}/{}",
+            "{}/{}/{}{cohesion}",
             self.normal.name(),
             self.tangential.name(),
             self.rolling.name()
@@ -295,6 +333,13 @@ mod tests {
         }
         for (name, law, _) in RollingLaw::REGISTRY {
             assert_eq!(parse_part(RollingLaw::REGISTRY, "rolling", name), Ok(*law));
+            assert_eq!(law.name(), *name);
+        }
+        for (name, law, _) in CohesionLaw::REGISTRY {
+            assert_eq!(
+                parse_part(CohesionLaw::REGISTRY, "cohesion", name),
+                Ok(*law)
+            );
             assert_eq!(law.name(), *name);
         }
     }

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
 use crate::world::contact_model::{
-    ContactModel, NormalLaw, RollingLaw, TangentialLaw, hertz_damping_for,
+    CohesionLaw, ContactModel, NormalLaw, RollingLaw, TangentialLaw, hertz_damping_for,
 };
 
 /// Which lever arm turns the rolling-resistance "force" into a torque.
@@ -54,6 +54,7 @@ impl RollingArm {
 /// | `contact_shear_modulus` | G* (Mindlin) | Pa |
 /// | `restitution` | e (Hertz damping) | – |
 /// | `hertz_damping` | c, γ = c √(m* k_tan) | – |
+/// | `cohesion_energy_density` | k_c (sjkr) | J/m³ |
 ///
 /// Which law each part uses is [`model`](Self::model); a law reads only its own fields (the
 /// linear normal law k and γ_n, Hertz E*, e and c, Mindlin G*).
@@ -100,6 +101,9 @@ pub struct ContactParams {
     /// [`hertz_damping_for`].
     #[serde(default)]
     pub hertz_damping: f64,
+    /// The cohesion energy density k_c of `sjkr` cohesion, J/m³ (0 without cohesion).
+    #[serde(default)]
+    pub cohesion_energy_density: f64,
 }
 
 /// The restitution of a manifest written before the Hertz law (serde's default).
@@ -146,6 +150,7 @@ impl ContactParams {
             contact_shear_modulus: 0.0,
             restitution: 1.0,
             hertz_damping: 0.0,
+            cohesion_energy_density: 0.0,
         }
     }
 
@@ -335,6 +340,7 @@ impl ContactParams {
             contact_shear_modulus: h(a.contact_shear_modulus, b.contact_shear_modulus),
             restitution: h(a.restitution, b.restitution),
             hertz_damping: a.hertz_damping,
+            cohesion_energy_density: h(a.cohesion_energy_density, b.cohesion_energy_density),
         };
         if a.model.normal == NormalLaw::Hertz && a.restitution != b.restitution {
             p.set_restitution(p.restitution)?;
@@ -408,6 +414,11 @@ impl ContactParams {
             ("contact_modulus E*", self.contact_modulus, "Pa"),
             ("contact_shear_modulus G*", self.contact_shear_modulus, "Pa"),
             ("hertz_damping c", self.hertz_damping, ""),
+            (
+                "cohesion_energy_density k_c",
+                self.cohesion_energy_density,
+                "J/m³",
+            ),
         ];
         for (name, value, unit) in finite {
             if !value.is_finite() || value < 0.0 {
@@ -427,6 +438,18 @@ impl ContactParams {
                     "restitution e = {} must lie in (0, 1]",
                     self.restitution
                 )));
+            }
+        }
+        if self.model.cohesion == CohesionLaw::Sjkr {
+            if self.cohesion_energy_density <= 0.0 {
+                return Err(UnjamError::invalid(
+                    "`cohesion: \"sjkr\"` needs a cohesion energy density k_c > 0 J/m³",
+                ));
+            }
+            if self.clip_normal_force {
+                return Err(UnjamError::invalid(
+                    "cohesion attracts, and `clip_normal_force` forbids attraction: use one",
+                ));
             }
         }
         if self.model.tangential == TangentialLaw::Mindlin

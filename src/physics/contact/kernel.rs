@@ -406,7 +406,9 @@ impl PairInputs<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::{ContactModel, NormalLaw, RollingArm, RollingLaw, TangentialLaw};
+    use crate::world::{
+        CohesionLaw, ContactModel, NormalLaw, RollingArm, RollingLaw, TangentialLaw,
+    };
 
     /// Records every addition in order.
     #[derive(Default)]
@@ -439,7 +441,10 @@ mod tests {
         let mut out = Vec::new();
         for &(_, normal, _) in NormalLaw::REGISTRY {
             for &(_, tangential, _) in TangentialLaw::REGISTRY {
-                for &(_, rolling, _) in RollingLaw::REGISTRY {
+                for (&(_, rolling, _), &(_, cohesion, _)) in RollingLaw::REGISTRY
+                    .iter()
+                    .flat_map(|r| CohesionLaw::REGISTRY.iter().map(move |c| (r, c)))
+                {
                     let mut p = match normal {
                         NormalLaw::Linear => {
                             ContactParams::linear(1000.0 + 2000.0 * rng.next(), 0.02 * rng.next())
@@ -457,7 +462,9 @@ mod tests {
                         normal,
                         tangential,
                         rolling,
+                        cohesion,
                     };
+                    p.cohesion_energy_density = 1e5 * (1.0 + rng.next());
                     if normal == NormalLaw::Hertz {
                         p.set_restitution(0.3 + 0.6 * rng.next()).unwrap();
                     }

@@ -6,6 +6,7 @@
 //! particle–wall contacts go through the same [`evaluate`].
 
 pub mod batch;
+pub mod cohesion_sjkr;
 pub mod hertz;
 pub mod kernel;
 pub mod linear_spring_dashpot;
@@ -22,7 +23,7 @@ pub use tangential_spring::TangentialParams;
 
 use glam::DVec3;
 
-use crate::world::{ContactParams, NormalLaw, RollingLaw, TangentialLaw, Wall};
+use crate::world::{CohesionLaw, ContactParams, NormalLaw, RollingLaw, TangentialLaw, Wall};
 
 pub use batch::{ContactKernel, Isa};
 pub use store::{
@@ -43,6 +44,10 @@ pub struct ContactGeometry {
     pub arm_j: f64,
     /// R_eff = R_i R_j/(R_i + R_j) (R_i against a wall), m.
     pub effective_radius: f64,
+    /// R_i, m.
+    pub radius_i: f64,
+    /// R_j, m (infinite for a wall).
+    pub radius_j: f64,
     /// v_i − v_j, m/s.
     pub relative_velocity: DVec3,
     /// ω_i, rad/s.
@@ -119,6 +124,8 @@ impl ContactGeometry {
             arm_i: ri - 0.5 * overlap,
             arm_j: rj - 0.5 * overlap,
             effective_radius: r_eff,
+            radius_i: ri,
+            radius_j: rj,
             relative_velocity: vi - vj,
             angular_i: wi,
             angular_j: wj,
@@ -158,6 +165,8 @@ impl ContactGeometry {
             arm_i: arm,
             arm_j: 0.0,
             effective_radius: r,
+            radius_i: r,
+            radius_j: f64::INFINITY,
             relative_velocity,
             angular_i: w,
             angular_j: wall.angular_velocity,
@@ -180,7 +189,8 @@ pub fn effective_radius(ri: f64, rj: f64) -> f64 {
 /// from the rolling spring ξ_r with |F_r| ≤ μ_r |f_n|. Hertz
 /// ([`hertz::normal_force`]) and Mindlin ([`mindlin::spring_at`], on the same history spring)
 /// replace the normal and tangential parts; rolling `none` exerts no torque and keeps ξ_r = 0;
-/// rolling `epsd2` is [`rolling_resistance::epsd2_torque`].
+/// rolling `epsd2` is [`rolling_resistance::epsd2_torque`]; cohesion `sjkr` subtracts
+/// [`cohesion_sjkr::cohesive_force`] from the normal force after the caps.
 ///
 /// The contact point moves with velocity v_ij = v_i − v_j + (a_i ω_i + a_j ω_j) × n relative to
 /// j; v_n = v_ij·n, v_t = v_ij − v_n n. Torques: a_i n × F_t on i, a_j n × F_t on j, plus ±M_r.
@@ -258,6 +268,14 @@ pub fn evaluate(
         ),
     };
     let n_cross_ft = n.cross(f_t);
+    // Cohesion pulls along the normal; the caps above used the normal law's |f_n|.
+    let f_n = match p.model.cohesion {
+        CohesionLaw::None => f_n,
+        CohesionLaw::Sjkr => {
+            let area = cohesion_sjkr::contact_area(g.radius_i, g.radius_j, g.overlap);
+            f_n - cohesion_sjkr::cohesive_force(p.cohesion_energy_density, area)
+        }
+    };
     ContactForces {
         force: f_t - f_n * n,
         torque_i: g.arm_i * n_cross_ft + m_r,
