@@ -316,3 +316,94 @@ fn test_4_oblique_impacts_at_constant_speed() {
         );
     }
 }
+
+/// In the manner of Chung & Ooi's tests 5–6: a spinning sphere (ω₀ R = 5 m/s about y)
+/// hits the plane head-on at 1 m/s (alumina, μ_p = 0.092, e = 0.98). Its contact point slides
+/// throughout (ω₀ R > 7/2 μ (1 + e) v_n), so the impulse is μ_p J_n with J_n = m (1 + e_n) v_n:
+/// it leaves with v_t = μ (1 + e_n) v_n along the slip's opposite and
+/// ω = ω₀ − 5/2 μ (1 + e_n) v_n / R.
+#[test]
+fn a_spinning_sphere_hitting_the_plane_leaves_with_the_sliding_impulse() {
+    let (r, mu, e, vn): (f64, f64, f64, f64) = (0.0025, 0.092, 0.98, 1.0);
+    let w0 = 5.0 / r;
+    let (young, nu, rho) = ALUMINA;
+    let e_star = 1.0 / ((1.0 - nu * nu) / young * (1.0 + 1e-3));
+    let (_, _, t_c) = elastic_impact(e_star, r, sphere_mass(r, rho), vn);
+    let mut s = setup(ALUMINA, e, mu, r, t_c / 1000.0, true);
+    s.add_sphere(0, DVec3::new(0.0, 0.0, r + 1e-6), r, rho, -DVec3::Z * vn)
+        .unwrap();
+    {
+        let w = s.world_mut();
+        for mut a in w.query::<&mut unjam::world::AngularVelocity>().iter_mut(w) {
+            a.0 = DVec3::Y * w0;
+        }
+    }
+    let out = collide(&mut s, |s| s.particles()[0].position.z - r);
+    let e_n = out.velocity.z / vn;
+    println!("spinning sphere on the plane: e_n = {e_n:.5}");
+    // The contact point of a sphere spinning +y moves −x: friction pushes +x.
+    close("v_t (m/s)", out.velocity.x, mu * (1.0 + e_n) * vn, 1e-3);
+    close(
+        "ω (rad/s)",
+        out.spin.y,
+        w0 - 2.5 * mu * (1.0 + e_n) * vn / r,
+        5e-3,
+    );
+}
+
+/// In the manner of Chung & Ooi's tests 7–8: a sphere of R₁ = 2.5 mm at (1, 2, 0) mm/s meets
+/// a resting sphere of R₂ (R₁, then 2 R₁) along x (alumina, μ_p = 0.092, e = 0.98). The
+/// contact slides throughout (v_t > 7/2 μ (1 + e) v_n), so J_n = m* (1 + e_n) v_n and
+/// J_t = μ_p J_n: Δv₁ = −(J_n, J_t)/m₁, v₂ = (J_n, J_t)/m₂, and each sphere spins at
+/// −R_i J_t / I_i about z. Slowly: the rigid-body impulses take the normal as fixed, while
+/// the line of centres turns by v_t t_c/(R₁ + R₂) during the contact and tips a part
+/// φ/(2 μ_p) of the normal impulse into the tangential one (2.7 % at 1 and 2 m/s; 1e-4 here).
+#[test]
+fn an_oblique_impact_of_two_spheres_of_equal_or_unequal_size_gives_the_sliding_impulse() {
+    let (r1, mu, e): (f64, f64, f64) = (0.0025, 0.092, 0.98);
+    let (vn, vt) = (1e-3, 2e-3);
+    let (young, nu, rho) = ALUMINA;
+    for r2 in [r1, 2.0 * r1] {
+        let (m1, m2) = (sphere_mass(r1, rho), sphere_mass(r2, rho));
+        let m_eff = m1 * m2 / (m1 + m2);
+        let e_star = young / (2.0 * (1.0 - nu * nu));
+        let (_, _, t_c) = elastic_impact(e_star, r1 * r2 / (r1 + r2), m_eff, vn);
+        let mut s = setup(ALUMINA, e, mu, r1, t_c / 1000.0, false);
+        s.add_sphere(
+            0,
+            DVec3::new(-r1 - 1e-9, 0.0, 0.0),
+            r1,
+            rho,
+            DVec3::new(vn, vt, 0.0),
+        )
+        .unwrap();
+        s.add_sphere(0, DVec3::new(r2 + 1e-9, 0.0, 0.0), r2, rho, DVec3::ZERO)
+            .unwrap();
+        let out = collide(&mut s, |s| {
+            let p = s.particles();
+            p[1].position.x - p[0].position.x - r1 - r2
+        });
+        let p = s.particles();
+        let e_n = (p[1].velocity.x - p[0].velocity.x) / vn;
+        let j_n = m_eff * (1.0 + e_n) * vn;
+        let j_t = mu * j_n;
+        println!("two spheres, R₂/R₁ = {}: e_n = {e_n:.5}", r2 / r1);
+        close("v₁ normal", out.velocity.x, vn - j_n / m1, 1e-3);
+        close("v₁ tangential", p[0].velocity.y, vt - j_t / m1, 1e-3);
+        close("v₂ normal", p[1].velocity.x, j_n / m2, 1e-3);
+        close("v₂ tangential", p[1].velocity.y, j_t / m2, 1e-3);
+        // The torque's arm is R − δ/2 (δ/R < 0.3 %).
+        close(
+            "ω₁",
+            p[0].angular_velocity.z,
+            -r1 * j_t / (0.4 * m1 * r1 * r1),
+            5e-3,
+        );
+        close(
+            "ω₂",
+            p[1].angular_velocity.z,
+            -r2 * j_t / (0.4 * m2 * r2 * r2),
+            5e-3,
+        );
+    }
+}
