@@ -130,7 +130,8 @@ pub fn build(
                 effective_mass: c.effective_mass,
                 collision_time: c.collision_time,
                 restitution: c.restitution,
-                impact_speed: (!contact.has_lanes()).then_some(speed),
+                impact_speed: (contact.model.normal == crate::world::NormalLaw::Hertz)
+                    .then_some(speed),
             })
     };
     let laws = describe_laws(sim.materials(), sim.contact_kernel());

@@ -160,6 +160,19 @@ pub fn print_header(spec: &RunSpec, d: &Derived, n: usize) {
             c.sliding_friction
         ),
     };
+    let law = match c.model.cohesion {
+        crate::world::CohesionLaw::None => law,
+        crate::world::CohesionLaw::Sjkr => format!(
+            "{law}; cohesion sjkr, k_c = {} J/m³",
+            c.cohesion_energy_density
+        ),
+    };
+    let law = match c.model.rolling {
+        crate::world::RollingLaw::Epsd2 => {
+            format!("{law}; rolling epsd2, μ_r = {}", c.rolling_friction)
+        }
+        _ => law,
+    };
     eprintln!(
         "[{}] {n} particles, {} walls, dt = {:e} s; contact: {law}",
         spec.name,
