@@ -534,4 +534,4 @@ pub fn evaluate_lanes_hertz(b: &mut PairBatch, dt: f64) {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

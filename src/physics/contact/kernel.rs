@@ -406,6 +406,7 @@ impl PairInputs<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::contact::batch::tests::Rng;
     use crate::world::{
         CohesionLaw, ContactModel, NormalLaw, RollingArm, RollingLaw, TangentialLaw,
     };
@@ -421,17 +422,6 @@ mod tests {
                 bits[k] = v.to_bits();
             }
             self.0.push((a, b, bits));
-        }
-    }
-
-    /// A small deterministic generator (xorshift).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
         }
     }
 

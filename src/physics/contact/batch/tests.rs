@@ -5,21 +5,74 @@ use super::*;
 use crate::physics::contact::{ContactGeometry, evaluate};
 use crate::world::RollingArm;
 
-/// A small deterministic generator (xorshift) for the random contacts.
-struct Rng(u64);
+/// A small deterministic generator (xorshift) for the random contacts (the kernel's tests
+/// use it too).
+pub(crate) struct Rng(pub(crate) u64);
 impl Rng {
-    fn next(&mut self) -> f64 {
+    /// Uniform in [0, 1).
+    pub(crate) fn next(&mut self) -> f64 {
         self.0 ^= self.0 << 13;
         self.0 ^= self.0 >> 7;
         self.0 ^= self.0 << 17;
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
-    fn sym(&mut self, scale: f64) -> f64 {
+    pub(crate) fn sym(&mut self, scale: f64) -> f64 {
         (2.0 * self.next() - 1.0) * scale
     }
-    fn vec(&mut self, scale: f64) -> DVec3 {
+    pub(crate) fn vec(&mut self, scale: f64) -> DVec3 {
         DVec3::new(self.sym(scale), self.sym(scale), self.sym(scale))
     }
+}
+
+/// One lane's inputs: centres, radii, velocities, spins and springs.
+struct LaneInput {
+    xi: DVec3,
+    xj: DVec3,
+    ri: f64,
+    rj: f64,
+    vi: DVec3,
+    vj: DVec3,
+    wi: DVec3,
+    wj: DVec3,
+    tangential: DVec3,
+    rolling: DVec3,
+}
+
+/// Writes `x` into lane `l` of `b` (constants apart) and returns the pair's geometry.
+fn load_lane(b: &mut PairBatch, l: usize, x: &LaneInput) -> ContactGeometry {
+    let r_eff = crate::physics::contact::effective_radius(x.ri, x.rj);
+    let d = x.xj - x.xi;
+    for c in 0..3 {
+        b.d[c][l] = d[c];
+        b.v[c][l] = (x.vi - x.vj)[c];
+        b.wi[c][l] = x.wi[c];
+        b.wj[c][l] = x.wj[c];
+        b.tangential[c][l] = x.tangential[c];
+        b.rolling[c][l] = x.rolling[c];
+    }
+    b.dist_sq[l] = d.length_squared();
+    (b.ri[l], b.rj[l], b.r_eff[l]) = (x.ri, x.rj, r_eff);
+    ContactGeometry::spheres(x.xi, x.xj, x.ri, x.rj, r_eff, x.vi, x.vj, x.wi, x.wj).unwrap()
+}
+
+/// What the scalar law gave for one lane: its forces, springs and overlap fraction.
+type Expected = (crate::physics::contact::ContactForces, DVec3, DVec3, f64);
+
+/// Checks every output bit of lane `l` against the scalar law's.
+fn assert_lane(b: &PairBatch, l: usize, (out, t, r, frac): &Expected) {
+    let got = |a: &[Lane; 3]| DVec3::new(a[0][l], a[1][l], a[2][l]);
+    let bits = |v: DVec3| v.to_array().map(f64::to_bits);
+    assert_eq!(bits(got(&b.force)), bits(out.force), "force, lane {l}");
+    assert_eq!(bits(got(&b.torque_i)), bits(out.torque_i), "torque i");
+    assert_eq!(bits(got(&b.torque_j)), bits(out.torque_j), "torque j");
+    assert_eq!(bits(got(&b.tangential)), bits(*t), "tangential spring");
+    assert_eq!(bits(got(&b.rolling)), bits(*r), "rolling spring");
+    assert_eq!(b.normal_force[l].to_bits(), out.normal_force.to_bits());
+    assert_eq!(
+        b.tangential_force_sq[l].to_bits(),
+        out.tangential_force_sq.to_bits()
+    );
+    assert_eq!(b.overlap_fraction[l].to_bits(), frac.to_bits());
 }
 
 /// Fills a batch with random touching contacts — sticking and sliding, clipped and not,
@@ -51,38 +104,26 @@ fn check_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
             // Springs from tiny (sticking) to large (sliding).
             let scale = if l % 2 == 0 { 1e-9 } else { 1e-5 };
             let (mut t, mut r) = (rng.vec(scale), rng.vec(scale));
-            let r_eff = crate::physics::contact::effective_radius(ri, rj);
-            let g = ContactGeometry::spheres(xi, xj, ri, rj, r_eff, vi, vj, wi, wj).unwrap();
-            let d = xj - xi;
-            for c in 0..3 {
-                b.d[c][l] = d[c];
-                b.v[c][l] = (vi - vj)[c];
-                b.wi[c][l] = wi[c];
-                b.wj[c][l] = wj[c];
-                b.tangential[c][l] = t[c];
-                b.rolling[c][l] = r[c];
-            }
-            b.dist_sq[l] = d.length_squared();
-            (b.ri[l], b.rj[l], b.r_eff[l]) = (ri, rj, r_eff);
+            let lane = LaneInput {
+                xi,
+                xj,
+                ri,
+                rj,
+                vi,
+                vj,
+                wi,
+                wj,
+                tangential: t,
+                rolling: r,
+            };
+            let g = load_lane(&mut b, l, &lane);
             b.set_params(l, &p);
             let out = evaluate(&g, &p, &mut t, &mut r, dt);
             expected.push((out, t, r, g.overlap / ri.min(rj)));
         }
         run(&mut b, dt);
-        for (l, (out, t, r, frac)) in expected.iter().enumerate() {
-            let got = |a: &[Lane; 3]| DVec3::new(a[0][l], a[1][l], a[2][l]);
-            let bits = |v: DVec3| v.to_array().map(f64::to_bits);
-            assert_eq!(bits(got(&b.force)), bits(out.force), "force, lane {l}");
-            assert_eq!(bits(got(&b.torque_i)), bits(out.torque_i), "torque i");
-            assert_eq!(bits(got(&b.torque_j)), bits(out.torque_j), "torque j");
-            assert_eq!(bits(got(&b.tangential)), bits(*t), "tangential spring");
-            assert_eq!(bits(got(&b.rolling)), bits(*r), "rolling spring");
-            assert_eq!(b.normal_force[l].to_bits(), out.normal_force.to_bits());
-            assert_eq!(
-                b.tangential_force_sq[l].to_bits(),
-                out.tangential_force_sq.to_bits()
-            );
-            assert_eq!(b.overlap_fraction[l].to_bits(), frac.to_bits());
+        for (l, e) in expected.iter().enumerate() {
+            assert_lane(&b, l, e);
         }
     }
 }
@@ -133,42 +174,29 @@ fn check_hertz_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
             (p.restitution, p.hertz_damping) = (e, c);
             let scale = if l % 2 == 0 { 1e-9 } else { 1e-5 };
             let (mut t, mut r) = (rng.vec(scale), rng.vec(scale));
-            let r_eff = crate::physics::contact::effective_radius(ri, rj);
             let (mi, mj) = (1e-6 * (0.5 + rng.next()), 1e-6 * (0.5 + rng.next()));
             let m_eff = mi * mj / (mi + mj);
-            let g = ContactGeometry::spheres(xi, xj, ri, rj, r_eff, vi, vj, wi, wj)
-                .unwrap()
-                .with_mass(m_eff);
-            let d = xj - xi;
-            for c in 0..3 {
-                b.d[c][l] = d[c];
-                b.v[c][l] = (vi - vj)[c];
-                b.wi[c][l] = wi[c];
-                b.wj[c][l] = wj[c];
-                b.tangential[c][l] = t[c];
-                b.rolling[c][l] = r[c];
-            }
-            b.dist_sq[l] = d.length_squared();
-            (b.ri[l], b.rj[l], b.r_eff[l], b.m_eff[l]) = (ri, rj, r_eff, m_eff);
+            let lane = LaneInput {
+                xi,
+                xj,
+                ri,
+                rj,
+                vi,
+                vj,
+                wi,
+                wj,
+                tangential: t,
+                rolling: r,
+            };
+            let g = load_lane(&mut b, l, &lane).with_mass(m_eff);
+            b.m_eff[l] = m_eff;
             b.set_params(l, &p);
             let out = evaluate(&g, &p, &mut t, &mut r, dt);
             expected.push((out, t, r, g.overlap / ri.min(rj)));
         }
         run(&mut b, dt);
-        for (l, (out, t, r, frac)) in expected.iter().enumerate() {
-            let got = |a: &[Lane; 3]| DVec3::new(a[0][l], a[1][l], a[2][l]);
-            let bits = |v: DVec3| v.to_array().map(f64::to_bits);
-            assert_eq!(bits(got(&b.force)), bits(out.force), "force, lane {l}");
-            assert_eq!(bits(got(&b.torque_i)), bits(out.torque_i), "torque i");
-            assert_eq!(bits(got(&b.torque_j)), bits(out.torque_j), "torque j");
-            assert_eq!(bits(got(&b.tangential)), bits(*t), "tangential spring");
-            assert_eq!(bits(got(&b.rolling)), bits(*r), "rolling spring");
-            assert_eq!(b.normal_force[l].to_bits(), out.normal_force.to_bits());
-            assert_eq!(
-                b.tangential_force_sq[l].to_bits(),
-                out.tangential_force_sq.to_bits()
-            );
-            assert_eq!(b.overlap_fraction[l].to_bits(), frac.to_bits());
+        for (l, e) in expected.iter().enumerate() {
+            assert_lane(&b, l, e);
         }
     }
 }
