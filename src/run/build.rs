@@ -170,11 +170,12 @@ fn describe_laws(
     kernel: crate::physics::contact::ContactKernel,
 ) -> Vec<String> {
     let n = materials.len() as u16;
+    let lanes = crate::physics::contact::batch::LaneLaw::of_table(materials.table());
     let mut out = Vec::new();
     for a in 0..n {
         for b in a..n {
             let p = materials.pair(a, b);
-            let k = if p.has_lanes() {
+            let k = if lanes.covers(p) {
                 kernel.name()
             } else {
                 "scalar".into()

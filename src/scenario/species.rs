@@ -55,12 +55,7 @@ pub fn register(engine: &mut Engine) {
             let density = o
                 .positive("density", "kg/m³")?
                 .or_missing("material", "missing `density` (kg/m³)")?;
-            let part = |key: &str| o.string(key);
-            let law = match part("normal")?.as_deref() {
-                None => NormalLaw::Linear,
-                Some(name) => parse_part(NormalLaw::REGISTRY, "normal", name)
-                    .map_err(|e| format!("material: {e}"))?,
-            };
+            let law = chosen_part(&o, "normal", NormalLaw::REGISTRY, NormalLaw::Linear)?;
             let normal = match law {
                 NormalLaw::Linear => {
                     for key in ["young_modulus", "poisson_ratio"] {
@@ -98,21 +93,10 @@ pub fn register(engine: &mut Engine) {
             let rolling_friction = o.non_negative("rolling_friction", "")?.unwrap_or(0.0);
             // The defaults are `MaterialSpec::new`'s.
             let base = MaterialSpec::new(density, normal, friction, rolling_friction);
-            let tangential = match part("tangential")?.as_deref() {
-                None => base.tangential,
-                Some(name) => parse_part(TangentialLaw::REGISTRY, "tangential", name)
-                    .map_err(|e| format!("material: {e}"))?,
-            };
-            let rolling = match part("rolling")?.as_deref() {
-                None => base.rolling,
-                Some(name) => parse_part(RollingLaw::REGISTRY, "rolling", name)
-                    .map_err(|e| format!("material: {e}"))?,
-            };
-            let cohesion = match part("cohesion")?.as_deref() {
-                None => CohesionLaw::None,
-                Some(name) => parse_part(CohesionLaw::REGISTRY, "cohesion", name)
-                    .map_err(|e| format!("material: {e}"))?,
-            };
+            let tangential =
+                chosen_part(&o, "tangential", TangentialLaw::REGISTRY, base.tangential)?;
+            let rolling = chosen_part(&o, "rolling", RollingLaw::REGISTRY, base.rolling)?;
+            let cohesion = chosen_part(&o, "cohesion", CohesionLaw::REGISTRY, CohesionLaw::None)?;
             let cohesion_energy_density = match cohesion {
                 CohesionLaw::None => {
                     if o.has("cohesion_energy_density") {
@@ -271,6 +255,19 @@ pub fn register(engine: &mut Engine) {
             })
         },
     );
+}
+
+/// The law `o` names for the part `key` (looked up in its `registry`), or `default`.
+fn chosen_part<T: Copy>(
+    o: &Opts,
+    key: &str,
+    registry: crate::world::contact_model::Registry<T>,
+    default: T,
+) -> ScriptResult<T> {
+    match o.string(key)? {
+        None => Ok(default),
+        Some(name) => parse_part(registry, key, &name).map_err(|e| format!("material: {e}").into()),
+    }
 }
 
 /// The Hertz law of `o`: E, ν and e, each required; the linear law's constants refused.

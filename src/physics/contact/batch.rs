@@ -1,4 +1,5 @@
-//! The paper's contact law evaluated for [`LANES`] touching pairs at once: the same arithmetic
+//! The paper's contact law ([`evaluate_lanes`]) and Hertz–Mindlin ([`evaluate_lanes_hertz`])
+//! evaluated for [`LANES`] touching pairs at once: the same arithmetic
 //! as [`evaluate`](super::evaluate), operation for operation, on struct-of-arrays lanes, so that
 //! the compiler turns it into SIMD (8 f64 lanes with AVX-512, 4 with AVX2, 2 with SSE2) and the
 //! Coulomb caps become blends instead of branches.
@@ -390,6 +391,56 @@ impl LaneContact {
     }
 }
 
+/// What the law gave lane `l`, to be stored into the batch by [`store`](Self::store).
+struct LaneOut {
+    /// Clipped to zero: exerts nothing and keeps its springs (as the scalar law).
+    kept: bool,
+    f_n: f64,
+    n: [f64; 3],
+    f_t: [f64; 3],
+    xi_t: [f64; 3],
+    torque_i: [f64; 3],
+    torque_j: [f64; 3],
+    xi_r: [f64; 3],
+    overlap_fraction: f64,
+}
+
+impl LaneOut {
+    /// Writes the force −f_n n + F_t, the torques, the springs, f_n, |F_t|² and the overlap
+    /// fraction into lane `l`. A kept contact writes zeros as the scalar law does (+0.0) and
+    /// its springs as they were. Every lane stores unconditionally and selects the value, so
+    /// the compiler blends instead of emitting masked stores (slow on x86).
+    #[inline(always)]
+    fn store(self, b: &mut PairBatch, l: usize) {
+        let Self {
+            kept,
+            f_n,
+            n,
+            f_t,
+            xi_t,
+            torque_i,
+            torque_j,
+            xi_r,
+            overlap_fraction,
+        } = self;
+        for c in 0..3 {
+            let f = f_t[c] - f_n * n[c];
+            b.force[c][l] = if kept { 0.0 } else { f };
+            b.torque_i[c][l] = if kept { 0.0 } else { torque_i[c] };
+            b.torque_j[c][l] = if kept { 0.0 } else { torque_j[c] };
+            b.tangential[c][l] = if kept { b.tangential[c][l] } else { xi_t[c] };
+            b.rolling[c][l] = if kept { b.rolling[c][l] } else { xi_r[c] };
+        }
+        b.normal_force[l] = f_n;
+        b.tangential_force_sq[l] = if kept {
+            0.0
+        } else {
+            (f_t[0] * f_t[0]) + (f_t[1] * f_t[1]) + (f_t[2] * f_t[2])
+        };
+        b.overlap_fraction[l] = overlap_fraction;
+    }
+}
+
 /// The contact law on every lane of `b` (lanes past the pairs filled hold stale but finite
 /// data or zeros; their results are ignored). `dt` is Δt, s.
 #[inline(always)]
@@ -428,30 +479,24 @@ pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
         let (f_r, xi_r) = capped_spring(at(&b.rolling), n, v_r, q.rolling.at(l), f_abs, dt);
         let nfr = cross(n, f_r);
         let nft = cross(n, f_t);
-        let (old_t, old_r) = (at(&b.tangential), at(&b.rolling));
+        let (mut torque_i, mut torque_j) = ([0.0; 3], [0.0; 3]);
         for c in 0..3 {
             let m_r = arm * nfr[c];
-            // A kept contact writes zeros as the scalar law does (+0.0) and its springs as
-            // they were. Every lane stores unconditionally and selects the value, so the
-            // compiler blends instead of emitting masked stores (slow on x86).
-            let (f, ti, tj) = (
-                f_t[c] - f_n * n[c],
-                arm_i * nft[c] + m_r,
-                arm_j * nft[c] - m_r,
-            );
-            b.force[c][l] = if kept { 0.0 } else { f };
-            b.torque_i[c][l] = if kept { 0.0 } else { ti };
-            b.torque_j[c][l] = if kept { 0.0 } else { tj };
-            b.tangential[c][l] = if kept { old_t[c] } else { xi_t[c] };
-            b.rolling[c][l] = if kept { old_r[c] } else { xi_r[c] };
+            torque_i[c] = arm_i * nft[c] + m_r;
+            torque_j[c] = arm_j * nft[c] - m_r;
         }
-        b.normal_force[l] = f_n;
-        b.tangential_force_sq[l] = if kept {
-            0.0
-        } else {
-            (f_t[0] * f_t[0]) + (f_t[1] * f_t[1]) + (f_t[2] * f_t[2])
+        let out = LaneOut {
+            kept,
+            f_n,
+            n,
+            f_t,
+            xi_t,
+            torque_i,
+            torque_j,
+            xi_r,
+            overlap_fraction: overlap / ri.min(rj),
         };
-        b.overlap_fraction[l] = overlap / ri.min(rj);
+        out.store(b, l);
     }
 }
 
@@ -508,28 +553,25 @@ pub fn evaluate_lanes_hertz(b: &mut PairBatch, dt: f64) {
         };
         let (f_t, xi_t) = capped_spring(at(&b.tangential), n, v_t, spring, f_abs, dt);
         let nft = cross(n, f_t);
-        let old_t = at(&b.tangential);
+        // Rolling `none`: the scalar law adds a zero torque (+0.0 on i, −0.0 on j) and zeroes
+        // the rolling spring.
+        let (mut torque_i, mut torque_j) = ([0.0; 3], [0.0; 3]);
         for c in 0..3 {
-            // Rolling `none`: the scalar law adds a zero torque (+0.0 on i, −0.0 on j) and
-            // zeroes the rolling spring.
-            let (f, ti, tj) = (
-                f_t[c] - f_n * n[c],
-                arm_i * nft[c] + 0.0,
-                arm_j * nft[c] - 0.0,
-            );
-            b.force[c][l] = if kept { 0.0 } else { f };
-            b.torque_i[c][l] = if kept { 0.0 } else { ti };
-            b.torque_j[c][l] = if kept { 0.0 } else { tj };
-            b.tangential[c][l] = if kept { old_t[c] } else { xi_t[c] };
-            b.rolling[c][l] = if kept { b.rolling[c][l] } else { 0.0 };
+            torque_i[c] = arm_i * nft[c] + 0.0;
+            torque_j[c] = arm_j * nft[c] - 0.0;
         }
-        b.normal_force[l] = f_n;
-        b.tangential_force_sq[l] = if kept {
-            0.0
-        } else {
-            (f_t[0] * f_t[0]) + (f_t[1] * f_t[1]) + (f_t[2] * f_t[2])
+        let out = LaneOut {
+            kept,
+            f_n,
+            n,
+            f_t,
+            xi_t,
+            torque_i,
+            torque_j,
+            xi_r: [0.0; 3],
+            overlap_fraction: overlap / ri.min(rj),
         };
-        b.overlap_fraction[l] = overlap / ri.min(rj);
+        out.store(b, l);
     }
 }
 
