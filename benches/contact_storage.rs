@@ -117,7 +117,14 @@ fn bench(c: &mut Criterion) {
                     w[a],
                     w[bb],
                 ) {
-                    let out = evaluate(&geo, &params, &mut tangential[k], &mut rolling[k], dt);
+                    let out = evaluate(
+                        &geo,
+                        &params,
+                        &mut tangential[k],
+                        &mut rolling[k],
+                        &mut 0.0,
+                        dt,
+                    );
                     force[a] += out.force;
                     force[bb] -= out.force;
                 }
@@ -138,7 +145,14 @@ fn bench(c: &mut Criterion) {
                     if let Some(geo) = ContactGeometry::spheres(
                         x[a], x[bb], r[a], r[bb], p.r_eff, v[a], v[bb], w[a], w[bb],
                     ) {
-                        let out = evaluate(&geo, &params, &mut s.tangential, &mut s.rolling, dt);
+                        let out = evaluate(
+                            &geo,
+                            &params,
+                            &mut s.tangential,
+                            &mut s.rolling,
+                            &mut 0.0,
+                            dt,
+                        );
                         force[a] += out.force;
                         force[bb] -= out.force;
                     }

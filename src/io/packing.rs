@@ -14,7 +14,7 @@ use crate::simulation::state::SimulationState;
 
 /// Format version, bumped when the layout changes (old caches are then rebuilt). 3: the whole
 /// simulation state, contact history included (2 held the particles and walls only).
-pub const PACKING_VERSION: u32 = 3;
+pub const PACKING_VERSION: u32 = 4;
 
 /// A settled simulation's state and what made it.
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -68,12 +68,15 @@ fn accumulate_wall_contacts(
         for k in ws[r] as usize..ws[r + 1] as usize {
             let st = &mut states.state[k - wbase];
             let touching = &mut states.touching[k - wbase];
+            let mut scratch = 0.0;
+            let twist = StateSlice::twist_of(states.twist, k - wbase, &mut scratch);
             let wall = &lists.walls[lists.wall[k] as usize];
             let geometry =
                 ContactGeometry::sphere_wall(wall, pos[r].0, rad[r].0, vel[r].0, ang[r].0);
             let Some(g) = geometry else {
                 if *touching {
                     *st = ContactState::default();
+                    *twist = 0.0;
                     *touching = false;
                 }
                 loads[k - wbase] = WallLoad::default();
@@ -86,7 +89,7 @@ fn accumulate_wall_contacts(
             } else {
                 g.with_mass(mass[r].0)
             };
-            let f = evaluate(&g, p, &mut st.tangential, &mut st.rolling, dt);
+            let f = evaluate(&g, p, &mut st.tangential, &mut st.rolling, twist, dt);
             out.force[o].0 += f.force;
             out.torque[o].0 += f.torque_i;
             loads[k - wbase] = WallLoad {
@@ -206,16 +209,24 @@ pub fn accumulate_contact_forces(
     let (deep_pair, deep_wall) = threads.0.install(|| {
         // The pair states of every block, cut into [inner, to previous, to next, far].
         let cuts = bp.iter().flat_map(|o| o[1..].iter().map(|&x| x as usize));
-        let mut pieces: Vec<Option<StateSlice>> =
-            StateSlice::split(&mut store.state, &mut store.touching, cuts)
-                .into_iter()
-                .map(Some)
-                .collect();
+        let mut pieces: Vec<Option<StateSlice>> = StateSlice::split(
+            &mut store.state,
+            &mut store.touching,
+            &mut store.twist,
+            cuts,
+        )
+        .into_iter()
+        .map(Some)
+        .collect();
         let mut take = |b: usize, g: usize| pieces[4 * b + g].take().unwrap_or_default();
         let wall_ends = blocks[1..].iter().map(|&e| ws[e as usize] as usize);
-        let mut wall_pieces =
-            StateSlice::split(&mut wstore.state, &mut wstore.touching, wall_ends.clone())
-                .into_iter();
+        let mut wall_pieces = StateSlice::split(
+            &mut wstore.state,
+            &mut wstore.touching,
+            &mut wstore.twist,
+            wall_ends.clone(),
+        )
+        .into_iter();
         let mut load_pieces = split_at_ends(&mut wstore.load[..], wall_ends).into_iter();
         let lo = |b: usize| blocks[b.min(nb)] as usize;
         // Task b's pairs: b's wall contacts, b's inner pairs, the pairs from b into b + 1 and

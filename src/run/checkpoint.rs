@@ -20,7 +20,7 @@ use crate::run::stages::Stages;
 /// recorder's pending wall loads; 5: wall shapes, motion and servos, outflow and insertion;
 /// 6: the species' material table; 7: the contact laws of each pair and the Hertz–Mindlin
 /// constants in it).
-pub const CHECKPOINT_VERSION: u32 = 7;
+pub const CHECKPOINT_VERSION: u32 = 8;
 
 /// The file name of a run's checkpoint.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";

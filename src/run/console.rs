@@ -173,6 +173,13 @@ pub fn print_header(spec: &RunSpec, d: &Derived, n: usize) {
         }
         _ => law,
     };
+    let law = match c.model.twisting {
+        crate::world::TwistingLaw::None => law,
+        crate::world::TwistingLaw::Sds => format!(
+            "{law}; twisting sds, κ_k = {}, κ_γ = {}, μ_o = {}",
+            c.twisting_stiffness_ratio, c.twisting_damping_ratio, c.twisting_friction
+        ),
+    };
     eprintln!(
         "[{}] {n} particles, {} walls, dt = {:e} s; contact: {law}",
         spec.name,

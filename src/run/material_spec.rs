@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Result, UnjamError};
 use crate::world::{
     CohesionLaw, ContactModel, ContactParams, NormalLaw, RollingArm, RollingLaw, TangentialLaw,
+    TwistingLaw,
 };
 
 /// How the normal spring–dashpot is given.
@@ -92,6 +93,18 @@ pub struct MaterialSpec {
     /// k_c of `sjkr` cohesion, J/m³.
     #[serde(default)]
     pub cohesion_energy_density: f64,
+    /// The twisting law.
+    #[serde(default)]
+    pub twisting: TwistingLaw,
+    /// κ_k = k_o / k_n(δ) of the twist spring (2/5).
+    #[serde(default)]
+    pub twisting_stiffness_ratio: f64,
+    /// κ_γ = γ_o / γ_n(δ) of the twist dashpot (2/5).
+    #[serde(default)]
+    pub twisting_damping_ratio: f64,
+    /// Twisting friction μ_o: the twisting torque is at most μ_o R* |f_n|.
+    #[serde(default)]
+    pub twisting_friction: f64,
 }
 
 impl MaterialSpec {
@@ -123,6 +136,10 @@ impl MaterialSpec {
             },
             cohesion: CohesionLaw::None,
             cohesion_energy_density: 0.0,
+            twisting: TwistingLaw::None,
+            twisting_stiffness_ratio: 0.4,
+            twisting_damping_ratio: 0.4,
+            twisting_friction: 0.0,
         }
     }
 
@@ -133,6 +150,7 @@ impl MaterialSpec {
             tangential: self.tangential,
             rolling: self.rolling,
             cohesion: self.cohesion,
+            twisting: self.twisting,
         }
     }
 
@@ -190,7 +208,6 @@ impl MaterialSpec {
             } => return self.hertz_contact(young_modulus, poisson_ratio, restitution),
         };
         let mut p = ContactParams::linear(k, g);
-        p.model = self.model();
         p.tangential_stiffness = self.tangential_stiffness_ratio * k;
         p.tangential_damping = self.tangential_damping_ratio * g;
         if self.rolling == RollingLaw::Spring {
@@ -198,23 +215,31 @@ impl MaterialSpec {
             p.rolling_damping = self.rolling_damping_ratio * g;
         }
         p.sliding_friction = self.friction;
+        self.set_common(&mut p);
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// The constants that every normal law shares: the laws, μ_r, the rolling arm, the
+    /// clip, the cohesion and the twisting constants.
+    fn set_common(&self, p: &mut ContactParams) {
+        p.model = self.model();
         p.rolling_friction = self.rolling_friction;
         p.rolling_arm = self.rolling_arm;
         p.clip_normal_force = self.clip_normal_force;
         p.cohesion_energy_density = self.cohesion_energy_density;
-        p.validate()?;
-        Ok(p)
+        if self.twisting != TwistingLaw::None {
+            p.twisting_stiffness_ratio = self.twisting_stiffness_ratio;
+            p.twisting_damping_ratio = self.twisting_damping_ratio;
+            p.twisting_friction = self.twisting_friction;
+        }
     }
 
     /// The self-contact of a Hertz material: E* = E/(2(1 − ν²)), G* = E/(4(2 − ν)(1 + ν)),
     /// the damping for e, this material's friction, laws, arm and clip.
     fn hertz_contact(&self, young: f64, poisson: f64, restitution: f64) -> Result<ContactParams> {
         let mut p = ContactParams::hertz_mindlin((young, poisson), None, 1.0, self.friction)?;
-        p.model = self.model();
-        p.rolling_friction = self.rolling_friction;
-        p.rolling_arm = self.rolling_arm;
-        p.clip_normal_force = self.clip_normal_force;
-        p.cohesion_energy_density = self.cohesion_energy_density;
+        self.set_common(&mut p);
         p.set_restitution(restitution)?;
         p.validate()?;
         Ok(p)

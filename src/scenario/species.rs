@@ -11,17 +11,21 @@ use crate::scenario::api::RunHandle;
 use crate::scenario::checks::material_pair;
 use crate::scenario::options::{Opts, Required, ScriptResult, fail};
 use crate::world::contact_model::parse_part;
-use crate::world::{CohesionLaw, NormalLaw, RollingArm, RollingLaw, TangentialLaw};
+use crate::world::{CohesionLaw, NormalLaw, RollingArm, RollingLaw, TangentialLaw, TwistingLaw};
 
 /// The options of the Hertz normal law and of the choice of laws (`material` only).
-const PARTS: [&str; 7] = [
+const PARTS: [&str; 11] = [
     "normal",
     "tangential",
     "rolling",
     "cohesion",
+    "twisting",
     "young_modulus",
     "poisson_ratio",
     "cohesion_energy_density",
+    "twisting_friction",
+    "twisting_stiffness_ratio",
+    "twisting_damping_ratio",
 ];
 
 /// The options of the contact law, which `material` and `pair` both take.
@@ -108,6 +112,24 @@ pub fn register(engine: &mut Engine) {
                     .positive("cohesion_energy_density", "J/m³")?
                     .or_missing("material", "`cohesion: \"sjkr\"` needs `cohesion_energy_density` (k_c, J/m³)")?,
             };
+            let twisting = chosen_part(&o, "twisting", TwistingLaw::REGISTRY, TwistingLaw::None)?;
+            let twisting_keys = ["twisting_friction", "twisting_stiffness_ratio", "twisting_damping_ratio"];
+            match twisting {
+                TwistingLaw::None => {
+                    if let Some(key) = twisting_keys.iter().find(|k| o.has(k)) {
+                        return fail("material", format!("`{key}` belongs to `twisting: \"sds\"`, and this material has no twisting law"));
+                    }
+                }
+                TwistingLaw::Sds => {
+                    if !o.has("twisting_friction") {
+                        return fail("material", "`twisting: \"sds\"` needs `twisting_friction` (μ_o > 0: the torque is at most μ_o R* |f_n|)");
+                    }
+                }
+            }
+            let twisting_friction = o.non_negative("twisting_friction", "")?.unwrap_or(0.0);
+            if twisting == TwistingLaw::Sds && twisting_friction == 0.0 {
+                return fail("material", "`twisting_friction` = 0 exerts no twisting torque: give μ_o > 0, or leave out `twisting`");
+            }
             if rolling == RollingLaw::Epsd2 {
                 if !o.has("rolling_friction") {
                     return fail("material", "`rolling: \"epsd2\"` needs `rolling_friction` (μ_r > 0)");
@@ -144,6 +166,10 @@ pub fn register(engine: &mut Engine) {
                 rolling,
                 cohesion,
                 cohesion_energy_density,
+                twisting,
+                twisting_friction,
+                twisting_stiffness_ratio: ratio("twisting_stiffness_ratio", base.twisting_stiffness_ratio)?,
+                twisting_damping_ratio: ratio("twisting_damping_ratio", base.twisting_damping_ratio)?,
                 ..base
             };
             m.check_model().map_err(|e| format!("material: {e}"))?;

@@ -117,7 +117,7 @@ impl SimulationState {
                     (
                         a,
                         b,
-                        ContactRecord::new(*store.state(k), store.is_touching(k)),
+                        ContactRecord::new(*store.state(k), store.twist(k), store.is_touching(k)),
                     )
                 })
                 .collect()
@@ -130,7 +130,11 @@ impl SimulationState {
                     (
                         store.row_ids()[walls_store.row(k) as usize],
                         walls_store.wall(k),
-                        ContactRecord::new(*walls_store.state(k), walls_store.is_touching(k)),
+                        ContactRecord::new(
+                            *walls_store.state(k),
+                            walls_store.twist(k),
+                            walls_store.is_touching(k),
+                        ),
                     )
                 })
                 .collect()

@@ -1,4 +1,5 @@
-//! Which law each part of a contact uses: the normal, tangential and rolling parts of a
+//! Which law each part of a contact uses: the normal, tangential, rolling, twisting and
+//! cohesion parts of a
 //! [`ContactModel`], chosen per pair of materials, and the registry that maps the script's names
 //! to them. Data only; the laws themselves live in
 //! [`physics::contact`](crate::physics::contact), one file each.
@@ -143,6 +144,35 @@ impl RollingLaw {
     }
 }
 
+/// The twisting part: a torque about the contact normal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum TwistingLaw {
+    /// No twisting resistance: a sphere may spin freely about its contact normal.
+    #[default]
+    None,
+    /// Spring–dashpot on the relative twist with a Coulomb cap μ_o R* |f_n| (LAMMPS
+    /// `twisting sds`, MercuryDPM's torsion spring;
+    /// [`twisting_sds`](crate::physics::contact::twisting_sds)).
+    Sds,
+}
+
+impl TwistingLaw {
+    /// The script names of the twisting laws.
+    pub const REGISTRY: Registry<Self> = &[
+        ("none", TwistingLaw::None, "no twisting resistance"),
+        (
+            "sds",
+            TwistingLaw::Sds,
+            "twist spring κ_k k_n, dashpot κ_γ γ_n, cap μ_o R* |f_n| (LAMMPS twisting sds)",
+        ),
+    ];
+
+    /// The script name.
+    pub fn name(self) -> &'static str {
+        name_of(Self::REGISTRY, &self)
+    }
+}
+
 /// The cohesion part: an attraction added to the normal force while the spheres touch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum CohesionLaw {
@@ -183,6 +213,9 @@ pub struct ContactModel {
     /// Cohesion part.
     #[serde(default)]
     pub cohesion: CohesionLaw,
+    /// Twisting part (its history, one twist per contact, is kept only in runs that use it).
+    #[serde(default)]
+    pub twisting: TwistingLaw,
 }
 
 impl ContactModel {
@@ -192,6 +225,7 @@ impl ContactModel {
         tangential: TangentialLaw::Linear,
         rolling: RollingLaw::Spring,
         cohesion: CohesionLaw::None,
+        twisting: TwistingLaw::None,
     };
 
     /// Hertz–Mindlin without rolling resistance (LIGGGHTS's `hertz` with `tangential history`
@@ -201,6 +235,7 @@ impl ContactModel {
         tangential: TangentialLaw::Mindlin,
         rolling: RollingLaw::None,
         cohesion: CohesionLaw::None,
+        twisting: TwistingLaw::None,
     };
 
     /// Whether the batched SIMD kernel has lanes for this combination (the paper's law and
@@ -216,15 +251,19 @@ impl ContactModel {
         self.normal == NormalLaw::Hertz || self.tangential == TangentialLaw::Mindlin
     }
 
-    /// `normal/tangential/rolling`, e.g. `hertz/mindlin/none`, and `+cohesion` where there
-    /// is one (`linear/linear/spring+sjkr`).
+    /// `normal/tangential/rolling`, e.g. `hertz/mindlin/none`, then `+twisting-<law>` and
+    /// `+cohesion` where there are such parts (`linear/linear/spring+twisting-sds+sjkr`).
     pub fn describe(&self) -> String {
+        let twisting = match self.twisting {
+            TwistingLaw::None => String::new(),
+            t => format!("+twisting-{}", t.name()),
+        };
         let cohesion = match self.cohesion {
             CohesionLaw::None => String::new(),
             c => format!("+{}", c.name()),
         };
         format!(
-            "{}/{}/{}{cohesion}",
+            "{}/{}/{}{twisting}{cohesion}",
             self.normal.name(),
             self.tangential.name(),
             self.rolling.name()

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
 use crate::world::contact_model::{
-    CohesionLaw, ContactModel, NormalLaw, RollingLaw, TangentialLaw, hertz_damping_for,
+    CohesionLaw, ContactModel, NormalLaw, RollingLaw, TangentialLaw, TwistingLaw, hertz_damping_for,
 };
 
 /// Which lever arm turns the rolling-resistance "force" into a torque.
@@ -55,6 +55,9 @@ impl RollingArm {
 /// | `restitution` | e (Hertz damping) | – |
 /// | `hertz_damping` | c, γ = c √(m* k_tan) | – |
 /// | `cohesion_energy_density` | k_c (sjkr) | J/m³ |
+/// | `twisting_stiffness_ratio` | κ_k, k_o = κ_k k_n(δ) (sds) | – |
+/// | `twisting_damping_ratio` | κ_γ, γ_o = κ_γ γ_n(δ) (sds) | – |
+/// | `twisting_friction` | μ_o (sds) | – |
 ///
 /// Which law each part uses is [`model`](Self::model); a law reads only its own fields (the
 /// linear normal law k and γ_n, Hertz E*, e and c, Mindlin G*).
@@ -104,6 +107,16 @@ pub struct ContactParams {
     /// The cohesion energy density k_c of `sjkr` cohesion, J/m³ (0 without cohesion).
     #[serde(default)]
     pub cohesion_energy_density: f64,
+    /// κ_k of `twisting: "sds"`: the twist spring is k_o = κ_k k_n(δ), the normal law's
+    /// tangent stiffness (0 without twisting).
+    #[serde(default)]
+    pub twisting_stiffness_ratio: f64,
+    /// κ_γ of `twisting: "sds"`: the twist dashpot is γ_o = κ_γ γ_n(δ).
+    #[serde(default)]
+    pub twisting_damping_ratio: f64,
+    /// μ_o of `twisting: "sds"`: the twisting torque is at most μ_o R* |f_n|.
+    #[serde(default)]
+    pub twisting_friction: f64,
 }
 
 /// The restitution of a manifest written before the Hertz law (serde's default).
@@ -151,6 +164,9 @@ impl ContactParams {
             restitution: 1.0,
             hertz_damping: 0.0,
             cohesion_energy_density: 0.0,
+            twisting_stiffness_ratio: 0.0,
+            twisting_damping_ratio: 0.0,
+            twisting_friction: 0.0,
         }
     }
 
@@ -194,10 +210,11 @@ impl ContactParams {
         self.model.has_lanes()
     }
 
-    /// The tangent stiffnesses of the normal, tangential and rolling modes at overlap `overlap`
-    /// (m) of a contact of effective radius `r_eff` (m), N/m: k, k_t, k_r for the linear laws;
-    /// dF/dδ = 2 E* √(R* δ) and 8 G* √(R* δ) for Hertz and Mindlin.
-    pub fn stiffness_at(&self, overlap: f64, r_eff: f64) -> [f64; 3] {
+    /// The tangent stiffnesses of the normal, tangential, rolling and twisting modes at overlap
+    /// `overlap` (m) of a contact of effective radius `r_eff` (m), N/m: k, k_t, k_r for the
+    /// linear laws; dF/dδ = 2 E* √(R* δ) and 8 G* √(R* δ) for Hertz and Mindlin; the twist
+    /// spring κ_k times the normal one.
+    pub fn stiffness_at(&self, overlap: f64, r_eff: f64) -> [f64; 4] {
         let root = (r_eff * overlap.max(0.0)).sqrt();
         let normal = match self.model.normal {
             NormalLaw::Linear => self.normal_stiffness,
@@ -223,7 +240,11 @@ impl ContactParams {
                 }
             }
         };
-        [normal, tangential, rolling]
+        let twisting = match self.model.twisting {
+            TwistingLaw::None => 0.0,
+            TwistingLaw::Sds => self.twisting_stiffness_ratio * normal,
+        };
+        [normal, tangential, rolling, twisting]
     }
 
     /// The normal law's secant stiffness f_el/δ at overlap `overlap` (m) of a contact of
@@ -239,10 +260,11 @@ impl ContactParams {
         }
     }
 
-    /// The dashpots of the three modes at that overlap for effective mass `m_eff` (kg),
-    /// N s/m: γ_n, γ_t, γ_r for the linear laws; c √(m* k) for Hertz and Mindlin.
-    pub fn damping_at(&self, overlap: f64, r_eff: f64, m_eff: f64) -> [f64; 3] {
-        let [kn, kt, _] = self.stiffness_at(overlap, r_eff);
+    /// The dashpots of the four modes at that overlap for effective mass `m_eff` (kg),
+    /// N s/m: γ_n, γ_t, γ_r for the linear laws; c √(m* k) for Hertz and Mindlin; the twist
+    /// dashpot κ_γ times the normal one.
+    pub fn damping_at(&self, overlap: f64, r_eff: f64, m_eff: f64) -> [f64; 4] {
+        let [kn, kt, _, _] = self.stiffness_at(overlap, r_eff);
         let normal = match self.model.normal {
             NormalLaw::Linear => self.normal_damping,
             NormalLaw::Hertz => self.hertz_damping * (m_eff * kn).sqrt(),
@@ -255,7 +277,11 @@ impl ContactParams {
             RollingLaw::Spring => self.rolling_damping,
             RollingLaw::None | RollingLaw::Epsd2 => 0.0,
         };
-        [normal, tangential, rolling]
+        let twisting = match self.model.twisting {
+            TwistingLaw::None => 0.0,
+            TwistingLaw::Sds => self.twisting_damping_ratio * normal,
+        };
+        [normal, tangential, rolling, twisting]
     }
 
     /// MercuryDPM's rule for a collision of duration `collision_time` (s) and restitution
@@ -341,6 +367,9 @@ impl ContactParams {
             restitution: h(a.restitution, b.restitution),
             hertz_damping: a.hertz_damping,
             cohesion_energy_density: h(a.cohesion_energy_density, b.cohesion_energy_density),
+            twisting_stiffness_ratio: h(a.twisting_stiffness_ratio, b.twisting_stiffness_ratio),
+            twisting_damping_ratio: h(a.twisting_damping_ratio, b.twisting_damping_ratio),
+            twisting_friction: h(a.twisting_friction, b.twisting_friction),
         };
         if a.model.normal == NormalLaw::Hertz && a.restitution != b.restitution {
             p.set_restitution(p.restitution)?;
@@ -419,6 +448,17 @@ impl ContactParams {
                 self.cohesion_energy_density,
                 "J/m³",
             ),
+            (
+                "twisting_stiffness_ratio κ_k",
+                self.twisting_stiffness_ratio,
+                "",
+            ),
+            (
+                "twisting_damping_ratio κ_γ",
+                self.twisting_damping_ratio,
+                "",
+            ),
+            ("twisting_friction μ_o", self.twisting_friction, ""),
         ];
         for (name, value, unit) in finite {
             if !value.is_finite() || value < 0.0 {
@@ -451,6 +491,16 @@ impl ContactParams {
                     "cohesion attracts, and `clip_normal_force` forbids attraction: use one",
                 ));
             }
+        }
+        if self.model.twisting == TwistingLaw::Sds
+            && self.twisting_friction > 0.0
+            && self.twisting_stiffness_ratio <= 0.0
+        {
+            return Err(UnjamError::invalid(format!(
+                "twisting_friction μ_o = {} needs a twist spring: twisting_stiffness_ratio \
+                 κ_k > 0",
+                self.twisting_friction
+            )));
         }
         if self.model.tangential == TangentialLaw::Mindlin
             && self.sliding_friction > 0.0
@@ -515,8 +565,8 @@ impl ContactParams {
     /// radius `r` and inertia `inertia` touching `partner` (same triple) or a wall (`None`).
     ///
     /// Each mode is a damped oscillator with stiffness k, damping γ and effective inertia M:
-    /// normal (M = m_eff), tangential (1/M = Σ 1/m + R²/I, the sphere's 2/7 factor) and
-    /// rolling (1/M = a² Σ 1/I). For the central-difference / velocity-Verlet scheme the
+    /// normal (M = m_eff), tangential (1/M = Σ 1/m + R²/I, the sphere's 2/7 factor), rolling
+    /// (1/M = a² Σ 1/I) and twisting (1/M = R*² Σ 1/I). For the central-difference / velocity-Verlet scheme the
     /// limit is Δt < 2/ω₀ (√(1 + ζ²) − ζ), ω₀ = √(k/M), ζ = γ/(2√(kM)) (Belytschko et al.,
     /// *Nonlinear Finite Elements*, §6.3), which reduces to 2/ω₀ without damping (protocol §1).
     /// A nonlinear law (Hertz, Mindlin) enters with its tangent stiffness and its dashpot at
@@ -541,12 +591,19 @@ impl ContactParams {
             None => (1.0 / m, 1.0 / m + r * r / inertia, 1.0 / inertia, r),
         };
         let a = self.rolling_arm.arm(r_eff);
-        let [kn, kt, kr] = self.stiffness_at(overlap, r_eff);
-        let [gn, gt, gr] = self.damping_at(overlap, r_eff, 1.0 / inv_m);
+        let [kn, kt, kr, ko] = self.stiffness_at(overlap, r_eff);
+        let [gn, gt, gr, go] = self.damping_at(overlap, r_eff, 1.0 / inv_m);
+        // A spring without its friction coefficient exerts nothing.
+        let ko = if self.twisting_friction > 0.0 {
+            ko
+        } else {
+            0.0
+        };
         let modes = [
             ("normal", kn, gn, 1.0 / inv_m),
             ("tangential", kt, gt, 1.0 / inv_t),
             ("rolling", kr, gr, 1.0 / (a * a * inv_i)),
+            ("twisting", ko, go, 1.0 / (r_eff * r_eff * inv_i)),
         ];
         let mut best = (f64::INFINITY, "none");
         for (name, k, gamma, mass) in modes {

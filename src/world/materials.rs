@@ -97,6 +97,13 @@ impl Materials {
         self.pair(Self::SPHERES, Self::SPHERES)
     }
 
+    /// Whether a pair's laws include a twisting part (then the contacts keep a twist spring).
+    pub fn twists(&self) -> bool {
+        self.table
+            .iter()
+            .any(|p| p.model.twisting != crate::world::contact_model::TwistingLaw::None)
+    }
+
     /// The dense table, row-major `[a * len + b]`, for the hot loops.
     pub fn table(&self) -> &[ContactParams] {
         &self.table

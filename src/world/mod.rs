@@ -8,7 +8,9 @@ pub mod periodic;
 pub mod resources;
 pub mod wall;
 
-pub use contact_model::{CohesionLaw, ContactModel, NormalLaw, RollingLaw, TangentialLaw};
+pub use contact_model::{
+    CohesionLaw, ContactModel, NormalLaw, RollingLaw, TangentialLaw, TwistingLaw,
+};
 pub use material::{CollisionReport, ContactParams, RollingArm};
 pub use materials::Materials;
 pub use particle::{

@@ -21,3 +21,4 @@ mod silo;
 mod sizes;
 mod species;
 mod studies;
+mod twisting;

@@ -20,4 +20,5 @@ mod schedule_order;
 mod servo_wall;
 mod species_pairs;
 mod static_overlap;
+mod twisting_sds;
 mod wall_loads;

@@ -71,7 +71,18 @@ pub struct SphereBlock {
 /// dampings), in closed form: with P = I − n nᵀ and S = \[n\]×,
 /// J_nᵀJ_n = [[n nᵀ, 0], [0, 0]], J_tᵀJ_t = [[P, −a S], [a S, a² P]] and
 /// J_rᵀJ_r = [[0, 0], [0, a_r² P]] (S P = P S = S, Sᵀ = −S, SᵀS = P).
-fn add_modes(m: &mut Mat6, n: [f64; 3], arm: f64, rolling_arm: f64, kn: f64, kt: f64, kr: f64) {
+/// `twist` is k_o R*², the twist spring's stiffness about n (N m/rad).
+#[allow(clippy::too_many_arguments)]
+fn add_modes(
+    m: &mut Mat6,
+    n: [f64; 3],
+    arm: f64,
+    rolling_arm: f64,
+    kn: f64,
+    kt: f64,
+    kr: f64,
+    twist: f64,
+) {
     let skew = [[0.0, -n[2], n[1]], [n[2], 0.0, -n[0]], [-n[1], n[0], 0.0]];
     let rot = kt * arm * arm + kr * rolling_arm * rolling_arm;
     for r in 0..3 {
@@ -81,7 +92,7 @@ fn add_modes(m: &mut Mat6, n: [f64; 3], arm: f64, rolling_arm: f64, kn: f64, kt:
             m[r][c] += kn * nn + kt * p;
             m[r][c + 3] -= kt * arm * skew[r][c];
             m[r + 3][c] += kt * arm * skew[r][c];
-            m[r + 3][c + 3] += rot * p;
+            m[r + 3][c + 3] += rot * p + twist * nn;
         }
     }
 }
@@ -116,15 +127,24 @@ impl SphereBlock {
     pub fn add(&mut self, n: DVec3, arm: f64, rolling_arm: f64, p: &ContactParams, at: At) {
         // A sliding or rolling spring exerts nothing without its friction coefficient.
         let on = |mu: f64, x: f64| if mu > 0.0 { x } else { 0.0 };
-        let (mt, mr) = (p.sliding_friction, p.rolling_friction);
+        let (mt, mr, mo) = (p.sliding_friction, p.rolling_friction, p.twisting_friction);
         let n = n.to_array();
-        let [kn, kt, kr] = p.stiffness_at(at.overlap, at.effective_radius);
-        let [gn, gt, gr] = p.damping_at(at.overlap, at.effective_radius, at.effective_mass);
-        let springs = (kn, kt, kr);
-        let dashpots = (gn, gt, gr);
-        for (m, (normal, sliding, rolling)) in [(&mut self.k, springs), (&mut self.c, dashpots)] {
-            let (sliding, rolling) = (on(mt, sliding), on(mr, rolling));
-            add_modes(m, n, arm, rolling_arm, normal, sliding, rolling);
+        let [kn, kt, kr, ko] = p.stiffness_at(at.overlap, at.effective_radius);
+        let [gn, gt, gr, go] = p.damping_at(at.overlap, at.effective_radius, at.effective_mass);
+        // The twist acts on the arm R* (given by `at`, or by the rolling arm's convention
+        // for the linear laws, whose `at` is empty).
+        let r_star = if at.effective_radius > 0.0 {
+            at.effective_radius
+        } else {
+            rolling_arm / p.rolling_arm.arm(1.0)
+        };
+        let springs = (kn, kt, kr, ko * r_star * r_star);
+        let dashpots = (gn, gt, gr, go * r_star * r_star);
+        for (m, (normal, sliding, rolling, twist)) in
+            [(&mut self.k, springs), (&mut self.c, dashpots)]
+        {
+            let (sliding, rolling, twist) = (on(mt, sliding), on(mr, rolling), on(mo, twist));
+            add_modes(m, n, arm, rolling_arm, normal, sliding, rolling, twist);
         }
         self.contacts += 1;
     }

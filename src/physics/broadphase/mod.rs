@@ -182,9 +182,14 @@ pub fn update_neighbor_list(
     threads: Res<Threads>,
     mut fault: ResMut<Fault>,
     periodic: Option<Res<PeriodicBox>>,
+    materials: Option<Res<crate::world::Materials>>,
 ) {
     let periodic = periodic.map(|p| *p).filter(PeriodicBox::is_periodic);
-    let structural = removed.read().count() > 0;
+    let twisting = materials.is_some_and(|m| m.twists());
+    // Laws that twist, and contacts that have no twist springs yet (the laws changed, or a
+    // checkpoint held none): rebuilt now, so that every contact has its spring.
+    let twist_missing = twisting && pairs.twist.len() != pairs.len();
+    let structural = removed.read().count() > 0 || twist_missing;
     let chunk = match particles.contiguous_iter_mut() {
         Ok(it) => single_chunk(it, |c| c.0.len()),
         Err(e) => Err(UnjamError::new(ErrorKind::Layout, e.to_string())),
@@ -203,6 +208,7 @@ pub fn update_neighbor_list(
                     &[],
                     &walls,
                     &threads,
+                    twisting,
                 );
             }
             return;
@@ -271,6 +277,7 @@ pub fn update_neighbor_list(
         ids,
         &wall_list,
         &threads,
+        twisting,
     );
 }
 

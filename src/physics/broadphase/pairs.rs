@@ -11,7 +11,8 @@ use crate::physics::contact::{ContactState, ContactStore, WallContactStore};
 use crate::world::{ParticleId, Position, Radius, Threads, Wall};
 
 /// Builds the candidate pairs from the current cell list and carries history over from the
-/// old lists by particle id.
+/// old lists by particle id. `twisting`: the run's laws twist, so the twist springs are kept
+/// (and carried over) too.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn rebuild(
     list: &mut NeighborList,
@@ -22,6 +23,7 @@ pub(crate) fn rebuild(
     ids: &[ParticleId],
     walls: &[(u16, Wall)],
     threads: &Threads,
+    twisting: bool,
 ) {
     let n = pos.len();
     let skin = list.skin;
@@ -197,6 +199,22 @@ pub(crate) fn rebuild(
             .par_iter()
             .map(|id| lookup(id.0).map_or(u32::MAX, |r| r as u32))
             .collect();
+        // The old index of new pair k, if it was a candidate there and touched (a pair that
+        // did not touch holds the default state, its history cleared when it opened).
+        let old_touching = |k: usize| -> Option<usize> {
+            let oi = from_old[new.i[k] as usize];
+            let oj = from_old[new.j[k] as usize];
+            if oi == u32::MAX || oj == u32::MAX {
+                return None;
+            }
+            let oi = oi as usize;
+            let range = old.owner_start[oi] as usize..old.owner_start[oi + 1] as usize;
+            old.owner_pairs[range]
+                .iter()
+                .map(|&ok| ok as usize)
+                .find(|&ok| old.j[ok] == oj)
+                .filter(|&ok| old.touching[ok])
+        };
         let mut state = vec![ContactState::default(); total];
         let mut touching = vec![false; total];
         if !old.is_empty() {
@@ -207,30 +225,27 @@ pub(crate) fn rebuild(
                 .for_each(|(c, (st, tc))| {
                     let base = c * ROW_CHUNK * 8;
                     for (o, (st, tc)) in st.iter_mut().zip(tc.iter_mut()).enumerate() {
-                        let k = base + o;
-                        let oi = from_old[new.i[k] as usize];
-                        let oj = from_old[new.j[k] as usize];
-                        if oi == u32::MAX || oj == u32::MAX {
-                            continue;
-                        }
-                        let oi = oi as usize;
-                        let range = old.owner_start[oi] as usize..old.owner_start[oi + 1] as usize;
-                        for &ok in &old.owner_pairs[range] {
-                            // A pair that did not touch holds the default state (its history
-                            // was cleared when it opened), which `st` already is.
-                            let ok = ok as usize;
-                            if old.j[ok] == oj {
-                                if old.touching[ok] {
-                                    (*st, *tc) = (old.state[ok], true);
-                                }
-                                break;
-                            }
+                        if let Some(ok) = old_touching(base + o) {
+                            (*st, *tc) = (old.state[ok], true);
                         }
                     }
                 });
         }
+        // The twist springs, in a run whose laws twist (a second pass: such runs are rare,
+        // and the paper's rebuild keeps its one pass).
+        let twist: Vec<f64> = if !twisting {
+            Vec::new()
+        } else if old.twist.is_empty() {
+            vec![0.0; total]
+        } else {
+            (0..total)
+                .into_par_iter()
+                .map(|k| old_touching(k).map_or(0.0, |ok| old.twist[ok]))
+                .collect()
+        };
         new.state = state;
         new.touching = touching;
+        new.twist = twist;
         new.effective_radius = new
             .i
             .par_iter()
@@ -255,20 +270,24 @@ pub(crate) fn rebuild(
                 if !(wall.active && wall.distance(x) < cut) {
                     continue;
                 }
-                let mut history = (ContactState::default(), false);
+                let mut history = (ContactState::default(), false, 0.0);
                 let or = from_old[r];
                 if or != u32::MAX {
                     let or = or as usize;
                     let range =
                         old_walls.row_start[or] as usize..old_walls.row_start[or + 1] as usize;
                     if let Some(ok) = range.into_iter().find(|&k| old_walls.wall[k] == *index) {
-                        history = (old_walls.state[ok], old_walls.touching[ok]);
+                        let twist = old_walls.twist.get(ok).copied().unwrap_or(0.0);
+                        history = (old_walls.state[ok], old_walls.touching[ok], twist);
                     }
                 }
                 w.row.push(r as u32);
                 w.wall.push(*index);
                 w.state.push(history.0);
                 w.touching.push(history.1);
+                if twisting {
+                    w.twist.push(history.2);
+                }
             }
             w.row_start.push(w.wall.len() as u32);
         }

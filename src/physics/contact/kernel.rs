@@ -37,26 +37,53 @@ pub(crate) fn deeper(a: Deepest, b: Deepest) -> Deepest {
     }
 }
 
-/// A run of contacts: their states and their touching flags (kept apart, see
-/// [`ContactStore::touching`]).
+/// A run of contacts: their states, their touching flags (kept apart, see
+/// [`ContactStore::touching`]) and their twist springs (empty in a run without a twisting
+/// law).
 #[derive(Default)]
 pub(crate) struct StateSlice<'a> {
     pub(crate) state: &'a mut [ContactState],
     pub(crate) touching: &'a mut [bool],
+    pub(crate) twist: &'a mut [f64],
 }
 
 impl<'a> StateSlice<'a> {
-    /// Both arrays cut at the same `ends`.
+    /// The three arrays cut at the same `ends` (an empty `twist` stays empty in every piece).
     pub(crate) fn split(
         state: &'a mut [ContactState],
         touching: &'a mut [bool],
+        twist: &'a mut [f64],
         ends: impl Iterator<Item = usize> + Clone,
     ) -> Vec<Self> {
+        let mut twists = if twist.is_empty() {
+            Vec::new()
+        } else {
+            split_at_ends(twist, ends.clone())
+        }
+        .into_iter();
         split_at_ends(state, ends.clone())
             .into_iter()
             .zip(split_at_ends(touching, ends))
-            .map(|(state, touching)| Self { state, touching })
+            .map(|(state, touching)| Self {
+                state,
+                touching,
+                twist: twists.next().unwrap_or_default(),
+            })
             .collect()
+    }
+
+    /// The twist spring of contact `o` of this run, or a scratch value where the run keeps
+    /// none (its laws do not read it).
+    #[inline(always)]
+    pub(crate) fn twist_of<'b>(
+        twist: &'b mut [f64],
+        o: usize,
+        scratch: &'b mut f64,
+    ) -> &'b mut f64 {
+        match twist.get_mut(o) {
+            Some(t) => t,
+            None => scratch,
+        }
     }
 }
 
@@ -99,6 +126,7 @@ impl PairInputs<'_> {
         a: usize,
         b: usize,
         st: &mut ContactState,
+        twist: &mut f64,
     ) -> Option<(crate::physics::contact::ContactForces, f64)> {
         let (ra, rb) = (self.rad[a].0, self.rad[b].0);
         let g = ContactGeometry::separated(
@@ -118,7 +146,7 @@ impl PairInputs<'_> {
             let (ma, mb) = (self.mass[a].0, self.mass[b].0);
             g.with_mass(ma * mb / (ma + mb))
         };
-        let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, self.dt);
+        let out = evaluate(&g, p, &mut st.tangential, &mut st.rolling, twist, self.dt);
         st.normal_force = out.normal_force;
         st.tangential_force_sq = out.tangential_force_sq;
         Some((out, g.overlap / ra.min(rb)))
@@ -177,6 +205,7 @@ fn run_batched<S: Sink, const HERTZ: bool>(
     StateSlice {
         state: states,
         touching: flags,
+        twist,
     }: StateSlice,
     sink: &mut S,
 ) -> Deepest {
@@ -223,6 +252,9 @@ fn run_batched<S: Sink, const HERTZ: bool>(
         }
         for &o in &resets[..r] {
             states[o as usize] = ContactState::default();
+            if let Some(t) = twist.get_mut(o as usize) {
+                *t = 0.0;
+            }
         }
         for &o in &hits[..h] {
             let o = o as usize;
@@ -235,7 +267,9 @@ fn run_batched<S: Sink, const HERTZ: bool>(
                     flush::<S, HERTZ>(&mut lanes, m, states, sink, &mut deepest);
                     m = 0;
                 }
-                if let Some((out, fraction)) = inputs.scalar_pair(k, a, b, &mut states[o]) {
+                let mut scratch = 0.0;
+                let tw = StateSlice::twist_of(twist, o, &mut scratch);
+                if let Some((out, fraction)) = inputs.scalar_pair(k, a, b, &mut states[o], tw) {
                     sink.add(a, b, out.force, (out.torque_i, out.torque_j));
                     deepest = deeper(deepest, (fraction, k));
                 }
@@ -384,13 +418,21 @@ impl PairInputs<'_> {
     #[inline]
     fn run_scalar<S: Sink>(&self, first: usize, states: StateSlice, sink: &mut S) -> Deepest {
         let mut deepest: Deepest = (0.0, usize::MAX);
-        let pieces = states.state.iter_mut().zip(states.touching.iter_mut());
+        let StateSlice {
+            state,
+            touching,
+            twist,
+        } = states;
+        let pieces = state.iter_mut().zip(touching.iter_mut());
         for (o, (st, touching)) in pieces.enumerate() {
             let k = first + o;
             let (a, b) = (self.i[k] as usize, self.j[k] as usize);
-            let Some((out, fraction)) = self.scalar_pair(k, a, b, st) else {
+            let mut scratch = 0.0;
+            let tw = StateSlice::twist_of(twist, o, &mut scratch);
+            let Some((out, fraction)) = self.scalar_pair(k, a, b, st, tw) else {
                 if *touching {
                     *st = ContactState::default();
+                    *tw = 0.0;
                     *touching = false;
                 }
                 continue;
@@ -408,7 +450,7 @@ mod tests {
     use super::*;
     use crate::physics::contact::batch::tests::Rng;
     use crate::world::{
-        CohesionLaw, ContactModel, NormalLaw, RollingArm, RollingLaw, TangentialLaw,
+        CohesionLaw, ContactModel, NormalLaw, RollingArm, RollingLaw, TangentialLaw, TwistingLaw,
     };
 
     /// Records every addition in order.
@@ -431,9 +473,12 @@ mod tests {
         let mut out = Vec::new();
         for &(_, normal, _) in NormalLaw::REGISTRY {
             for &(_, tangential, _) in TangentialLaw::REGISTRY {
-                for (&(_, rolling, _), &(_, cohesion, _)) in RollingLaw::REGISTRY
-                    .iter()
-                    .flat_map(|r| CohesionLaw::REGISTRY.iter().map(move |c| (r, c)))
+                for (&(_, rolling, _), &(_, cohesion, _), &(_, twisting, _)) in
+                    RollingLaw::REGISTRY.iter().flat_map(|r| {
+                        CohesionLaw::REGISTRY
+                            .iter()
+                            .flat_map(move |c| TwistingLaw::REGISTRY.iter().map(move |t| (r, c, t)))
+                    })
                 {
                     let mut p = match normal {
                         NormalLaw::Linear => {
@@ -453,8 +498,12 @@ mod tests {
                         tangential,
                         rolling,
                         cohesion,
+                        twisting,
                     };
                     p.cohesion_energy_density = 1e5 * (1.0 + rng.next());
+                    p.twisting_stiffness_ratio = 0.2 + 0.4 * rng.next();
+                    p.twisting_damping_ratio = 0.2 + 0.4 * rng.next();
+                    p.twisting_friction = 0.05 + 0.2 * rng.next();
                     if normal == NormalLaw::Hertz {
                         p.set_restitution(0.3 + 0.6 * rng.next()).unwrap();
                     }
@@ -534,6 +583,7 @@ mod tests {
             s.tangential = v(rng, 1e-6);
             s.rolling = v(rng, 1e-6);
         }
+        let twists: Vec<f64> = states.iter().map(|_| 1e-6 * (rng.next() - 0.5)).collect();
         let run = |kernel: ContactKernel| {
             let inputs = PairInputs {
                 i: &i,
@@ -554,15 +604,18 @@ mod tests {
             };
             let mut st = states.clone();
             let mut touching = vec![true; st.len()];
+            let mut twist = twists.clone();
             let mut sink = Record::default();
             let deepest = inputs.run(
                 0,
                 StateSlice {
                     state: &mut st,
                     touching: &mut touching,
+                    twist: &mut twist,
                 },
                 &mut sink,
             );
+            let twist: Vec<u64> = twist.iter().map(|t| t.to_bits()).collect();
             let bits: Vec<[u64; 8]> = st
                 .iter()
                 .map(|s| {
@@ -580,7 +633,7 @@ mod tests {
                     b
                 })
                 .collect();
-            (sink.0, bits, touching, deepest.1)
+            (sink.0, bits, touching, twist, deepest.1)
         };
         let scalar = run(ContactKernel::Scalar);
         assert!(scalar.0.len() > 100, "{} touching pairs", scalar.0.len());

@@ -1,5 +1,5 @@
 //! Contact stage: geometry of a touching pair, the contact law (normal + tangential + rolling
-//! parts, one file per law, chosen per pair by [`ContactModel`](crate::world::ContactModel)), and the pair-keyed [`ContactStore`] that keeps each contact's history.
+//! + twisting + cohesion parts, one file per law, chosen per pair by [`ContactModel`](crate::world::ContactModel)), and the pair-keyed [`ContactStore`] that keeps each contact's history.
 //!
 //! Reads positions, velocities and angular velocities; writes per-contact forces and history.
 //! A wall is a partner of infinite mass and infinite radius, so particle–particle and
@@ -14,16 +14,20 @@ pub mod mindlin;
 pub mod rolling_resistance;
 pub mod store;
 pub mod tangential_spring;
+pub mod twisting_sds;
 
 pub use hertz::HertzParams;
 pub use linear_spring_dashpot::NormalParams;
 pub use mindlin::MindlinParams;
 pub use rolling_resistance::RollingParams;
 pub use tangential_spring::TangentialParams;
+pub use twisting_sds::TwistingParams;
 
 use glam::DVec3;
 
-use crate::world::{CohesionLaw, ContactParams, NormalLaw, RollingLaw, TangentialLaw, Wall};
+use crate::world::{
+    CohesionLaw, ContactParams, NormalLaw, RollingLaw, TangentialLaw, TwistingLaw, Wall,
+};
 
 pub use batch::{ContactKernel, Isa};
 pub use store::{
@@ -189,18 +193,21 @@ pub fn effective_radius(ri: f64, rj: f64) -> f64 {
 /// from the rolling spring ξ_r with |F_r| ≤ μ_r |f_n|. Hertz
 /// ([`hertz::normal_force`]) and Mindlin ([`mindlin::spring_at`], on the same history spring)
 /// replace the normal and tangential parts; rolling `none` exerts no torque and keeps ξ_r = 0;
-/// rolling `epsd2` is [`rolling_resistance::epsd2_torque`]; cohesion `sjkr` subtracts
+/// rolling `epsd2` is [`rolling_resistance::epsd2_torque`]; twisting `sds` adds
+/// [`twisting_sds::twisting_torque`] (k_o = κ_k k_n(δ), γ_o = κ_γ γ_n(δ)); cohesion `sjkr` subtracts
 /// [`cohesion_sjkr::cohesive_force`] from the normal force after the caps.
 ///
 /// The contact point moves with velocity v_ij = v_i − v_j + (a_i ω_i + a_j ω_j) × n relative to
 /// j; v_n = v_ij·n, v_t = v_ij − v_n n. Torques: a_i n × F_t on i, a_j n × F_t on j, plus ±M_r.
-/// `tangential` and `rolling` are the contact's history springs, m; `dt` is Δt, s.
+/// `tangential`, `rolling` and `twist` are the contact's history springs, m (`twist` is
+/// untouched, and may be a scratch value, unless the twisting part is `sds`); `dt` is Δt, s.
 #[inline(always)]
 pub fn evaluate(
     g: &ContactGeometry,
     p: &ContactParams,
     tangential: &mut DVec3,
     rolling: &mut DVec3,
+    twist: &mut f64,
     dt: f64,
 ) -> ContactForces {
     let n = g.normal;
@@ -267,6 +274,27 @@ pub fn evaluate(
             dt,
         ),
     };
+    let m_r = match p.model.twisting {
+        TwistingLaw::None => m_r,
+        TwistingLaw::Sds => {
+            let [.., ko] = p.stiffness_at(g.overlap, g.effective_radius);
+            let [.., go] = p.damping_at(g.overlap, g.effective_radius, g.effective_mass);
+            let twisting = TwistingParams {
+                stiffness: ko,
+                damping: go,
+                friction: p.twisting_friction,
+            };
+            m_r + twisting_sds::twisting_torque(
+                twist,
+                n,
+                g.angular_i - g.angular_j,
+                g.effective_radius,
+                &twisting,
+                f_abs,
+                dt,
+            )
+        }
+    };
     let n_cross_ft = n.cross(f_t);
     // Cohesion pulls along the normal; the caps above used the normal law's |f_n|.
     let f_n = match p.model.cohesion {
@@ -312,7 +340,7 @@ mod tests {
         .unwrap();
         let (t0, r0) = (DVec3::new(0.0, 2e-7, -1e-7), DVec3::new(0.0, -3e-8, 4e-8));
         let (mut t, mut r) = (t0, r0);
-        let f = evaluate(&g, &p, &mut t, &mut r, 1e-5);
+        let f = evaluate(&g, &p, &mut t, &mut r, &mut 0.0, 1e-5);
         assert_eq!(f.normal_force, 0.0);
         assert_eq!(
             (f.force, f.torque_i, f.torque_j),
@@ -321,7 +349,7 @@ mod tests {
         assert_eq!((t, r), (t0, r0), "the springs are untouched");
         // Unclipped, the same contact attracts and its springs move.
         p.clip_normal_force = false;
-        let f = evaluate(&g, &p, &mut t, &mut r, 1e-5);
+        let f = evaluate(&g, &p, &mut t, &mut r, &mut 0.0, 1e-5);
         assert!(f.normal_force < 0.0 && t != t0 && r != r0);
     }
 
@@ -361,7 +389,7 @@ mod tests {
         .unwrap();
         let p = ContactParams::linear(1000.0, 0.0);
         let (mut t, mut r) = (DVec3::ZERO, DVec3::ZERO);
-        let f = evaluate(&g, &p, &mut t, &mut r, 1e-5);
+        let f = evaluate(&g, &p, &mut t, &mut r, &mut 0.0, 1e-5);
         assert!((f.force.x + 1000.0 * 1e-6).abs() < 1e-12, "{:?}", f.force);
         assert_eq!(f.torque_i, DVec3::ZERO);
     }
@@ -378,8 +406,8 @@ mod tests {
         let gij = ContactGeometry::spheres(xi, xj, 5e-4, 5e-4, 2.5e-4, vi, vj, wi, wj).unwrap();
         let gji = ContactGeometry::spheres(xj, xi, 5e-4, 5e-4, 2.5e-4, vj, vi, wj, wi).unwrap();
         let (mut t1, mut r1, mut t2, mut r2) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
-        let a = evaluate(&gij, &p, &mut t1, &mut r1, 1e-5);
-        let b = evaluate(&gji, &p, &mut t2, &mut r2, 1e-5);
+        let a = evaluate(&gij, &p, &mut t1, &mut r1, &mut 0.0, 1e-5);
+        let b = evaluate(&gji, &p, &mut t2, &mut r2, &mut 0.0, 1e-5);
         assert!((a.force + b.force).length() < 1e-12 * a.force.length());
         assert!((a.torque_i - b.torque_j).length() < 1e-12 * a.torque_i.length());
         // Tangential history flips with the pair's orientation; rolling history does not.

@@ -43,17 +43,20 @@ pub struct ContactRecord {
     pub tangential_force_sq: f64,
     /// Whether the pair overlapped at that step.
     pub touching: bool,
+    /// Twist spring ξ_o, m (0 in runs without a twisting law).
+    pub twist: f64,
 }
 
 impl ContactRecord {
-    /// The record of a contact in state `s`, touching or not.
-    pub fn new(s: ContactState, touching: bool) -> Self {
+    /// The record of a contact in state `s` with twist spring `twist`, touching or not.
+    pub fn new(s: ContactState, twist: f64, touching: bool) -> Self {
         Self {
             tangential: s.tangential,
             rolling: s.rolling,
             normal_force: s.normal_force,
             tangential_force_sq: s.tangential_force_sq,
             touching,
+            twist,
         }
     }
 
@@ -65,6 +68,16 @@ impl ContactRecord {
             normal_force: self.normal_force,
             tangential_force_sq: self.tangential_force_sq,
         }
+    }
+}
+
+/// The twist springs of restored `records`: empty when none is wound (the next rebuild sizes
+/// the array for the run's laws).
+fn history_twist<'a>(records: impl Iterator<Item = &'a ContactRecord> + Clone) -> Vec<f64> {
+    if records.clone().all(|r| r.twist == 0.0) {
+        Vec::new()
+    } else {
+        records.map(|r| r.twist).collect()
     }
 }
 
@@ -105,6 +118,9 @@ pub struct ContactStore {
     pub(crate) state: Vec<ContactState>,
     /// Whether each pair overlapped this step.
     pub(crate) touching: Vec<bool>,
+    /// Twist spring ξ_o per pair, m: as long as `state` in a run with a twisting law, empty
+    /// otherwise (so the paper's law carries no twist).
+    pub(crate) twist: Vec<f64>,
     /// R_eff = R_i R_j/(R_i + R_j) per pair, m (radii never change: computed at the build).
     pub(crate) effective_radius: Vec<f64>,
     /// Particle id of each row when the list was built.
@@ -168,6 +184,11 @@ impl ContactStore {
         self.touching[k]
     }
 
+    /// The twist spring ξ_o of pair `k`, m (0 in a run without a twisting law).
+    pub fn twist(&self, k: usize) -> f64 {
+        self.twist.get(k).copied().unwrap_or(0.0)
+    }
+
     /// R_eff of pair `k`, m.
     pub fn effective_radius(&self, k: usize) -> f64 {
         self.effective_radius[k]
@@ -207,6 +228,7 @@ impl ContactStore {
             j: pairs.iter().map(|p| p.1).collect(),
             state: pairs.iter().map(|p| p.2.state()).collect(),
             touching: pairs.iter().map(|p| p.2.touching).collect(),
+            twist: history_twist(pairs.iter().map(|p| &p.2)),
             ids: row_ids,
             owner_start,
             owner_pairs,
@@ -229,6 +251,8 @@ pub struct WallContactStore {
     pub(crate) state: Vec<ContactState>,
     /// Whether each pair overlapped this step.
     pub(crate) touching: Vec<bool>,
+    /// Twist spring ξ_o per pair, m (empty in a run without a twisting law).
+    pub(crate) twist: Vec<f64>,
     /// Force and torque each pair put on its particle this step (zero when not touching):
     /// the walls' loads are summed from these. Rewritten every step, so not history.
     pub(crate) load: Vec<WallLoad>,
@@ -289,6 +313,11 @@ impl WallContactStore {
         self.touching[k]
     }
 
+    /// The twist spring ξ_o of pair `k`, m (0 in a run without a twisting law).
+    pub fn twist(&self, k: usize) -> f64 {
+        self.twist.get(k).copied().unwrap_or(0.0)
+    }
+
     /// The force and torque pair `k` put on its sphere this step (zero before the first
     /// contact evaluation after a rebuild or a restore).
     pub fn load(&self, k: usize) -> WallLoad {
@@ -311,6 +340,7 @@ impl WallContactStore {
             wall: pairs.iter().map(|p| p.1).collect(),
             state: pairs.iter().map(|p| p.2.state()).collect(),
             touching: pairs.iter().map(|p| p.2.touching).collect(),
+            twist: history_twist(pairs.iter().map(|p| &p.2)),
             load: Vec::new(),
         }
     }

@@ -118,7 +118,7 @@ fn check_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
             };
             let g = load_lane(&mut b, l, &lane);
             b.set_params(l, &p);
-            let out = evaluate(&g, &p, &mut t, &mut r, dt);
+            let out = evaluate(&g, &p, &mut t, &mut r, &mut 0.0, dt);
             expected.push((out, t, r, g.overlap / ri.min(rj)));
         }
         run(&mut b, dt);
@@ -191,7 +191,7 @@ fn check_hertz_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
             let g = load_lane(&mut b, l, &lane).with_mass(m_eff);
             b.m_eff[l] = m_eff;
             b.set_params(l, &p);
-            let out = evaluate(&g, &p, &mut t, &mut r, dt);
+            let out = evaluate(&g, &p, &mut t, &mut r, &mut 0.0, dt);
             expected.push((out, t, r, g.overlap / ri.min(rj)));
         }
         run(&mut b, dt);
