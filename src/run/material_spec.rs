@@ -298,6 +298,13 @@ pub struct PairSpec {
     pub friction: Option<f64>,
     /// μ_r of the pair.
     pub rolling_friction: Option<f64>,
+    /// The pair's cohesion law, in place of its materials' (with its k_c, J/m³, for `sjkr`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cohesion: Option<(CohesionLaw, f64)>,
+    /// The pair's twisting law, in place of its materials' (with its μ_o, for `sds`; the
+    /// ratios κ_k = κ_γ = 2/5 unless the materials' twist gives them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub twisting: Option<(TwistingLaw, f64)>,
 }
 
 impl PairSpec {
@@ -375,6 +382,20 @@ impl PairSpec {
                 )));
             }
             p.rolling_friction = f;
+        }
+        if let Some((law, k_c)) = self.cohesion {
+            p.model.cohesion = law;
+            p.cohesion_energy_density = k_c;
+        }
+        if let Some((law, mu_o)) = self.twisting {
+            p.model.twisting = law;
+            p.twisting_friction = mu_o;
+            if law == TwistingLaw::None {
+                p.twisting_friction = 0.0;
+            } else if p.twisting_stiffness_ratio == 0.0 {
+                p.twisting_stiffness_ratio = 0.4;
+                p.twisting_damping_ratio = 0.4;
+            }
         }
         p.validate()?;
         Ok(p)

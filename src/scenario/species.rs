@@ -245,8 +245,15 @@ pub fn register(engine: &mut Engine) {
     engine.register_fn(
         "pair",
         |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
-            let o = Opts::new("pair", options, &[&["materials"][..], &LAW[..]].concat())?;
+            const PAIR_PARTS: [&str; 4] =
+                ["cohesion", "cohesion_energy_density", "twisting", "twisting_friction"];
+            let o = Opts::new(
+                "pair",
+                options,
+                &[&["materials"][..], &LAW[..], &PAIR_PARTS[..]].concat(),
+            )?;
             let normal = normal_law(&o, "pair")?;
+            let (cohesion, twisting) = pair_parts(&o)?;
             let spec = |a: u16, b: u16| -> ScriptResult<PairSpec> {
                 Ok(PairSpec {
                     a,
@@ -258,6 +265,8 @@ pub fn register(engine: &mut Engine) {
                     rolling_damping_ratio: o.non_negative("rolling_damping_ratio", "")?,
                     friction: o.non_negative("friction", "")?,
                     rolling_friction: o.non_negative("rolling_friction", "")?,
+                    cohesion,
+                    twisting,
                 })
             };
             r.building("pair", |b| {
@@ -281,6 +290,65 @@ pub fn register(engine: &mut Engine) {
             })
         },
     );
+}
+
+/// The cohesion and twisting laws a `pair` gives in place of its materials', each with its
+/// constant (k_c of `sjkr`, μ_o of `sds`): `None` where the pair keeps its materials' part.
+#[allow(clippy::type_complexity)]
+fn pair_parts(
+    o: &Opts,
+) -> ScriptResult<(Option<(CohesionLaw, f64)>, Option<(TwistingLaw, f64)>)> {
+    let part = |key: &str, constant: &str, unit: &str, positive: bool| -> ScriptResult<Option<(String, f64)>> {
+        let law = o.string(key)?;
+        let value = if positive {
+            o.positive(constant, unit)?
+        } else {
+            o.non_negative(constant, unit)?
+        };
+        match (law, value) {
+            (None, None) => Ok(None),
+            (None, Some(_)) => fail(
+                "pair",
+                format!("`{constant}` needs the pair's `{key}` law: give `{key}` too"),
+            ),
+            (Some(l), v) => Ok(Some((l, v.unwrap_or(f64::NAN)))),
+        }
+    };
+    let cohesion = match part("cohesion", "cohesion_energy_density", "J/m³", true)? {
+        None => None,
+        Some((name, k_c)) => Some(
+            match parse_part(CohesionLaw::REGISTRY, "cohesion", &name)
+                .map_err(|e| format!("pair: {e}"))?
+            {
+                CohesionLaw::None if !k_c.is_nan() => {
+                    return fail("pair", "`cohesion_energy_density` belongs to `cohesion: \"sjkr\"`");
+                }
+                CohesionLaw::None => (CohesionLaw::None, 0.0),
+                CohesionLaw::Sjkr if k_c.is_nan() => {
+                    return fail("pair", "`cohesion: \"sjkr\"` needs `cohesion_energy_density` (k_c, J/m³)");
+                }
+                CohesionLaw::Sjkr => (CohesionLaw::Sjkr, k_c),
+            },
+        ),
+    };
+    let twisting = match part("twisting", "twisting_friction", "", false)? {
+        None => None,
+        Some((name, mu_o)) => Some(
+            match parse_part(TwistingLaw::REGISTRY, "twisting", &name)
+                .map_err(|e| format!("pair: {e}"))?
+            {
+                TwistingLaw::None if !mu_o.is_nan() => {
+                    return fail("pair", "`twisting_friction` belongs to `twisting: \"sds\"`");
+                }
+                TwistingLaw::None => (TwistingLaw::None, 0.0),
+                TwistingLaw::Sds if !(mu_o > 0.0) => {
+                    return fail("pair", "`twisting: \"sds\"` needs `twisting_friction` (μ_o > 0: the torque is at most μ_o R* |f_n|)");
+                }
+                TwistingLaw::Sds => (TwistingLaw::Sds, mu_o),
+            },
+        ),
+    };
+    Ok((cohesion, twisting))
 }
 
 /// The law `o` names for the part `key` (looked up in its `registry`), or `default`.

@@ -131,3 +131,57 @@ out
     assert_eq!((n("glass"), n("steel")), (30, 12), "{m:?}");
     assert_eq!((n("glass_big"), n("steel_small")), (0, 0), "{m:?}");
 }
+
+#[test]
+fn a_pair_can_give_its_own_cohesion_and_twisting() {
+    // Cohesion between glass and chalk only, and a twist spring only against the walls: the
+    // manifest names those pairs' laws, and every other pair keeps its materials' (the
+    // paper's law, in the batched kernel).
+    let out = fresh_dir("species-pair-parts");
+    let text = r#"
+let d = 1e-3;
+let r = new_run("parts", #{ dt: 1e-5, seed: 1 });
+r.material(#{ name: "glass", density: 2500.0, collision_time: 5e-5, restitution: 0.5, friction: 0.5 });
+r.material(#{ name: "chalk", density: 2000.0, collision_time: 5e-5, restitution: 0.5, friction: 0.6 });
+r.material(#{ name: "steel", density: 7800.0, collision_time: 5e-5, restitution: 0.5, friction: 0.3 });
+r.pair(#{ materials: ["glass", "chalk"], cohesion: "sjkr", cohesion_energy_density: 2e4 });
+r.pair(#{ materials: ["glass", "steel"], twisting: "sds", twisting_friction: 0.2 });
+r.open_box(#{ width: 6.0 * d, material: "steel" });
+r.fill(#{ count: 40, diameter: d, species: "glass", lo: [0.0, 0.0, 0.0], hi: [6e-3, 6e-3, 0.006] });
+r.fill(#{ count: 40, diameter: d, species: "chalk", lo: [0.0, 0.0, 0.006], hi: [6e-3, 6e-3, 0.012] });
+r.run_for(#{ name: "pour", time: 0.03 });
+r.execute();
+"#;
+    let _ = run_text(&out, text, &[]).unwrap();
+    let m = Manifest::load(&out.join("parts")).unwrap();
+    let laws = &m.derived.laws;
+    let line = |pair: &str| {
+        laws.iter()
+            .find(|l| l.starts_with(pair))
+            .unwrap_or_else(|| panic!("no {pair} in {laws:?}"))
+            .clone()
+    };
+    assert!(line("glass–chalk").contains("linear/linear/spring+sjkr, scalar"), "{laws:?}");
+    assert!(line("glass–steel").contains("linear/linear/spring+twisting-sds, scalar"), "{laws:?}");
+    for pair in ["glass–glass", "chalk–chalk", "chalk–steel"] {
+        let l = line(pair);
+        assert!(l.contains("linear/linear/spring,") && !l.contains("scalar kernel"), "{l}");
+    }
+}
+
+#[test]
+fn a_pair_part_without_its_constant_is_refused_at_its_line() {
+    let out = fresh_dir("species-pair-bad");
+    let text = r#"
+let r = new_run("bad", #{ dt: 1e-5, seed: 1 });
+r.material(#{ name: "glass", density: 2500.0, collision_time: 5e-5, restitution: 0.5, friction: 0.5 });
+r.material(#{ name: "chalk", density: 2000.0, collision_time: 5e-5, restitution: 0.5, friction: 0.6 });
+r.pair(#{ materials: ["glass", "chalk"], cohesion: "sjkr" });
+"#;
+    let e = run_text(&out, text, &[]).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("needs `cohesion_energy_density`") && msg.contains("script.rhai:5:"),
+        "{msg}"
+    );
+}

@@ -134,6 +134,8 @@ fn a_pair_given_by_collision_time_has_that_time_and_restitution() {
         rolling_damping_ratio: None,
         friction: Some(0.3),
         rolling_friction: None,
+        cohesion: None,
+        twisting: None,
     };
     let spec = plan(vec![pair]);
     let (t, e) = collide(&spec, 6e-5 / 2000.0, None);
@@ -165,6 +167,8 @@ fn a_sphere_against_a_wall_material_uses_its_own_mass() {
         rolling_damping_ratio: None,
         friction: None,
         rolling_friction: None,
+        cohesion: None,
+        twisting: None,
     };
     let (t, e) = collide(&plan(vec![pair]), 7e-5 / 2000.0, Some(2));
     close(t, 7e-5, "t_col");
