@@ -71,8 +71,15 @@ fn accumulate_wall_contacts(
             let mut scratch = 0.0;
             let twist = StateSlice::twist_of(states.twist, k - wbase, &mut scratch);
             let wall = &lists.walls[lists.wall[k] as usize];
-            let geometry =
-                ContactGeometry::sphere_wall(wall, pos[r].0, rad[r].0, vel[r].0, ang[r].0);
+            let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
+            let reach = if inputs.reach {
+                crate::physics::contact::reach(p, rad[r].0, *touching)
+            } else {
+                0.0
+            };
+            let geometry = ContactGeometry::sphere_wall_within(
+                wall, pos[r].0, rad[r].0, vel[r].0, ang[r].0, reach,
+            );
             let Some(g) = geometry else {
                 if *touching {
                     *st = ContactState::default();
@@ -82,7 +89,6 @@ fn accumulate_wall_contacts(
                 loads[k - wbase] = WallLoad::default();
                 continue;
             };
-            let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
             // The wall is infinitely heavy: m* = m.
             let g = if !p.model.needs_mass() {
                 g
@@ -196,6 +202,7 @@ pub fn accumulate_contact_forces(
         dt,
         kernel: *kernel,
         periodic,
+        reach: table.iter().any(|p| p.model.reaches()),
     };
     let wstore = &mut *wall_pairs;
     let n_wall_pairs = wstore.wall.len();

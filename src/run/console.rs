@@ -166,6 +166,13 @@ pub fn print_header(spec: &RunSpec, d: &Derived, n: usize) {
             "{law}; cohesion sjkr, k_c = {} J/m³",
             c.cohesion_energy_density
         ),
+        crate::world::CohesionLaw::Jkr => {
+            format!("{law}; cohesion jkr, w = {} J/m²", c.surface_energy)
+        }
+        crate::world::CohesionLaw::LinearAdhesive => format!(
+            "{law}; cohesion linear_adhesive, f_a = {} N, k_a = {} N/m",
+            c.adhesion_force, c.adhesion_stiffness
+        ),
     };
     let law = match c.model.rolling {
         crate::world::RollingLaw::Epsd2 => {

@@ -51,6 +51,32 @@ impl NormalSpec {
     }
 }
 
+/// A cohesion law with its constants (each 0 where the law does not take it).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct CohesionSpec {
+    /// The law.
+    pub law: CohesionLaw,
+    /// k_c of `sjkr`, J/m³.
+    pub energy_density: f64,
+    /// w of `jkr`, J/m².
+    pub surface_energy: f64,
+    /// f_a of `linear_adhesive`, N.
+    pub adhesion_force: f64,
+    /// k_a of `linear_adhesive`, N/m.
+    pub adhesion_stiffness: f64,
+}
+
+impl CohesionSpec {
+    /// Sets the law and its constants in `p`.
+    pub fn apply(&self, p: &mut ContactParams) {
+        p.model.cohesion = self.law;
+        p.cohesion_energy_density = self.energy_density;
+        p.surface_energy = self.surface_energy;
+        p.adhesion_force = self.adhesion_force;
+        p.adhesion_stiffness = self.adhesion_stiffness;
+    }
+}
+
 /// The particle (and wall) material of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MaterialSpec {
@@ -93,6 +119,15 @@ pub struct MaterialSpec {
     /// k_c of `sjkr` cohesion, J/m³.
     #[serde(default)]
     pub cohesion_energy_density: f64,
+    /// w of `jkr` cohesion, J/m².
+    #[serde(default)]
+    pub surface_energy: f64,
+    /// f_a of `linear_adhesive` cohesion, N.
+    #[serde(default)]
+    pub adhesion_force: f64,
+    /// k_a of `linear_adhesive` cohesion, N/m.
+    #[serde(default)]
+    pub adhesion_stiffness: f64,
     /// The twisting law.
     #[serde(default)]
     pub twisting: TwistingLaw,
@@ -136,6 +171,9 @@ impl MaterialSpec {
             },
             cohesion: CohesionLaw::None,
             cohesion_energy_density: 0.0,
+            surface_energy: 0.0,
+            adhesion_force: 0.0,
+            adhesion_stiffness: 0.0,
             twisting: TwistingLaw::None,
             twisting_stiffness_ratio: 0.4,
             twisting_damping_ratio: 0.4,
@@ -180,6 +218,12 @@ impl MaterialSpec {
             }
             _ => {}
         }
+        if model.cohesion == CohesionLaw::Jkr && model.normal != NormalLaw::Hertz {
+            return refuse(
+                "`cohesion: \"jkr\"` replaces Hertz's elastic force and takes its E*: use it \
+                 with `normal: \"hertz\"`",
+            );
+        }
         if model.normal == NormalLaw::Hertz && model.rolling == RollingLaw::Spring {
             return refuse(
                 "the rolling spring takes k_r as a ratio of a constant k, which the Hertz \
@@ -220,6 +264,17 @@ impl MaterialSpec {
         Ok(p)
     }
 
+    /// The cohesion law and its constants.
+    pub fn cohesion_spec(&self) -> CohesionSpec {
+        CohesionSpec {
+            law: self.cohesion,
+            energy_density: self.cohesion_energy_density,
+            surface_energy: self.surface_energy,
+            adhesion_force: self.adhesion_force,
+            adhesion_stiffness: self.adhesion_stiffness,
+        }
+    }
+
     /// The constants that every normal law shares: the laws, μ_r, the rolling arm, the
     /// clip, the cohesion and the twisting constants.
     fn set_common(&self, p: &mut ContactParams) {
@@ -227,7 +282,7 @@ impl MaterialSpec {
         p.rolling_friction = self.rolling_friction;
         p.rolling_arm = self.rolling_arm;
         p.clip_normal_force = self.clip_normal_force;
-        p.cohesion_energy_density = self.cohesion_energy_density;
+        self.cohesion_spec().apply(p);
         if self.twisting != TwistingLaw::None {
             p.twisting_stiffness_ratio = self.twisting_stiffness_ratio;
             p.twisting_damping_ratio = self.twisting_damping_ratio;
@@ -298,9 +353,9 @@ pub struct PairSpec {
     pub friction: Option<f64>,
     /// μ_r of the pair.
     pub rolling_friction: Option<f64>,
-    /// The pair's cohesion law, in place of its materials' (with its k_c, J/m³, for `sjkr`).
+    /// The pair's cohesion law and its constants, in place of its materials'.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cohesion: Option<(CohesionLaw, f64)>,
+    pub cohesion: Option<CohesionSpec>,
     /// The pair's twisting law, in place of its materials' (with its μ_o, for `sds`; the
     /// ratios κ_k = κ_γ = 2/5 unless the materials' twist gives them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -383,9 +438,8 @@ impl PairSpec {
             }
             p.rolling_friction = f;
         }
-        if let Some((law, k_c)) = self.cohesion {
-            p.model.cohesion = law;
-            p.cohesion_energy_density = k_c;
+        if let Some(c) = self.cohesion {
+            c.apply(&mut p);
         }
         if let Some((law, mu_o)) = self.twisting {
             p.model.twisting = law;

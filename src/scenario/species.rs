@@ -6,6 +6,7 @@
 
 use rhai::{Engine, Map};
 
+use crate::run::material_spec::CohesionSpec;
 use crate::run::plan::{MaterialSpec, NormalSpec, PairSpec, SpeciesSpec};
 use crate::scenario::api::RunHandle;
 use crate::scenario::checks::material_pair;
@@ -13,8 +14,16 @@ use crate::scenario::options::{Opts, Required, ScriptResult, fail};
 use crate::world::contact_model::parse_part;
 use crate::world::{CohesionLaw, NormalLaw, RollingArm, RollingLaw, TangentialLaw, TwistingLaw};
 
+/// The cohesion laws' options, each with its law and unit (`material` and `pair`).
+const COHESION: [(&str, CohesionLaw, &str); 4] = [
+    ("cohesion_energy_density", CohesionLaw::Sjkr, "J/m³"),
+    ("surface_energy", CohesionLaw::Jkr, "J/m²"),
+    ("adhesion_force", CohesionLaw::LinearAdhesive, "N"),
+    ("adhesion_stiffness", CohesionLaw::LinearAdhesive, "N/m"),
+];
+
 /// The options of the Hertz normal law and of the choice of laws (`material` only).
-const PARTS: [&str; 11] = [
+const PARTS: [&str; 14] = [
     "normal",
     "tangential",
     "rolling",
@@ -23,6 +32,9 @@ const PARTS: [&str; 11] = [
     "young_modulus",
     "poisson_ratio",
     "cohesion_energy_density",
+    "surface_energy",
+    "adhesion_force",
+    "adhesion_stiffness",
     "twisting_friction",
     "twisting_stiffness_ratio",
     "twisting_damping_ratio",
@@ -100,18 +112,7 @@ pub fn register(engine: &mut Engine) {
             let tangential =
                 chosen_part(&o, "tangential", TangentialLaw::REGISTRY, base.tangential)?;
             let rolling = chosen_part(&o, "rolling", RollingLaw::REGISTRY, base.rolling)?;
-            let cohesion = chosen_part(&o, "cohesion", CohesionLaw::REGISTRY, CohesionLaw::None)?;
-            let cohesion_energy_density = match cohesion {
-                CohesionLaw::None => {
-                    if o.has("cohesion_energy_density") {
-                        return fail("material", "`cohesion_energy_density` belongs to `cohesion: \"sjkr\"`");
-                    }
-                    0.0
-                }
-                CohesionLaw::Sjkr => o
-                    .positive("cohesion_energy_density", "J/m³")?
-                    .or_missing("material", "`cohesion: \"sjkr\"` needs `cohesion_energy_density` (k_c, J/m³)")?,
-            };
+            let cohesion = cohesion_of(&o, "material")?.unwrap_or_default();
             let twisting = chosen_part(&o, "twisting", TwistingLaw::REGISTRY, TwistingLaw::None)?;
             let twisting_keys = ["twisting_friction", "twisting_stiffness_ratio", "twisting_damping_ratio"];
             match twisting {
@@ -164,8 +165,11 @@ pub fn register(engine: &mut Engine) {
                 wall_rolling_friction: o.non_negative("wall_rolling_friction", "")?,
                 tangential,
                 rolling,
-                cohesion,
-                cohesion_energy_density,
+                cohesion: cohesion.law,
+                cohesion_energy_density: cohesion.energy_density,
+                surface_energy: cohesion.surface_energy,
+                adhesion_force: cohesion.adhesion_force,
+                adhesion_stiffness: cohesion.adhesion_stiffness,
                 twisting,
                 twisting_friction,
                 twisting_stiffness_ratio: ratio("twisting_stiffness_ratio", base.twisting_stiffness_ratio)?,
@@ -245,15 +249,23 @@ pub fn register(engine: &mut Engine) {
     engine.register_fn(
         "pair",
         |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
-            const PAIR_PARTS: [&str; 4] =
-                ["cohesion", "cohesion_energy_density", "twisting", "twisting_friction"];
+            const PAIR_PARTS: [&str; 7] = [
+                "cohesion",
+                "cohesion_energy_density",
+                "surface_energy",
+                "adhesion_force",
+                "adhesion_stiffness",
+                "twisting",
+                "twisting_friction",
+            ];
             let o = Opts::new(
                 "pair",
                 options,
                 &[&["materials"][..], &LAW[..], &PAIR_PARTS[..]].concat(),
             )?;
             let normal = normal_law(&o, "pair")?;
-            let (cohesion, twisting) = pair_parts(&o)?;
+            let cohesion = cohesion_of(&o, "pair")?;
+            let twisting = pair_twisting(&o)?;
             let spec = |a: u16, b: u16| -> ScriptResult<PairSpec> {
                 Ok(PairSpec {
                     a,
@@ -292,63 +304,87 @@ pub fn register(engine: &mut Engine) {
     );
 }
 
-/// The cohesion and twisting laws a `pair` gives in place of its materials', each with its
-/// constant (k_c of `sjkr`, μ_o of `sds`): `None` where the pair keeps its materials' part.
-#[allow(clippy::type_complexity)]
-fn pair_parts(
-    o: &Opts,
-) -> ScriptResult<(Option<(CohesionLaw, f64)>, Option<(TwistingLaw, f64)>)> {
-    let part = |key: &str, constant: &str, unit: &str, positive: bool| -> ScriptResult<Option<(String, f64)>> {
-        let law = o.string(key)?;
-        let value = if positive {
-            o.positive(constant, unit)?
-        } else {
-            o.non_negative(constant, unit)?
-        };
-        match (law, value) {
-            (None, None) => Ok(None),
-            (None, Some(_)) => fail(
-                "pair",
-                format!("`{constant}` needs the pair's `{key}` law: give `{key}` too"),
-            ),
-            (Some(l), v) => Ok(Some((l, v.unwrap_or(f64::NAN)))),
+/// The cohesion law `o` names (`verb`'s options) and its constants: each constant refused
+/// where the law does not take it and required (> 0) where it does. `None` when `o` names no
+/// law and gives no constant.
+fn cohesion_of(o: &Opts, verb: &str) -> ScriptResult<Option<CohesionSpec>> {
+    let law = match o.string("cohesion")? {
+        None => None,
+        Some(name) => Some(
+            parse_part(CohesionLaw::REGISTRY, "cohesion", &name)
+                .map_err(|e| format!("{verb}: {e}"))?,
+        ),
+    };
+    let Some(law) = law else {
+        if let Some((key, owner, _)) = COHESION.iter().find(|k| o.has(k.0)) {
+            return fail(
+                verb,
+                format!("`{key}` belongs to `cohesion: \"{}\"`", owner.name()),
+            );
         }
+        return Ok(None);
     };
-    let cohesion = match part("cohesion", "cohesion_energy_density", "J/m³", true)? {
-        None => None,
-        Some((name, k_c)) => Some(
-            match parse_part(CohesionLaw::REGISTRY, "cohesion", &name)
-                .map_err(|e| format!("pair: {e}"))?
-            {
-                CohesionLaw::None if !k_c.is_nan() => {
-                    return fail("pair", "`cohesion_energy_density` belongs to `cohesion: \"sjkr\"`");
-                }
-                CohesionLaw::None => (CohesionLaw::None, 0.0),
-                CohesionLaw::Sjkr if k_c.is_nan() => {
-                    return fail("pair", "`cohesion: \"sjkr\"` needs `cohesion_energy_density` (k_c, J/m³)");
-                }
-                CohesionLaw::Sjkr => (CohesionLaw::Sjkr, k_c),
-            },
+    let mut c = CohesionSpec {
+        law,
+        ..Default::default()
+    };
+    for (key, owner, unit) in COHESION {
+        if owner != law {
+            if o.has(key) {
+                return fail(
+                    verb,
+                    format!(
+                        "`{key}` belongs to `cohesion: \"{}\"`, and this {verb} has \
+                         `cohesion: \"{}\"`",
+                        owner.name(),
+                        law.name()
+                    ),
+                );
+            }
+            continue;
+        }
+        let value = o.positive(key, unit)?.or_missing(
+            verb,
+            &format!("`cohesion: \"{}\"` needs `{key}` ({unit}, > 0)", law.name()),
+        )?;
+        match key {
+            "cohesion_energy_density" => c.energy_density = value,
+            "surface_energy" => c.surface_energy = value,
+            "adhesion_force" => c.adhesion_force = value,
+            _ => c.adhesion_stiffness = value,
+        }
+    }
+    Ok(Some(c))
+}
+
+/// The twisting law a `pair` gives in place of its materials', with its μ_o (`sds`);
+/// `None` where the pair keeps its materials'.
+fn pair_twisting(o: &Opts) -> ScriptResult<Option<(TwistingLaw, f64)>> {
+    let mu_o = o.non_negative("twisting_friction", "")?;
+    let Some(name) = o.string("twisting")? else {
+        if mu_o.is_some() {
+            return fail(
+                "pair",
+                "`twisting_friction` needs the pair's `twisting` law: give `twisting` too",
+            );
+        }
+        return Ok(None);
+    };
+    match (
+        parse_part(TwistingLaw::REGISTRY, "twisting", &name).map_err(|e| format!("pair: {e}"))?,
+        mu_o,
+    ) {
+        (TwistingLaw::None, Some(_)) => {
+            fail("pair", "`twisting_friction` belongs to `twisting: \"sds\"`")
+        }
+        (TwistingLaw::None, None) => Ok(Some((TwistingLaw::None, 0.0))),
+        (TwistingLaw::Sds, Some(mu)) if mu > 0.0 => Ok(Some((TwistingLaw::Sds, mu))),
+        (TwistingLaw::Sds, _) => fail(
+            "pair",
+            "`twisting: \"sds\"` needs `twisting_friction` (μ_o > 0: the torque is at most μ_o \
+             R* |f_n|)",
         ),
-    };
-    let twisting = match part("twisting", "twisting_friction", "", false)? {
-        None => None,
-        Some((name, mu_o)) => Some(
-            match parse_part(TwistingLaw::REGISTRY, "twisting", &name)
-                .map_err(|e| format!("pair: {e}"))?
-            {
-                TwistingLaw::None if !mu_o.is_nan() => {
-                    return fail("pair", "`twisting_friction` belongs to `twisting: \"sds\"`");
-                }
-                TwistingLaw::None => (TwistingLaw::None, 0.0),
-                TwistingLaw::Sds if !(mu_o > 0.0) => {
-                    return fail("pair", "`twisting: \"sds\"` needs `twisting_friction` (μ_o > 0: the torque is at most μ_o R* |f_n|)");
-                }
-                TwistingLaw::Sds => (TwistingLaw::Sds, mu_o),
-            },
-        ),
-    };
-    Ok((cohesion, twisting))
+    }
 }
 
 /// The law `o` names for the part `key` (looked up in its `registry`), or `default`.

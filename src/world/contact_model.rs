@@ -173,7 +173,8 @@ impl TwistingLaw {
     }
 }
 
-/// The cohesion part: an attraction added to the normal force while the spheres touch.
+/// The cohesion part: an attraction along the normal, while the spheres touch (`sjkr`) or
+/// also beyond contact (`jkr`, `linear_adhesive`: the neighbour search then reaches that far).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum CohesionLaw {
     /// No cohesion.
@@ -182,6 +183,14 @@ pub enum CohesionLaw {
     /// LIGGGHTS's simplified JKR, F = k_c A with A the contact area
     /// ([`cohesion_sjkr`](crate::physics::contact::cohesion_sjkr)).
     Sjkr,
+    /// Johnson–Kendall–Roberts: the JKR force of the contact radius in place of Hertz's, a
+    /// pull-off of 3/2 π w R*, the contact breaking at the overlap δ_c < 0 of JKR theory
+    /// ([`cohesion_jkr`](crate::physics::contact::cohesion_jkr)); with `normal: "hertz"`.
+    Jkr,
+    /// MercuryDPM's linear reversible adhesive: a pull f_a in contact, falling linearly to
+    /// zero over f_a/k_a beyond it
+    /// ([`cohesion_linear_adhesive`](crate::physics::contact::cohesion_linear_adhesive)).
+    LinearAdhesive,
 }
 
 impl CohesionLaw {
@@ -192,6 +201,16 @@ impl CohesionLaw {
             "sjkr",
             CohesionLaw::Sjkr,
             "simplified JKR, F = k_c A while touching (LIGGGHTS cohesion sjkr)",
+        ),
+        (
+            "jkr",
+            CohesionLaw::Jkr,
+            "JKR, pull-off 3/2 π w R*, breaks at δ_c = −3/4 (π² w² R*/E*²)^{1/3} (with Hertz)",
+        ),
+        (
+            "linear_adhesive",
+            CohesionLaw::LinearAdhesive,
+            "reversible pull f_a in contact, f_a + k_a δ over f_a/k_a beyond (MercuryDPM)",
         ),
     ];
 
@@ -243,6 +262,15 @@ impl ContactModel {
     /// law, pair by pair.
     pub fn has_lanes(&self) -> bool {
         *self == Self::LINEAR || *self == Self::HERTZ_MINDLIN
+    }
+
+    /// Whether the cohesion acts beyond contact (JKR's neck, the linear adhesive's range):
+    /// then the neighbour search reaches that far and the pairs run in the scalar loop.
+    pub fn reaches(&self) -> bool {
+        matches!(
+            self.cohesion,
+            CohesionLaw::Jkr | CohesionLaw::LinearAdhesive
+        )
     }
 
     /// Whether a law of this combination reads the pair's effective mass m* (Hertz's and

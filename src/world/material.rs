@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
 use crate::world::contact_model::{
-    CohesionLaw, ContactModel, NormalLaw, RollingLaw, TangentialLaw, TwistingLaw, hertz_damping_for,
+    ContactModel, NormalLaw, RollingLaw, TangentialLaw, TwistingLaw, hertz_damping_for,
 };
 
 /// Which lever arm turns the rolling-resistance "force" into a torque.
@@ -55,6 +55,9 @@ impl RollingArm {
 /// | `restitution` | e (Hertz damping) | – |
 /// | `hertz_damping` | c, γ = c √(m* k_tan) | – |
 /// | `cohesion_energy_density` | k_c (sjkr) | J/m³ |
+/// | `surface_energy` | w, work of adhesion (jkr) | J/m² |
+/// | `adhesion_force` | f_a (linear_adhesive) | N |
+/// | `adhesion_stiffness` | k_a (linear_adhesive) | N/m |
 /// | `twisting_stiffness_ratio` | κ_k, k_o = κ_k k_n(δ) (sds) | – |
 /// | `twisting_damping_ratio` | κ_γ, γ_o = κ_γ γ_n(δ) (sds) | – |
 /// | `twisting_friction` | μ_o (sds) | – |
@@ -117,6 +120,15 @@ pub struct ContactParams {
     /// μ_o of `twisting: "sds"`: the twisting torque is at most μ_o R* |f_n|.
     #[serde(default)]
     pub twisting_friction: f64,
+    /// The work of adhesion w of `cohesion: "jkr"`, J/m² (pull-off 3/2 π w R*).
+    #[serde(default)]
+    pub surface_energy: f64,
+    /// The largest pull f_a of `cohesion: "linear_adhesive"`, N.
+    #[serde(default)]
+    pub adhesion_force: f64,
+    /// The adhesive stiffness k_a of `cohesion: "linear_adhesive"`, N/m (range f_a/k_a).
+    #[serde(default)]
+    pub adhesion_stiffness: f64,
 }
 
 /// The restitution of a manifest written before the Hertz law (serde's default).
@@ -167,6 +179,9 @@ impl ContactParams {
             twisting_stiffness_ratio: 0.0,
             twisting_damping_ratio: 0.0,
             twisting_friction: 0.0,
+            surface_energy: 0.0,
+            adhesion_force: 0.0,
+            adhesion_stiffness: 0.0,
         }
     }
 
@@ -370,6 +385,9 @@ impl ContactParams {
             twisting_stiffness_ratio: h(a.twisting_stiffness_ratio, b.twisting_stiffness_ratio),
             twisting_damping_ratio: h(a.twisting_damping_ratio, b.twisting_damping_ratio),
             twisting_friction: h(a.twisting_friction, b.twisting_friction),
+            surface_energy: h(a.surface_energy, b.surface_energy),
+            adhesion_force: h(a.adhesion_force, b.adhesion_force),
+            adhesion_stiffness: h(a.adhesion_stiffness, b.adhesion_stiffness),
         };
         if a.model.normal == NormalLaw::Hertz && a.restitution != b.restitution {
             p.set_restitution(p.restitution)?;
@@ -388,130 +406,6 @@ impl ContactParams {
         self.sliding_friction = sliding_friction;
         self.rolling_friction = rolling_friction;
         self
-    }
-
-    /// Checks every constant is finite and in its physical range (k > 0, everything else ≥ 0).
-    pub fn validate(&self) -> Result<()> {
-        let fields = [
-            ("normal_stiffness k", self.normal_stiffness, "N/m"),
-            ("normal_damping γ_n", self.normal_damping, "N s/m"),
-            ("tangential_stiffness k_t", self.tangential_stiffness, "N/m"),
-            ("tangential_damping γ_t", self.tangential_damping, "N s/m"),
-            ("sliding_friction μ_p", self.sliding_friction, ""),
-            ("rolling_stiffness k_r", self.rolling_stiffness, "N/m"),
-            ("rolling_damping γ_r", self.rolling_damping, "N s/m"),
-            ("rolling_friction μ_r", self.rolling_friction, ""),
-        ];
-        for (name, value, unit) in fields {
-            if !value.is_finite() || value < 0.0 {
-                return Err(UnjamError::invalid(format!(
-                    "contact parameter {name} = {value} {unit} must be finite and ≥ 0"
-                )));
-            }
-        }
-        if self.model.normal == NormalLaw::Linear && self.normal_stiffness <= 0.0 {
-            return Err(UnjamError::invalid(
-                "contact parameter normal_stiffness k must be > 0 N/m",
-            ));
-        }
-        if self.sliding_friction > 0.0
-            && self.model.tangential == TangentialLaw::Linear
-            && self.tangential_stiffness <= 0.0
-        {
-            return Err(UnjamError::invalid(format!(
-                "sliding_friction μ_p = {} needs tangential_stiffness k_t > 0 (the history spring)",
-                self.sliding_friction
-            )));
-        }
-        self.validate_nonlinear()?;
-        if self.rolling_friction > 0.0
-            && self.model.rolling == RollingLaw::Spring
-            && self.rolling_stiffness <= 0.0
-        {
-            return Err(UnjamError::invalid(format!(
-                "rolling_friction μ_r = {} needs rolling_stiffness k_r > 0",
-                self.rolling_friction
-            )));
-        }
-        Ok(())
-    }
-
-    /// The checks of the Hertz and Mindlin constants: E* > 0 and e in its range for Hertz,
-    /// G* > 0 for Mindlin, every one finite.
-    fn validate_nonlinear(&self) -> Result<()> {
-        let finite = [
-            ("contact_modulus E*", self.contact_modulus, "Pa"),
-            ("contact_shear_modulus G*", self.contact_shear_modulus, "Pa"),
-            ("hertz_damping c", self.hertz_damping, ""),
-            (
-                "cohesion_energy_density k_c",
-                self.cohesion_energy_density,
-                "J/m³",
-            ),
-            (
-                "twisting_stiffness_ratio κ_k",
-                self.twisting_stiffness_ratio,
-                "",
-            ),
-            (
-                "twisting_damping_ratio κ_γ",
-                self.twisting_damping_ratio,
-                "",
-            ),
-            ("twisting_friction μ_o", self.twisting_friction, ""),
-        ];
-        for (name, value, unit) in finite {
-            if !value.is_finite() || value < 0.0 {
-                return Err(UnjamError::invalid(format!(
-                    "contact parameter {name} = {value} {unit} must be finite and ≥ 0"
-                )));
-            }
-        }
-        if self.model.normal == NormalLaw::Hertz {
-            if self.contact_modulus <= 0.0 {
-                return Err(UnjamError::invalid(
-                    "the Hertz normal law needs a contact modulus E* > 0 (young_modulus)",
-                ));
-            }
-            if !(self.restitution > 0.0 && self.restitution <= 1.0) {
-                return Err(UnjamError::invalid(format!(
-                    "restitution e = {} must lie in (0, 1]",
-                    self.restitution
-                )));
-            }
-        }
-        if self.model.cohesion == CohesionLaw::Sjkr {
-            if self.cohesion_energy_density <= 0.0 {
-                return Err(UnjamError::invalid(
-                    "`cohesion: \"sjkr\"` needs a cohesion energy density k_c > 0 J/m³",
-                ));
-            }
-            if self.clip_normal_force {
-                return Err(UnjamError::invalid(
-                    "cohesion attracts, and `clip_normal_force` forbids attraction: use one",
-                ));
-            }
-        }
-        if self.model.twisting == TwistingLaw::Sds
-            && self.twisting_friction > 0.0
-            && self.twisting_stiffness_ratio <= 0.0
-        {
-            return Err(UnjamError::invalid(format!(
-                "twisting_friction μ_o = {} needs a twist spring: twisting_stiffness_ratio \
-                 κ_k > 0",
-                self.twisting_friction
-            )));
-        }
-        if self.model.tangential == TangentialLaw::Mindlin
-            && self.sliding_friction > 0.0
-            && self.contact_shear_modulus <= 0.0
-        {
-            return Err(UnjamError::invalid(
-                "the Mindlin tangential law needs a shear modulus G* > 0 (young_modulus and \
-                 poisson_ratio)",
-            ));
-        }
-        Ok(())
     }
 
     /// Duration and restitution of a head-on collision of effective mass `effective_mass`
@@ -604,6 +498,8 @@ impl ContactParams {
             ("tangential", kt, gt, 1.0 / inv_t),
             ("rolling", kr, gr, 1.0 / (a * a * inv_i)),
             ("twisting", ko, go, 1.0 / (r_eff * r_eff * inv_i)),
+            // The linear adhesive's spring k_a acts alone in its range beyond contact.
+            ("adhesive", self.adhesion_stiffness, 0.0, 1.0 / inv_m),
         ];
         let mut best = (f64::INFINITY, "none");
         for (name, k, gamma, mass) in modes {
@@ -636,6 +532,8 @@ pub fn check_elastic(young_modulus: f64, poisson_ratio: f64) -> Result<()> {
     }
     Ok(())
 }
+
+mod validate;
 
 #[cfg(test)]
 mod tests;

@@ -161,11 +161,20 @@ r.execute();
             .unwrap_or_else(|| panic!("no {pair} in {laws:?}"))
             .clone()
     };
-    assert!(line("glass–chalk").contains("linear/linear/spring+sjkr, scalar"), "{laws:?}");
-    assert!(line("glass–steel").contains("linear/linear/spring+twisting-sds, scalar"), "{laws:?}");
+    assert!(
+        line("glass–chalk").contains("linear/linear/spring+sjkr, scalar"),
+        "{laws:?}"
+    );
+    assert!(
+        line("glass–steel").contains("linear/linear/spring+twisting-sds, scalar"),
+        "{laws:?}"
+    );
     for pair in ["glass–glass", "chalk–chalk", "chalk–steel"] {
         let l = line(pair);
-        assert!(l.contains("linear/linear/spring,") && !l.contains("scalar kernel"), "{l}");
+        assert!(
+            l.contains("linear/linear/spring,") && !l.contains("scalar kernel"),
+            "{l}"
+        );
     }
 }
 

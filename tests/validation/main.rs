@@ -3,6 +3,7 @@
 mod bidisperse_bed;
 mod binary_collision_restitution;
 mod chung_ooi;
+mod cohesion_jkr;
 mod cohesion_sjkr;
 mod common;
 mod curved_walls;

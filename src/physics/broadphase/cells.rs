@@ -95,7 +95,7 @@ impl NeighborList {
                 },
                 |a, b| (a.0.min(b.0), a.1.max(b.1), a.2.max(b.2)),
             );
-        let mut cell = 2.0 * r_max + self.skin;
+        let mut cell = 2.0 * r_max + self.skin + self.reach;
         let extent = (hi - lo).max(DVec3::splat(cell));
         let max_cells = (MAX_CELLS_PER_PARTICLE * n).max(64);
         let axes = periodic.map_or([false; 3], |p| p.axes);
@@ -130,7 +130,7 @@ impl NeighborList {
                              skin)",
                             p.length()[k],
                             ["x", "y", "z"][k],
-                            2.0 * r_max + self.skin
+                            2.0 * r_max + self.skin + self.reach
                         )));
                     }
                     origin[k] = p.lo[k];

@@ -35,8 +35,12 @@ pub const ROW_CHUNK: usize = 1024;
 /// Verlet-list bookkeeping and the cell-list scratch buffers.
 #[derive(Resource, Debug, Clone)]
 pub struct NeighborList {
-    /// Verlet skin, m: pairs closer than R_i + R_j + skin are listed.
+    /// Verlet skin, m: pairs closer than R_i + R_j + reach + skin are listed.
     pub skin: f64,
+    /// How far beyond contact a contact may act, m (0 unless a cohesion law reaches: JKR's
+    /// neck, the linear adhesive's range). Set at each rebuild from the materials and the
+    /// largest sphere.
+    pub reach: f64,
     /// Number of rebuilds so far.
     pub rebuilds: u64,
     /// Rebuild at the next broadphase regardless of displacements.
@@ -64,6 +68,7 @@ impl NeighborList {
     pub fn new(skin: f64) -> Self {
         Self {
             skin,
+            reach: 0.0,
             rebuilds: 0,
             force_rebuild: true,
             rebuild_every_step: false,
@@ -185,7 +190,7 @@ pub fn update_neighbor_list(
     materials: Option<Res<crate::world::Materials>>,
 ) {
     let periodic = periodic.map(|p| *p).filter(PeriodicBox::is_periodic);
-    let twisting = materials.is_some_and(|m| m.twists());
+    let twisting = materials.as_ref().is_some_and(|m| m.twists());
     // Laws that twist, and contacts that have no twist springs yet (the laws changed, or a
     // checkpoint held none): rebuilt now, so that every contact has its spring.
     let twist_missing = twisting && pairs.twist.len() != pairs.len();
@@ -227,6 +232,18 @@ pub fn update_neighbor_list(
     {
         return;
     }
+    // A cohesion that acts beyond contact: the cut-off reaches as far as the largest sphere's
+    // contact may (the reach grows with R*, which is at most the largest radius).
+    list.reach = match &materials {
+        Some(m) if m.table().iter().any(|p| p.model.reaches()) => {
+            let r_max = c.5.iter().map(|r| r.0).fold(0.0, f64::max);
+            m.table()
+                .iter()
+                .map(|p| crate::physics::contact::reach(p, r_max, true))
+                .fold(0.0, f64::max)
+        }
+        _ => 0.0,
+    };
     let built = threads.0.install(|| {
         list.build_cells(
             c.0.bypass_change_detection(),

@@ -26,7 +26,8 @@ pub(crate) fn rebuild(
     twisting: bool,
 ) {
     let n = pos.len();
-    let skin = list.skin;
+    // Pairs are listed within R_i + R_j + reach + skin.
+    let skin = list.skin + list.reach;
     threads.0.install(|| {
         if n == 0 {
             // No particles: an empty grid, which cannot fail.

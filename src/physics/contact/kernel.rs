@@ -108,6 +108,9 @@ pub(crate) struct PairInputs<'a> {
     pub(crate) kernel: ContactKernel,
     /// The periodic box, where there is one (pairs then see each other's nearest image).
     pub(crate) periodic: Option<PeriodicBox>,
+    /// Whether a pair's cohesion acts beyond contact (JKR, linear adhesive): then every pair
+    /// runs in the scalar loop, which tests contact with each pair's reach and history.
+    pub(crate) reach: bool,
 }
 
 impl PairInputs<'_> {
@@ -117,8 +120,10 @@ impl PairInputs<'_> {
         &self.table[self.mat[a].0 as usize * self.n_mat + self.mat[b].0 as usize]
     }
 
-    /// The scalar law on pair `k` (rows a, b) with history `st`, if it touches: the forces and
-    /// the overlap fraction. m* is computed only for laws that read it.
+    /// The scalar law on pair `k` (rows a, b) with history `st`, if it touches (or, in a run
+    /// whose cohesion reaches beyond contact, lies within its reach; `formed`: it touched at
+    /// the last step): the forces and the overlap fraction. m* is computed only for laws
+    /// that read it.
     #[inline(always)]
     fn scalar_pair(
         &self,
@@ -127,9 +132,16 @@ impl PairInputs<'_> {
         b: usize,
         st: &mut ContactState,
         twist: &mut f64,
+        formed: bool,
     ) -> Option<(crate::physics::contact::ContactForces, f64)> {
         let (ra, rb) = (self.rad[a].0, self.rad[b].0);
-        let g = ContactGeometry::separated(
+        let p = self.params(a, b);
+        let reach = if self.reach {
+            crate::physics::contact::reach(p, self.r_eff[k], formed)
+        } else {
+            0.0
+        };
+        let g = ContactGeometry::separated_within(
             self.separation(a, b),
             ra,
             rb,
@@ -138,8 +150,8 @@ impl PairInputs<'_> {
             self.vel[b].0,
             self.ang[a].0,
             self.ang[b].0,
+            reach,
         )?;
-        let p = self.params(a, b);
         let g = if !p.model.needs_mass() {
             g
         } else {
@@ -269,7 +281,8 @@ fn run_batched<S: Sink, const HERTZ: bool>(
                 }
                 let mut scratch = 0.0;
                 let tw = StateSlice::twist_of(twist, o, &mut scratch);
-                if let Some((out, fraction)) = inputs.scalar_pair(k, a, b, &mut states[o], tw) {
+                if let Some((out, fraction)) = inputs.scalar_pair(k, a, b, &mut states[o], tw, true)
+                {
                     sink.add(a, b, out.force, (out.torque_i, out.torque_j));
                     deepest = deeper(deepest, (fraction, k));
                 }
@@ -381,6 +394,9 @@ impl PairInputs<'_> {
     #[inline]
     #[allow(unsafe_code)]
     pub(crate) fn run<S: Sink>(&self, first: usize, states: StateSlice, sink: &mut S) -> Deepest {
+        if self.reach {
+            return self.run_scalar(first, states, sink);
+        }
         match self.kernel {
             ContactKernel::Scalar => self.run_scalar(first, states, sink),
             #[cfg(target_arch = "x86_64")]
@@ -429,7 +445,7 @@ impl PairInputs<'_> {
             let (a, b) = (self.i[k] as usize, self.j[k] as usize);
             let mut scratch = 0.0;
             let tw = StateSlice::twist_of(twist, o, &mut scratch);
-            let Some((out, fraction)) = self.scalar_pair(k, a, b, st, tw) else {
+            let Some((out, fraction)) = self.scalar_pair(k, a, b, st, tw, *touching) else {
                 if *touching {
                     *st = ContactState::default();
                     *tw = 0.0;
@@ -446,199 +462,4 @@ impl PairInputs<'_> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::physics::contact::batch::tests::Rng;
-    use crate::world::{
-        CohesionLaw, ContactModel, NormalLaw, RollingArm, RollingLaw, TangentialLaw, TwistingLaw,
-    };
-
-    /// Records every addition in order.
-    #[derive(Default)]
-    struct Record(Vec<(usize, usize, [u64; 9])>);
-
-    impl Sink for Record {
-        fn add(&mut self, a: usize, b: usize, f: DVec3, (ti, tj): (DVec3, DVec3)) {
-            let mut bits = [0; 9];
-            for (k, v) in [f, ti, tj].iter().flat_map(|v| v.to_array()).enumerate() {
-                bits[k] = v.to_bits();
-            }
-            self.0.push((a, b, bits));
-        }
-    }
-
-    /// Every combination of registered laws whose constants a material can give, with every
-    /// constant away from its default.
-    fn every_combination(rng: &mut Rng) -> Vec<ContactParams> {
-        let mut out = Vec::new();
-        for &(_, normal, _) in NormalLaw::REGISTRY {
-            for &(_, tangential, _) in TangentialLaw::REGISTRY {
-                for (&(_, rolling, _), &(_, cohesion, _), &(_, twisting, _)) in
-                    RollingLaw::REGISTRY.iter().flat_map(|r| {
-                        CohesionLaw::REGISTRY
-                            .iter()
-                            .flat_map(move |c| TwistingLaw::REGISTRY.iter().map(move |t| (r, c, t)))
-                    })
-                {
-                    let mut p = match normal {
-                        NormalLaw::Linear => {
-                            ContactParams::linear(1000.0 + 2000.0 * rng.next(), 0.02 * rng.next())
-                                .with_mercury_ratios(0.2 + 0.5 * rng.next(), 0.1 * rng.next())
-                        }
-                        NormalLaw::Hertz => ContactParams::hertz_mindlin(
-                            (1e7 * (1.0 + rng.next()), 0.1 + 0.3 * rng.next()),
-                            Some((2e7 * (1.0 + rng.next()), 0.2 + 0.2 * rng.next())),
-                            1.0,
-                            0.2 + 0.5 * rng.next(),
-                        )
-                        .unwrap(),
-                    };
-                    p.model = ContactModel {
-                        normal,
-                        tangential,
-                        rolling,
-                        cohesion,
-                        twisting,
-                    };
-                    p.cohesion_energy_density = 1e5 * (1.0 + rng.next());
-                    p.twisting_stiffness_ratio = 0.2 + 0.4 * rng.next();
-                    p.twisting_damping_ratio = 0.2 + 0.4 * rng.next();
-                    p.twisting_friction = 0.05 + 0.2 * rng.next();
-                    if normal == NormalLaw::Hertz {
-                        p.set_restitution(0.3 + 0.6 * rng.next()).unwrap();
-                    }
-                    p.rolling_arm = RollingArm::Lammps;
-                    if p.validate().is_ok() {
-                        out.push(p);
-                    }
-                }
-            }
-        }
-        out
-    }
-
-    #[test]
-    fn every_combination_gives_the_same_bits_in_the_batched_and_the_scalar_kernel() {
-        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
-        let mixed = every_combination(&mut rng);
-        assert!(mixed.len() >= 3, "{} combinations", mixed.len());
-        // Hertz–Mindlin alone (the batches run its lanes), then every combination together
-        // (the batches run the paper's lanes, the scalar law the others).
-        let hertz: Vec<ContactParams> = (0..3)
-            .flat_map(|_| every_combination(&mut rng))
-            .filter(|p| p.model == ContactModel::HERTZ_MINDLIN)
-            .collect();
-        assert!(LaneLaw::of_table(&hertz).hertz && !LaneLaw::of_table(&mixed).uniform);
-        for table in [hertz, mixed] {
-            same_bits_in_both_kernels(&table, &mut rng);
-        }
-    }
-
-    fn same_bits_in_both_kernels(table: &[ContactParams], rng: &mut Rng) {
-        // One material per combination, each touching only itself (a diagonal table: the
-        // off-diagonal entries are never used).
-        let n_mat = table.len();
-        let mut full = vec![table[0]; n_mat * n_mat];
-        for (k, p) in table.iter().enumerate() {
-            full[k * n_mat + k] = *p;
-        }
-        // Pairs of spheres, touching or nearly, of random materials, in random order.
-        let n = 400;
-        let (mut pos, mut vel, mut ang, mut rad, mut mass, mut mat) =
-            (vec![], vec![], vec![], vec![], vec![], vec![]);
-        let v = |rng: &mut Rng, s: f64| {
-            DVec3::new(rng.next() - 0.5, rng.next() - 0.5, rng.next() - 0.5) * s
-        };
-        for k in 0..n {
-            let r = 5e-4 * (0.8 + 0.4 * rng.next());
-            let x = if k % 2 == 0 {
-                v(rng, 1.0)
-            } else {
-                let prev: DVec3 = pos.last().map(|p: &Position| p.0).unwrap();
-                let rp = rad.last().map(|r: &Radius| r.0).unwrap();
-                prev + v(rng, 1.0).normalize() * (r + rp) * (0.99 + 0.015 * rng.next())
-            };
-            pos.push(Position(x));
-            vel.push(Velocity(v(rng, 0.2)));
-            ang.push(AngularVelocity(v(rng, 100.0)));
-            rad.push(Radius(r));
-            mass.push(Mass(2500.0 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r));
-            mat.push(MaterialId(if k % 2 == 0 {
-                (rng.next() * n_mat as f64) as u16 % n_mat as u16
-            } else {
-                mat.last().map(|m: &MaterialId| m.0).unwrap()
-            }));
-        }
-        let (i, j): (Vec<u32>, Vec<u32>) = (0..n as u32 / 2).map(|k| (2 * k, 2 * k + 1)).unzip();
-        let r_eff: Vec<f64> = i
-            .iter()
-            .zip(&j)
-            .map(|(&a, &b)| {
-                let (a, b) = (rad[a as usize].0, rad[b as usize].0);
-                a * b / (a + b)
-            })
-            .collect();
-        let mut states = vec![ContactState::default(); i.len()];
-        for s in &mut states {
-            s.tangential = v(rng, 1e-6);
-            s.rolling = v(rng, 1e-6);
-        }
-        let twists: Vec<f64> = states.iter().map(|_| 1e-6 * (rng.next() - 0.5)).collect();
-        let run = |kernel: ContactKernel| {
-            let inputs = PairInputs {
-                i: &i,
-                j: &j,
-                r_eff: &r_eff,
-                pos: &pos,
-                vel: &vel,
-                ang: &ang,
-                rad: &rad,
-                mass: &mass,
-                mat: &mat,
-                table: &full,
-                lane_law: LaneLaw::of_table(&full),
-                n_mat,
-                dt: 1e-6,
-                kernel,
-                periodic: None,
-            };
-            let mut st = states.clone();
-            let mut touching = vec![true; st.len()];
-            let mut twist = twists.clone();
-            let mut sink = Record::default();
-            let deepest = inputs.run(
-                0,
-                StateSlice {
-                    state: &mut st,
-                    touching: &mut touching,
-                    twist: &mut twist,
-                },
-                &mut sink,
-            );
-            let twist: Vec<u64> = twist.iter().map(|t| t.to_bits()).collect();
-            let bits: Vec<[u64; 8]> = st
-                .iter()
-                .map(|s| {
-                    let mut b = [0; 8];
-                    for (k, x) in s
-                        .tangential
-                        .to_array()
-                        .into_iter()
-                        .chain(s.rolling.to_array())
-                        .chain([s.normal_force, s.tangential_force_sq])
-                        .enumerate()
-                    {
-                        b[k] = x.to_bits();
-                    }
-                    b
-                })
-                .collect();
-            (sink.0, bits, touching, twist, deepest.1)
-        };
-        let scalar = run(ContactKernel::Scalar);
-        assert!(scalar.0.len() > 100, "{} touching pairs", scalar.0.len());
-        for isa in Isa::available() {
-            assert_eq!(run(ContactKernel::Batched(isa)), scalar, "{}", isa.name());
-        }
-    }
-}
+mod tests;

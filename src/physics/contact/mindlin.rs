@@ -45,7 +45,14 @@ impl MindlinParams {
 /// spring. Returns the spring's constants at this overlap.
 #[inline(always)]
 pub fn spring_at(p: &MindlinParams, overlap: f64, r_eff: f64, m_eff: f64) -> TangentialParams {
-    let stiffness = 8.0 * p.shear_modulus * (r_eff * overlap).sqrt();
+    spring_of_radius(p, (r_eff * overlap).sqrt(), m_eff)
+}
+
+/// The same spring for a contact of radius `a` (m): k_t = 8 G* a (a = √(R* δ) for Hertz,
+/// the JKR contact radius for [`cohesion_jkr`](super::cohesion_jkr)).
+#[inline(always)]
+pub fn spring_of_radius(p: &MindlinParams, a: f64, m_eff: f64) -> TangentialParams {
+    let stiffness = 8.0 * p.shear_modulus * a;
     let damping = if p.damping == 0.0 {
         0.0
     } else {

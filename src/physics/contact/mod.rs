@@ -6,6 +6,8 @@
 //! particle–wall contacts go through the same [`evaluate`].
 
 pub mod batch;
+pub mod cohesion_jkr;
+pub mod cohesion_linear_adhesive;
 pub mod cohesion_sjkr;
 pub mod hertz;
 pub mod kernel;
@@ -114,9 +116,28 @@ impl ContactGeometry {
         wi: DVec3,
         wj: DVec3,
     ) -> Option<Self> {
+        Self::separated_within(d, ri, rj, r_eff, vi, vj, wi, wj, 0.0)
+    }
+
+    /// As [`separated`](Self::separated), for a pair that still interacts up to `reach` (m,
+    /// ≥ 0) beyond contact: the overlap δ may then be negative, down to −reach.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn separated_within(
+        d: DVec3,
+        ri: f64,
+        rj: f64,
+        r_eff: f64,
+        vi: DVec3,
+        vj: DVec3,
+        wi: DVec3,
+        wj: DVec3,
+        reach: f64,
+    ) -> Option<Self> {
         let dist_sq = d.length_squared();
         let sum = ri + rj;
-        if dist_sq >= sum * sum {
+        let limit = sum + reach;
+        if dist_sq >= limit * limit {
             return None;
         }
         let dist = dist_sq.sqrt();
@@ -152,8 +173,22 @@ impl ContactGeometry {
     /// velocity) and its spin ω_w (the rolling spring sees ω_i − ω_w).
     #[inline(always)]
     pub fn sphere_wall(wall: &Wall, x: DVec3, r: f64, v: DVec3, w: DVec3) -> Option<Self> {
+        Self::sphere_wall_within(wall, x, r, v, w, 0.0)
+    }
+
+    /// As [`sphere_wall`](Self::sphere_wall), for a contact that still acts up to `reach` (m,
+    /// ≥ 0) beyond the surface (δ down to −reach).
+    #[inline(always)]
+    pub fn sphere_wall_within(
+        wall: &Wall,
+        x: DVec3,
+        r: f64,
+        v: DVec3,
+        w: DVec3,
+        reach: f64,
+    ) -> Option<Self> {
         let (dist, outward) = wall.nearest(x);
-        if dist >= r {
+        if dist >= r + reach {
             return None;
         }
         let overlap = r - dist;
@@ -176,6 +211,22 @@ impl ContactGeometry {
             angular_j: wall.angular_velocity,
             effective_mass: f64::NAN,
         })
+    }
+}
+
+/// How far beyond contact (m, ≥ 0) a pair of constants `p` and effective radius `r_eff` (m)
+/// still interacts: the JKR neck's −δ_c once the contact has formed (`formed`: it touched at
+/// the last step), the adhesive's range f_a/k_a always; 0 for the other laws.
+#[inline]
+pub fn reach(p: &ContactParams, r_eff: f64, formed: bool) -> f64 {
+    match p.model.cohesion {
+        CohesionLaw::Jkr if formed => {
+            -cohesion_jkr::break_overlap(r_eff, p.contact_modulus, p.surface_energy)
+        }
+        CohesionLaw::LinearAdhesive => {
+            cohesion_linear_adhesive::range(p.adhesion_force, p.adhesion_stiffness)
+        }
+        _ => 0.0,
     }
 }
 
@@ -213,17 +264,39 @@ pub fn evaluate(
     let n = g.normal;
     let v_contact = g.relative_velocity + (g.arm_i * g.angular_i + g.arm_j * g.angular_j).cross(n);
     let v_n = v_contact.dot(n);
-    let f_n = match p.model.normal {
-        NormalLaw::Linear => {
-            linear_spring_dashpot::normal_force(&NormalParams::of(p), g.overlap, v_n)
+    if p.model.cohesion == CohesionLaw::LinearAdhesive && g.overlap <= 0.0 {
+        // Within the adhesive's range but not touching: only the pull (the springs open).
+        return adhesive_only(g, p, tangential, rolling, twist);
+    }
+    // JKR: the contact radius of the stable branch (the kernel keeps the contact only down
+    // to δ_c, where it exists), its force, and the Coulomb limits on |f_n + 2 F_c|.
+    let jkr = if p.model.cohesion == CohesionLaw::Jkr {
+        let (r, e, w) = (g.effective_radius, p.contact_modulus, p.surface_energy);
+        let Some(a) = cohesion_jkr::contact_radius(g.overlap, r, e, w) else {
+            return adhesive_only(g, p, tangential, rolling, twist);
+        };
+        Some((a, cohesion_jkr::pull_off_force(r, w)))
+    } else {
+        None
+    };
+    let f_n = match (p.model.normal, jkr) {
+        (_, Some((a, _))) => {
+            let (r, e, w) = (g.effective_radius, p.contact_modulus, p.surface_energy);
+            let elastic = cohesion_jkr::normal_force(a, r, e, w);
+            elastic + p.hertz_damping * (g.effective_mass * 2.0 * e * a).sqrt() * v_n
         }
-        NormalLaw::Hertz => hertz::normal_force(
-            &HertzParams::of(p),
-            g.overlap,
-            g.effective_radius,
-            g.effective_mass,
-            v_n,
-        ),
+        _ => match p.model.normal {
+            NormalLaw::Linear => {
+                linear_spring_dashpot::normal_force(&NormalParams::of(p), g.overlap, v_n)
+            }
+            NormalLaw::Hertz => hertz::normal_force(
+                &HertzParams::of(p),
+                g.overlap,
+                g.effective_radius,
+                g.effective_mass,
+                v_n,
+            ),
+        },
     };
     if p.clip_normal_force && f_n == 0.0 {
         // Clipped to zero (the dashpot pulls harder than the spring pushes): no force at all,
@@ -237,11 +310,20 @@ pub fn evaluate(
             tangential_force_sq: 0.0,
         };
     }
-    let f_abs = f_n.abs();
+    // The Coulomb limits: |f_n|, or |f_n + 2 F_c| with JKR (Thornton & Yin, *Powder
+    // Technol.* 65, 153 (1991); LAMMPS's `Fncrit`), so that a neck resists sliding at zero
+    // load.
+    let f_abs = match jkr {
+        None => f_n.abs(),
+        Some((_, f_c)) => (f_n + 2.0 * f_c).abs(),
+    };
     let v_t = v_contact - v_n * n;
-    let spring = match p.model.tangential {
-        TangentialLaw::Linear => TangentialParams::of(p),
-        TangentialLaw::Mindlin => mindlin::spring_at(
+    let spring = match (p.model.tangential, jkr) {
+        (TangentialLaw::Linear, _) => TangentialParams::of(p),
+        (TangentialLaw::Mindlin, Some((a, _))) => {
+            mindlin::spring_of_radius(&MindlinParams::of(p), a, g.effective_mass)
+        }
+        (TangentialLaw::Mindlin, None) => mindlin::spring_at(
             &MindlinParams::of(p),
             g.overlap,
             g.effective_radius,
@@ -298,10 +380,18 @@ pub fn evaluate(
     let n_cross_ft = n.cross(f_t);
     // Cohesion pulls along the normal; the caps above used the normal law's |f_n|.
     let f_n = match p.model.cohesion {
-        CohesionLaw::None => f_n,
+        // JKR's pull is in its force already.
+        CohesionLaw::None | CohesionLaw::Jkr => f_n,
         CohesionLaw::Sjkr => {
             let area = cohesion_sjkr::contact_area(g.radius_i, g.radius_j, g.overlap);
             f_n - cohesion_sjkr::cohesive_force(p.cohesion_energy_density, area)
+        }
+        CohesionLaw::LinearAdhesive => {
+            f_n - cohesion_linear_adhesive::adhesive_force(
+                g.overlap,
+                p.adhesion_force,
+                p.adhesion_stiffness,
+            )
         }
     };
     ContactForces {
@@ -310,6 +400,37 @@ pub fn evaluate(
         torque_j: g.arm_j * n_cross_ft - m_r,
         normal_force: f_n,
         tangential_force_sq: f_t.length_squared(),
+    }
+}
+
+/// A pair within reach of its cohesion but not in contact (a linear adhesive's range, or a
+/// JKR neck that has just broken): the adhesive pull alone along the normal, and the history
+/// springs opened.
+#[inline(never)]
+fn adhesive_only(
+    g: &ContactGeometry,
+    p: &ContactParams,
+    tangential: &mut DVec3,
+    rolling: &mut DVec3,
+    twist: &mut f64,
+) -> ContactForces {
+    *tangential = DVec3::ZERO;
+    *rolling = DVec3::ZERO;
+    *twist = 0.0;
+    let pull = match p.model.cohesion {
+        CohesionLaw::LinearAdhesive => cohesion_linear_adhesive::adhesive_force(
+            g.overlap,
+            p.adhesion_force,
+            p.adhesion_stiffness,
+        ),
+        _ => 0.0,
+    };
+    ContactForces {
+        force: pull * g.normal,
+        torque_i: DVec3::ZERO,
+        torque_j: DVec3::ZERO,
+        normal_force: -pull,
+        tangential_force_sq: 0.0,
     }
 }
 
