@@ -348,6 +348,16 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             let linear = col.settled_cached(&path, &criterion)?;
             let m = col.density * std::f64::consts::PI * col.diameter.powi(3) / 6.0;
             let contact = hertz_matched(&linear, 0.5 * col.diameter, m)?;
+            // E = 2 (1 − ν²) E* for the one material (ν = 0.25): what another code is given.
+            progress(&format!(
+                "Hertz–Mindlin constants: E* = {:.6e} Pa (E = {:.6e} Pa, ν = 0.25), G* = {:.6e} \
+                 Pa, e = {:.4}, μ_p = {}, Δt = {HERTZ_DT:e} s",
+                contact.contact_modulus,
+                2.0 * (1.0 - 0.0625) * contact.contact_modulus,
+                contact.contact_shear_modulus,
+                contact.restitution,
+                contact.sliding_friction
+            ));
             let hcol = Column {
                 contact,
                 dt: HERTZ_DT,
