@@ -51,9 +51,15 @@ fn main() {
         .map(|p| p.position.z + 3.0 * p.radius)
         .fold(f64::NEG_INFINITY, f64::max);
     for a in 0..3 {
-        let (pmin, pmax) = s.particles.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| {
-            (m.0.min(p.position[a] - p.radius), m.1.max(p.position[a] + p.radius))
-        });
+        let (pmin, pmax) = s
+            .particles
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| {
+                (
+                    m.0.min(p.position[a] - p.radius),
+                    m.1.max(p.position[a] + p.radius),
+                )
+            });
         if !lo[a].is_finite() || lo[a] > pmin {
             lo[a] = pmin;
         }

@@ -302,6 +302,11 @@ fn test_4_oblique_impacts_at_constant_speed() {
         e_t_min < 5.0 / 7.0 && e_t_min > 0.5,
         "e_t minimum {e_t_min}"
     );
+    // The page's figures (docs/contact-models.md), when asked for:
+    // UNJAM_FIGURES=docs/figures/chung-ooi cargo test --release --test validation test_4
+    if let Some(dir) = std::env::var_os("UNJAM_FIGURES") {
+        test_4_figures(std::path::Path::new(&dir), mu, e, speed, r, limit);
+    }
     // And these values are the model's, not the step's: four times finer changes them by
     // less than 1e-3.
     for &(angle, e_t, omega, _) in &sticking[..2] {
@@ -314,6 +319,99 @@ fn test_4_oblique_impacts_at_constant_speed() {
             (omega4 / omega - 1.0).abs() < 1e-3,
             "ω at {angle}°: {omega} against {omega4}"
         );
+    }
+}
+
+/// Test 4's curves every 2.5° from 2.5° to 87.5°, beside the rigid-body theory (gross sliding
+/// above the limit angle, rolling below it), as `test4.csv` and three figures in `dir`: the
+/// tangential restitution e_t = v_t'/v_t, the rebound spin ω R / |v| and the rebound angle of
+/// the contact point, tan⁻¹((v_t' − ω R)/v_n'), against the incident angle.
+fn test_4_figures(dir: &std::path::Path, mu: f64, e: f64, speed: f64, r: f64, limit: f64) {
+    use unjam::report::plot::{BLACK_RGB, Curve, Figure, Mark, save};
+    std::fs::create_dir_all(dir).unwrap();
+    let angles: Vec<f64> = (1..36).map(|k| 2.5 * k as f64).collect();
+    let rows: Vec<(f64, f64, f64, f64)> = angles
+        .iter()
+        .map(|&a| {
+            let (e_t, omega, rebound, _) = oblique(a, 1000.0);
+            (a, e_t, omega * r / speed, rebound)
+        })
+        .collect();
+    let mut csv = String::from("angle_deg,e_t,spin_r_over_v,rebound_deg\n");
+    for (a, et, w, rb) in &rows {
+        csv.push_str(&format!("{a},{et},{w},{rb}\n"));
+    }
+    std::fs::write(dir.join("test4.csv"), csv).unwrap();
+    // Rigid bodies: rolling (e_t = 5/7, ω R = 5/7 v_t, rebound 0) up to the limit angle,
+    // gross sliding beyond (e_t = 1 − μ (1 + e)/tan θ, ω R = 5/2 μ (1 + e) v_n).
+    let fine: Vec<f64> = (1..=176).map(|k| 0.5 * k as f64).collect();
+    let rigid = |a: f64| -> (f64, f64, f64) {
+        let th = a.to_radians();
+        let (vt, vn) = (th.sin(), th.cos());
+        if a < limit {
+            (5.0 / 7.0, 5.0 / 7.0 * vt, 0.0)
+        } else {
+            let et = 1.0 - mu * (1.0 + e) / th.tan();
+            let w = 2.5 * mu * (1.0 + e) * vn;
+            (et, w, ((et * vt - w) / (e * vn)).atan().to_degrees())
+        }
+    };
+    let blue = (31, 119, 180);
+    let panel = |title: &str,
+                 y: &str,
+                 pick: &dyn Fn(&(f64, f64, f64, f64)) -> f64,
+                 theory: &dyn Fn(f64) -> f64| Figure {
+        title: title.into(),
+        x_label: "incident angle (°)".into(),
+        y_label: y.into(),
+        curves: vec![
+            Curve {
+                label: Some("rigid body: rolling, then gross sliding".into()),
+                colour: BLACK_RGB,
+                points: fine.iter().map(|&a| (a, theory(a))).collect(),
+                mark: Mark::Dashed,
+            },
+            Curve {
+                label: Some("unjam, Hertz–Mindlin".into()),
+                colour: blue,
+                points: rows.iter().map(|q| (q.0, pick(q))).collect(),
+                mark: Mark::Points,
+            },
+        ],
+        x_range: Some((0.0, 90.0)),
+        ..Default::default()
+    };
+    let figures = [
+        (
+            "test4_tangential_restitution",
+            panel(
+                "Chung & Ooi test 4: tangential restitution",
+                "e_t = v_t'/v_t",
+                &|q| q.1,
+                &|a| rigid(a).0,
+            ),
+        ),
+        (
+            "test4_spin",
+            panel(
+                "Chung & Ooi test 4: rebound spin",
+                "ω R / |v|",
+                &|q| q.2,
+                &|a| rigid(a).1,
+            ),
+        ),
+        (
+            "test4_rebound_angle",
+            panel(
+                "Chung & Ooi test 4: rebound angle of the contact point",
+                "tan⁻¹((v_t' − ω R)/v_n') (°)",
+                &|q| q.3,
+                &|a| rigid(a).2,
+            ),
+        ),
+    ];
+    for (stem, fig) in figures {
+        save(&fig, &dir.join(stem)).unwrap();
     }
 }
 
