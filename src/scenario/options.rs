@@ -162,7 +162,13 @@ impl Opts {
                 .try_cast::<rhai::Array>()
                 .and_then(|a| a.iter().map(as_f64).collect::<Option<Vec<f64>>>())
             {
-                Some(x) => Ok(Some(x)),
+                Some(x) => match x.iter().position(|c| !c.is_finite()) {
+                    None => Ok(Some(x)),
+                    Some(k) => fail(
+                        self.function,
+                        format!("`{key}`[{k}] = {} must be finite", x[k]),
+                    ),
+                },
                 None => self.wrong(key, "an array of numbers", v),
             },
         }
@@ -193,7 +199,13 @@ impl Opts {
         match self.map.get(key) {
             None => Ok(None),
             Some(v) => match to_vec3(v) {
-                Some(x) => Ok(Some(x)),
+                // Every vector of the API is checked finite here: a NaN passes every
+                // comparison (`hi <= lo` is false), so it would fail later, elsewhere.
+                Some(x) if x.is_finite() => Ok(Some(x)),
+                Some(x) => fail(
+                    self.function,
+                    format!("`{key}` = [{}, {}, {}] must be finite", x.x, x.y, x.z),
+                ),
                 None => self.wrong(key, "an array of three numbers [x, y, z]", v),
             },
         }

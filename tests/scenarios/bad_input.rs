@@ -159,6 +159,12 @@ fn cases() -> Vec<Case> {
         at("adhesion stiffness without its law", 2, "r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5, adhesion_stiffness: 10.0 });", &["`adhesion_stiffness` belongs to `cohesion: \"linear_adhesive\"`"]),
         at("a law name that is not a string", 2, "r.material(#{ density: 2500.0, normal: 3, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });", &["`normal`"]),
         at("linear and hertz materials that touch", 3, "r.open_box(#{ width: 0.006 });\nr.material(#{ name: \"steel\", density: 7800.0, normal: \"hertz\", young_modulus: 2e11, poisson_ratio: 0.3, restitution: 0.8, friction: 0.3 });\nr.fill(#{ count: 10, diameter: 0.001, species: \"steel\", lo: [0.0, 0.0, 0.004], hi: [0.006, 0.006, 0.006] });", &["the laws of \"steel\" (hertz/mindlin/none) differ", "(linear/linear/spring)", "no mixed model"]).placed("c.rhai:4:"),
+        // --- non-finite vectors (every vector option is checked finite in one place).
+        at("outflow box with a NaN corner", 3, "r.open_box(#{ width: 0.006 });\nr.outflow(#{ lo: [0.0, 0.0, -0.001], hi: [0.006, 0.006, 0.0/0.0] });", &["`hi` = [0.006, 0.006, NaN] must be finite"]).placed("c.rhai:4:"),
+        at("outflow plane through a NaN point", 3, "r.open_box(#{ width: 0.006 });\nr.outflow(#{ point: [0.0, 0.0, 0.0/0.0], normal: [0.0, 0.0, 1.0] });", &["`point` = [0, 0, NaN] must be finite"]).placed("c.rhai:4:"),
+        at("phi region reaching to infinity", 5, "r.sample(#{ every: 1e-4, phi_region: #{ lo: [0.0, 0.0, 0.0], hi: [0.006, 0.006, 1.0/0.0] } });", &["`hi` = [0.006, 0.006, inf] must be finite"]),
+        at("sphere with a NaN velocity", 4, "r.sphere(#{ position: [0.003, 0.003, 0.002], diameter: 0.001, velocity: [0.0/0.0, 0.0, 0.0] });", &["`velocity` = [NaN, 0, 0] must be finite"]),
+        at("fill with an infinite corner", 4, "r.fill(#{ count: 10, diameter: 0.001, lo: [0.0, 0.0, 0.0], hi: [0.006, 0.006, 1.0/0.0] });", &["`hi` = [0.006, 0.006, inf] must be finite"]),
         // --- walls.
         at("open box without width", 3, "r.open_box(#{ depth: 0.006 });", &["missing `width`"]),
         at("negative box width", 3, "r.open_box(#{ width: -0.006 });", &["`width` = -0.006 m must be positive"]),
