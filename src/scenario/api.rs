@@ -119,6 +119,17 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 spec.seed = seed;
             }
             if let Some(f) = o.positive("max_overlap_fraction", "")? {
+                if f > 1.0 {
+                    return fail(
+                        "new_run",
+                        format!(
+                            "`max_overlap_fraction` = {f} must be at most 1: the guard stops a \
+                             run whose overlap reaches this fraction of a radius, and an overlap \
+                             of a whole radius is a blow-up already (beyond 2 the guard could \
+                             never act)"
+                        ),
+                    );
+                }
                 spec.max_overlap_fraction = f;
             }
             Ok(RunHandle(Arc::new(Mutex::new(RunBuilder {
@@ -289,6 +300,12 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 ],
             )?;
             r.building("sample", |b| {
+                if b.spec.sample.is_some() {
+                    return fail(
+                        "sample",
+                        "this run samples already: call `sample` once, with every option",
+                    );
+                }
                 let chains = match o.string("chains")?.as_deref() {
                     None | Some("paper") => ChainCriterion::Paper,
                     Some("paper_particle_mean") => ChainCriterion::PaperParticleMean,

@@ -209,6 +209,16 @@ pub fn register(engine: &mut Engine) {
                 if b.spec.material_index(&name).is_some() {
                     return fail("material", format!("a material \"{name}\" exists already"));
                 }
+                if name == "walls"
+                    && (first.wall_friction.is_some() || first.wall_rolling_friction.is_some())
+                {
+                    return fail(
+                        "material",
+                        "the name \"walls\" is taken: `wall_friction` on the first material \
+                         makes the walls a material \"walls\" of their own; name this one \
+                         otherwise",
+                    );
+                }
                 if m.wall_friction.is_some() || m.wall_rolling_friction.is_some() {
                     return fail(
                         "material",
