@@ -327,10 +327,12 @@ fn test_4_oblique_impacts_at_constant_speed() {
 /// tangential restitution e_t = v_t'/v_t, the rebound spin ω R / |v| and the rebound angle of
 /// the contact point, tan⁻¹((v_t' − ω R)/v_n'), against the incident angle.
 fn test_4_figures(dir: &std::path::Path, mu: f64, e: f64, speed: f64, r: f64, limit: f64) {
+    // (incident angle °, e_t, ω R/|v|, rebound angle °).
+    type Row = (f64, f64, f64, f64);
     use unjam::report::plot::{BLACK_RGB, Curve, Figure, Mark, save};
     std::fs::create_dir_all(dir).unwrap();
     let angles: Vec<f64> = (1..36).map(|k| 2.5 * k as f64).collect();
-    let rows: Vec<(f64, f64, f64, f64)> = angles
+    let rows: Vec<Row> = angles
         .iter()
         .map(|&a| {
             let (e_t, omega, rebound, _) = oblique(a, 1000.0);
@@ -357,30 +359,28 @@ fn test_4_figures(dir: &std::path::Path, mu: f64, e: f64, speed: f64, r: f64, li
         }
     };
     let blue = (31, 119, 180);
-    let panel = |title: &str,
-                 y: &str,
-                 pick: &dyn Fn(&(f64, f64, f64, f64)) -> f64,
-                 theory: &dyn Fn(f64) -> f64| Figure {
-        title: title.into(),
-        x_label: "incident angle (°)".into(),
-        y_label: y.into(),
-        curves: vec![
-            Curve {
-                label: Some("rigid body: rolling, then gross sliding".into()),
-                colour: BLACK_RGB,
-                points: fine.iter().map(|&a| (a, theory(a))).collect(),
-                mark: Mark::Dashed,
-            },
-            Curve {
-                label: Some("unjam, Hertz–Mindlin".into()),
-                colour: blue,
-                points: rows.iter().map(|q| (q.0, pick(q))).collect(),
-                mark: Mark::Points,
-            },
-        ],
-        x_range: Some((0.0, 90.0)),
-        ..Default::default()
-    };
+    let panel =
+        |title: &str, y: &str, pick: &dyn Fn(&Row) -> f64, theory: &dyn Fn(f64) -> f64| Figure {
+            title: title.into(),
+            x_label: "incident angle (°)".into(),
+            y_label: y.into(),
+            curves: vec![
+                Curve {
+                    label: Some("rigid body: rolling, then gross sliding".into()),
+                    colour: BLACK_RGB,
+                    points: fine.iter().map(|&a| (a, theory(a))).collect(),
+                    mark: Mark::Dashed,
+                },
+                Curve {
+                    label: Some("unjam, Hertz–Mindlin".into()),
+                    colour: blue,
+                    points: rows.iter().map(|q| (q.0, pick(q))).collect(),
+                    mark: Mark::Points,
+                },
+            ],
+            x_range: Some((0.0, 90.0)),
+            ..Default::default()
+        };
     let figures = [
         (
             "test4_tangential_restitution",
