@@ -31,10 +31,32 @@ pub struct RunBuilder {
     pub(crate) spec: RunSpec,
     pub(crate) criteria: Vec<FnPtr>,
     pub(crate) executed: bool,
+    /// What the session checks when the script ends (shared with it): whether the plan has
+    /// stages ([`PLANNED`]) and whether it was executed or its initial state hashed
+    /// ([`USED`]). A run planned and never used is an error at its `new_run`.
+    pub(crate) usage: Arc<std::sync::atomic::AtomicU8>,
     /// The final particles, or why there are none.
     pub(crate) particles: Result<Vec<ParticleState>, crate::run::NoParticles>,
     /// The walls and spheres declared so far, so that each placement is checked at its line.
     pub(crate) placed: Placed,
+}
+
+/// [`RunBuilder::usage`]: the plan has a stage.
+pub(crate) const PLANNED: u8 = 1;
+/// [`RunBuilder::usage`]: the plan was executed, or its initial state hashed.
+pub(crate) const USED: u8 = 2;
+
+impl RunBuilder {
+    /// Whether `execute` has run this plan.
+    pub(crate) fn is_executed(&self) -> bool {
+        self.executed
+    }
+
+    /// Notes `flag` ([`PLANNED`], [`USED`]) in the usage the session reads.
+    pub(crate) fn note(&self, flag: u8) {
+        self.usage
+            .fetch_or(flag, std::sync::atomic::Ordering::Relaxed);
+    }
 }
 
 impl RunHandle {
@@ -55,13 +77,17 @@ impl RunHandle {
         f: impl FnOnce(&mut RunBuilder) -> ScriptResult<T>,
     ) -> ScriptResult<T> {
         self.with(|b| {
-            if b.executed {
+            if b.is_executed() {
                 return fail(
                     function,
                     format!("run `{}` was executed already; make a new_run", b.spec.name),
                 );
             }
-            f(b)
+            let out = f(b)?;
+            if !b.spec.stages.is_empty() {
+                b.note(PLANNED);
+            }
+            Ok(out)
         })
     }
 }
@@ -88,7 +114,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
 
     let new_run = {
         let s = session.clone();
-        move |name: &str, options: Map| -> ScriptResult<RunHandle> {
+        move |ctx: NativeCallContext, name: &str, options: Map| -> ScriptResult<RunHandle> {
             if !valid_name(name) {
                 return fail(
                     "new_run",
@@ -132,17 +158,30 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                 }
                 spec.max_overlap_fraction = f;
             }
-            Ok(RunHandle(Arc::new(Mutex::new(RunBuilder {
+            let run = Arc::new(Mutex::new(RunBuilder {
                 spec,
                 criteria: Vec::new(),
                 executed: false,
+                usage: Default::default(),
                 particles: Ok(Vec::new()),
                 placed: Placed::new(),
-            }))))
+            }));
+            let usage = run.lock().map(|b| b.usage.clone()).ok();
+            if let Some(usage) = usage {
+                s.note_built(
+                    name,
+                    usage,
+                    ctx.call_source().map(str::to_string),
+                    ctx.call_position(),
+                );
+            }
+            Ok(RunHandle(run))
         }
     };
     let nr = new_run.clone();
-    engine.register_fn("new_run", move |name: &str| nr(name, Map::new()));
+    engine.register_fn("new_run", move |ctx: NativeCallContext, name: &str| {
+        nr(ctx, name, Map::new())
+    });
     engine.register_fn("new_run", new_run);
 
     engine.register_get("name", |r: &mut RunHandle| -> ScriptResult<String> {

@@ -85,6 +85,17 @@ pub struct Session {
     overrides: BTreeMap<String, Dynamic>,
     declared: Mutex<BTreeMap<String, String>>,
     names: Mutex<Vec<String>>,
+    /// Every run the script built, with the file and line of its `new_run`: one never
+    /// executed is an error at that line when the script ends.
+    built: Mutex<Vec<Built>>,
+}
+
+/// A run the script built, and where.
+struct Built {
+    name: String,
+    usage: Arc<std::sync::atomic::AtomicU8>,
+    source: Option<String>,
+    position: Position,
 }
 
 impl Session {
@@ -124,6 +135,7 @@ impl Session {
             overrides,
             declared: Mutex::new(BTreeMap::new()),
             names: Mutex::new(Vec::new()),
+            built: Mutex::new(Vec::new()),
         })
     }
 
@@ -176,6 +188,36 @@ impl Session {
             }
         }
         Ok(())
+    }
+
+    /// Notes a run `name` built by `new_run` at `position` of `source` (None: the script
+    /// itself), with the usage its verbs note.
+    fn note_built(
+        &self,
+        name: &str,
+        usage: Arc<std::sync::atomic::AtomicU8>,
+        source: Option<String>,
+        position: Position,
+    ) {
+        if let Ok(mut b) = self.built.lock() {
+            b.push(Built {
+                name: name.to_string(),
+                usage,
+                source,
+                position,
+            });
+        }
+    }
+
+    /// The first run given stages and never executed (nor its initial state hashed): its
+    /// name, source (None: the script) and place. A run with no stage is a plan being
+    /// looked at, not a run forgotten.
+    fn unexecuted(&self) -> Option<(String, Option<String>, Position)> {
+        let built = self.built.lock().ok()?;
+        built
+            .iter()
+            .find(|b| b.usage.load(std::sync::atomic::Ordering::Relaxed) == api::PLANNED)
+            .map(|b| (b.name.clone(), b.source.clone(), b.position))
     }
 
     fn claim_name(&self, name: &str) -> options::ScriptResult<()> {
@@ -308,9 +350,42 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
             kind: ErrorKind::InvalidParameter,
         }
     })?;
+    // An empty file, or one of line comments only.
+    let blank = text
+        .lines()
+        .map(str::trim)
+        .all(|l| l.is_empty() || l.starts_with("//"));
+    if blank {
+        return Err(ScriptError {
+            file: file.clone(),
+            line: None,
+            column: None,
+            message: "the script is empty: it builds and runs nothing (see scenarios/quick.rhai \
+                      for a run)"
+                .into(),
+            kind: ErrorKind::InvalidParameter,
+        });
+    }
     let value = engine
         .eval_ast::<Dynamic>(&ast)
         .map_err(|e| describe(&file, &e, limit))?;
+    if let Some((name, source, position)) = session.unexecuted() {
+        let (line, column) = place(position);
+        return Err(ScriptError {
+            file: match source.as_deref() {
+                None | Some("") => file.clone(),
+                Some(s) if s.ends_with(".rhai") => s.to_string(),
+                Some(s) => format!("{s}.rhai"),
+            },
+            line,
+            column,
+            message: format!(
+                "new_run: run \"{name}\" is built here and given stages but never executed: \
+                 end its set-up with `r.execute()`"
+            ),
+            kind: ErrorKind::InvalidParameter,
+        });
+    }
     session
         .check_overrides_declared()
         .map_err(|message| ScriptError {

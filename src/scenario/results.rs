@@ -46,6 +46,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             let skipped = particles.as_ref().is_err_and(|no| no.skipped);
             r.with(|b| {
                 b.executed = true;
+                b.note(crate::scenario::api::USED);
                 b.particles = particles;
                 Ok(())
             })?;
@@ -58,7 +59,10 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
     engine.register_fn(
         "initial_state_hash",
         |r: &mut RunHandle| -> ScriptResult<String> {
-            let spec = r.with(|b| Ok(b.spec.clone()))?;
+            let spec = r.with(|b| {
+                b.note(crate::scenario::api::USED);
+                Ok(b.spec.clone())
+            })?;
             let (mut sim, _, _) = crate::run::build::build(&spec, 1, true).map_err(carry)?;
             Ok(format!("{:016x}", sim.state_hash()))
         },
@@ -66,7 +70,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
 
     engine.register_fn("particles", |r: &mut RunHandle| -> ScriptResult<Array> {
         r.with(|b| {
-            if !b.executed {
+            if !b.is_executed() {
                 return fail("particles", "call execute() first");
             }
             let particles = match &b.particles {
@@ -107,7 +111,7 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
         "write_csv",
         move |r: &mut RunHandle, name: &str, header: Array, columns: Array| -> ScriptResult<()> {
             let run = r.with(|b| {
-                if !b.executed {
+                if !b.is_executed() {
                     return fail(
                         "write_csv",
                         "call execute() first (the table goes into the run's folder)",

@@ -168,6 +168,7 @@ fn cases() -> Vec<Case> {
         at("a material named walls beside wall_friction", 2, "r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5, wall_friction: 0.2 });\nr.material(#{ name: \"walls\", density: 7800.0, stiffness: 2032.23, damping: 0.0136, friction: 0.3 });", &["the name \"walls\" is taken"]).placed("c.rhai:3:"),
         at("an overlap guard that can never act", 1, "let r = new_run(\"c\", #{ dt: 1e-5, seed: 1, max_overlap_fraction: 5.0 });", &["`max_overlap_fraction` = 5 must be at most 1"]),
         at("sample called twice", 5, "r.sample(#{ every: 1e-4 });\nr.sample(#{ every: 2e-4 });", &["this run samples already"]).placed("c.rhai:6:"),
+        at("a run built and never executed", 8, "// r.execute() forgotten", &["run \"c\" is built here and given stages but never executed", "`r.execute()`"]).placed("c.rhai:1:"),
         // --- walls.
         at("open box without width", 3, "r.open_box(#{ depth: 0.006 });", &["missing `width`"]),
         at("negative box width", 3, "r.open_box(#{ width: -0.006 });", &["`width` = -0.006 m must be positive"]),

@@ -12,8 +12,10 @@ fn bad_input_gives_one_error_line_and_a_non_zero_exit() {
         "let r = new_run(\"x\");\nr.sphere(#{ position: [0, 0, 0], diameter: -1.0 });\n",
     )
     .unwrap();
+    std::fs::write(dir.join("empty.rhai"), "// nothing yet\n\n").unwrap();
     for (script, want) in [
         ("syntax.rhai", "syntax.rhai:2:"),
+        ("empty.rhai", "empty.rhai: the script is empty"),
         (
             "radius.rhai",
             "radius.rhai:2:3: sphere: `diameter` = -1 m must be positive",
