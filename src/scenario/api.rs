@@ -215,6 +215,9 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
     engine.register_fn("fill", |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
         let o = Opts::new("fill", options, &["count", "diameter", "lo", "hi", "seed", "fill_fraction", "species"])?;
         let count = o.count("count")?.or_missing("fill", "missing `count`")? as usize;
+        if count == 0 {
+            return fail("fill", "`count` = 0 places no sphere: give at least 1");
+        }
         crate::run::build::check_memory(count).map_err(|e| format!("fill: {}", e.message))?;
         let dist = crate::scenario::sizes::diameter(&o)?;
         let seed_given = o.count("seed")?;
@@ -499,6 +502,9 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
                     .count("count")?
                     .or_missing("extract", "missing `count` (particles per event)")?
                     as usize;
+                if count == 0 {
+                    return fail("extract", "`count` = 0 removes nothing: give at least 1");
+                }
                 // `of_height` is checked whether or not `below_fraction` is given (the
                 // default fraction is 1/2), and refused beside a height in metres.
                 let current = match o.string("of_height")?.as_deref() {

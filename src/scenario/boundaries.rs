@@ -339,6 +339,9 @@ pub fn register(engine: &mut Engine) {
                 .count("count")?
                 .or_missing("insert", "missing `count` (spheres per batch)")?
                 as usize;
+            if count == 0 {
+                return fail("insert", "`count` = 0 inserts nothing: give at least 1");
+            }
             let sizes = crate::scenario::sizes::diameter(&o)?;
             let lo = o.vec3("lo")?.or_missing(
                 "insert",

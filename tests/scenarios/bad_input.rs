@@ -169,6 +169,9 @@ fn cases() -> Vec<Case> {
         at("an overlap guard that can never act", 1, "let r = new_run(\"c\", #{ dt: 1e-5, seed: 1, max_overlap_fraction: 5.0 });", &["`max_overlap_fraction` = 5 must be at most 1"]),
         at("sample called twice", 5, "r.sample(#{ every: 1e-4 });\nr.sample(#{ every: 2e-4 });", &["this run samples already"]).placed("c.rhai:6:"),
         at("a run built and never executed", 8, "// r.execute() forgotten", &["run \"c\" is built here and given stages but never executed", "`r.execute()`"]).placed("c.rhai:1:"),
+        at("fill of no sphere", 4, "r.fill(#{ count: 0, diameter: 0.001 });", &["`count` = 0 places no sphere"]),
+        at("insert of no sphere", 4, "r.insert(#{ name: \"pour\", count: 0, diameter: 0.001, lo: [0.0, 0.0, 0.004], hi: [0.006, 0.006, 0.008], every: 1e-4, duration: 4e-4 });", &["`count` = 0 inserts nothing"]),
+        at("extraction of no sphere", 6, "r.extract(#{ every: 1e-4, count: 0, duration: 2e-4 });", &["`count` = 0 removes nothing"]),
         // --- walls.
         at("open box without width", 3, "r.open_box(#{ depth: 0.006 });", &["missing `width`"]),
         at("negative box width", 3, "r.open_box(#{ width: -0.006 });", &["`width` = -0.006 m must be positive"]),
