@@ -10,13 +10,20 @@ use super::common::*;
 
 /// Returns (measured t_col, measured e) of a collision at approach speed `v0`.
 fn collide(params: ContactParams, dt: f64, wall: bool) -> (f64, f64) {
+    collide_from(params, dt, wall, 1e-6)
+}
+
+/// As [`collide`], the gap closing from `gap0` (m): a pair's spheres each stand `gap0` from
+/// the contact point, a sphere stands `gap0` above the wall. With the approach speed of
+/// 0.1 m/s, the gap sets the phase within a step at which the contact starts.
+fn collide_from(params: ContactParams, dt: f64, wall: bool, gap0: f64) -> (f64, f64) {
     let v0 = 0.1;
     let mut s = sim(params, dt, DVec3::ZERO, 1);
     if wall {
         s.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0)).unwrap();
         s.add_sphere(
             0,
-            DVec3::new(0.0, 0.0, RADIUS + 1e-6),
+            DVec3::new(0.0, 0.0, RADIUS + gap0),
             RADIUS,
             DENSITY,
             DVec3::new(0.0, 0.0, -v0),
@@ -25,7 +32,7 @@ fn collide(params: ContactParams, dt: f64, wall: bool) -> (f64, f64) {
     } else {
         s.add_sphere(
             0,
-            DVec3::new(-RADIUS - 1e-6, 0.0, 0.0),
+            DVec3::new(-RADIUS - gap0, 0.0, 0.0),
             RADIUS,
             DENSITY,
             DVec3::X * 0.5 * v0,
@@ -33,7 +40,7 @@ fn collide(params: ContactParams, dt: f64, wall: bool) -> (f64, f64) {
         .unwrap();
         s.add_sphere(
             0,
-            DVec3::new(RADIUS + 1e-6, 0.0, 0.0),
+            DVec3::new(RADIUS + gap0, 0.0, 0.0),
             RADIUS,
             DENSITY,
             -DVec3::X * 0.5 * v0,
@@ -102,7 +109,8 @@ fn pair_and_wall_collisions_match_the_linear_model_at_a_fine_step() {
 #[test]
 fn papers_time_step_resolves_a_collision_coarsely_but_boundedly() {
     // Δt = 1e-5 s resolves the pair collision in only 5.7 steps (protocol §1). Measured with this
-    // code: pair e = 0.6065 vs 0.5509 analytic (+10 %), t_col = 5.38e-5 s vs 5.74e-5 s (−6 %);
+    // code, for a contact that starts at a step (the phase the next test varies): pair
+    // e = 0.6065 vs 0.5509 analytic (+10 %), t_col = 5.38e-5 s vs 5.74e-5 s (−6 %);
     // wall e = 0.7211 vs 0.6585 (+10 %), t_col = 7.78e-5 s vs 8.04e-5 s (−3 %). The damping
     // sees half-step velocities and the contact is entered and left between steps, so a coarse
     // step makes collisions shorter and more elastic. Bound: e within 15 %, t_col within 10 %
@@ -122,6 +130,56 @@ fn papers_time_step_resolves_a_collision_coarsely_but_boundedly() {
             (t - t_exact).abs() < 0.10 * t_exact,
             "wall={wall}: t_col {t} vs {t_exact}"
         );
+    }
+}
+
+#[test]
+fn at_the_papers_time_step_the_restitution_depends_on_where_in_a_step_the_contact_starts() {
+    // A contact of 5.7 steps is resolved differently as its start falls early or late in a
+    // step: ten starts a tenth of a step apart (the gap 2 g₀ closes at 0.1 m/s, so g₀ =
+    // v₀ Δt (1 + f)/2 starts the contact at the fraction f of the second step).
+    let params = ContactParams::linear(2032.23, 0.0136);
+    let dt = 1e-5;
+    for wall in [false, true] {
+        let (_, e_exact) = analytic(&params, wall);
+        let es: Vec<f64> = (0..10)
+            .map(|k| {
+                let f = k as f64 / 10.0;
+                // The wall's gap closes at v₀, a pair's 2 g₀ at v₀.
+                let gap0 = if wall {
+                    0.1 * dt * (1.0 + f)
+                } else {
+                    0.05 * dt * (1.0 + f)
+                };
+                collide_from(params, dt, wall, gap0).1
+            })
+            .collect();
+        let (lo, hi) = es
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &e| {
+                (a.min(e), b.max(e))
+            });
+        let mean = es.iter().sum::<f64>() / es.len() as f64;
+        eprintln!(
+            "Δt = 1e-5 s, wall={wall}: e over ten phases {lo:.4}–{hi:.4}, mean {mean:.4} \
+             (analytic {e_exact:.4}); {es:.4?}"
+        );
+        // Measured: a pair's e runs 0.445–0.607 over the phases (mean 0.547, analytic
+        // 0.551), a wall's 0.629–0.721 (mean 0.659, analytic 0.659): the step changes by
+        // one the number of force evaluations in the contact, and e jumps there. The mean
+        // over phases, what a packing's many collisions see, is within 1 % of the analytic
+        // e. Bounds: every phase within 20 % of the analytic e, the mean within 2 % (ten
+        // phases sample a curve with one jump), and a spread of at least 0.05, which a
+        // phase-blind integrator (or a collision resolved finely) would not show.
+        assert!(
+            es.iter().all(|e| (e / e_exact - 1.0).abs() < 0.20),
+            "wall={wall}: {es:?} against {e_exact}"
+        );
+        assert!(
+            (mean / e_exact - 1.0).abs() < 0.02,
+            "wall={wall}: mean {mean} against {e_exact}"
+        );
+        assert!(hi - lo > 0.05, "wall={wall}: spread {lo}–{hi}");
     }
 }
 
