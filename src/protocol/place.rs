@@ -132,6 +132,46 @@ impl Placed {
         Ok(())
     }
 
+    /// Refuses a region `[lo, hi]` (m) with no room clear of the walls for a sphere of
+    /// radius `r` (m): one wholly behind a wall or outside the box, where an insertion would
+    /// place nothing. Looks for a clear centre on a 9 × 9 × 9 lattice of the region (its
+    /// middle along an axis shorter than 2r); spheres already placed are not counted, since
+    /// they may have moved by the time anything is inserted. `what` names the region.
+    pub fn check_room(&self, what: &str, lo: DVec3, hi: DVec3, r: f64) -> Result<()> {
+        let at = |t: f64, a: usize| {
+            let span = hi[a] - lo[a] - 2.0 * r;
+            if span <= 0.0 {
+                0.5 * (lo[a] + hi[a])
+            } else {
+                lo[a] + r + t * span
+            }
+        };
+        let mut blocked = None;
+        for i in 0..9 {
+            for j in 0..9 {
+                for k in 0..9 {
+                    let (ti, tj, tk) = (i as f64 / 8.0, j as f64 / 8.0, k as f64 / 8.0);
+                    let x = DVec3::new(at(ti, 0), at(tj, 1), at(tk, 2));
+                    match self.walls.iter().position(|w| w.distance(x) < r) {
+                        None => return Ok(()),
+                        Some(w) => blocked = blocked.or(Some(w)),
+                    }
+                }
+            }
+        }
+        let w = blocked.unwrap_or(0);
+        Err(UnjamError::invalid(format!(
+            "{what} {}–{} m has no room for a sphere of radius {} m clear of the walls (it lies \
+             behind or across {}, or outside the box): nothing could be placed there",
+            fmt_vec(lo),
+            fmt_vec(hi),
+            fmt_number(r),
+            self.walls
+                .get(w)
+                .map_or_else(|| "a wall".into(), |wall| wall_text(w, wall)),
+        )))
+    }
+
     /// Places a fill of spheres of radii `radii` (m) at random in `[lo, hi]` among what is
     /// already there ([`random_positions_among`]), and returns their centres.
     pub fn add_fill(

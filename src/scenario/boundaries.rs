@@ -389,6 +389,7 @@ pub fn register(engine: &mut Engine) {
                     .draw(total.clamp(1, 100_000), seed)
                     .map_err(|e| format!("insert: {}", e.message))?;
                 let diameter = crate::protocol::sizes::mean(&sample);
+                let smallest = 0.5 * sizes.min();
                 let batch = FillSpec {
                     count,
                     diameter: if sizes.min() == sizes.max() {
@@ -405,6 +406,11 @@ pub fn register(engine: &mut Engine) {
                 if let Some(p) = &b.spec.periodic {
                     inside_box(p, lo, hi).map_err(|e| format!("insert: {e}"))?;
                 }
+                // The shared rule of a placing region: room clear of the walls (as `fill`
+                // finds by placing).
+                b.placed
+                    .check_room("insert: the region", lo, hi, smallest)
+                    .map_err(|e| e.message)?;
                 let name = o
                     .string("name")?
                     .unwrap_or_else(|| format!("insert{}", b.spec.stages.len()));

@@ -172,6 +172,8 @@ fn cases() -> Vec<Case> {
         at("fill of no sphere", 4, "r.fill(#{ count: 0, diameter: 0.001 });", &["`count` = 0 places no sphere"]),
         at("insert of no sphere", 4, "r.insert(#{ name: \"pour\", count: 0, diameter: 0.001, lo: [0.0, 0.0, 0.004], hi: [0.006, 0.006, 0.008], every: 1e-4, duration: 4e-4 });", &["`count` = 0 inserts nothing"]),
         at("extraction of no sphere", 6, "r.extract(#{ every: 1e-4, count: 0, duration: 2e-4 });", &["`count` = 0 removes nothing"]),
+        at("insert region below the floor", 4, "r.insert(#{ name: \"pour\", count: 10, diameter: 0.001, lo: [0.0, 0.0, -0.006], hi: [0.006, 0.006, -0.002], every: 1e-4, duration: 4e-4 });", &["has no room for a sphere of radius 0.0005 m clear of the walls", "wall #1"]),
+        at("insert region outside the side walls", 4, "r.insert(#{ name: \"pour\", count: 10, diameter: 0.001, lo: [0.010, 0.0, 0.004], hi: [0.016, 0.006, 0.008], every: 1e-4, duration: 4e-4 });", &["has no room for a sphere of radius 0.0005 m clear of the walls"]),
         // --- walls.
         at("open box without width", 3, "r.open_box(#{ depth: 0.006 });", &["missing `width`"]),
         at("negative box width", 3, "r.open_box(#{ width: -0.006 });", &["`width` = -0.006 m must be positive"]),
