@@ -13,8 +13,8 @@
 //!   [`Mass`](world::Mass), [`Inertia`](world::Inertia), [`ParticleId`](world::ParticleId),
 //!   [`MaterialId`](world::MaterialId)), so they live in one bevy table and every hot system
 //!   takes each component as one contiguous slice (`contiguous_iter_mut` +
-//!   `bypass_change_detection`). Walls are entities with a [`Wall`](world::Wall) (an infinite
-//!   plane). Contact constants are per material pair in [`Materials`](world::Materials).
+//!   `bypass_change_detection`). Walls are entities with a [`Wall`](world::Wall) (a plane, a
+//!   plane with a hole, or a cylinder; fixed, moving, spinning or servo-driven). Contact constants are per material pair in [`Materials`](world::Materials).
 //! - [`schedule`] — the one place that orders a step:
 //!   `Protocol → KickDrift → Broadphase → Contacts → BodyForces → Kick → Check → Observe`
 //!   ([`StepSystems`](schedule::StepSystems)), single-threaded executor, ambiguity

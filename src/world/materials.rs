@@ -25,9 +25,10 @@ impl Default for Materials {
 }
 
 impl Materials {
-    /// Index of the spheres' material. A run has one sphere material (species are a later
-    /// extension); walls with a friction of their own are a second material, 1. Every place
-    /// that means "the spheres' material" says `Materials::SPHERES`.
+    /// Index of the run's first material, that of the spheres which name no species.
+    /// Further species and the walls' own materials follow it in declaration order (and
+    /// `"walls"`, for the walls' own friction, after them). Every place that means "the first
+    /// material" says `Materials::SPHERES`.
     pub const SPHERES: u16 = 0;
 
     /// A single material whose self-contact (and wall contact) uses `params`.

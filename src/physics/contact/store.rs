@@ -29,8 +29,9 @@ pub struct ContactState {
     pub tangential_force_sq: f64,
 }
 
-/// One contact as a checkpoint stores it: its [`ContactState`] and whether it touched (the
-/// field order of checkpoint version 2, so older checkpoints still load).
+/// One contact as a checkpoint stores it: its [`ContactState`], whether it touched, and its
+/// twist spring (since checkpoint version 8; a checkpoint of another version is refused, see
+/// `run::checkpoint::CHECKPOINT_VERSION`).
 #[derive(Debug, Default, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ContactRecord {
     /// Tangential history spring ξ_t, m.
