@@ -224,12 +224,6 @@ impl MaterialSpec {
                  with `normal: \"hertz\"`",
             );
         }
-        if model.normal == NormalLaw::Hertz && model.rolling == RollingLaw::Spring {
-            return refuse(
-                "the rolling spring takes k_r as a ratio of a constant k, which the Hertz \
-                 normal law does not have: use `rolling: \"epsd2\"` or `\"none\"`",
-            );
-        }
         Ok(())
     }
 
@@ -295,6 +289,11 @@ impl MaterialSpec {
     fn hertz_contact(&self, young: f64, poisson: f64, restitution: f64) -> Result<ContactParams> {
         let mut p = ContactParams::hertz_mindlin((young, poisson), None, 1.0, self.friction)?;
         self.set_common(&mut p);
+        if self.rolling == RollingLaw::Spring {
+            // The spring follows the Hertz stiffness: k_r = κ_r k_n(δ), γ_r = κ_γr γ_n(δ).
+            p.rolling_stiffness_ratio = self.rolling_stiffness_ratio;
+            p.rolling_damping_ratio = self.rolling_damping_ratio;
+        }
         p.set_restitution(restitution)?;
         p.validate()?;
         Ok(p)

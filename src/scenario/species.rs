@@ -412,15 +412,15 @@ fn chosen_part<T: Copy>(
 
 /// The Hertz law of `o`: E, ν and e, each required; the linear law's constants refused.
 fn hertz_law(o: &Opts) -> ScriptResult<NormalSpec> {
-    const LINEAR_ONLY: [&str; 6] = [
+    // (The rolling spring's ratios stay: under Hertz they scale k_n(δ) and γ_n(δ).)
+    const LINEAR_ONLY: [&str; 5] = [
         "stiffness",
         "damping",
         "collision_time",
         "tangential_stiffness_ratio",
         "tangential_damping_ratio",
-        "rolling_stiffness_ratio",
     ];
-    for key in LINEAR_ONLY.iter().chain(&["rolling_damping_ratio"]) {
+    for key in LINEAR_ONLY {
         if o.has(key) {
             return fail(
                 "material",

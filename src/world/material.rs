@@ -55,6 +55,8 @@ impl RollingArm {
 /// | `restitution` | e (Hertz damping) | – |
 /// | `hertz_damping` | c, γ = c √(m* k_tan) | – |
 /// | `cohesion_energy_density` | k_c (sjkr) | J/m³ |
+/// | `rolling_stiffness_ratio` | κ_r, k_r = κ_r k_n(δ) (rolling spring with Hertz) | – |
+/// | `rolling_damping_ratio` | κ_γr, γ_r = κ_γr γ_n(δ) (rolling spring with Hertz) | – |
 /// | `surface_energy` | w, work of adhesion (jkr) | J/m² |
 /// | `adhesion_force` | f_a (linear_adhesive) | N |
 /// | `adhesion_stiffness` | k_a (linear_adhesive) | N/m |
@@ -120,6 +122,13 @@ pub struct ContactParams {
     /// μ_o of `twisting: "sds"`: the twisting torque is at most μ_o R* |f_n|.
     #[serde(default)]
     pub twisting_friction: f64,
+    /// κ_r of the rolling spring under the Hertz law: k_r = κ_r k_n(δ), the tangent normal
+    /// stiffness (the linear law's k_r is the constant `rolling_stiffness`).
+    #[serde(default)]
+    pub rolling_stiffness_ratio: f64,
+    /// κ_γr of the rolling spring under the Hertz law: γ_r = κ_γr γ_n(δ).
+    #[serde(default)]
+    pub rolling_damping_ratio: f64,
     /// The work of adhesion w of `cohesion: "jkr"`, J/m² (pull-off 3/2 π w R*).
     #[serde(default)]
     pub surface_energy: f64,
@@ -179,6 +188,8 @@ impl ContactParams {
             twisting_stiffness_ratio: 0.0,
             twisting_damping_ratio: 0.0,
             twisting_friction: 0.0,
+            rolling_stiffness_ratio: 0.0,
+            rolling_damping_ratio: 0.0,
             surface_energy: 0.0,
             adhesion_force: 0.0,
             adhesion_stiffness: 0.0,
@@ -240,7 +251,10 @@ impl ContactParams {
             TangentialLaw::Mindlin => 8.0 * self.contact_shear_modulus * root,
         };
         let rolling = match self.model.rolling {
-            RollingLaw::Spring => self.rolling_stiffness,
+            RollingLaw::Spring => match self.model.normal {
+                NormalLaw::Linear => self.rolling_stiffness,
+                NormalLaw::Hertz => self.rolling_stiffness_ratio * normal,
+            },
             RollingLaw::None => 0.0,
             // The spring 2.25 μ_r² k_n acts on the arm R*; the stability check applies the
             // run's rolling arm, so it is rescaled to that arm.
@@ -289,7 +303,10 @@ impl ContactParams {
             TangentialLaw::Mindlin => self.hertz_damping * (m_eff * kt).sqrt(),
         };
         let rolling = match self.model.rolling {
-            RollingLaw::Spring => self.rolling_damping,
+            RollingLaw::Spring => match self.model.normal {
+                NormalLaw::Linear => self.rolling_damping,
+                NormalLaw::Hertz => self.rolling_damping_ratio * normal,
+            },
             RollingLaw::None | RollingLaw::Epsd2 => 0.0,
         };
         let twisting = match self.model.twisting {
@@ -385,6 +402,8 @@ impl ContactParams {
             twisting_stiffness_ratio: h(a.twisting_stiffness_ratio, b.twisting_stiffness_ratio),
             twisting_damping_ratio: h(a.twisting_damping_ratio, b.twisting_damping_ratio),
             twisting_friction: h(a.twisting_friction, b.twisting_friction),
+            rolling_stiffness_ratio: h(a.rolling_stiffness_ratio, b.rolling_stiffness_ratio),
+            rolling_damping_ratio: h(a.rolling_damping_ratio, b.rolling_damping_ratio),
             surface_energy: h(a.surface_energy, b.surface_energy),
             adhesion_force: h(a.adhesion_force, b.adhesion_force),
             adhesion_stiffness: h(a.adhesion_stiffness, b.adhesion_stiffness),

@@ -2,11 +2,13 @@
 //! its rolling angle tan θ = μ_r and lets it roll above, where it accelerates at
 //! a = 5/7 g (sin θ − μ_r cos θ) (the torque at its cap μ_r R |f_n| opposing the rolling);
 //! with the linear normal law and with Hertz alike (Ai, Chen, Rotter & Ooi, *Powder
-//! Technol.* 206, 269 (2011), §3: the static rolling angle of model C).
+//! Technol.* 206, 269 (2011), §3: the static rolling angle of model C). The rolling spring
+//! under Hertz (k_r = κ_r k_n(δ)), with MercuryDPM's arm 2R* = 2R against a wall, does the
+//! same at tan θ = 2 μ_r.
 
 use glam::DVec3;
 use unjam::Simulation;
-use unjam::world::{ContactParams, RollingLaw, Wall};
+use unjam::world::{ContactParams, RollingArm, RollingLaw, Wall};
 
 use super::common::*;
 
@@ -66,4 +68,26 @@ fn an_epsd2_sphere_is_held_below_its_rolling_angle_and_rolls_above_it() {
             "hertz {hertz}: a = {a}, theory {want}"
         );
     }
+}
+
+#[test]
+fn the_rolling_spring_under_hertz_holds_a_sphere_below_its_rolling_angle_and_rolls_above() {
+    // μ_r = 0.05 with the arm 2R: the largest torque is 2 μ_r R |f_n|, the rolling angle
+    // atan 0.1 = 5.71°, as epsd2's at μ_r = 0.1 above.
+    let mu_r: f64 = 0.05;
+    let mut p = ContactParams::hertz_mindlin((1e7, 0.25), None, 0.5, 0.5).unwrap();
+    p.model.rolling = RollingLaw::Spring;
+    p.rolling_arm = RollingArm::MercuryDpm;
+    p.rolling_friction = mu_r;
+    p.rolling_stiffness_ratio = 0.4;
+    p.rolling_damping_ratio = 0.4;
+    p.validate().unwrap();
+    let (v, _) = after(p, 5f64.to_radians());
+    assert!(v.abs() < 1e-3, "held at 5°, yet v = {v} m/s");
+    let theta = 8f64.to_radians();
+    let (v, a) = after(p, theta);
+    let want = 5.0 / 7.0 * G * (theta.sin() - 2.0 * mu_r * theta.cos());
+    println!("Hertz rolling spring at 8°: v = {v} m/s, a = {a} m/s² (theory {want})");
+    // As for epsd2 above: 1 % against the 2.4× gap to free rolling.
+    assert!((a / want - 1.0).abs() < 0.01, "a = {a}, theory {want}");
 }

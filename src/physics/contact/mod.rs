@@ -332,15 +332,26 @@ pub fn evaluate(
     };
     let f_t = tangential_spring::tangential_force(tangential, n, v_t, &spring, f_abs, dt);
     let m_r = match p.model.rolling {
-        RollingLaw::Spring => rolling_resistance::rolling_torque(
-            rolling,
-            n,
-            g.angular_i - g.angular_j,
-            g.effective_radius,
-            &RollingParams::of(p),
-            f_abs,
-            dt,
-        ),
+        RollingLaw::Spring => {
+            // The linear law's spring is constant; under Hertz it is κ_r k_n(δ), κ_γr γ_n(δ).
+            let spring = match p.model.normal {
+                NormalLaw::Linear => RollingParams::of(p),
+                NormalLaw::Hertz => RollingParams {
+                    stiffness: p.stiffness_at(g.overlap, g.effective_radius)[2],
+                    damping: p.damping_at(g.overlap, g.effective_radius, g.effective_mass)[2],
+                    ..RollingParams::of(p)
+                },
+            };
+            rolling_resistance::rolling_torque(
+                rolling,
+                n,
+                g.angular_i - g.angular_j,
+                g.effective_radius,
+                &spring,
+                f_abs,
+                dt,
+            )
+        }
         RollingLaw::None => {
             *rolling = DVec3::ZERO;
             DVec3::ZERO

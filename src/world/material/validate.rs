@@ -40,12 +40,17 @@ impl ContactParams {
             )));
         }
         self.validate_nonlinear()?;
+        let rolling_spring = match self.model.normal {
+            NormalLaw::Linear => self.rolling_stiffness,
+            NormalLaw::Hertz => self.rolling_stiffness_ratio,
+        };
         if self.rolling_friction > 0.0
             && self.model.rolling == RollingLaw::Spring
-            && self.rolling_stiffness <= 0.0
+            && rolling_spring <= 0.0
         {
             return Err(UnjamError::invalid(format!(
-                "rolling_friction μ_r = {} needs rolling_stiffness k_r > 0",
+                "rolling_friction μ_r = {} needs a rolling spring k_r > 0 (rolling_stiffness, or \
+                 rolling_stiffness_ratio with Hertz)",
                 self.rolling_friction
             )));
         }
@@ -75,6 +80,12 @@ impl ContactParams {
                 "",
             ),
             ("twisting_friction μ_o", self.twisting_friction, ""),
+            (
+                "rolling_stiffness_ratio κ_r",
+                self.rolling_stiffness_ratio,
+                "",
+            ),
+            ("rolling_damping_ratio κ_γr", self.rolling_damping_ratio, ""),
             ("surface_energy w", self.surface_energy, "J/m²"),
             ("adhesion_force f_a", self.adhesion_force, "N"),
             ("adhesion_stiffness k_a", self.adhesion_stiffness, "N/m"),

@@ -56,6 +56,9 @@ fn every_combination(rng: &mut Rng) -> Vec<ContactParams> {
                 p.twisting_stiffness_ratio = 0.2 + 0.4 * rng.next();
                 p.twisting_damping_ratio = 0.2 + 0.4 * rng.next();
                 p.twisting_friction = 0.05 + 0.2 * rng.next();
+                p.rolling_stiffness_ratio = 0.2 + 0.4 * rng.next();
+                p.rolling_damping_ratio = 0.2 + 0.4 * rng.next();
+                p.rolling_friction = 0.02 + 0.1 * rng.next();
                 p.surface_energy = 0.5 * (1.0 + rng.next());
                 p.adhesion_force = 1e-3 * (1.0 + rng.next());
                 p.adhesion_stiffness = 100.0 * (1.0 + rng.next());
