@@ -352,6 +352,10 @@ pub struct PairSpec {
     pub friction: Option<f64>,
     /// μ_r of the pair.
     pub rolling_friction: Option<f64>,
+    /// The pair's rolling law, in place of its materials' (a spring takes the pair's ratios;
+    /// `epsd2` its μ_r).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rolling: Option<RollingLaw>,
     /// The pair's cohesion law and its constants, in place of its materials'.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cohesion: Option<CohesionSpec>,
@@ -428,14 +432,49 @@ impl PairSpec {
         if let Some(f) = self.friction {
             p.sliding_friction = f;
         }
+        let rolling = self.rolling.unwrap_or(base.model.rolling);
+        if let Some(law) = self.rolling {
+            p.model.rolling = law;
+            let (spring, hertz) = (
+                law == RollingLaw::Spring,
+                p.model.normal == NormalLaw::Hertz,
+            );
+            p.rolling_stiffness = if spring && !hertz {
+                kr * p.normal_stiffness
+            } else {
+                0.0
+            };
+            p.rolling_damping = if spring && !hertz {
+                gr * p.normal_damping
+            } else {
+                0.0
+            };
+            // Under Hertz the pair's spring keeps its materials' ratios, or 2/5 (a Hertz pair
+            // takes no ratios of its own: see above).
+            let or = |x: f64| if x > 0.0 { x } else { 0.4 };
+            let (kr, gr) = (
+                or(base.rolling_stiffness_ratio),
+                or(base.rolling_damping_ratio),
+            );
+            p.rolling_stiffness_ratio = if spring && hertz { kr } else { 0.0 };
+            p.rolling_damping_ratio = if spring && hertz { gr } else { 0.0 };
+            if law == RollingLaw::None {
+                p.rolling_friction = 0.0;
+            }
+        }
         if let Some(f) = self.rolling_friction {
-            if base.model.rolling != RollingLaw::Spring {
+            if rolling == RollingLaw::None {
                 return Err(UnjamError::invalid(format!(
-                    "`rolling_friction` = {f}: the pair's laws ({}) have no rolling spring",
-                    base.model.describe()
+                    "`rolling_friction` = {f}: the pair's laws ({}) have no rolling resistance",
+                    p.model.describe()
                 )));
             }
             p.rolling_friction = f;
+        }
+        if p.model.rolling == RollingLaw::Epsd2 && p.rolling_friction <= 0.0 {
+            return Err(UnjamError::invalid(
+                "`rolling: \"epsd2\"` needs `rolling_friction` (μ_r > 0): give the pair's",
+            ));
         }
         if let Some(c) = self.cohesion {
             c.apply(&mut p);

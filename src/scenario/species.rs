@@ -259,7 +259,8 @@ pub fn register(engine: &mut Engine) {
     engine.register_fn(
         "pair",
         |r: &mut RunHandle, options: Map| -> ScriptResult<()> {
-            const PAIR_PARTS: [&str; 7] = [
+            const PAIR_PARTS: [&str; 8] = [
+                "rolling",
                 "cohesion",
                 "cohesion_energy_density",
                 "surface_energy",
@@ -276,6 +277,13 @@ pub fn register(engine: &mut Engine) {
             let normal = normal_law(&o, "pair")?;
             let cohesion = cohesion_of(&o, "pair")?;
             let twisting = pair_twisting(&o)?;
+            let rolling = match o.string("rolling")? {
+                None => None,
+                Some(name) => Some(
+                    parse_part(RollingLaw::REGISTRY, "rolling", &name)
+                        .map_err(|e| format!("pair: {e}"))?,
+                ),
+            };
             let spec = |a: u16, b: u16| -> ScriptResult<PairSpec> {
                 Ok(PairSpec {
                     a,
@@ -287,6 +295,7 @@ pub fn register(engine: &mut Engine) {
                     rolling_damping_ratio: o.non_negative("rolling_damping_ratio", "")?,
                     friction: o.non_negative("friction", "")?,
                     rolling_friction: o.non_negative("rolling_friction", "")?,
+                    rolling,
                     cohesion,
                     twisting,
                 })

@@ -133,8 +133,9 @@ out
 }
 
 #[test]
-fn a_pair_can_give_its_own_cohesion_and_twisting() {
-    // Cohesion between glass and chalk only, and a twist spring only against the walls: the
+fn a_pair_can_give_its_own_cohesion_twisting_and_rolling() {
+    // Cohesion between glass and chalk only, a twist spring only against the walls, and no
+    // rolling resistance between chalk and the walls: the
     // manifest names those pairs' laws, and every other pair keeps its materials' (the
     // paper's law, in the batched kernel).
     let out = fresh_dir("species-pair-parts");
@@ -146,6 +147,7 @@ r.material(#{ name: "chalk", density: 2000.0, collision_time: 5e-5, restitution:
 r.material(#{ name: "steel", density: 7800.0, collision_time: 5e-5, restitution: 0.5, friction: 0.3 });
 r.pair(#{ materials: ["glass", "chalk"], cohesion: "sjkr", cohesion_energy_density: 2e4 });
 r.pair(#{ materials: ["glass", "steel"], twisting: "sds", twisting_friction: 0.2 });
+r.pair(#{ materials: ["chalk", "steel"], rolling: "none" });
 r.open_box(#{ width: 6.0 * d, material: "steel" });
 r.fill(#{ count: 40, diameter: d, species: "glass", lo: [0.0, 0.0, 0.0], hi: [6e-3, 6e-3, 0.006] });
 r.fill(#{ count: 40, diameter: d, species: "chalk", lo: [0.0, 0.0, 0.006], hi: [6e-3, 6e-3, 0.012] });
@@ -169,7 +171,8 @@ r.execute();
         line("glass–steel").contains("linear/linear/spring+twisting-sds, scalar"),
         "{laws:?}"
     );
-    for pair in ["glass–glass", "chalk–chalk", "chalk–steel"] {
+    assert!(line("chalk–steel").contains("linear/linear/none, scalar"), "{laws:?}");
+    for pair in ["glass–glass", "chalk–chalk", "steel–steel"] {
         let l = line(pair);
         assert!(
             l.contains("linear/linear/spring,") && !l.contains("scalar kernel"),

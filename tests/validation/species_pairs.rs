@@ -134,6 +134,7 @@ fn a_pair_given_by_collision_time_has_that_time_and_restitution() {
         rolling_damping_ratio: None,
         friction: Some(0.3),
         rolling_friction: None,
+        rolling: None,
         cohesion: None,
         twisting: None,
     };
@@ -167,6 +168,7 @@ fn a_sphere_against_a_wall_material_uses_its_own_mass() {
         rolling_damping_ratio: None,
         friction: None,
         rolling_friction: None,
+        rolling: None,
         cohesion: None,
         twisting: None,
     };
