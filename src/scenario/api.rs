@@ -269,6 +269,10 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             // Placed now (and again, identically, when the run is built), so that a fill
             // with no room left among the walls and spheres already there fails here.
             let radii: Vec<f64> = diameters.iter().map(|d| 0.5 * d).collect();
+            // The shared rule of a placing region first, which names the wall in the way.
+            b.placed
+                .check_room("fill: the region", lo, hi, 0.5 * dist.min())
+                .map_err(|e| e.message)?;
             b.placed.add_fill(lo, hi, &radii, seed).map_err(|e| e.message)?;
             let (diameter, sizes) = match &dist {
                 crate::protocol::sizes::SizeDistribution::Mono(d) => (*d, None),

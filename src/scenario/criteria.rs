@@ -136,7 +136,27 @@ impl Criteria for ScriptCriteria<'_> {
     ) -> Result<bool, String> {
         let mut o = ObservableMap::of(now);
         o.previous = previous.map(|p| Box::new(ObservableMap::of(p)));
-        let v = self.call(index, Dynamic::from(o))?;
+        let v = self.call(index, Dynamic::from(o)).map_err(|e| {
+            // Reading a property of (): the usual causes, named.
+            if !e.contains("for type '()'") {
+                return e;
+            }
+            let species = if now.species_names.is_empty() {
+                "this run has one species, so `o.species` is empty".to_string()
+            } else {
+                format!("this run's species are {}", now.species_names.join(", "))
+            };
+            let first = if previous.is_none() {
+                "; this is the stage's first check, where `o.previous` is ()"
+            } else {
+                ""
+            };
+            format!(
+                "{e} (a value read there is (): `o.previous` is () at a stage's first check, so \
+                 test `o.previous != ()` first{first}; `o.species.NAME` is () for a name that is \
+                 not a species: {species})"
+            )
+        })?;
         v.as_bool()
             .map_err(|t| format!("the criterion must return true or false, got {t}"))
     }

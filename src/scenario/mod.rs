@@ -316,6 +316,8 @@ fn coerce(name: &str, v: Dynamic, default: &Dynamic) -> options::ScriptResult<Dy
 pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, ScriptError> {
     let session = Arc::new(session);
     let file = path.display().to_string();
+    // A byte-order mark (editors on some systems save one) is not part of the script.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut engine = Engine::new();
     engine.set_max_expr_depths(256, 256);
     engine.set_max_operations(session.max_operations);

@@ -174,6 +174,9 @@ fn cases() -> Vec<Case> {
         at("extraction of no sphere", 6, "r.extract(#{ every: 1e-4, count: 0, duration: 2e-4 });", &["`count` = 0 removes nothing"]),
         at("insert region below the floor", 4, "r.insert(#{ name: \"pour\", count: 10, diameter: 0.001, lo: [0.0, 0.0, -0.006], hi: [0.006, 0.006, -0.002], every: 1e-4, duration: 4e-4 });", &["has no room for a sphere of radius 0.0005 m clear of the walls", "wall #1"]),
         at("insert region outside the side walls", 4, "r.insert(#{ name: \"pour\", count: 10, diameter: 0.001, lo: [0.010, 0.0, 0.004], hi: [0.016, 0.006, 0.008], every: 1e-4, duration: 4e-4 });", &["has no room for a sphere of radius 0.0005 m clear of the walls"]),
+        at("insert region with a NaN corner", 4, "r.insert(#{ name: \"pour\", count: 10, diameter: 0.001, lo: [0.0, 0.0, 0.004], hi: [0.006, 0.006, 0.0/0.0], every: 1e-4, duration: 4e-4 });", &["`hi` = [0.006, 0.006, NaN] must be finite"]),
+        at("insert with a NaN velocity", 4, "r.insert(#{ name: \"pour\", count: 10, diameter: 0.001, lo: [0.0, 0.0, 0.004], hi: [0.006, 0.006, 0.008], velocity: [0.0, 0.0, 0.0/0.0], every: 1e-4, duration: 4e-4 });", &["`velocity` = [0, 0, NaN] must be finite"]),
+        at("fill region below the floor", 4, "r.fill(#{ count: 60, diameter: 0.001, lo: [0.0, 0.0, -0.010], hi: [0.006, 0.006, -0.001] });", &["fill: the region", "has no room", "wall #1"]),
         // --- walls.
         at("open box without width", 3, "r.open_box(#{ depth: 0.006 });", &["missing `width`"]),
         at("negative box width", 3, "r.open_box(#{ width: -0.006 });", &["`width` = -0.006 m must be positive"]),
@@ -272,6 +275,8 @@ fn cases() -> Vec<Case> {
         // --- errors found while a run executes: the run fails, its folder stays readable.
         at("misspelt observable", 6, "r.run_until(#{ criterion: |o| o.kinetic_enrgy < 1.0, check_every: 1e-4, max_time: 2e-4 });", &["no `kinetic_enrgy`", "line 6,", "kinetic_energy"]).during().placed("c.rhai:8:"),
         at("criterion not a boolean", 6, "r.run_until(#{ criterion: |o| o.kinetic_energy, check_every: 1e-4, max_time: 2e-4 });", &["given at line 6", "must return true or false"]).during().placed("c.rhai:8:"),
+        at("o.previous read at a stage's first check", 6, "r.run_until(#{ criterion: |o| o.kinetic_energy < o.previous.kinetic_energy, check_every: 1e-4, max_time: 2e-4 });", &["`o.previous` is () at a stage's first check", "this is the stage's first check", "one species"]).during().placed("c.rhai:8:"),
+        at("a misspelt species in a criterion", 4, "r.material(#{ name: \"steel\", density: 7800.0, stiffness: 2032.23, damping: 0.0136, friction: 0.3 });\nr.fill(#{ count: 40, diameter: 0.001, lo: [0.0, 0.0, 0.0], hi: [0.006, 0.006, 0.006] });\nr.fill(#{ count: 20, diameter: 0.001, species: \"steel\", lo: [0.0, 0.0, 0.006], hi: [0.006, 0.006, 0.012] });\nr.run_until(#{ criterion: |o| o.species.stel.z_cm < 0.001, check_every: 1e-4, max_time: 2e-4 });", &["not a species", "this run's species are spheres, steel"]).during().placed("c.rhai:11:"),
         at("endless loop in a criterion", 6, "r.run_until(#{ criterion: |o| { loop {} }, check_every: 1e-4, max_time: 2e-4 });", &["given at line 6", "operations"]).during().with(&["--max-operations", "100000"]).placed("c.rhai:8:"),
         at("extraction short of candidates", 7, "r.extract(#{ every: 1e-4, count: 100, below: 1.0, duration: 3e-4 });", &["only 60 spheres", "fewer than the 100"]).during().placed("c.rhai:8:"),
         at("stage that times out with fail", 6, "r.run_until(#{ criterion: |o| false, check_every: 1e-4, max_time: 2e-4, on_timeout: \"fail\" });", &["stage `until0`", "given at line 6", "max_time = 0.0002 s"]).during().placed("c.rhai:8:"),

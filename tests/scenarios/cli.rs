@@ -405,3 +405,17 @@ fn a_scripts_table_lands_in_its_run_folder_and_a_resumed_script_is_told_the_run_
         table
     );
 }
+
+#[test]
+fn a_script_saved_with_a_byte_order_mark_runs() {
+    // Some editors save UTF-8 with a byte-order mark in front: it is not part of the script.
+    let dir = fresh_dir("cli-bom");
+    std::fs::write(
+        dir.join("bom.rhai"),
+        "\u{feff}let r = new_run(\"b\", #{ dt: 1e-5 });\nr.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });\nr.sphere(#{ position: [0.0, 0.0, 0.01], diameter: 0.001 });\nr.run_for(#{ steps: 3 });\nr.execute();\n",
+    )
+    .unwrap();
+    let (code, _, err) = unjam(&["bom.rhai", "-q", "--out", "o"], &dir);
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.join("o/b/manifest.ron").exists());
+}

@@ -171,7 +171,10 @@ r.execute();
         line("glass–steel").contains("linear/linear/spring+twisting-sds, scalar"),
         "{laws:?}"
     );
-    assert!(line("chalk–steel").contains("linear/linear/none, scalar"), "{laws:?}");
+    assert!(
+        line("chalk–steel").contains("linear/linear/none, scalar"),
+        "{laws:?}"
+    );
     for pair in ["glass–glass", "chalk–chalk", "steel–steel"] {
         let l = line(pair);
         assert!(
