@@ -259,7 +259,8 @@ pub fn check_finite_state(
             format!(
                 "runaway overlap at step {} (t = {:.6e} s): particle {a} and {partner} overlap by \
                  {:.3} of the radius, above the limit {:.3} (time step too large, stiffness too \
-                 low, or particles placed inside each other)",
+                 low, a load too large for it, such as a gravity or a wall speed far above the \
+                 intended, or particles placed inside each other)",
                 clock.step,
                 clock.time,
                 diagnostics.max_overlap_fraction,

@@ -171,11 +171,13 @@ fn describe_laws(
 ) -> Vec<String> {
     let n = materials.len() as u16;
     let lanes = crate::physics::contact::batch::LaneLaw::of_table(materials.table());
+    // A cohesion that reaches beyond contact sends every pair to the scalar loop.
+    let reaches = materials.table().iter().any(|p| p.model.reaches());
     let mut out = Vec::new();
     for a in 0..n {
         for b in a..n {
             let p = materials.pair(a, b);
-            let k = if lanes.covers(p) {
+            let k = if lanes.covers(p) && !reaches {
                 kernel.name()
             } else {
                 "scalar".into()
