@@ -34,16 +34,7 @@ fn jkr(w: f64) -> ContactParams {
 
 /// A sphere settled on a floor for 30 ms under gravity −z.
 fn on_the_floor(p: ContactParams) -> Simulation {
-    let mut s = sim(p, DT, DVec3::new(0.0, 0.0, -G), 1);
-    s.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0)).unwrap();
-    s.add_sphere(
-        0,
-        DVec3::new(0.0, 0.0, RADIUS - 1e-7),
-        RADIUS,
-        DENSITY,
-        DVec3::ZERO,
-    )
-    .unwrap();
+    let mut s = sphere_on_floor(p, DT, DVec3::new(0.0, 0.0, -G), -1e-7);
     s.run(15_000).unwrap();
     s
 }

@@ -28,3 +28,20 @@ pub fn sim(params: ContactParams, dt: f64, g: DVec3, threads: usize) -> Simulati
     })
     .expect("valid configuration")
 }
+
+/// One sphere of the paper's size, at rest with its bottom at `z0` (m) above a floor at
+/// z = 0 (a negative `z0` starts it overlapped), under `params`, step `dt` and gravity `g`.
+pub fn sphere_on_floor(params: ContactParams, dt: f64, g: DVec3, z0: f64) -> Simulation {
+    let mut s = sim(params, dt, g, 1);
+    s.add_wall(unjam::world::Wall::plane(DVec3::ZERO, DVec3::Z, 0))
+        .unwrap();
+    s.add_sphere(
+        0,
+        DVec3::new(0.0, 0.0, RADIUS + z0),
+        RADIUS,
+        DENSITY,
+        DVec3::ZERO,
+    )
+    .unwrap();
+    s
+}

@@ -8,7 +8,7 @@
 
 use glam::DVec3;
 use unjam::Simulation;
-use unjam::world::{ContactParams, RollingArm, RollingLaw, Wall};
+use unjam::world::{ContactParams, RollingArm, RollingLaw};
 
 use super::common::*;
 
@@ -30,16 +30,7 @@ fn epsd2(hertz: bool, mu_r: f64) -> ContactParams {
 /// rest on the floor (the contact settles within a few ms).
 fn after(params: ContactParams, theta: f64) -> (f64, f64) {
     let g = DVec3::new(G * theta.sin(), 0.0, -G * theta.cos());
-    let mut s: Simulation = sim(params, 2e-6, g, 1);
-    s.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0)).unwrap();
-    s.add_sphere(
-        0,
-        DVec3::new(0.0, 0.0, RADIUS),
-        RADIUS,
-        DENSITY,
-        DVec3::ZERO,
-    )
-    .unwrap();
+    let mut s: Simulation = sphere_on_floor(params, 2e-6, g, 0.0);
     s.run(10_000).unwrap();
     let a = s.particles()[0];
     s.run(40_000).unwrap();

@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 use unjam::Simulation;
-use unjam::world::{AngularVelocity, ContactParams, TwistingLaw, Wall};
+use unjam::world::{AngularVelocity, ContactParams, TwistingLaw};
 
 use super::common::*;
 
@@ -29,16 +29,7 @@ fn law(mu_o: f64) -> ContactParams {
 /// A sphere settled on the floor for 20 ms, then set spinning at `w0` about the normal: the
 /// simulation, ready to run.
 fn spinning(p: ContactParams, w0: f64) -> Simulation {
-    let mut s = sim(p, DT, DVec3::new(0.0, 0.0, -G), 1);
-    s.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0)).unwrap();
-    s.add_sphere(
-        0,
-        DVec3::new(0.0, 0.0, RADIUS),
-        RADIUS,
-        DENSITY,
-        DVec3::ZERO,
-    )
-    .unwrap();
+    let mut s = sphere_on_floor(p, DT, DVec3::new(0.0, 0.0, -G), 0.0);
     s.run(10_000).unwrap();
     let w = s.world_mut();
     for mut a in w.query::<&mut AngularVelocity>().iter_mut(w) {
