@@ -460,6 +460,9 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             let dt = b.spec.dt;
             let every = o.steps("check_every", "check_every_steps", dt)?.or_missing("run_until", "give `check_every` (s) or `check_every_steps`")?;
             let max = o.positive("max_time", "s")?.or_missing("run_until", "missing `max_time` (s): the longest the stage may run")?;
+            if every as f64 * dt > max * (1.0 + 1e-12) {
+                return fail("run_until", format!("`check_every` = {} s is longer than `max_time` = {} s: the criterion would never be checked", fmt_number(every as f64 * dt), fmt_number(max)));
+            }
             let on_timeout = match o.string("on_timeout")?.as_deref() {
                 None | Some("continue") => OnTimeout::Continue,
                 Some("fail") => OnTimeout::Fail,

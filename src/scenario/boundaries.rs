@@ -255,6 +255,44 @@ pub fn register(engine: &mut Engine) {
                 } else {
                     o.f64("angular_velocity")?.map(|w| w * wall.normal)
                 };
+                // A removed wall touches nothing from then on: nothing more to set.
+                let removed_by = b.spec.stages.iter().find_map(|st| match st {
+                    StageSpec::SetWall { name, wall, change } if *wall == k && change.remove => {
+                        Some(name.clone())
+                    }
+                    _ => None,
+                });
+                if let Some(stage) = removed_by {
+                    return fail(
+                        "set_wall",
+                        format!(
+                            "wall {k} was removed by stage \"{stage}\", and a removed wall does \
+                             not come back: there is nothing to set on it"
+                        ),
+                    );
+                }
+                if velocity.is_none()
+                    && velocity_fn.is_none()
+                    && angular_velocity.is_none()
+                    && servo.is_none()
+                    && !remove
+                {
+                    return fail(
+                        "set_wall",
+                        "nothing to change: give `velocity`, `angular_velocity`, `servo` or \
+                         `remove: true`",
+                    );
+                }
+                if servo.is_some() && matches!(wall.shape, crate::world::WallShape::Cylinder { .. }) {
+                    return fail(
+                        "set_wall",
+                        format!(
+                            "wall {k} is a cylinder: a servo drives a plane along its normal (a \
+                             cylinder's `normal` is its axis); put the servo on a plane, a lid \
+                             or a piston"
+                        ),
+                    );
+                }
                 let change = WallChange {
                     velocity,
                     angular_velocity,

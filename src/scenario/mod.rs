@@ -112,6 +112,18 @@ impl Session {
             if k.is_empty() {
                 return Err(format!("--set {o}: empty name"));
             }
+            if overrides.contains_key(k) {
+                let first = env
+                    .overrides
+                    .iter()
+                    .find(|x| x.split_once('=').is_some_and(|(a, _)| a.trim() == k))
+                    .cloned()
+                    .unwrap_or_default();
+                return Err(format!(
+                    "`{k}` is set twice ({first} and {o}; `--seed N` sets `seed` too): give \
+                     each parameter once"
+                ));
+            }
             let v = v.trim();
             let value = match engine.eval_expression::<Dynamic>(v) {
                 Ok(value) => value,
