@@ -273,7 +273,22 @@ pub fn register(engine: &mut Engine, session: Arc<Session>) {
             b.placed
                 .check_room("fill: the region", lo, hi, 0.5 * dist.min())
                 .map_err(|e| e.message)?;
-            b.placed.add_fill(lo, hi, &radii, seed).map_err(|e| e.message)?;
+            let centres = b.placed.add_fill(lo, hi, &radii, seed).map_err(|e| e.message)?;
+            if let Some(k) = b
+                .spec
+                .outflows
+                .iter()
+                .position(|f| centres.iter().all(|x| f.region.has_left(*x)))
+            {
+                return fail(
+                    "fill",
+                    format!(
+                        "every sphere of this fill lies where outflow #{} deletes them: they \
+                         would leave at its first check",
+                        k + 1
+                    ),
+                );
+            }
             let (diameter, sizes) = match &dist {
                 crate::protocol::sizes::SizeDistribution::Mono(d) => (*d, None),
                 other => (d_mean, Some(other.clone())),

@@ -346,6 +346,18 @@ pub fn register(engine: &mut Engine) {
             };
             r.building("outflow", |b| {
                 let every_steps = o.steps("every", "every_steps", b.spec.dt)?.unwrap_or(1);
+                let placed = b.placed.spheres();
+                if !placed.is_empty() && placed.iter().all(|(x, _)| region.has_left(*x)) {
+                    return fail(
+                        "outflow",
+                        format!(
+                            "it would delete every sphere placed so far ({}) at its first \
+                             check: spheres leave behind the plane's normal (`below`: under the \
+                             height), or outside the box",
+                            placed.len()
+                        ),
+                    );
+                }
                 b.spec.outflows.push(Outflow { region, every_steps });
                 Ok(())
             })

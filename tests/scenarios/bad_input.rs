@@ -181,6 +181,8 @@ fn cases() -> Vec<Case> {
         at("set_wall on a wall already removed", 7, "r.set_wall(#{ name: \"open\", wall: 1, remove: true });\nr.set_wall(#{ name: \"close\", wall: 1, velocity: [0.0, 0.0, 0.01] });", &["wall 1 was removed by stage \"open\""]).placed("c.rhai:8:"),
         at("a servo on a cylinder", 7, "r.cylinder(#{ point: [0.003, 0.003, 0.0], axis: [0.0, 0.0, 1.0], diameter: 0.02 });\nr.set_wall(#{ name: \"squeeze\", wall: 5, servo: #{ load: 0.01, max_speed: 0.01 } });", &["wall 5 is a cylinder", "put the servo on a plane"]).placed("c.rhai:8:"),
         at("a criterion checked less often than the stage lasts", 6, "r.run_until(#{ name: \"settle\", check_every: 1e-3, max_time: 2e-4, criterion: |o| o.kinetic_energy < 1e-9 });", &["`check_every` = 0.001 s is longer than `max_time` = 0.0002 s"]),
+        at("an outflow that deletes every sphere", 4, "r.fill(#{ count: 60, diameter: 0.001 });\nr.outflow(#{ below: 1.0 });", &["it would delete every sphere placed so far (60)"]).placed("c.rhai:5:"),
+        at("a fill wholly inside an outflow", 3, "r.open_box(#{ width: 0.006 });\nr.outflow(#{ below: 1.0 });", &["every sphere of this fill lies where outflow #1 deletes them"]).placed("c.rhai:5:"),
         // --- walls.
         at("open box without width", 3, "r.open_box(#{ depth: 0.006 });", &["missing `width`"]),
         at("negative box width", 3, "r.open_box(#{ width: -0.006 });", &["`width` = -0.006 m must be positive"]),
