@@ -287,7 +287,18 @@ impl From<unjam::scenario::ScriptError> for Failure {
     }
 }
 
+/// Refuses an output folder given as `flag` that is an existing file.
+fn not_a_file(flag: &str, dir: &std::path::Path) -> Result<(), Failure> {
+    if dir.is_file() {
+        return Err(format!("{flag} {}: is a file, not a folder", dir.display()).into());
+    }
+    Ok(())
+}
+
 fn report(runs: &[PathBuf], out: Option<PathBuf>) -> Result<(), Failure> {
+    if let Some(o) = &out {
+        not_a_file("--out", o)?;
+    }
     let out = out.unwrap_or_else(|| runs[0].join("report"));
     let r = unjam::report::report(runs, &out)?;
     eprintln!(
@@ -300,6 +311,14 @@ fn report(runs: &[PathBuf], out: Option<PathBuf>) -> Result<(), Failure> {
 }
 
 fn studies(root: PathBuf, doc: PathBuf, figures: PathBuf) -> Result<(), Failure> {
+    if !root.is_dir() {
+        return Err(format!(
+            "{}: no such folder of study runs (run from the project's folder, where \
+             results/studies is, or give ROOT)",
+            root.display()
+        )
+        .into());
+    }
     let opts = unjam::report::studies::Options { root, doc, figures };
     let w = unjam::report::studies::studies(&opts)?;
     for why in &w.skipped {
@@ -324,6 +343,11 @@ fn plot(
     let stem = out
         .map(|o| o.with_extension(""))
         .unwrap_or_else(|| default_stem(runs, what));
+    // The figures' folder is made, as a run makes its own.
+    if let Some(parent) = stem.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent)
+            .map_err(|e| format!("--out: cannot make the folder {}: {e}", parent.display()))?;
+    }
     let files = plot_series(runs, what, &stem)?;
     let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
     eprintln!("unjam plot: {}", names.join(", "));
@@ -350,6 +374,7 @@ fn render(
     let opts = unjam::report::render::RenderOptions { colour, cut, width };
     let t0 = std::time::Instant::now();
     if let Some(dir) = frames {
+        not_a_file("--frames", &dir)?;
         let files = unjam::report::render::render_frames(run, &opts, &dir)?;
         eprintln!(
             "unjam render: {} frames → {} in {:.1} s",

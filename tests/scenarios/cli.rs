@@ -419,3 +419,46 @@ fn a_script_saved_with_a_byte_order_mark_runs() {
     assert_eq!(code, 0, "{err}");
     assert!(dir.join("o/b/manifest.ron").exists());
 }
+
+#[test]
+fn output_paths_that_are_files_or_missing_folders_get_clear_answers() {
+    let dir = fresh_dir("cli-outputs");
+    std::fs::write(
+        dir.join("tiny.rhai"),
+        "let r = new_run(\"t\", #{ dt: 1e-5 });\nr.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });\nr.sphere(#{ position: [0.0, 0.0, 0.01], diameter: 0.001 });\nr.sample(#{ every_steps: 1 });\nr.run_for(#{ steps: 5 });\nr.execute();\n",
+    )
+    .unwrap();
+    let (code, _, err) = unjam(&["tiny.rhai", "-q", "--out", "o"], &dir);
+    assert_eq!(code, 0, "{err}");
+    // A plot into folders that do not exist yet makes them, as a run does.
+    let (code, _, err) = unjam(
+        &[
+            "plot",
+            "o/t",
+            "--x",
+            "time_s",
+            "--y",
+            "particles",
+            "--out",
+            "new/sub/p",
+        ],
+        &dir,
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(dir.join("new/sub/p.png").exists() && dir.join("new/sub/p.svg").exists());
+    // A report or a render into an existing file is named as such.
+    std::fs::write(dir.join("f"), "").unwrap();
+    let (code, _, err) = unjam(&["report", "o/t", "--out", "f"], &dir);
+    assert_ne!(code, 0);
+    assert!(err.contains("--out f: is a file, not a folder"), "{err}");
+    let (code, _, err) = unjam(&["render", "o/t", "--frames", "f"], &dir);
+    assert_ne!(code, 0);
+    assert!(err.contains("--frames f: is a file, not a folder"), "{err}");
+    // `unjam studies` away from its folder of runs names the folder it looked for.
+    let (code, _, err) = unjam(&["studies", "nowhere"], &dir);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("nowhere: no such folder of study runs"),
+        "{err}"
+    );
+}
