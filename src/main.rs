@@ -371,6 +371,28 @@ fn render(
     {
         return Err(format!("--time {t}: give the time of a snapshot, s (≥ 0)").into());
     }
+    // An output folder of several runs, given for one run's folder: name its runs.
+    if !run.join("particles.pvd").exists()
+        && let Ok(entries) = std::fs::read_dir(run)
+    {
+        let mut runs: Vec<String> = entries
+            .filter_map(|e| e.ok())
+            .filter(|e| e.path().join("particles.pvd").exists())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        runs.sort();
+        if !runs.is_empty() {
+            return Err(format!(
+                "{}: an output folder; render draws one run: give one of its run folders ({})",
+                run.display(),
+                runs.iter()
+                    .map(|r| run.join(r).display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+            .into());
+        }
+    }
     let opts = unjam::report::render::RenderOptions { colour, cut, width };
     let t0 = std::time::Instant::now();
     if let Some(dir) = frames {

@@ -454,6 +454,20 @@ fn output_paths_that_are_files_or_missing_folders_get_clear_answers() {
     let (code, _, err) = unjam(&["render", "o/t", "--frames", "f"], &dir);
     assert_ne!(code, 0);
     assert!(err.contains("--frames f: is a file, not a folder"), "{err}");
+    // Render given the output folder of a run with snapshots names the run folders in it.
+    std::fs::write(
+        dir.join("snap.rhai"),
+        "let r = new_run(\"s\", #{ dt: 1e-5 });\nr.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });\nr.sphere(#{ position: [0.0, 0.0, 0.01], diameter: 0.001 });\nr.snapshots(#{ at_stage_end: true });\nr.run_for(#{ steps: 5 });\nr.execute();\n",
+    )
+    .unwrap();
+    let (code, _, err) = unjam(&["snap.rhai", "-q", "--out", "so"], &dir);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = unjam(&["render", "so"], &dir);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("so: an output folder") && err.contains("so/s"),
+        "{err}"
+    );
     // `unjam studies` away from its folder of runs names the folder it looked for.
     let (code, _, err) = unjam(&["studies", "nowhere"], &dir);
     assert_ne!(code, 0);
