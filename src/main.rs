@@ -182,6 +182,10 @@ fn main() -> ExitCode {
             .to_string()
             .into_boxed_str(),
     );
+    if let Some(why) = spaced_or_doubled(&std::env::args().skip(1).collect::<Vec<_>>()) {
+        eprintln!("error: {why}");
+        return ExitCode::from(2);
+    }
     let cli = match Cli::command()
         .version(version)
         .try_get_matches()
@@ -285,6 +289,40 @@ impl From<unjam::scenario::ScriptError> for Failure {
             message: e.to_string(),
         }
     }
+}
+
+/// Two command-line slips that clap would name as something else: `--set NAME = VALUE` with
+/// spaces (clap takes `=` for a subcommand), a negative number after `--seed` or
+/// `--max-operations` (clap takes it for a flag), and two scripts.
+fn spaced_or_doubled(args: &[String]) -> Option<String> {
+    for w in args.windows(3) {
+        if w[0] == "--set" && !w[1].contains('=') && (w[2] == "=" || w[2].starts_with('=')) {
+            return Some(format!(
+                "--set {} {}: write NAME=VALUE without spaces (--set {}=…)",
+                w[1], w[2], w[1]
+            ));
+        }
+    }
+    for w in args.windows(2) {
+        let negative = w[1].starts_with('-') && w[1][1..].parse::<f64>().is_ok();
+        if (w[0] == "--seed" || w[0] == "--max-operations") && negative {
+            return Some(format!("{} {}: give a whole number ≥ 0", w[0], w[1]));
+        }
+    }
+    // Scripts are the arguments that end in .rhai and are not the value of an option.
+    let scripts: Vec<&String> = args
+        .iter()
+        .enumerate()
+        .filter(|(k, a)| a.ends_with(".rhai") && (*k == 0 || !args[k - 1].starts_with("--")))
+        .map(|(_, a)| a)
+        .collect();
+    if scripts.len() > 1 {
+        return Some(format!(
+            "{} and {}: one script per command (run them one after the other)",
+            scripts[0], scripts[1]
+        ));
+    }
+    None
 }
 
 /// Refuses an output folder given as `flag` that is an existing file.
