@@ -88,6 +88,27 @@ pub fn plot_series(inputs: &[PathBuf], what: &SeriesPlot, stem: &Path) -> Result
             });
         }
     }
+    // Nothing drawable (every value NaN, or none positive on a logarithmic axis): an empty
+    // figure would say nothing, so the plot says why instead.
+    let drawable = |x: f64, y: f64| {
+        x.is_finite() && y.is_finite() && (!what.log_x || x > 0.0) && (!what.log_y || y > 0.0)
+    };
+    if !curves
+        .iter()
+        .any(|c| c.points.iter().any(|&(x, y)| drawable(x, y)))
+    {
+        let log = if what.log_y || what.log_x {
+            " (a logarithmic axis drops values ≤ 0)"
+        } else {
+            ""
+        };
+        return Err(UnjamError::invalid(format!(
+            "plot: no point of {} against {} can be drawn: every value is NaN or infinite{log} \
+             (phi_centres, for one, is NaN in a run sampled without a phi_region)",
+            what.y.join(", "),
+            what.x
+        )));
+    }
     let title = runs.first().map_or_else(String::new, |r| {
         if runs.len() == 1 {
             r.display().to_string()

@@ -446,6 +446,19 @@ fn output_paths_that_are_files_or_missing_folders_get_clear_answers() {
     );
     assert_eq!(code, 0, "{err}");
     assert!(dir.join("new/sub/p.png").exists() && dir.join("new/sub/p.svg").exists());
+    // A plot with nothing to draw says why, instead of writing an empty figure.
+    for (y, log, says) in [
+        ("phi_centres", false, "every value is NaN"),
+        ("removed", true, "a logarithmic axis drops values ≤ 0"),
+    ] {
+        let mut args = vec!["plot", "o/t", "--x", "time_s", "--y", y, "--out", "empty"];
+        if log {
+            args.push("--log");
+        }
+        let (code, _, err) = unjam(&args, &dir);
+        assert_ne!(code, 0, "{y}");
+        assert!(err.contains("no point of") && err.contains(says), "{err}");
+    }
     // A report or a render into an existing file is named as such.
     std::fs::write(dir.join("f"), "").unwrap();
     let (code, _, err) = unjam(&["report", "o/t", "--out", "f"], &dir);
