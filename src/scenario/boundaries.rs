@@ -283,6 +283,27 @@ pub fn register(engine: &mut Engine) {
                          `remove: true`",
                     );
                 }
+                // The servo's stability bound v_max k_eff Δt / L* < 2 fails with a single
+                // contact of the spheres' stiffness already: it can only rattle.
+                if let (Some(sv), Some(m)) = (&servo, &b.spec.material)
+                    && let crate::run::plan::NormalSpec::Constants { stiffness, .. } = m.normal
+                {
+                    let gain = sv.max_speed * stiffness * b.spec.dt / sv.load;
+                    if gain >= 2.0 {
+                        return fail(
+                            "set_wall",
+                            format!(
+                                "servo: v_max k Δt / L* = {} with one contact of k = {} N/m (it \
+                                 must stay below 2, and more contacts raise it): the wall would \
+                                 slam and rattle; lower `max_speed` below {} m/s or raise the \
+                                 load",
+                                fmt_number(gain),
+                                fmt_number(stiffness),
+                                fmt_number(2.0 * sv.load / (stiffness * b.spec.dt))
+                            ),
+                        );
+                    }
+                }
                 if servo.is_some() && matches!(wall.shape, crate::world::WallShape::Cylinder { .. }) {
                     return fail(
                         "set_wall",

@@ -183,6 +183,7 @@ fn cases() -> Vec<Case> {
         at("a criterion checked less often than the stage lasts", 6, "r.run_until(#{ name: \"settle\", check_every: 1e-3, max_time: 2e-4, criterion: |o| o.kinetic_energy < 1e-9 });", &["`check_every` = 0.001 s is longer than `max_time` = 0.0002 s"]),
         at("an outflow that deletes every sphere", 4, "r.fill(#{ count: 60, diameter: 0.001 });\nr.outflow(#{ below: 1.0 });", &["it would delete every sphere placed so far (60)"]).placed("c.rhai:5:"),
         at("a fill wholly inside an outflow", 3, "r.open_box(#{ width: 0.006 });\nr.outflow(#{ below: 1.0 });", &["every sphere of this fill lies where outflow #1 deletes them"]).placed("c.rhai:5:"),
+        at("a servo whose gain can only rattle", 7, "r.set_wall(#{ name: \"press\", wall: 0, servo: #{ load: 1e-4, max_speed: 2.0 } });", &["servo: v_max k Δt / L* = 406.4", "lower `max_speed` below 0.0098"]),
         // --- walls.
         at("open box without width", 3, "r.open_box(#{ depth: 0.006 });", &["missing `width`"]),
         at("negative box width", 3, "r.open_box(#{ width: -0.006 });", &["`width` = -0.006 m must be positive"]),
