@@ -337,7 +337,22 @@ fn report(runs: &[PathBuf], out: Option<PathBuf>) -> Result<(), Failure> {
     if let Some(o) = &out {
         not_a_file("--out", o)?;
     }
-    let out = out.unwrap_or_else(|| runs[0].join("report"));
+    let out = match out {
+        Some(o) => o,
+        None => {
+            let o = runs[0].join("report");
+            // A run of the folder may itself be named "report": do not write into it.
+            if o.join("manifest.ron").exists() {
+                return Err(format!(
+                    "{}: a run's folder (a run named \"report\"), where the report would go by \
+                     default: give --out DIR",
+                    o.display()
+                )
+                .into());
+            }
+            o
+        }
+    };
     let r = unjam::report::report(runs, &out)?;
     eprintln!(
         "unjam report: {} runs → {} ({} files; open report.md)",

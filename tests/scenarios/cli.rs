@@ -481,6 +481,22 @@ fn output_paths_that_are_files_or_missing_folders_get_clear_answers() {
         err.contains("so: an output folder") && err.contains("so/s"),
         "{err}"
     );
+    // A run named "report" is not written into by a report of its output folder.
+    std::fs::write(
+        dir.join("rep.rhai"),
+        std::fs::read_to_string(dir.join("tiny.rhai"))
+            .unwrap()
+            .replace("new_run(\"t\"", "new_run(\"report\""),
+    )
+    .unwrap();
+    let (code, _, err) = unjam(&["rep.rhai", "-q", "--out", "ro"], &dir);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = unjam(&["report", "ro"], &dir);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("a run's folder (a run named \"report\")"),
+        "{err}"
+    );
     // `unjam studies` away from its folder of runs names the folder it looked for.
     let (code, _, err) = unjam(&["studies", "nowhere"], &dir);
     assert_ne!(code, 0);
