@@ -313,6 +313,13 @@ pub fn load_run(dir: &Path) -> Result<RunData> {
         );
     }
     let mut series = Table::read(&dir.join("series.csv"))?;
+    // A series of its header alone (cut before its first row, or emptied): nothing to report.
+    if series.col(name::TIME_S).is_some_and(|t| t.is_empty()) {
+        return Err(err(
+            &dir.join("series.csv"),
+            "holds its header but no row: the run wrote no sample to report",
+        ));
+    }
     mask_unmeasured_counts(&mut series);
     let t0 = units.time(t0_s);
     let t: Vec<f64> = series

@@ -497,6 +497,25 @@ fn output_paths_that_are_files_or_missing_folders_get_clear_answers() {
         err.contains("a run's folder (a run named \"report\")"),
         "{err}"
     );
+    // A report on a run whose series.csv holds its header alone names it, as left out.
+    std::fs::write(
+        dir.join("ext.rhai"),
+        "let r = new_run(\"x\", #{ dt: 1e-5, seed: 1 });\nr.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });\nr.open_box(#{ width: 0.006 });\nr.fill(#{ count: 60, diameter: 0.001 });\nr.sample(#{ every: 1e-4 });\nr.run_for(#{ name: \"pour\", time: 2e-4 });\nr.extract(#{ every: 1e-4, count: 1, duration: 3e-4 });\nr.execute();\n",
+    )
+    .unwrap();
+    let (code, _, err) = unjam(&["ext.rhai", "-q", "--out", "xo"], &dir);
+    assert_eq!(code, 0, "{err}");
+    let series = dir.join("xo/x/series.csv");
+    let header = std::fs::read_to_string(&series)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+    std::fs::write(&series, header + "\n").unwrap();
+    let (code, _, err) = unjam(&["report", "xo/x", "--out", "xr"], &dir);
+    assert_ne!(code, 0);
+    assert!(err.contains("holds its header but no row"), "{err}");
     // `unjam studies` away from its folder of runs names the folder it looked for.
     let (code, _, err) = unjam(&["studies", "nowhere"], &dir);
     assert_ne!(code, 0);
