@@ -2,18 +2,17 @@
 //! data file, so that another code times or continues the very same packing.
 //! `cargo run --release --example packing_to_lammps -- PACKING.bin OUT.data [--liggghts]`.
 //!
-//! The box is the bounding box of the packing's plane walls (an open box: its side walls and
-//! floor; the top is the highest sphere plus one diameter). Each sphere is written with its
+//! The box is the bounding box of the spheres, with one largest diameter of room above the
+//! highest (the input deck puts its own walls, e.g. `benches/liggghts/`). Each sphere is written with its
 //! id, type 1, diameter, density, centre and velocity (`atom_style sphere` for LAMMPS; with
 //! `--liggghts`, `atom_style granular`, which takes the same columns without image flags).
 //! Positions in m, velocities in m/s, SI units, every number in exponent form (the readers of
-//! both codes take a bounded field: a tiny number in plain decimals overflows it). The contact history is not carried over:
-//! other codes start their springs from zero.
+//! both codes take a bounded field: a tiny number in plain decimals overflows it). The contact
+//! history is not carried over: other codes start their springs from zero.
 
 use std::fmt::Write as _;
 
 use unjam::io::packing::Packing;
-use unjam::world::WallShape;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -30,44 +29,17 @@ fn main() {
         }
     };
     let s = &packing.state;
+    // The box holds every sphere whole (the spheres press a little into the walls, so the
+    // walls' own planes would cut them), with room above the highest.
     let (mut lo, mut hi) = (
         glam::DVec3::splat(f64::INFINITY),
         glam::DVec3::splat(f64::NEG_INFINITY),
     );
-    for (_, w) in &s.walls {
-        if matches!(w.shape, WallShape::Plane) {
-            // A plane with an axis normal bounds the box on that axis.
-            for a in 0..3 {
-                if (w.normal[a].abs() - 1.0).abs() < 1e-12 {
-                    lo[a] = lo[a].min(w.point[a]);
-                    hi[a] = hi[a].max(w.point[a]);
-                }
-            }
-        }
+    for p in &s.particles {
+        lo = lo.min(p.position - p.radius);
+        hi = hi.max(p.position + p.radius);
     }
-    let top = s
-        .particles
-        .iter()
-        .map(|p| p.position.z + 3.0 * p.radius)
-        .fold(f64::NEG_INFINITY, f64::max);
-    for a in 0..3 {
-        let (pmin, pmax) = s
-            .particles
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| {
-                (
-                    m.0.min(p.position[a] - p.radius),
-                    m.1.max(p.position[a] + p.radius),
-                )
-            });
-        if !lo[a].is_finite() || lo[a] > pmin {
-            lo[a] = pmin;
-        }
-        if !hi[a].is_finite() || hi[a] <= lo[a] || hi[a] < pmax {
-            hi[a] = if a == 2 { top } else { pmax };
-        }
-    }
-    hi.z = hi.z.max(top);
+    hi.z += 2.0 * s.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
     let mut text = String::new();
     let _ = writeln!(
         text,
