@@ -70,8 +70,12 @@ fn setup(m: (f64, f64, f64), e: f64, mu: f64, r: f64, dt: f64, wall: bool) -> Si
 }
 
 /// What one collision gave: the largest force and overlap, the contact time (start and end
-/// interpolated between steps), and the state after it.
+/// interpolated between steps), the state after it, and Σ |F·a| Δt over the steps of sphere
+/// 0's force along the axis `a` of `collide` (the normal): with velocity Verlet each step's
+/// force acts for one Δt in all, so this is ∫|f_n| dt, the impulse the Coulomb cap allows
+/// over μ_p.
 struct Outcome {
+    abs_normal_impulse: f64,
     force: f64,
     overlap: f64,
     time: f64,
@@ -79,10 +83,12 @@ struct Outcome {
     spin: DVec3,
 }
 
-/// Steps `s` until the contact `gap` (m; < 0 in contact) has opened again.
-fn collide(s: &mut Simulation, gap: impl Fn(&mut Simulation) -> f64) -> Outcome {
+/// Steps `s` until the contact `gap` (m; < 0 in contact) has opened again; `axis` is the
+/// contact's normal (see `Outcome`).
+fn collide(s: &mut Simulation, axis: DVec3, gap: impl Fn(&mut Simulation) -> f64) -> Outcome {
     let (mut prev_gap, mut prev_t) = (gap(s), s.time());
     let (mut start, mut force, mut overlap) = (None, 0.0f64, 0.0f64);
+    let (dt, mut abs_normal_impulse) = (s.dt(), 0.0);
     loop {
         s.step().unwrap();
         let g = gap(s);
@@ -93,6 +99,12 @@ fn collide(s: &mut Simulation, gap: impl Fn(&mut Simulation) -> f64) -> Outcome 
             .iter(w)
             .map(|f| f.0.length())
             .fold(0.0, f64::max);
+        let on_first = w
+            .query::<(&unjam::world::ParticleId, &Force)>()
+            .iter(w)
+            .find(|(id, _)| id.0 == 0)
+            .map_or(0.0, |(_, f)| f.0.dot(axis).abs());
+        abs_normal_impulse += on_first * dt;
         force = force.max(f);
         overlap = overlap.max(-g);
         let crossing = prev_t + (t - prev_t) * prev_gap / (prev_gap - g);
@@ -101,6 +113,7 @@ fn collide(s: &mut Simulation, gap: impl Fn(&mut Simulation) -> f64) -> Outcome 
         } else if g >= 0.0 && prev_gap < 0.0 {
             let p = s.particles()[0];
             return Outcome {
+                abs_normal_impulse,
                 force,
                 overlap,
                 time: crossing - start.expect("the contact started"),
@@ -138,7 +151,7 @@ fn test_1_elastic_normal_impact_of_two_identical_spheres() {
             .unwrap();
         s.add_sphere(0, DVec3::new(r + 1e-5, 0.0, 0.0), r, rho, -DVec3::X * 10.0)
             .unwrap();
-        let out = collide(&mut s, |s| {
+        let out = collide(&mut s, DVec3::X, |s| {
             let p = s.particles();
             p[1].position.x - p[0].position.x - 2.0 * r
         });
@@ -165,7 +178,7 @@ fn test_2_elastic_normal_impact_of_a_sphere_on_a_rigid_plane() {
         let mut s = setup(m, 1.0, 0.0, r, t_c / 1000.0, true);
         s.add_sphere(0, DVec3::new(0.0, 0.0, r + 1e-6), r, rho, -DVec3::Z * 0.2)
             .unwrap();
-        let out = collide(&mut s, |s| s.particles()[0].position.z - r);
+        let out = collide(&mut s, DVec3::Z, |s| s.particles()[0].position.z - r);
         println!("Chung & Ooi test 2, {name}:");
         close("F_max (N)", out.force, f_max, 1e-4);
         close("δ_max (m)", out.overlap, d_max, 1e-4);
@@ -191,7 +204,7 @@ fn restitution(m: (f64, f64, f64), e: f64, speed: f64, clip: bool) -> f64 {
     s.set_materials(table).unwrap();
     s.add_sphere(0, DVec3::new(0.0, 0.0, r + 1e-6), r, rho, -DVec3::Z * speed)
         .unwrap();
-    let out = collide(&mut s, |s| s.particles()[0].position.z - r);
+    let out = collide(&mut s, DVec3::Z, |s| s.particles()[0].position.z - r);
     out.velocity.z / speed
 }
 
@@ -244,7 +257,7 @@ fn oblique(angle: f64, per: f64) -> (f64, f64, f64, f64) {
         DVec3::new(vt, 0.0, -vn),
     )
     .unwrap();
-    let out = collide(&mut s, |s| s.particles()[0].position.z - r);
+    let out = collide(&mut s, DVec3::Z, |s| s.particles()[0].position.z - r);
     let omega = out.spin.y;
     // The contact point's tangential velocity v_t' − ω R against v_n'.
     let rebound = ((out.velocity.x - omega * r) / out.velocity.z)
@@ -452,7 +465,7 @@ fn test_5_oblique_impacts_at_constant_normal_speed() {
                 DVec3::new(vt, 0.0, -vn),
             )
             .unwrap();
-            let out = collide(&mut s, |s| s.particles()[0].position.z - r);
+            let out = collide(&mut s, DVec3::Z, |s| s.particles()[0].position.z - r);
             let (psi1, e_n) = (vt / (mu * vn), out.velocity.z / vn);
             let psi2 = (out.velocity.x - out.spin.y * r) / (mu * out.velocity.z);
             // (A sphere moving +x spins +y as it rolls; Chung & Ooi plot the spin negative.)
@@ -493,93 +506,281 @@ fn test_5_oblique_impacts_at_constant_normal_speed() {
     }
 }
 
-/// In the manner of Chung & Ooi's tests 5–6: a spinning sphere (ω₀ R = 5 m/s about y)
-/// hits the plane head-on at 1 m/s (alumina, μ_p = 0.092, e = 0.98). Its contact point slides
-/// throughout (ω₀ R > 7/2 μ (1 + e) v_n), so the impulse is μ_p J_n with J_n = m (1 + e_n) v_n:
-/// it leaves with v_t = μ (1 + e_n) v_n along the slip's opposite and
-/// ω = ω₀ − 5/2 μ (1 + e_n) v_n / R.
-#[test]
-fn a_spinning_sphere_hitting_the_plane_leaves_with_the_sliding_impulse() {
-    let (r, mu, e, vn): (f64, f64, f64, f64) = (0.0025, 0.092, 0.98, 1.0);
-    let w0 = 5.0 / r;
-    let (young, nu, rho) = ALUMINA;
-    let e_star = 1.0 / ((1.0 - nu * nu) / young * (1.0 + 1e-3));
-    let (_, _, t_c) = elastic_impact(e_star, r, sphere_mass(r, rho), vn);
-    let mut s = setup(ALUMINA, e, mu, r, t_c / 1000.0, true);
-    s.add_sphere(0, DVec3::new(0.0, 0.0, r + 1e-6), r, rho, -DVec3::Z * vn)
-        .unwrap();
+/// Tests 6–8 share the benchmark's setting: spheres of R = 0.1 m meeting at a normal speed of
+/// 0.2 m/s, μ_p = 0.4, e = 0.5, with the contact point slipping at V_st through spin alone,
+/// over incident angles tan θ = V_st/V_cn of 5–85° in steps of 5°. Their materials:
+/// aluminium alloy (E = 70 GPa, ν = 0.33, ρ = 2700 kg/m³), nylon (2.5 GPa, 0.4, 1000) and
+/// copper (120 GPa, 0.35, 8900).
+const AL_ALLOY_6: (f64, f64, f64) = (7.0e10, 0.33, 2700.0);
+const NYLON: (f64, f64, f64) = (2.5e9, 0.40, 1000.0);
+const COPPER: (f64, f64, f64) = (1.2e11, 0.35, 8900.0);
+const SPIN_CASE: (f64, f64, f64, f64) = (0.1, 0.4, 0.5, 0.2);
+
+/// Sets the angular velocity of the sphere with id `id`.
+fn set_spin(s: &mut Simulation, id: u32, w: DVec3) {
+    let world = s.world_mut();
+    for (pid, mut a) in world
+        .query::<(
+            &unjam::world::ParticleId,
+            &mut unjam::world::AngularVelocity,
+        )>()
+        .iter_mut(world)
     {
-        let w = s.world_mut();
-        for mut a in w.query::<&mut unjam::world::AngularVelocity>().iter_mut(w) {
-            a.0 = DVec3::Y * w0;
+        if pid.0 == id {
+            a.0 = w;
         }
     }
-    let out = collide(&mut s, |s| s.particles()[0].position.z - r);
-    let e_n = out.velocity.z / vn;
-    println!("spinning sphere on the plane: e_n = {e_n:.5}");
-    // The contact point of a sphere spinning +y moves −x: friction pushes +x.
-    close("v_t (m/s)", out.velocity.x, mu * (1.0 + e_n) * vn, 1e-3);
-    close(
-        "ω (rad/s)",
-        out.spin.y,
-        w0 - 2.5 * mu * (1.0 + e_n) * vn / r,
-        5e-3,
-    );
 }
 
-/// In the manner of Chung & Ooi's tests 7–8: a sphere of R₁ = 2.5 mm at (1, 2, 0) mm/s meets
-/// a resting sphere of R₂ (R₁, then 2 R₁) along x (alumina, μ_p = 0.092, e = 0.98). The
-/// contact slides throughout (v_t > 7/2 μ (1 + e) v_n), so J_n = m* (1 + e_n) v_n and
-/// J_t = μ_p J_n: Δv₁ = −(J_n, J_t)/m₁, v₂ = (J_n, J_t)/m₂, and each sphere spins at
-/// −R_i J_t / I_i about z. Slowly: the rigid-body impulses take the normal as fixed, while
-/// the line of centres turns by v_t t_c/(R₁ + R₂) during the contact and tips a part
-/// φ/(2 μ_p) of the normal impulse into the tangential one (2.7 % at 1 and 2 m/s; 1e-4 here).
+/// What the theory of a sliding impact gives, and what bounds every impact, in Chung & Ooi's
+/// normalised variables for tests 6 and 8. A tangential impulse J_t changes the relative
+/// velocity of the contact points by J_t (1/m₁ + 1/m₂ + R₁²/I₁ + R₂²/I₂) = 7/2 J_t/m*. The
+/// Coulomb cap holds |F_t| ≤ μ_p |f_n| at every step, so |J_t| ≤ μ_p ∫|f_n| dt, which is
+/// J_n = m* (1 + e_n) V_cn where f_n never pulls, and more where the dashpot pulls at the end
+/// of contact (the Hertz law unclipped: 6.7 % more at e = 0.5). With
+/// χ = 7/2 μ_p ∫|f_n| dt/(m* V_st), the tangential restitution of the contact point
+/// β = −V_st'/V_st is χ − 1 in gross sliding and never above it; the impulse opposes the
+/// slip, so β ≥ −1; and the tangent of the recoil angle V_st'/V_cn' is
+/// (1 − χ) V_st/(e_n V_cn) in gross sliding.
+struct Spun {
+    chi: f64,
+    beta: f64,
+    recoil: f64,
+}
+
+fn check_spun(name: &str, tan_in: f64, got: &Spun, e_n: f64, vn: f64, vst: f64, slack: f64) {
+    // The contact slides throughout from χ < 1 on only in the rigid-body limit; the
+    // tangential spring's compliance keeps it stuck a little longer at its start, so (as for
+    // test 5) the sliding values are held from 1.3 times that angle on: χ ≤ 1/1.3.
+    let sliding = got.chi <= 1.0 / 1.3;
+    println!(
+        "  {name}: tan θ {tan_in:6.3}  χ {:6.3}  β {:+.5}  tan recoil {:+.5}{}",
+        got.chi,
+        got.beta,
+        got.recoil,
+        if sliding { "  (sliding)" } else { "" }
+    );
+    assert!(
+        got.beta >= -1.0 - 1e-9 && got.beta <= got.chi - 1.0 + slack,
+        "{name} at tan θ = {tan_in}: β = {} outside [−1, χ − 1 = {}]",
+        got.beta,
+        got.chi - 1.0
+    );
+    if sliding {
+        let want = got.chi - 1.0;
+        assert!(
+            (got.beta - want).abs() < slack,
+            "{name} at tan θ = {tan_in}: β = {} against {want}",
+            got.beta
+        );
+        let want = (1.0 - got.chi) * vst / (e_n * vn);
+        assert!(
+            (got.recoil - want).abs() < slack * vst / (e_n * vn),
+            "{name} at tan θ = {tan_in}: tan recoil = {} against {want}",
+            got.recoil
+        );
+    }
+}
+
+/// Test 6: a sphere spinning so that its contact point slips at V_st hits the plane (1000
+/// times stiffer) head-on at V_cn. Its torque's arm is R − δ/2, so the spin part (5/7) of
+/// the change of V_st is short by up to δ_max/(2R) (2.5e-4 for the aluminium alloy, 6e-4 for
+/// nylon): β is held to χ δ_max/R, plus 1e-4 for the ends of contact between steps.
 #[test]
-fn an_oblique_impact_of_two_spheres_of_equal_or_unequal_size_gives_the_sliding_impulse() {
-    let (r1, mu, e): (f64, f64, f64) = (0.0025, 0.092, 0.98);
-    let (vn, vt) = (1e-3, 2e-3);
-    let (young, nu, rho) = ALUMINA;
-    for r2 in [r1, 2.0 * r1] {
+fn test_6_impacts_of_a_spinning_sphere_on_the_plane() {
+    let (r, mu, e, vn) = SPIN_CASE;
+    for (name, m) in [("aluminium alloy", AL_ALLOY_6), ("nylon", NYLON)] {
+        let (young, nu, rho) = m;
+        let mass = sphere_mass(r, rho);
+        let e_star = 1.0 / ((1.0 - nu * nu) / young * (1.0 + 1e-3));
+        let (delta, _, t_c) = elastic_impact(e_star, r, mass, vn);
+        println!("Chung & Ooi test 6, {name} (δ_max/R = {:.2e}):", delta / r);
+        let mut positive_beta = false;
+        for deg in (1..=17).map(|i| 5.0 * i as f64) {
+            let tan_in = f64::tan(deg * std::f64::consts::PI / 180.0);
+            let vst = vn * tan_in;
+            let mut s = setup(m, e, mu, r, t_c / 1000.0, true);
+            s.add_sphere(0, DVec3::new(0.0, 0.0, r + 1e-6), r, rho, -DVec3::Z * vn)
+                .unwrap();
+            // ω about −y moves the contact point (at −R z) along +x: V_st = v_x − ω_y R.
+            set_spin(&mut s, 0, -DVec3::Y * vst / r);
+            let out = collide(&mut s, DVec3::Z, |s| s.particles()[0].position.z - r);
+            let e_n = out.velocity.z / vn;
+            let vst_after = out.velocity.x - out.spin.y * r;
+            let got = Spun {
+                chi: 3.5 * mu * out.abs_normal_impulse / (mass * vst),
+                beta: -vst_after / vst,
+                recoil: vst_after / out.velocity.z,
+            };
+            assert!((e_n - e).abs() < 2e-3, "{name}: e_n = {e_n}");
+            check_spun(name, tan_in, &got, e_n, vn, vst, got.chi * delta / r + 1e-4);
+            positive_beta |= got.beta > 0.0;
+        }
+        // Below gross sliding the tangential compliance turns the contact point's slip back
+        // (β > 0), as in Maw, Barber & Fawcett's theory and Chung & Ooi's figure for this
+        // test; a contact that only stuck would leave β = 0.
+        assert!(positive_beta, "{name}: the slip never reversed");
+    }
+}
+
+/// Test 7: two identical spheres meet head-on at ±V_cn, spinning at equal and opposite
+/// angular velocities ω₁ = −ω₂ = ω about the same axis (ω = V_cn/R tan θ, θ = 5–85°:
+/// 0.17–23 rad/s). Their contact points then move together: there is no slip, so the
+/// theory is that nothing tangential happens: each sphere leaves with its spin and with no
+/// tangential velocity, whatever ω. The relative velocity ω₁ × a n − ω₂ × (−a n) is zero
+/// in floating point too, so both are held to 1e-12; a sign slip in the relative velocity
+/// or the torque would turn spin into sliding here. The normal rebound is e's (2e-3).
+#[test]
+fn test_7_two_identical_spheres_with_opposite_spins() {
+    let (r, mu, e, vn) = SPIN_CASE;
+    for (name, m) in [("aluminium alloy", AL_ALLOY_6), ("copper", COPPER)] {
+        let (young, nu, rho) = m;
+        let mass = sphere_mass(r, rho);
+        let e_star = young / (2.0 * (1.0 - nu * nu));
+        let (_, _, t_c) = elastic_impact(e_star, 0.5 * r, 0.5 * mass, 2.0 * vn);
+        println!("Chung & Ooi test 7, {name}: ω, ω₁', v_t1', e_n");
+        for deg in (1..=17).map(|i| 5.0 * i as f64) {
+            let w = vn / r * f64::tan(deg * std::f64::consts::PI / 180.0);
+            let mut s = setup(m, e, mu, r, t_c / 1000.0, false);
+            s.add_sphere(0, DVec3::new(-r - 1e-6, 0.0, 0.0), r, rho, DVec3::X * vn)
+                .unwrap();
+            s.add_sphere(0, DVec3::new(r + 1e-6, 0.0, 0.0), r, rho, -DVec3::X * vn)
+                .unwrap();
+            set_spin(&mut s, 0, DVec3::Y * w);
+            set_spin(&mut s, 1, -DVec3::Y * w);
+            collide(&mut s, DVec3::X, |s| {
+                let p = s.particles();
+                p[1].position.x - p[0].position.x - 2.0 * r
+            });
+            let p = s.particles();
+            let e_n = (p[1].velocity.x - p[0].velocity.x) / (2.0 * vn);
+            println!(
+                "  {w:7.3}  {:7.3}  {:+.2e}  {e_n:.5}",
+                p[0].angular_velocity.y, p[0].velocity.z
+            );
+            assert!((e_n - e).abs() < 2e-3, "{name}: e_n = {e_n}");
+            for (q, want) in [(&p[0], w), (&p[1], -w)] {
+                assert!(
+                    (q.angular_velocity - DVec3::Y * want).length() <= 1e-12 * w,
+                    "{name} at ω = {w}: spin {} (want {want} about y)",
+                    q.angular_velocity
+                );
+                assert!(
+                    q.velocity.y.hypot(q.velocity.z) <= 1e-12 * vn,
+                    "{name} at ω = {w}: tangential velocity {}",
+                    q.velocity
+                );
+            }
+        }
+    }
+}
+
+/// Beyond test 7: the same impact with both spheres spinning the same way, so that their
+/// contact points slip at 2 ω R. By symmetry the spheres leave with equal and opposite
+/// tangential velocities and equal spins; well above tan θ = 7/2 μ (1 + e) (64.5°) they
+/// slide throughout, and each takes the impulse J_t = μ_p ∫|f_n| dt: v_t' = J_t/m and
+/// ω' = ω − R J_t/I (its arm R − δ/2: 3e-4 here).
+#[test]
+fn two_identical_spheres_spinning_the_same_way_slide_with_the_coulomb_impulse() {
+    let (r, mu, e, vn) = SPIN_CASE;
+    let (young, nu, rho) = AL_ALLOY_6;
+    let mass = sphere_mass(r, rho);
+    let e_star = young / (2.0 * (1.0 - nu * nu));
+    let (delta, _, t_c) = elastic_impact(e_star, 0.5 * r, 0.5 * mass, 2.0 * vn);
+    for deg in [75.0, 80.0, 85.0] {
+        let w = vn / r * f64::tan(deg * std::f64::consts::PI / 180.0);
+        let mut s = setup(AL_ALLOY_6, e, mu, r, t_c / 1000.0, false);
+        s.add_sphere(0, DVec3::new(-r - 1e-6, 0.0, 0.0), r, rho, DVec3::X * vn)
+            .unwrap();
+        s.add_sphere(0, DVec3::new(r + 1e-6, 0.0, 0.0), r, rho, -DVec3::X * vn)
+            .unwrap();
+        set_spin(&mut s, 0, DVec3::Y * w);
+        set_spin(&mut s, 1, DVec3::Y * w);
+        let out = collide(&mut s, DVec3::X, |s| {
+            let p = s.particles();
+            p[1].position.x - p[0].position.x - 2.0 * r
+        });
+        let p = s.particles();
+        let e_n = (p[1].velocity.x - p[0].velocity.x) / (2.0 * vn);
+        assert!((e_n - e).abs() < 2e-3, "e_n = {e_n}");
+        let j_t = mu * out.abs_normal_impulse;
+        println!("same-way spins at {deg}°: e_n = {e_n:.5}");
+        // Sphere 0's contact point (at +R x) moves −z at ω R: friction pushes it +z.
+        close("v_t1' (m/s)", p[0].velocity.z, j_t / mass, 1e-3);
+        close("v_t2' (m/s)", p[1].velocity.z, -j_t / mass, 1e-3);
+        let dw = r * j_t / (0.4 * mass * r * r);
+        close("ω₁' (rad/s)", p[0].angular_velocity.y, w - dw, delta / r);
+        close("ω₂' (rad/s)", p[1].angular_velocity.y, w - dw, delta / r);
+    }
+}
+
+/// Test 8: a sphere of R₁ = 0.1 m spinning so that its contact point slips at V_st meets a
+/// resting sphere of R₂ = 5 R₁ of the same material head-on at V_cn. The theory of test 6
+/// holds for any two spheres with the relative velocity of the contact points and the pair's
+/// m* (see `Spun`); each sphere also takes the impulse: Δv₁ = −(J_n, J_t)/m₁,
+/// v₂ = (J_n, J_t)/m₂, Δω_i = R_i J_t/I_i, in gross sliding J_t = μ_p ∫|f_n| dt. Tolerance as
+/// in test 6 (the arms R_i − δ/2); the line of centres turns by less than 1e-4 rad while they
+/// touch.
+#[test]
+fn test_8_a_spinning_sphere_meets_a_larger_resting_sphere() {
+    let (r1, mu, e, vn) = SPIN_CASE;
+    let r2 = 5.0 * r1;
+    for (name, m) in [("aluminium alloy", AL_ALLOY_6), ("nylon", NYLON)] {
+        let (young, nu, rho) = m;
         let (m1, m2) = (sphere_mass(r1, rho), sphere_mass(r2, rho));
         let m_eff = m1 * m2 / (m1 + m2);
         let e_star = young / (2.0 * (1.0 - nu * nu));
-        let (_, _, t_c) = elastic_impact(e_star, r1 * r2 / (r1 + r2), m_eff, vn);
-        let mut s = setup(ALUMINA, e, mu, r1, t_c / 1000.0, false);
-        s.add_sphere(
-            0,
-            DVec3::new(-r1 - 1e-9, 0.0, 0.0),
-            r1,
-            rho,
-            DVec3::new(vn, vt, 0.0),
-        )
-        .unwrap();
-        s.add_sphere(0, DVec3::new(r2 + 1e-9, 0.0, 0.0), r2, rho, DVec3::ZERO)
-            .unwrap();
-        let out = collide(&mut s, |s| {
+        let (delta, _, t_c) = elastic_impact(e_star, r1 * r2 / (r1 + r2), m_eff, vn);
+        println!(
+            "Chung & Ooi test 8, {name} (δ_max/R₁ = {:.2e}):",
+            delta / r1
+        );
+        let mut positive_beta = false;
+        for deg in (1..=17).map(|i| 5.0 * i as f64) {
+            let tan_in = f64::tan(deg * std::f64::consts::PI / 180.0);
+            let vst = vn * tan_in;
+            let mut s = setup(m, e, mu, r1, t_c / 1000.0, false);
+            s.add_sphere(0, DVec3::new(-r1 - 1e-6, 0.0, 0.0), r1, rho, DVec3::X * vn)
+                .unwrap();
+            s.add_sphere(0, DVec3::new(r2 + 1e-6, 0.0, 0.0), r2, rho, DVec3::ZERO)
+                .unwrap();
+            // ω₁ about −y moves sphere 1's contact point (at +R₁ x) along +z at ω R₁.
+            set_spin(&mut s, 0, -DVec3::Y * vst / r1);
+            let out = collide(&mut s, DVec3::X, |s| {
+                let p = s.particles();
+                p[1].position.x - p[0].position.x - r1 - r2
+            });
             let p = s.particles();
-            p[1].position.x - p[0].position.x - r1 - r2
-        });
-        let p = s.particles();
-        let e_n = (p[1].velocity.x - p[0].velocity.x) / vn;
-        let j_n = m_eff * (1.0 + e_n) * vn;
-        let j_t = mu * j_n;
-        println!("two spheres, R₂/R₁ = {}: e_n = {e_n:.5}", r2 / r1);
-        close("v₁ normal", out.velocity.x, vn - j_n / m1, 1e-3);
-        close("v₁ tangential", p[0].velocity.y, vt - j_t / m1, 1e-3);
-        close("v₂ normal", p[1].velocity.x, j_n / m2, 1e-3);
-        close("v₂ tangential", p[1].velocity.y, j_t / m2, 1e-3);
-        // The torque's arm is R − δ/2 (δ/R < 0.3 %).
-        close(
-            "ω₁",
-            p[0].angular_velocity.z,
-            -r1 * j_t / (0.4 * m1 * r1 * r1),
-            5e-3,
-        );
-        close(
-            "ω₂",
-            p[1].angular_velocity.z,
-            -r2 * j_t / (0.4 * m2 * r2 * r2),
-            5e-3,
-        );
+            let vcn_after = p[1].velocity.x - p[0].velocity.x;
+            let e_n = vcn_after / vn;
+            // Contact points: sphere 1's at +R₁ x, sphere 2's at −R₂ x; ω × (±R x) along z
+            // is ∓ω_y R.
+            let c1 = p[0].velocity.z - p[0].angular_velocity.y * r1;
+            let c2 = p[1].velocity.z + p[1].angular_velocity.y * r2;
+            let vst_after = c1 - c2;
+            let got = Spun {
+                chi: 3.5 * mu * out.abs_normal_impulse / (m_eff * vst),
+                beta: -vst_after / vst,
+                recoil: vst_after / vcn_after,
+            };
+            assert!((e_n - e).abs() < 2e-3, "{name}: e_n = {e_n}");
+            let slack = got.chi * delta / r1 + 1e-4;
+            check_spun(name, tan_in, &got, e_n, vn, vst, slack);
+            positive_beta |= got.beta > 0.0;
+            if got.chi <= 1.0 / 1.3 {
+                let j_n = m_eff * (1.0 + e_n) * vn;
+                let j_t = mu * out.abs_normal_impulse;
+                close("  v₁ normal", p[0].velocity.x, vn - j_n / m1, 1e-3);
+                close("  v₂ normal", p[1].velocity.x, j_n / m2, 1e-3);
+                // Friction on sphere 1 opposes its slip (+z): −z; on sphere 2, +z.
+                close("  v₁ tangential", p[0].velocity.z, -j_t / m1, 1e-3);
+                close("  v₂ tangential", p[1].velocity.z, j_t / m2, 1e-3);
+                let w1 = -vst / r1 + r1 * j_t / (0.4 * m1 * r1 * r1);
+                close("  ω₁", p[0].angular_velocity.y, w1, delta / r1);
+                let w2 = r2 * j_t / (0.4 * m2 * r2 * r2);
+                close("  ω₂", p[1].angular_velocity.y, w2, delta / r1);
+            }
+        }
+        assert!(positive_beta, "{name}: the slip never reversed");
     }
 }

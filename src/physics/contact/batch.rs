@@ -292,8 +292,11 @@ impl PairBatch {
     }
 }
 
-/// One capped spring–dashpot, as [`tangential_force`](super::tangential_spring::tangential_force):
-/// returns (F, new ξ) for spring `s`, normal `n`, velocity `v`, constants `c`, |f_n| `f_abs`.
+/// One capped spring–dashpot, as
+/// [`capped_spring_dashpot`](super::tangential_spring::capped_spring_dashpot): returns
+/// (F, new ξ) for spring `s`, normal `n`, velocity `v`, constants `c`, |f_n| `f_abs`; with
+/// `never_along` the slip reset is
+/// [`NeverAlongTheSlip`](super::tangential_spring::SlipReset::NeverAlongTheSlip).
 #[inline(always)]
 fn capped_spring(
     s: [f64; 3],
@@ -302,6 +305,7 @@ fn capped_spring(
     c: Spring,
     f_abs: f64,
     dt: f64,
+    never_along: bool,
 ) -> ([f64; 3], [f64; 3]) {
     let Spring { k, back, g, mu } = c;
     let s_n = (s[0] * n[0]) + (s[1] * n[1]) + (s[2] * n[2]);
@@ -316,10 +320,18 @@ fn capped_spring(
     let slip = f_sq > cap * cap;
     let scale = cap / f_sq.sqrt();
     let stuck = mu == 0.0;
+    let mut f_slip = [0.0; 3];
+    let mut held = [0.0; 3];
     for c in 0..3 {
-        let f_slip = f[c] * scale;
-        let xi_slip = (f_slip + g * v[c]) * back;
-        let fc = if slip { f_slip } else { f[c] };
+        f_slip[c] = f[c] * scale;
+        held[c] = f_slip[c] + g * v[c];
+    }
+    // `NeverAlongTheSlip`: a held spring force against the capped force is dropped.
+    let along = (held[0] * f_slip[0]) + (held[1] * f_slip[1]) + (held[2] * f_slip[2]) < 0.0;
+    let drop = never_along && along;
+    for c in 0..3 {
+        let xi_slip = if drop { 0.0 } else { held[c] * back };
+        let fc = if slip { f_slip[c] } else { f[c] };
         let xc = if slip { xi_slip } else { xi[c] };
         f[c] = if stuck { 0.0 } else { fc };
         xi[c] = if stuck { 0.0 } else { xc };
@@ -470,13 +482,21 @@ pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
         // A contact clipped to zero exerts nothing and keeps its springs (as the scalar law).
         let kept = q.clip[l] != 0.0 && f_n == 0.0;
         let v_t = [vc[0] - v_n * n[0], vc[1] - v_n * n[1], vc[2] - v_n * n[2]];
-        let (f_t, xi_t) = capped_spring(at(&b.tangential), n, v_t, q.tangential.at(l), f_abs, dt);
+        let (f_t, xi_t) = capped_spring(
+            at(&b.tangential),
+            n,
+            v_t,
+            q.tangential.at(l),
+            f_abs,
+            dt,
+            false,
+        );
         // `RollingArm::arm` multiplies R_eff by 2 or 1: the same product, bit for bit.
         let arm = q.arm[l] * b.r_eff[l];
         let w_rel = [wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]];
         let roll = cross(w_rel, n);
         let v_r = [arm * roll[0], arm * roll[1], arm * roll[2]];
-        let (f_r, xi_r) = capped_spring(at(&b.rolling), n, v_r, q.rolling.at(l), f_abs, dt);
+        let (f_r, xi_r) = capped_spring(at(&b.rolling), n, v_r, q.rolling.at(l), f_abs, dt, false);
         let nfr = cross(n, f_r);
         let nft = cross(n, f_t);
         let (mut torque_i, mut torque_j) = ([0.0; 3], [0.0; 3]);
@@ -551,7 +571,7 @@ pub fn evaluate_lanes_hertz(b: &mut PairBatch, dt: f64) {
             g: g_t,
             mu: q.tangential.friction[l],
         };
-        let (f_t, xi_t) = capped_spring(at(&b.tangential), n, v_t, spring, f_abs, dt);
+        let (f_t, xi_t) = capped_spring(at(&b.tangential), n, v_t, spring, f_abs, dt, true);
         let nft = cross(n, f_t);
         // Rolling `none`: the scalar law adds a zero torque (+0.0 on i, −0.0 on j) and zeroes
         // the rolling spring.

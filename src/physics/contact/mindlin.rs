@@ -42,7 +42,11 @@ impl MindlinParams {
 /// F_t = −k_t(δ) ξ − γ_t v_t with the stiffness of the current overlap (LAMMPS's `mindlin`,
 /// not `mindlin_rescale`): when δ shrinks the force shrinks with it, without rescaling ξ.
 /// The Coulomb cap |F_t| ≤ μ_p |f_n| resets ξ to −(F_t + γ_t v_t)/k_t, as for the linear
-/// spring. Returns the spring's constants at this overlap.
+/// spring, but never to a spring that pushes along the slip: where the dashpot alone exceeds
+/// the cap, ξ ← 0 ([`SlipReset::NeverAlongTheSlip`](super::tangential_spring::SlipReset)).
+/// With k_t growing as √δ such a spring would be scaled up by k_t(δ')/k_t(δ) at the next
+/// step and turn the force along the slip: in Chung & Ooi's test 6 at e = 0.5 (aluminium
+/// alloy) that cost 16 % of the sliding impulse μ_p ∫|f_n| dt at 70° and 9 % at 85°. Returns the spring's constants at this overlap.
 #[inline(always)]
 pub fn spring_at(p: &MindlinParams, overlap: f64, r_eff: f64, m_eff: f64) -> TangentialParams {
     spring_of_radius(p, (r_eff * overlap).sqrt(), m_eff)

@@ -22,6 +22,7 @@ pub use hertz::HertzParams;
 pub use linear_spring_dashpot::NormalParams;
 pub use mindlin::MindlinParams;
 pub use rolling_resistance::RollingParams;
+use tangential_spring::SlipReset;
 pub use tangential_spring::TangentialParams;
 pub use twisting_sds::TwistingParams;
 
@@ -330,7 +331,14 @@ pub fn evaluate(
             g.effective_mass,
         ),
     };
-    let f_t = tangential_spring::tangential_force(tangential, n, v_t, &spring, f_abs, dt);
+    // A stiffness that follows the overlap (Mindlin) never keeps a spring that pushes along
+    // the slip (see `SlipReset`); the constant spring, the paper's, keeps the dashpot's share.
+    let reset = match p.model.tangential {
+        TangentialLaw::Linear => SlipReset::SpringAndDashpot,
+        TangentialLaw::Mindlin => SlipReset::NeverAlongTheSlip,
+    };
+    let f_t =
+        tangential_spring::capped_spring_dashpot(tangential, n, v_t, &spring, f_abs, dt, reset);
     // The contact's radius: Hertz's √(R* δ), or JKR's own (finite in the neck, δ < 0), for
     // the springs that follow k_n under Hertz.
     let a = match jkr {

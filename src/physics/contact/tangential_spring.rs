@@ -61,6 +61,43 @@ pub fn tangential_force(
     normal_force_abs: f64,
     dt: f64,
 ) -> DVec3 {
+    capped_spring_dashpot(
+        spring,
+        n,
+        tangential_velocity,
+        p,
+        normal_force_abs,
+        dt,
+        SlipReset::SpringAndDashpot,
+    )
+}
+
+/// What the spring is reset to when the Coulomb cap holds F_t at μ_p |f_n|.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SlipReset {
+    /// ξ ← −(F_t + γ_t v_t)/k_t: the spring and the dashpot together give the capped force
+    /// (MercuryDPM, LAMMPS `pair granular`): the paper's law, with a constant k_t.
+    SpringAndDashpot,
+    /// ξ ← −(F_t + γ_t v_t)/k_t as above where that spring force points against the slip
+    /// (along F_t), and ξ ← 0 where the dashpot alone exceeds the cap and the spring would
+    /// have to push along the slip. For a stiffness that changes with the overlap
+    /// ([`mindlin`](super::mindlin)): there a spring pushing along the slip is multiplied by
+    /// k_t(δ')/k_t(δ) at the next step and, early in an impact, where k_t grows fastest, it
+    /// turns the force along the slip. With a constant k_t the two give the same forces.
+    NeverAlongTheSlip,
+}
+
+/// [`tangential_force`] with the choice of [`SlipReset`]; the same arithmetic otherwise.
+#[inline(always)]
+pub fn capped_spring_dashpot(
+    spring: &mut DVec3,
+    n: DVec3,
+    tangential_velocity: DVec3,
+    p: &TangentialParams,
+    normal_force_abs: f64,
+    dt: f64,
+    reset: SlipReset,
+) -> DVec3 {
     let TangentialParams {
         stiffness,
         damping,
@@ -76,7 +113,11 @@ pub fn tangential_force(
     let f_sq = f.length_squared();
     if f_sq > cap * cap {
         f *= cap / f_sq.sqrt();
-        xi = (f + damping * tangential_velocity) * (-1.0 / stiffness);
+        let held = f + damping * tangential_velocity;
+        xi = match reset {
+            SlipReset::NeverAlongTheSlip if held.dot(f) < 0.0 => DVec3::ZERO,
+            _ => held * (-1.0 / stiffness),
+        };
     }
     *spring = xi;
     f
@@ -122,6 +163,50 @@ mod tests {
         );
         assert!((f.length() - 1.0).abs() < 1e-12, "|F_t| = μ|f_n| = 1 N");
         assert!((xi.x - 0.01).abs() < 1e-12, "ξ = −F_t/k_t");
+    }
+
+    #[test]
+    fn a_spring_never_left_pushing_along_the_slip() {
+        // Sliding at 1 m/s with a dashpot of 2 N s/m (2 N) against a cap of 1 N: the capped
+        // force is −1 N along x either way; with the dashpot's share the spring would hold
+        // −(F + γ v)/k = −0.01 m (its force +1 N, along the slip); never along the slip, 0.
+        // With a dashpot of 0.5 N s/m (0.5 N) and a spring already stretched 0.02 m the spring
+        // holds −(−1 + 0.5)/100 = +0.005 m (against the slip) both ways.
+        let v = DVec3::X;
+        for (damping, start, with, never) in [(2.0, 0.0, -0.01, 0.0), (0.5, 0.02, 0.005, 0.005)] {
+            let p = spring(100.0, damping, 0.5);
+            let (mut a, mut b) = (DVec3::X * start, DVec3::X * start);
+            let fa = capped_spring_dashpot(
+                &mut a,
+                DVec3::Z,
+                v,
+                &p,
+                2.0,
+                1e-5,
+                SlipReset::SpringAndDashpot,
+            );
+            let fb = capped_spring_dashpot(
+                &mut b,
+                DVec3::Z,
+                v,
+                &p,
+                2.0,
+                1e-5,
+                SlipReset::NeverAlongTheSlip,
+            );
+            assert_eq!(fa, fb);
+            assert!((fa.x + 1.0).abs() < 1e-12);
+            assert!(
+                (a.x - with).abs() < 1e-12,
+                "spring and dashpot: ξ = {}",
+                a.x
+            );
+            assert!(
+                (b.x - never).abs() < 1e-12,
+                "never along the slip: ξ = {}",
+                b.x
+            );
+        }
     }
 
     #[test]
