@@ -2,6 +2,7 @@
 //! reproduce their analytic results.
 
 use crate::common::*;
+use rhai::Dynamic;
 use unjam::run::manifest::{Manifest, Status};
 
 /// Tiny-scale overrides of the column scenarios (paper, quick, sensitivity): 150 spheres in
@@ -125,6 +126,87 @@ fn chung_ooi_scenarios_rebound_as_hertz_theory_says() {
     for (e, got) in [0.2, 0.4, 0.6, 0.8, 1.0].iter().zip(measured) {
         let got = got.as_float().unwrap();
         assert!((got / e - 1.0).abs() < 2e-3, "e {e}: measured {got}");
+    }
+}
+
+/// The rows a Chung & Ooi script returns: one map per impact.
+fn rows(d: Dynamic) -> Vec<rhai::Map> {
+    d.into_array()
+        .expect("an array of impacts")
+        .into_iter()
+        .map(|m| m.try_cast::<rhai::Map>().expect("a map per impact"))
+        .collect()
+}
+
+fn key(m: &rhai::Map, k: &str) -> f64 {
+    m[k].as_float()
+        .unwrap_or_else(|_| panic!("{k} is not a number"))
+}
+
+#[test]
+fn chung_ooi_scripts_4_to_8_give_the_sliding_limits_and_keep_a_rolling_pair_rolling() {
+    // Each script run end to end at a few of its angles (the full sweeps and the bounds
+    // below gross sliding are tests/validation/chung_ooi.rs). Gross sliding, the impulse
+    // μ_p J_n (a contact slides throughout well above tan θ = 7/2 μ (1 + e)): test 4's
+    // e_t = 1 − μ (1 + e_n)/tan θ within 1e-4 (measured 1e-5); test 5's spin −5/2 (1 + e_n)
+    // within δ_max/(2R) = 0.4 % (the torque's arm R − δ/2); tests 6 and 8's β = χ − 1 within
+    // χ δ_max/R + 1e-4 (the arm again; their normal force is clipped at zero, so J_n bounds
+    // the cap's impulse exactly); test 7's pair, whose contact points move together, keeps its
+    // spins and gains no tangential speed, to 1e-12.
+    let run = |script: &str, set: &[&str]| {
+        let out = fresh_dir(&format!("shipped-{script}"));
+        let path = scenario(&format!("validation/chung-ooi/{script}.rhai"));
+        rows(run_file(&path, env(&out, 1, set)).unwrap())
+    };
+    for m in run(
+        "test4-oblique-constant-speed",
+        &["angles=[5.0, 60.0, 85.0]"],
+    ) {
+        let (angle, e_n) = (key(&m, "angle"), key(&m, "e_n"));
+        if angle > 40.0 {
+            let want = 1.0 - 0.092 * (1.0 + e_n) / angle.to_radians().tan();
+            assert!(
+                (key(&m, "e_t") - want).abs() < 1e-4,
+                "test 4 at {angle}°: {m:?}"
+            );
+        }
+    }
+    for m in run(
+        "test5-oblique-constant-normal-speed",
+        &["tangential_speeds=[1.0, 30.0, 70.0]"],
+    ) {
+        if key(&m, "psi1") > 9.1 {
+            let want = -2.5 * (1.0 + key(&m, "e_n"));
+            assert!((key(&m, "spin") / want - 1.0).abs() < 4e-3, "test 5: {m:?}");
+        }
+    }
+    for script in [
+        "test6-spinning-sphere-on-plane",
+        "test8-spinning-sphere-meets-larger-sphere",
+    ] {
+        for material in ["aluminium", "nylon"] {
+            let set = format!("material={material}");
+            let rows = run(script, &["angles=[40.0, 75.0, 85.0]", &set]);
+            for m in rows {
+                let (chi, beta) = (key(&m, "chi"), key(&m, "beta"));
+                // δ_max/R ≤ 1.3e-3 (nylon on the plane).
+                let slack = chi * 1.3e-3 + 1e-4;
+                assert!(beta <= chi - 1.0 + slack && beta >= -1.0, "{script}: {m:?}");
+                if chi < 1.0 / 1.3 {
+                    assert!((beta - (chi - 1.0)).abs() < slack, "{script}: {m:?}");
+                }
+            }
+        }
+    }
+    for m in run(
+        "test7-two-spheres-opposite-spins",
+        &["angles=[5.0, 45.0, 85.0]"],
+    ) {
+        let w = key(&m, "omega");
+        assert!((key(&m, "omega_1") - w).abs() <= 1e-12 * w, "test 7: {m:?}");
+        assert!((key(&m, "omega_2") + w).abs() <= 1e-12 * w, "test 7: {m:?}");
+        assert!(key(&m, "tangential_speed") <= 1e-12, "test 7: {m:?}");
+        assert!((key(&m, "e_n") - 0.5).abs() < 2e-3, "test 7: {m:?}");
     }
 }
 

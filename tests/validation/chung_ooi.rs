@@ -15,7 +15,15 @@
 //!    sticks and the spin approaches rolling, ω R → −v_t' (the other end of their theory);
 //! 5. oblique impacts at a constant normal speed of 5 m/s, tangential speeds 0.1–70 m/s
 //!    (steel, polyethylene, μ_p = 0.3, e = 1): in the gross-sliding regime the normalised
-//!    recoil angle and spin are the rigid-body limit's, ψ₂ = ψ₁ − 7 and R ω/(μ v_n) = −5.
+//!    recoil angle and spin are the rigid-body limit's, ψ₂ = ψ₁ − 7 and R ω/(μ v_n) = −5;
+//! 6. a sphere spinning so that its contact point slips at V_st hits the plane head-on at
+//!    0.2 m/s (aluminium alloy, nylon; μ_p = 0.4, e = 0.5), 5–85°: β = −V_st'/V_st never
+//!    exceeds the Coulomb bound χ − 1 and equals it in gross sliding, with the recoil angle;
+//! 7. two identical spheres (aluminium alloy, copper) meet head-on spinning at equal and
+//!    opposite angular velocities: no slip, so their spins are kept and no tangential
+//!    velocity appears, to 1e-12;
+//! 8. test 6 with a resting sphere of 3 R in place of the plane: the same bound and sliding
+//!    limit for the relative contact-point velocity, and each sphere's impulse.
 //!
 //! Each prints its numbers beside the benchmark's. The step is 1/1000 of the contact time
 //! (Chung & Ooi's codes used 1/100 to 1/1000), so the velocity-Verlet errors are ~1e-6 of
@@ -715,7 +723,7 @@ fn two_identical_spheres_spinning_the_same_way_slide_with_the_coulomb_impulse() 
 }
 
 /// Test 8: a sphere of R₁ = 0.1 m spinning so that its contact point slips at V_st meets a
-/// resting sphere of R₂ = 5 R₁ of the same material head-on at V_cn. The theory of test 6
+/// resting sphere of R₂ = 3 R₁ (the widest size ratio a run takes) of the same material head-on at V_cn. The theory of test 6
 /// holds for any two spheres with the relative velocity of the contact points and the pair's
 /// m* (see `Spun`); each sphere also takes the impulse: Δv₁ = −(J_n, J_t)/m₁,
 /// v₂ = (J_n, J_t)/m₂, Δω_i = R_i J_t/I_i, in gross sliding J_t = μ_p ∫|f_n| dt. Tolerance as
@@ -724,7 +732,7 @@ fn two_identical_spheres_spinning_the_same_way_slide_with_the_coulomb_impulse() 
 #[test]
 fn test_8_a_spinning_sphere_meets_a_larger_resting_sphere() {
     let (r1, mu, e, vn) = SPIN_CASE;
-    let r2 = 5.0 * r1;
+    let r2 = 3.0 * r1;
     for (name, m) in [("aluminium alloy", AL_ALLOY_6), ("nylon", NYLON)] {
         let (young, nu, rho) = m;
         let (m1, m2) = (sphere_mass(r1, rho), sphere_mass(r2, rho));
