@@ -345,6 +345,12 @@ pub fn evaluate(
         Some((a, _)) => a,
         None => (g.effective_radius * g.overlap.max(0.0)).sqrt(),
     };
+    // The rolling and twist springs follow k_n(δ) under Hertz: their caps, like Mindlin's,
+    // never leave them pushing along the motion (see `SlipReset`).
+    let varying = match p.model.normal {
+        NormalLaw::Linear => SlipReset::SpringAndDashpot,
+        NormalLaw::Hertz => SlipReset::NeverAlongTheSlip,
+    };
     let m_r = match p.model.rolling {
         RollingLaw::Spring => {
             // The linear law's spring is constant; under Hertz it is κ_r k_n(a), κ_γr γ_n(a).
@@ -364,6 +370,7 @@ pub fn evaluate(
                 &spring,
                 f_abs,
                 dt,
+                varying,
             )
         }
         RollingLaw::None => {
@@ -399,6 +406,7 @@ pub fn evaluate(
                 &twisting,
                 f_abs,
                 dt,
+                varying,
             )
         }
     };

@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::tangential_spring::{TangentialParams, tangential_force};
+use super::tangential_spring::{SlipReset, TangentialParams, capped_spring_dashpot};
 use crate::world::{ContactParams, RollingArm};
 
 /// The constants of this law, from the rolling part of a [`ContactParams`]: the rolling
@@ -46,7 +46,7 @@ impl RollingParams {
 /// -type cap (protocol §1; MercuryDPM `FrictionInteraction`, after Luding 2008):
 ///
 /// v_r = a (ω_i − ω_j) × n,  ξ_r ← rot(ξ_r) + v_r Δt,  F_r = −k_r ξ_r − γ_r v_r,
-/// if |F_r| > μ_r |f_n|: F_r ← μ_r |f_n| F_r/|F_r|, ξ_r ← −(F_r + γ_r v_r)/k_r,
+/// if |F_r| > μ_r |f_n|: F_r ← μ_r |f_n| F_r/|F_r|, ξ_r ← −(F_r + γ_r v_r)/k_r (see `reset`),
 /// torque on i: M_r = a n × F_r, on j: −M_r.
 ///
 /// - a (m): the lever arm `p.arm` of R_eff (`effective_radius`, m): 2 R_eff with MercuryDPM's convention (the default) or R_eff
@@ -56,7 +56,10 @@ impl RollingParams {
 /// - ξ_r (`spring`, m), k_r, γ_r, μ_r (`p`: N/m, N s/m, –), |f_n| (N), Δt (s).
 ///
 /// The same arm enters v_r and M_r so that the spring stores energy ½ k_r ξ_r² and the
-/// dashpot only dissipates (power M_r·(ω_i − ω_j) = F_r·v_r). Returns M_r (torque on i).
+/// dashpot only dissipates (power M_r·(ω_i − ω_j) = F_r·v_r). `reset` is what the cap resets
+/// ξ_r to ([`SlipReset`]: never along the rolling where k_r follows the overlap, under
+/// Hertz). Returns M_r (torque on i).
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn rolling_torque(
     spring: &mut DVec3,
@@ -66,11 +69,12 @@ pub fn rolling_torque(
     p: &RollingParams,
     normal_force_abs: f64,
     dt: f64,
+    reset: SlipReset,
 ) -> DVec3 {
     let arm = p.arm.arm(effective_radius);
     // The same capped spring–dashpot as the sliding spring, on the rolling displacement.
     let v_r = arm * relative_angular_velocity.cross(n);
-    let f = tangential_force(spring, n, v_r, &p.spring(), normal_force_abs, dt);
+    let f = capped_spring_dashpot(spring, n, v_r, &p.spring(), normal_force_abs, dt, reset);
     arm * n.cross(f)
 }
 
@@ -120,6 +124,7 @@ pub fn epsd2_torque(
         &p,
         normal_force_abs,
         dt,
+        SlipReset::SpringAndDashpot,
     )
 }
 
@@ -149,6 +154,7 @@ mod tests {
             &law(100.0, 1e-3, 0.05),
             1.0,
             1e-5,
+            SlipReset::SpringAndDashpot,
         );
         assert!(m.dot(w) < 0.0, "torque opposes the relative rotation");
         assert!(m.z.abs() < 1e-20, "no twisting torque");
@@ -182,6 +188,7 @@ mod tests {
             &law(100.0, 0.0, 0.05),
             2.0,
             1e-5,
+            SlipReset::SpringAndDashpot,
         );
         assert!((m.length() - 0.05 * 1e-3 * 2.0).abs() < 1e-15);
     }
