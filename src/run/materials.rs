@@ -174,22 +174,8 @@ impl RunSpec {
                         b.model.describe()
                     )));
                 }
-                // For the mixing only: the other side takes this one's normal and tangential
-                // constants, which the pair's law then replaces.
-                b.model.normal = a.model.normal;
-                b.model.tangential = a.model.tangential;
-                b.normal_stiffness = a.normal_stiffness;
-                b.normal_damping = a.normal_damping;
-                b.tangential_stiffness = a.tangential_stiffness;
-                b.tangential_damping = a.tangential_damping;
-                b.rolling_stiffness = a.rolling_stiffness;
-                b.rolling_damping = a.rolling_damping;
-                b.rolling_stiffness_ratio = a.rolling_stiffness_ratio;
-                b.rolling_damping_ratio = a.rolling_damping_ratio;
-                b.contact_modulus = a.contact_modulus;
-                b.contact_shear_modulus = a.contact_shear_modulus;
-                b.restitution = a.restitution;
-                b.hertz_damping = a.hertz_damping;
+                // For the mixing only: the pair's law then replaces what b takes.
+                b.take_normal_and_tangential_of(a);
             }
             // The other parts mix as usual where they agree; where they differ, the pair
             // gives its own.

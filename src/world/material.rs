@@ -419,6 +419,28 @@ impl ContactParams {
         Self::from_collision_time(collision_time, restitution, 2.0 * effective_mass)
     }
 
+    /// Takes `other`'s normal and tangential laws with their constants (and the rolling
+    /// spring's constants, which follow the normal law), keeping this one's rolling,
+    /// twisting and cohesion parts. For mixing two materials of unlike normal laws: one side
+    /// takes the other's, so that [`mix`](Self::mix) can combine the remaining parts, and the
+    /// pair's own normal law then replaces what was taken.
+    pub fn take_normal_and_tangential_of(&mut self, other: &Self) {
+        self.model.normal = other.model.normal;
+        self.model.tangential = other.model.tangential;
+        self.normal_stiffness = other.normal_stiffness;
+        self.normal_damping = other.normal_damping;
+        self.tangential_stiffness = other.tangential_stiffness;
+        self.tangential_damping = other.tangential_damping;
+        self.rolling_stiffness = other.rolling_stiffness;
+        self.rolling_damping = other.rolling_damping;
+        self.rolling_stiffness_ratio = other.rolling_stiffness_ratio;
+        self.rolling_damping_ratio = other.rolling_damping_ratio;
+        self.contact_modulus = other.contact_modulus;
+        self.contact_shear_modulus = other.contact_shear_modulus;
+        self.restitution = other.restitution;
+        self.hertz_damping = other.hertz_damping;
+    }
+
     /// The default constants of a contact between two materials: the harmonic mean
     /// 2 a b / (a + b) of each constant (0 where either is 0), MercuryDPM's rule for a mixed
     /// species (`BaseSpecies::average`). For Hertz and Mindlin the same mean of the two
