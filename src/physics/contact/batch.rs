@@ -293,7 +293,7 @@ impl PairBatch {
 }
 
 /// One capped spring–dashpot, as
-/// [`capped_spring_dashpot`](super::tangential_spring::capped_spring_dashpot): returns
+/// [`tangential_force`](super::tangential_spring::tangential_force): returns
 /// (F, new ξ) for spring `s`, normal `n`, velocity `v`, constants `c`, |f_n| `f_abs`; with
 /// `never_along` the slip reset is
 /// [`NeverAlongTheSlip`](super::tangential_spring::SlipReset::NeverAlongTheSlip).

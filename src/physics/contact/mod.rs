@@ -337,8 +337,7 @@ pub fn evaluate(
         TangentialLaw::Linear => SlipReset::SpringAndDashpot,
         TangentialLaw::Mindlin => SlipReset::NeverAlongTheSlip,
     };
-    let f_t =
-        tangential_spring::capped_spring_dashpot(tangential, n, v_t, &spring, f_abs, dt, reset);
+    let f_t = tangential_spring::tangential_force(tangential, n, v_t, &spring, f_abs, dt, reset);
     // The contact's radius: Hertz's √(R* δ), or JKR's own (finite in the neck, δ < 0), for
     // the springs that follow k_n under Hertz.
     let a = match jkr {

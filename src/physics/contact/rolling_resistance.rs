@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::tangential_spring::{SlipReset, TangentialParams, capped_spring_dashpot};
+use super::tangential_spring::{SlipReset, TangentialParams, tangential_force};
 use crate::world::{ContactParams, RollingArm};
 
 /// The constants of this law, from the rolling part of a [`ContactParams`]: the rolling
@@ -74,7 +74,7 @@ pub fn rolling_torque(
     let arm = p.arm.arm(effective_radius);
     // The same capped spring–dashpot as the sliding spring, on the rolling displacement.
     let v_r = arm * relative_angular_velocity.cross(n);
-    let f = capped_spring_dashpot(spring, n, v_r, &p.spring(), normal_force_abs, dt, reset);
+    let f = tangential_force(spring, n, v_r, &p.spring(), normal_force_abs, dt, reset);
     arm * n.cross(f)
 }
 

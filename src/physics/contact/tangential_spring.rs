@@ -39,39 +39,6 @@ pub fn rotate_into_tangent_plane(spring: DVec3, n: DVec3) -> DVec3 {
     spring - spring.dot(n) * n
 }
 
-/// Tangential spring–dashpot with a Coulomb cap (protocol §1; MercuryDPM
-/// `SlidingFrictionInteraction`, Cundall & Strack 1979):
-///
-/// ξ ← rot(ξ) + v_t Δt,  F_t = −k_t ξ − γ_t v_t,
-/// and if |F_t| > μ_p |f_n|: F_t ← μ_p |f_n| F_t/|F_t|, ξ ← −(F_t + γ_t v_t)/k_t.
-///
-/// - ξ (`spring`, m): accumulated tangential displacement, the contact's history;
-/// - v_t (`tangential_velocity`, m/s): velocity of i's contact point relative to j's, minus its
-///   normal part;
-/// - k_t, γ_t, μ_p (`p`: N/m, N s/m, –), |f_n| (`normal_force_abs`, N), Δt (`dt`, s).
-///
-/// Returns F_t, the force on i (the force on j is −F_t). With μ_p = 0 there is no tangential
-/// force and the spring stays at zero.
-#[inline(always)]
-pub fn tangential_force(
-    spring: &mut DVec3,
-    n: DVec3,
-    tangential_velocity: DVec3,
-    p: &TangentialParams,
-    normal_force_abs: f64,
-    dt: f64,
-) -> DVec3 {
-    capped_spring_dashpot(
-        spring,
-        n,
-        tangential_velocity,
-        p,
-        normal_force_abs,
-        dt,
-        SlipReset::SpringAndDashpot,
-    )
-}
-
 /// What the spring is reset to when the Coulomb cap holds F_t at μ_p |f_n|.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SlipReset {
@@ -83,13 +50,30 @@ pub enum SlipReset {
     /// have to push along the slip. For a stiffness that changes with the overlap
     /// ([`mindlin`](super::mindlin)): there a spring pushing along the slip is multiplied by
     /// k_t(δ')/k_t(δ) at the next step and, early in an impact, where k_t grows fastest, it
-    /// turns the force along the slip. With a constant k_t the two give the same forces.
+    /// turns the force along the slip. With a constant k_t the two give the same force while
+    /// the contact goes on sliding, and differ only where it sticks at the next step.
     NeverAlongTheSlip,
 }
 
-/// [`tangential_force`] with the choice of [`SlipReset`]; the same arithmetic otherwise.
+/// Tangential spring–dashpot with a Coulomb cap (protocol §1; MercuryDPM
+/// `SlidingFrictionInteraction`, Cundall & Strack 1979):
+///
+/// ξ ← rot(ξ) + v_t Δt,  F_t = −k_t ξ − γ_t v_t,
+/// and if |F_t| > μ_p |f_n|: F_t ← μ_p |f_n| F_t/|F_t|, ξ ← −(F_t + γ_t v_t)/k_t, or ξ ← 0
+/// where that spring would push along the slip and `reset` is
+/// [`NeverAlongTheSlip`](SlipReset::NeverAlongTheSlip).
+///
+/// - ξ (`spring`, m): accumulated tangential displacement, the contact's history;
+/// - v_t (`tangential_velocity`, m/s): velocity of i's contact point relative to j's, minus its
+///   normal part;
+/// - k_t, γ_t, μ_p (`p`: N/m, N s/m, –), |f_n| (`normal_force_abs`, N), Δt (`dt`, s);
+/// - `reset`: [`SlipReset::SpringAndDashpot`] for a constant k_t (the paper's law),
+///   [`SlipReset::NeverAlongTheSlip`] for one that follows the overlap.
+///
+/// Returns F_t, the force on i (the force on j is −F_t). With μ_p = 0 there is no tangential
+/// force and the spring stays at zero.
 #[inline(always)]
-pub fn capped_spring_dashpot(
+pub fn tangential_force(
     spring: &mut DVec3,
     n: DVec3,
     tangential_velocity: DVec3,
@@ -145,6 +129,7 @@ mod tests {
             &spring(100.0, 0.01, 0.5),
             1.0,
             1e-5,
+            SlipReset::SpringAndDashpot,
         );
         assert_eq!(xi, DVec3::X * 1e-8);
         assert!((f.x - (-100.0 * 1e-8 - 0.01 * 1e-3)).abs() < 1e-18);
@@ -160,6 +145,7 @@ mod tests {
             &spring(100.0, 0.0, 0.5),
             2.0,
             1e-5,
+            SlipReset::SpringAndDashpot,
         );
         assert!((f.length() - 1.0).abs() < 1e-12, "|F_t| = μ|f_n| = 1 N");
         assert!((xi.x - 0.01).abs() < 1e-12, "ξ = −F_t/k_t");
@@ -176,7 +162,7 @@ mod tests {
         for (damping, start, with, never) in [(2.0, 0.0, -0.01, 0.0), (0.5, 0.02, 0.005, 0.005)] {
             let p = spring(100.0, damping, 0.5);
             let (mut a, mut b) = (DVec3::X * start, DVec3::X * start);
-            let fa = capped_spring_dashpot(
+            let fa = tangential_force(
                 &mut a,
                 DVec3::Z,
                 v,
@@ -185,7 +171,7 @@ mod tests {
                 1e-5,
                 SlipReset::SpringAndDashpot,
             );
-            let fb = capped_spring_dashpot(
+            let fb = tangential_force(
                 &mut b,
                 DVec3::Z,
                 v,
