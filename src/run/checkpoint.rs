@@ -19,8 +19,9 @@ use crate::run::stages::Stages;
 /// Version of the checkpoint layout (3: triggers, split run state, checksum; 4: the
 /// recorder's pending wall loads; 5: wall shapes, motion and servos, outflow and insertion;
 /// 6: the species' material table; 7: the contact laws of each pair and the Hertz–Mindlin
-/// constants in it; 8: the twist history; 9: the outputs as (writer, length) pairs).
-pub const CHECKPOINT_VERSION: u32 = 9;
+/// constants in it; 8: the twist history; 9: the outputs as (writer, length) pairs; 10: a
+/// pair's part of one's own and its parameters).
+pub const CHECKPOINT_VERSION: u32 = 10;
 
 /// The file name of a run's checkpoint.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
@@ -99,17 +100,21 @@ impl Checkpoint {
         if crc32fast::hash(body) != stored {
             return Err(corrupt("its checksum does not match its contents"));
         }
-        let c: Checkpoint =
-            postcard::from_bytes(body).map_err(|e| corrupt(&format!("cannot be decoded ({e})")))?;
-        if c.version != CHECKPOINT_VERSION {
+        // The version leads the encoding: read it first, so that a checkpoint of another
+        // layout is named as such rather than decoded into nonsense or called damaged.
+        let (version, _) = postcard::take_from_bytes::<u32>(body)
+            .map_err(|e| corrupt(&format!("cannot be decoded ({e})")))?;
+        if version != CHECKPOINT_VERSION {
             return Err(io(
                 &path,
                 format!(
-                    "checkpoint version {} (this unjam writes {CHECKPOINT_VERSION})",
-                    c.version
+                    "checkpoint version {version} (this unjam writes {CHECKPOINT_VERSION}): \
+                     it was written by another version of unjam; resume it with that one"
                 ),
             ));
         }
+        let c: Checkpoint =
+            postcard::from_bytes(body).map_err(|e| corrupt(&format!("cannot be decoded ({e})")))?;
         if c.plan != plan {
             return Err(io(
                 &path,

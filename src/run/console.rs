@@ -187,6 +187,31 @@ pub fn print_header(spec: &RunSpec, d: &Derived, n: usize) {
             c.twisting_stiffness_ratio, c.twisting_damping_ratio, c.twisting_friction
         ),
     };
+    let law = match c.model.own.and_then(|id| id.part()) {
+        None => law,
+        Some(part) => {
+            let values: Vec<String> = part
+                .parameters()
+                .iter()
+                .zip(c.own_values)
+                .map(|(q, v)| {
+                    let unit = if q.unit.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" {}", q.unit)
+                    };
+                    format!("{} = {v}{unit}", q.name)
+                })
+                .collect();
+            format!(
+                "{law}; {} {} (own part: {}), {}",
+                part.kind().option(),
+                part.name(),
+                part.description(),
+                values.join(", ")
+            )
+        }
+    };
     eprintln!(
         "[{}] {n} particles, {} walls, dt = {:e} s; contact: {law}",
         spec.name,

@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
+use crate::world::contact_part::{MAX_PARAMETERS, PartId, PartKind, PartValues, check_values};
 use crate::world::{
     CohesionLaw, ContactModel, ContactParams, NormalLaw, RollingArm, RollingLaw, TangentialLaw,
     TwistingLaw,
@@ -140,6 +141,13 @@ pub struct MaterialSpec {
     /// Twisting friction μ_o: the twisting torque is at most μ_o R* |f_n|.
     #[serde(default)]
     pub twisting_friction: f64,
+    /// A part of one's own, in place of the built-in law of its kind (then `None`), with its
+    /// parameters ([`contact_part`](crate::world::contact_part)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub own: Option<PartId>,
+    /// The parameters of `own`, in its order.
+    #[serde(default)]
+    pub own_values: PartValues,
 }
 
 impl MaterialSpec {
@@ -178,6 +186,8 @@ impl MaterialSpec {
             twisting_stiffness_ratio: 0.4,
             twisting_damping_ratio: 0.4,
             twisting_friction: 0.0,
+            own: None,
+            own_values: [0.0; MAX_PARAMETERS],
         }
     }
 
@@ -189,6 +199,7 @@ impl MaterialSpec {
             rolling: self.rolling,
             cohesion: self.cohesion,
             twisting: self.twisting,
+            own: self.own,
         }
     }
 
@@ -217,6 +228,23 @@ impl MaterialSpec {
                 );
             }
             _ => {}
+        }
+        if let Some(id) = model.own {
+            let part = id.law().map_err(UnjamError::invalid)?;
+            let built_in = match part.kind() {
+                PartKind::Rolling => model.rolling != RollingLaw::None,
+                PartKind::Twisting => model.twisting != TwistingLaw::None,
+                PartKind::Cohesion => model.cohesion != CohesionLaw::None,
+            };
+            if built_in {
+                return refuse(&format!(
+                    "the part \"{}\" is a {} law, and the built-in {0} law is not \"none\"",
+                    id.name(),
+                    part.kind().option()
+                ));
+            }
+            check_values(part, &self.own_values[..part.parameters().len()])
+                .map_err(UnjamError::invalid)?;
         }
         if model.cohesion == CohesionLaw::Jkr && model.normal != NormalLaw::Hertz {
             return refuse(
@@ -277,6 +305,7 @@ impl MaterialSpec {
         p.rolling_arm = self.rolling_arm;
         p.clip_normal_force = self.clip_normal_force;
         self.cohesion_spec().apply(p);
+        p.own_values = self.own_values;
         if self.twisting != TwistingLaw::None {
             p.twisting_stiffness_ratio = self.twisting_stiffness_ratio;
             p.twisting_damping_ratio = self.twisting_damping_ratio;
@@ -363,6 +392,10 @@ pub struct PairSpec {
     /// ratios κ_k = κ_γ = 2/5 unless the materials' twist gives them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub twisting: Option<(TwistingLaw, f64)>,
+    /// The pair's part of one's own with its parameters, in place of its materials' law of
+    /// that kind (a built-in law given for the kind of the materials' own part replaces it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub own: Option<(PartId, PartValues)>,
 }
 
 impl PairSpec {
@@ -514,7 +547,46 @@ impl PairSpec {
                 p.twisting_damping_ratio = 0.4;
             }
         }
+        self.apply_own(&mut p);
         p.validate()?;
         Ok(p)
+    }
+
+    /// Whether this pair gives a built-in law of `kind`.
+    pub fn gives(&self, kind: PartKind) -> bool {
+        match kind {
+            PartKind::Rolling => self.rolling.is_some(),
+            PartKind::Twisting => self.twisting.is_some(),
+            PartKind::Cohesion => self.cohesion.is_some(),
+        }
+    }
+
+    /// The pair's part of one's own in `p` (the built-in law of its kind then `none`, with
+    /// its constants), or the materials' own part dropped where the pair gives a built-in law
+    /// of its kind.
+    fn apply_own(&self, p: &mut ContactParams) {
+        if let Some((id, values)) = self.own {
+            p.model.own = Some(id);
+            p.own_values = values;
+            match id.kind() {
+                Some(PartKind::Rolling) => {
+                    p.model.rolling = RollingLaw::None;
+                    p.rolling_stiffness = 0.0;
+                    p.rolling_damping = 0.0;
+                    p.rolling_stiffness_ratio = 0.0;
+                    p.rolling_damping_ratio = 0.0;
+                    p.rolling_friction = 0.0;
+                }
+                Some(PartKind::Twisting) => {
+                    p.model.twisting = TwistingLaw::None;
+                    p.twisting_friction = 0.0;
+                }
+                Some(PartKind::Cohesion) => CohesionSpec::default().apply(p),
+                None => {}
+            }
+        } else if p.model.own_kind().is_some_and(|k| self.gives(k)) {
+            p.model.own = None;
+            p.own_values = [0.0; MAX_PARAMETERS];
+        }
     }
 }

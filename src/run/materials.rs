@@ -196,6 +196,21 @@ impl RunSpec {
                     pair.is_some_and(|q| q.cohesion.is_some()),
                 ),
             ];
+            // Parts of one's own: alike on both sides, or settled by the pair (its own part,
+            // or a built-in law of the kind of the part it drops).
+            let own_kind = a.model.own_kind().or(b.model.own_kind());
+            let own_given =
+                pair.is_some_and(|q| q.own.is_some() || own_kind.is_some_and(|k| q.gives(k)));
+            let parts = [
+                parts[0],
+                parts[1],
+                parts[2],
+                (
+                    own_kind.map_or("own", |k| k.option()),
+                    a.model.own != b.model.own,
+                    own_given,
+                ),
+            ];
             for (part, differ, given) in parts {
                 if unlike(differ && !given) {
                     return Err(UnjamError::invalid(format!(
@@ -212,6 +227,11 @@ impl RunSpec {
             b.model.rolling = a.model.rolling;
             b.model.twisting = a.model.twisting;
             b.model.cohesion = a.model.cohesion;
+            if b.model.own != a.model.own {
+                // For the mixing only: the pair's own part (or its built-in law) replaces it.
+                b.model.own = a.model.own;
+                b.own_values = a.own_values;
+            }
             ContactParams::mix(a, &b).map_err(|e| {
                 UnjamError::invalid(format!(
                     "materials \"{}\" and \"{}\": {}",

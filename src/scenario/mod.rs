@@ -16,6 +16,7 @@ pub mod boundaries;
 pub mod checks;
 pub mod criteria;
 pub mod options;
+pub mod own_parts;
 pub mod paper;
 pub mod results;
 pub mod sizes;

@@ -11,7 +11,9 @@ use crate::run::plan::{MaterialSpec, NormalSpec, PairSpec, SpeciesSpec};
 use crate::scenario::api::RunHandle;
 use crate::scenario::checks::material_pair;
 use crate::scenario::options::{Opts, Required, ScriptResult, fail};
+use crate::scenario::own_parts;
 use crate::world::contact_model::parse_part;
+use crate::world::contact_part::{MAX_PARAMETERS, PartKind};
 use crate::world::{CohesionLaw, NormalLaw, RollingArm, RollingLaw, TangentialLaw, TwistingLaw};
 
 /// The cohesion laws' options, each with its law and unit (`material` and `pair`).
@@ -67,7 +69,14 @@ pub fn register(engine: &mut Engine) {
                 "wall_friction",
                 "wall_rolling_friction",
             ];
-            let o = Opts::new("material", options, &[&own[..], &LAW[..], &PARTS[..]].concat())?;
+            let mine = own_parts::named_in(&options, "material")?;
+            let mine_keys = own_parts::options_of(mine);
+            let o = Opts::new(
+                "material",
+                options,
+                &[&own[..], &LAW[..], &PARTS[..], &mine_keys[..]].concat(),
+            )?;
+            let mine_kind = mine.and_then(|id| id.kind());
             let density = o
                 .positive("density", "kg/m³")?
                 .or_missing("material", "missing `density` (kg/m³)")?;
@@ -111,9 +120,20 @@ pub fn register(engine: &mut Engine) {
             let base = MaterialSpec::new(density, normal, friction, rolling_friction);
             let tangential =
                 chosen_part(&o, "tangential", TangentialLaw::REGISTRY, base.tangential)?;
-            let rolling = chosen_part(&o, "rolling", RollingLaw::REGISTRY, base.rolling)?;
-            let cohesion = cohesion_of(&o, "material")?.unwrap_or_default();
-            let twisting = chosen_part(&o, "twisting", TwistingLaw::REGISTRY, TwistingLaw::None)?;
+            // A part of one's own stands in for the built-in law of its kind.
+            let rolling = match mine_kind {
+                Some(PartKind::Rolling) => RollingLaw::None,
+                _ => chosen_part(&o, "rolling", RollingLaw::REGISTRY, base.rolling)?,
+            };
+            let cohesion = cohesion_of(&o, "material", mine_kind)?.unwrap_or_default();
+            let twisting = match mine_kind {
+                Some(PartKind::Twisting) => TwistingLaw::None,
+                _ => chosen_part(&o, "twisting", TwistingLaw::REGISTRY, TwistingLaw::None)?,
+            };
+            let own_values = match mine {
+                Some(id) => own_parts::values_of(&o, id)?,
+                None => [0.0; MAX_PARAMETERS],
+            };
             let twisting_keys = ["twisting_friction", "twisting_stiffness_ratio", "twisting_damping_ratio"];
             match twisting {
                 TwistingLaw::None => {
@@ -174,6 +194,8 @@ pub fn register(engine: &mut Engine) {
                 twisting_friction,
                 twisting_stiffness_ratio: ratio("twisting_stiffness_ratio", base.twisting_stiffness_ratio)?,
                 twisting_damping_ratio: ratio("twisting_damping_ratio", base.twisting_damping_ratio)?,
+                own: mine,
+                own_values,
                 ..base
             };
             m.check_model().map_err(|e| format!("material: {e}"))?;
@@ -260,11 +282,18 @@ pub fn register(engine: &mut Engine) {
                 "twisting",
                 "twisting_friction",
             ];
+            let mine = own_parts::named_in(&options, "pair")?;
+            let mine_keys = own_parts::options_of(mine);
+            let mine_kind = mine.and_then(|id| id.kind());
             let o = Opts::new(
                 "pair",
                 options,
-                &[&["materials"][..], &LAW[..], &PAIR_PARTS[..]].concat(),
+                &[&["materials"][..], &LAW[..], &PAIR_PARTS[..], &mine_keys[..]].concat(),
             )?;
+            let own = match mine {
+                Some(id) => Some((id, own_parts::values_of(&o, id)?)),
+                None => None,
+            };
             let normal = match o.string("normal")? {
                 None => {
                     for key in ["young_modulus", "poisson_ratio"] {
@@ -284,13 +313,17 @@ pub fn register(engine: &mut Engine) {
                     )?),
                 },
             };
-            let cohesion = cohesion_of(&o, "pair")?;
-            let twisting = pair_twisting(&o)?;
-            let rolling = match o.string("rolling")? {
-                None => None,
-                Some(name) => Some(
-                    parse_part(RollingLaw::REGISTRY, "rolling", &name)
-                        .map_err(|e| format!("pair: {e}"))?,
+            let cohesion = cohesion_of(&o, "pair", mine_kind)?;
+            let twisting = match mine_kind {
+                Some(PartKind::Twisting) => None,
+                _ => pair_twisting(&o)?,
+            };
+            let rolling = match (o.string("rolling")?, mine_kind) {
+                (None, _) | (_, Some(PartKind::Rolling)) => None,
+                (Some(name), _) => Some(
+                    parse_part(RollingLaw::REGISTRY, "rolling", &name).map_err(|e| {
+                        format!("pair: {e}{}", own_parts::also_known(PartKind::Rolling))
+                    })?,
                 ),
             };
             let spec = |a: u16, b: u16| -> ScriptResult<PairSpec> {
@@ -307,6 +340,7 @@ pub fn register(engine: &mut Engine) {
                     rolling,
                     cohesion,
                     twisting,
+                    own,
                 })
             };
             r.building("pair", |b| {
@@ -335,12 +369,14 @@ pub fn register(engine: &mut Engine) {
 /// The cohesion law `o` names (`verb`'s options) and its constants: each constant refused
 /// where the law does not take it and required (> 0) where it does. `None` when `o` names no
 /// law and gives no constant.
-fn cohesion_of(o: &Opts, verb: &str) -> ScriptResult<Option<CohesionSpec>> {
+fn cohesion_of(o: &Opts, verb: &str, mine: Option<PartKind>) -> ScriptResult<Option<CohesionSpec>> {
     let law = match o.string("cohesion")? {
+        // A cohesion of one's own: no built-in law, and none of its constants.
+        Some(_) if mine == Some(PartKind::Cohesion) => None,
         None => None,
         Some(name) => Some(
             parse_part(CohesionLaw::REGISTRY, "cohesion", &name)
-                .map_err(|e| format!("{verb}: {e}"))?,
+                .map_err(|e| format!("{verb}: {e}{}", own_parts::also_known(PartKind::Cohesion)))?,
         ),
     };
     let Some(law) = law else {
@@ -399,7 +435,8 @@ fn pair_twisting(o: &Opts) -> ScriptResult<Option<(TwistingLaw, f64)>> {
         return Ok(None);
     };
     match (
-        parse_part(TwistingLaw::REGISTRY, "twisting", &name).map_err(|e| format!("pair: {e}"))?,
+        parse_part(TwistingLaw::REGISTRY, "twisting", &name)
+            .map_err(|e| format!("pair: {e}{}", own_parts::also_known(PartKind::Twisting)))?,
         mu_o,
     ) {
         (TwistingLaw::None, Some(_)) => {
@@ -415,7 +452,8 @@ fn pair_twisting(o: &Opts) -> ScriptResult<Option<(TwistingLaw, f64)>> {
     }
 }
 
-/// The law `o` names for the part `key` (looked up in its `registry`), or `default`.
+/// The built-in law `o` names for the part `key` (looked up in its `registry`), or
+/// `default`; an unknown name's error lists the parts of one's own of that kind too.
 fn chosen_part<T: Copy>(
     o: &Opts,
     key: &str,
@@ -424,7 +462,13 @@ fn chosen_part<T: Copy>(
 ) -> ScriptResult<T> {
     match o.string(key)? {
         None => Ok(default),
-        Some(name) => parse_part(registry, key, &name).map_err(|e| format!("material: {e}").into()),
+        Some(name) => parse_part(registry, key, &name).map_err(|e| {
+            let own = [PartKind::Rolling, PartKind::Twisting, PartKind::Cohesion]
+                .into_iter()
+                .find(|k| k.option() == key)
+                .map_or(String::new(), own_parts::also_known);
+            format!("{}: {e}{own}", o.function()).into()
+        }),
     }
 }
 

@@ -13,8 +13,9 @@ use crate::io::atomic::write_atomic;
 use crate::simulation::state::SimulationState;
 
 /// Format version, bumped when the layout changes (old caches are then rebuilt). 3: the whole
-/// simulation state, contact history included (2 held the particles and walls only).
-pub const PACKING_VERSION: u32 = 4;
+/// simulation state, contact history included (2 held the particles and walls only); 5: a
+/// pair's part of one's own in the material table.
+pub const PACKING_VERSION: u32 = 5;
 
 /// A settled simulation's state and what made it.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -44,22 +45,48 @@ impl Packing {
     pub fn load(path: &Path) -> Result<Self> {
         let bytes = std::fs::read(path)
             .map_err(|e| UnjamError::new(ErrorKind::Io, format!("{}: {e}", path.display())))?;
-        let p: Packing = postcard::from_bytes(&bytes).map_err(|e| {
+        let not_a_packing = |e: postcard::Error| {
             UnjamError::new(
                 ErrorKind::Io,
                 format!("{}: not a packing file: {e}", path.display()),
             )
-        })?;
-        if p.version != PACKING_VERSION {
+        };
+        // The version leads the encoding: a packing of another layout is refused before its
+        // body is decoded, which could otherwise succeed with nonsense.
+        let (version, _) = postcard::take_from_bytes::<u32>(&bytes).map_err(not_a_packing)?;
+        if version != PACKING_VERSION {
             return Err(UnjamError::new(
                 ErrorKind::Io,
                 format!(
-                    "{}: packing version {} (expected {PACKING_VERSION})",
+                    "{}: packing version {version} (expected {PACKING_VERSION})",
                     path.display(),
-                    p.version
                 ),
             ));
         }
-        Ok(p)
+        postcard::from_bytes(&bytes).map_err(not_a_packing)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_packing_of_another_layout_is_refused_by_its_version_before_its_body_is_read() {
+        // A leading version 4 (postcard's varint) and a body that does not decode: the version
+        // is named, not the body's failure.
+        let dir = std::env::temp_dir().join(format!("unjam-packing-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("old.bin");
+        let mut bytes = postcard::to_stdvec(&4u32).unwrap();
+        bytes.extend([0xffu8; 64]);
+        std::fs::write(&path, &bytes).unwrap();
+        let e = Packing::load(&path).unwrap_err();
+        assert!(
+            e.message.contains("packing version 4 (expected 5)"),
+            "{}",
+            e.message
+        );
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -4,12 +4,16 @@
 //! to them. Data only; the laws themselves live in
 //! [`physics::contact`](crate::physics::contact), one file each.
 //!
-//! Adding a law to a part is one variant here, one line in that part's `REGISTRY`, and its
-//! file under `physics/contact/`. A combination whose laws all have SIMD lanes runs in the
+//! Adding a built-in law to a part is one variant here, one line in that part's
+//! `REGISTRY`, and its file under `physics/contact/`; a rolling, twisting or cohesion law of
+//! one's own is one type and one registration
+//! ([`contact_part`](crate::world::contact_part), [`ContactModel::own`]). A combination whose laws all have SIMD lanes runs in the
 //! batched kernel; any other runs, pair by pair, in the scalar kernel
 //! ([`ContactModel::has_lanes`]).
 
 use serde::{Deserialize, Serialize};
+
+use crate::world::contact_part::{PartId, PartKind};
 
 /// One part's registry: its script names, each with its law and a one-line description.
 pub type Registry<T> = &'static [(&'static str, T, &'static str)];
@@ -235,6 +239,11 @@ pub struct ContactModel {
     /// Twisting part (its history, one twist per contact, is kept only in runs that use it).
     #[serde(default)]
     pub twisting: TwistingLaw,
+    /// A part of one's own ([`contact_part`](crate::world::contact_part)), standing in for
+    /// the built-in rolling, twisting or cohesion law of its kind (which is then `None`).
+    /// (Always written: the checkpoint's encoding is not self-describing.)
+    #[serde(default)]
+    pub own: Option<PartId>,
 }
 
 impl ContactModel {
@@ -245,6 +254,7 @@ impl ContactModel {
         rolling: RollingLaw::Spring,
         cohesion: CohesionLaw::None,
         twisting: TwistingLaw::None,
+        own: None,
     };
 
     /// Hertz–Mindlin without rolling resistance (LIGGGHTS's `hertz` with `tangential history`
@@ -255,6 +265,7 @@ impl ContactModel {
         rolling: RollingLaw::None,
         cohesion: CohesionLaw::None,
         twisting: TwistingLaw::None,
+        own: None,
     };
 
     /// Whether the batched SIMD kernel has lanes for this combination (the paper's law and
@@ -276,11 +287,20 @@ impl ContactModel {
     /// Whether a law of this combination reads the pair's effective mass m* (Hertz's and
     /// Mindlin's dashpots).
     pub fn needs_mass(&self) -> bool {
-        self.normal == NormalLaw::Hertz || self.tangential == TangentialLaw::Mindlin
+        self.normal == NormalLaw::Hertz
+            || self.tangential == TangentialLaw::Mindlin
+            || self.own.is_some()
+    }
+
+    /// The kind of this combination's part of one's own, if it has one with its law.
+    #[inline]
+    pub fn own_kind(&self) -> Option<PartKind> {
+        self.own.and_then(PartId::kind)
     }
 
     /// `normal/tangential/rolling`, e.g. `hertz/mindlin/none`, then `+twisting-<law>` and
-    /// `+cohesion` where there are such parts (`linear/linear/spring+twisting-sds+sjkr`).
+    /// `+cohesion` where there are such parts (`linear/linear/spring+twisting-sds+sjkr`),
+    /// and `+own-<part>` for a part of one's own (`linear/linear/none+own-glue`).
     pub fn describe(&self) -> String {
         let twisting = match self.twisting {
             TwistingLaw::None => String::new(),
@@ -290,8 +310,11 @@ impl ContactModel {
             CohesionLaw::None => String::new(),
             c => format!("+{}", c.name()),
         };
+        let own = self
+            .own
+            .map_or(String::new(), |id| format!("+own-{}", id.name()));
         format!(
-            "{}/{}/{}{twisting}{cohesion}",
+            "{}/{}/{}{twisting}{cohesion}{own}",
             self.normal.name(),
             self.tangential.name(),
             self.rolling.name()

@@ -10,6 +10,7 @@ use crate::error::{Result, UnjamError};
 use crate::world::contact_model::{
     ContactModel, NormalLaw, RollingLaw, TangentialLaw, TwistingLaw, hertz_damping_for,
 };
+use crate::world::contact_part::{MAX_PARAMETERS, PartValues};
 
 /// Which lever arm turns the rolling-resistance "force" into a torque.
 ///
@@ -138,6 +139,10 @@ pub struct ContactParams {
     /// The adhesive stiffness k_a of `cohesion: "linear_adhesive"`, N/m (range f_a/k_a).
     #[serde(default)]
     pub adhesion_stiffness: f64,
+    /// The parameters of the pair's part of one's own (`model.own`), in its order; 0
+    /// without one.
+    #[serde(default)]
+    pub own_values: PartValues,
 }
 
 /// The restitution of a manifest written before the Hertz law (serde's default).
@@ -193,6 +198,7 @@ impl ContactParams {
             surface_energy: 0.0,
             adhesion_force: 0.0,
             adhesion_stiffness: 0.0,
+            own_values: [0.0; MAX_PARAMETERS],
         }
     }
 
@@ -326,7 +332,15 @@ impl ContactParams {
             TwistingLaw::None => 0.0,
             TwistingLaw::Sds => self.twisting_stiffness_ratio * normal,
         };
-        [normal, tangential, rolling, twisting]
+        let [own_rolling, own_twisting] = self.own_angular(r_eff, |part| {
+            part.stiffness(&self.own_values, normal, r_eff)
+        });
+        [
+            normal,
+            tangential,
+            rolling + own_rolling,
+            twisting + own_twisting,
+        ]
     }
 
     /// The normal law's secant stiffness f_el/δ at overlap `overlap` (m) of a contact of
@@ -376,7 +390,15 @@ impl ContactParams {
             TwistingLaw::None => 0.0,
             TwistingLaw::Sds => self.twisting_damping_ratio * normal,
         };
-        [normal, tangential, rolling, twisting]
+        let [own_rolling, own_twisting] = self.own_angular(r_eff, |part| {
+            part.damping(&self.own_values, kn, normal, r_eff)
+        });
+        [
+            normal,
+            tangential,
+            rolling + own_rolling,
+            twisting + own_twisting,
+        ]
     }
 
     /// MercuryDPM's rule for a collision of duration `collision_time` (s) and restitution
@@ -494,6 +516,11 @@ impl ContactParams {
             surface_energy: h(a.surface_energy, b.surface_energy),
             adhesion_force: h(a.adhesion_force, b.adhesion_force),
             adhesion_stiffness: h(a.adhesion_stiffness, b.adhesion_stiffness),
+            own_values: match a.model.own.map(|id| id.law()) {
+                None => [0.0; MAX_PARAMETERS],
+                Some(Ok(part)) => part.mix(&a.own_values, &b.own_values),
+                Some(Err(e)) => return Err(UnjamError::invalid(e)),
+            },
         };
         if a.model.normal == NormalLaw::Hertz && a.restitution != b.restitution {
             p.set_restitution(p.restitution)?;
@@ -560,67 +587,6 @@ impl ContactParams {
             restitution: (-eta * t).exp(),
         })
     }
-
-    /// The explicit stability limit of the stiffest contact mode for a particle of mass `m`,
-    /// radius `r` and inertia `inertia` touching `partner` (same triple) or a wall (`None`).
-    ///
-    /// Each mode is a damped oscillator with stiffness k, damping γ and effective inertia M:
-    /// normal (M = m_eff), tangential (1/M = Σ 1/m + R²/I, the sphere's 2/7 factor), rolling
-    /// (1/M = a² Σ 1/I) and twisting (1/M = R*² Σ 1/I). For the central-difference / velocity-Verlet scheme the
-    /// limit is Δt < 2/ω₀ (√(1 + ζ²) − ζ), ω₀ = √(k/M), ζ = γ/(2√(kM)) (Belytschko et al.,
-    /// *Nonlinear Finite Elements*, §6.3), which reduces to 2/ω₀ without damping (protocol §1).
-    /// A nonlinear law (Hertz, Mindlin) enters with its tangent stiffness and its dashpot at
-    /// the overlap `overlap` (m; the run passes the largest overlap its guard lets through, so
-    /// that every contact short of a blow-up is stable). The linear laws ignore it.
-    /// Returns the limit (s) and the name of the mode that sets it.
-    pub fn stability_limit(
-        &self,
-        m: f64,
-        r: f64,
-        inertia: f64,
-        partner: Option<(f64, f64, f64)>,
-        overlap: f64,
-    ) -> (f64, &'static str) {
-        let (inv_m, inv_t, inv_i, r_eff) = match partner {
-            Some((mj, rj, ij)) => (
-                1.0 / m + 1.0 / mj,
-                1.0 / m + r * r / inertia + 1.0 / mj + rj * rj / ij,
-                1.0 / inertia + 1.0 / ij,
-                r * rj / (r + rj),
-            ),
-            None => (1.0 / m, 1.0 / m + r * r / inertia, 1.0 / inertia, r),
-        };
-        let a = self.rolling_arm.arm(r_eff);
-        let [kn, kt, kr, ko] = self.stiffness_at(overlap, r_eff);
-        let [gn, gt, gr, go] = self.damping_at(overlap, r_eff, 1.0 / inv_m);
-        // A spring without its friction coefficient exerts nothing.
-        let ko = if self.twisting_friction > 0.0 {
-            ko
-        } else {
-            0.0
-        };
-        let modes = [
-            ("normal", kn, gn, 1.0 / inv_m),
-            ("tangential", kt, gt, 1.0 / inv_t),
-            ("rolling", kr, gr, 1.0 / (a * a * inv_i)),
-            ("twisting", ko, go, 1.0 / (r_eff * r_eff * inv_i)),
-            // The linear adhesive's spring k_a acts alone in its range beyond contact.
-            ("adhesive", self.adhesion_stiffness, 0.0, 1.0 / inv_m),
-        ];
-        let mut best = (f64::INFINITY, "none");
-        for (name, k, gamma, mass) in modes {
-            if k <= 0.0 {
-                continue;
-            }
-            let w0 = (k / mass).sqrt();
-            let zeta = gamma / (2.0 * (k * mass).sqrt());
-            let limit = 2.0 / w0 * ((1.0 + zeta * zeta).sqrt() - zeta);
-            if limit < best.0 {
-                best = (limit, name);
-            }
-        }
-        best
-    }
 }
 
 /// Refuses a Young's modulus E (Pa) or a Poisson ratio ν out of range: E finite and > 0,
@@ -639,6 +605,8 @@ pub fn check_elastic(young_modulus: f64, poisson_ratio: f64) -> Result<()> {
     Ok(())
 }
 
+mod own;
+mod stability;
 mod validate;
 
 #[cfg(test)]

@@ -98,11 +98,13 @@ impl Materials {
         self.pair(Self::SPHERES, Self::SPHERES)
     }
 
-    /// Whether a pair's laws include a twisting part (then the contacts keep a twist spring).
+    /// Whether a pair's laws include a twisting part, built in or of one's own (then the
+    /// contacts keep a twist spring).
     pub fn twists(&self) -> bool {
-        self.table
-            .iter()
-            .any(|p| p.model.twisting != crate::world::contact_model::TwistingLaw::None)
+        self.table.iter().any(|p| {
+            p.model.twisting != crate::world::contact_model::TwistingLaw::None
+                || p.model.own_kind() == Some(crate::world::contact_part::PartKind::Twisting)
+        })
     }
 
     /// The dense table, row-major `[a * len + b]`, for the hot loops.

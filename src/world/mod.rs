@@ -1,6 +1,7 @@
 //! Data only: the components, bundles and resources a step reads and writes. No systems here.
 
 pub mod contact_model;
+pub mod contact_part;
 pub mod material;
 pub mod materials;
 pub mod particle;

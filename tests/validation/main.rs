@@ -16,6 +16,7 @@ mod incline_friction;
 mod moving_walls;
 mod neighbor_list;
 mod oblique_impact;
+mod own_contact_part;
 mod periodic_box;
 mod schedule_order;
 mod servo_wall;

@@ -141,6 +141,7 @@ fn a_pair_given_by_collision_time_has_that_time_and_restitution() {
         rolling: None,
         cohesion: None,
         twisting: None,
+        own: None,
     };
     let spec = plan(vec![pair]);
     let (t, e) = collide(&spec, 6e-5 / 2000.0, None);
@@ -175,6 +176,7 @@ fn a_sphere_against_a_wall_material_uses_its_own_mass() {
         rolling: None,
         cohesion: None,
         twisting: None,
+        own: None,
     };
     let (t, e) = collide(&plan(vec![pair]), 7e-5 / 2000.0, Some(2));
     close(t, 7e-5, "t_col");
@@ -222,6 +224,7 @@ fn pair_law(a: u16, b: u16, normal: NormalSpec, rolling: Option<RollingLaw>) -> 
         rolling,
         cohesion: None,
         twisting: None,
+        own: None,
     }
 }
 

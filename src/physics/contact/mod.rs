@@ -13,6 +13,7 @@ pub mod hertz;
 pub mod kernel;
 pub mod linear_spring_dashpot;
 pub mod mindlin;
+pub mod own_part;
 pub mod rolling_resistance;
 pub mod store;
 pub mod tangential_spring;
@@ -28,6 +29,7 @@ pub use twisting_sds::TwistingParams;
 
 use glam::DVec3;
 
+use crate::world::contact_part::PartKind;
 use crate::world::{
     CohesionLaw, ContactParams, NormalLaw, RollingLaw, TangentialLaw, TwistingLaw, Wall,
 };
@@ -373,7 +375,10 @@ pub fn evaluate(
             )
         }
         RollingLaw::None => {
-            *rolling = DVec3::ZERO;
+            // (A rolling part of one's own keeps its history in this slot.)
+            if p.model.own_kind() != Some(PartKind::Rolling) {
+                *rolling = DVec3::ZERO;
+            }
             DVec3::ZERO
         }
         RollingLaw::Epsd2 => rolling_resistance::epsd2_torque(
@@ -409,6 +414,14 @@ pub fn evaluate(
             )
         }
     };
+    // A part of one's own: a torque, a pull, or both.
+    let (m_r, own_pull) = match p.model.own {
+        None => (m_r, None),
+        Some(id) => {
+            let out = own_part::evaluate(id, g, p, v_contact, f_n, a, rolling, twist, dt);
+            (m_r + out.torque, Some(out.pull))
+        }
+    };
     let n_cross_ft = n.cross(f_t);
     // Cohesion pulls along the normal; the caps above used the normal law's |f_n|.
     let f_n = match p.model.cohesion {
@@ -425,6 +438,10 @@ pub fn evaluate(
                 p.adhesion_stiffness,
             )
         }
+    };
+    let f_n = match own_pull {
+        None => f_n,
+        Some(pull) => f_n - pull,
     };
     ContactForces {
         force: f_t - f_n * n,

@@ -4,6 +4,7 @@
 use super::ContactParams;
 use crate::error::{Result, UnjamError};
 use crate::world::contact_model::{CohesionLaw, NormalLaw, RollingLaw, TangentialLaw, TwistingLaw};
+use crate::world::contact_part::check_values;
 
 impl ContactParams {
     /// Checks every constant is finite and in its physical range (k > 0, everything else ≥ 0).
@@ -40,6 +41,11 @@ impl ContactParams {
             )));
         }
         self.validate_nonlinear()?;
+        if let Some(id) = self.model.own {
+            let part = id.law().map_err(UnjamError::invalid)?;
+            check_values(part, &self.own_values[..part.parameters().len()])
+                .map_err(UnjamError::invalid)?;
+        }
         let rolling_spring = match self.model.normal {
             NormalLaw::Linear => self.rolling_stiffness,
             NormalLaw::Hertz => self.rolling_stiffness_ratio,

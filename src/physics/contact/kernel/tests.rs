@@ -1,6 +1,7 @@
 //! The kernels against each other and the JKR neck through the scalar loop.
 use super::*;
 use crate::physics::contact::batch::tests::Rng;
+use crate::world::contact_part::{ContactPart, Parameter, PartContext, PartKind, PartOutput};
 use crate::world::{
     CohesionLaw, ContactModel, NormalLaw, RollingArm, RollingLaw, TangentialLaw, TwistingLaw,
 };
@@ -51,6 +52,7 @@ fn every_combination(rng: &mut Rng) -> Vec<ContactParams> {
                     rolling,
                     cohesion,
                     twisting,
+                    own: None,
                 };
                 p.cohesion_energy_density = 1e5 * (1.0 + rng.next());
                 p.twisting_stiffness_ratio = 0.2 + 0.4 * rng.next();
@@ -72,7 +74,101 @@ fn every_combination(rng: &mut Rng) -> Vec<ContactParams> {
             }
         }
     }
+    // A part of one's own of each kind in place of the built-in law of its kind, on the
+    // combinations that have lanes otherwise (the paper's and Hertz–Mindlin).
+    let own: Vec<ContactParams> = out
+        .iter()
+        .filter(|p| p.model.own.is_none() && p.model.has_lanes())
+        .copied()
+        .collect();
+    for base in own {
+        for part in [&ROLL, &TWIST, &GLUE] {
+            let id = crate::world::contact_part::register(part).unwrap();
+            let mut p = base;
+            match part.0 {
+                PartKind::Rolling => p.model.rolling = RollingLaw::None,
+                PartKind::Twisting => p.model.twisting = TwistingLaw::None,
+                PartKind::Cohesion => p.model.cohesion = CohesionLaw::None,
+            }
+            p.model.own = Some(id);
+            p.own_values[0] = 1e-9 * (1.0 + rng.next());
+            p.validate().unwrap();
+            out.push(p);
+        }
+    }
     out
+}
+
+/// A part of one's own of each kind, for the walk through both kernels: a rolling and a twist
+/// spring −κ ξ on the integrated relative rotation (its history), and a pull c δ.
+struct TestPart(PartKind, &'static str, [Parameter; 1]);
+
+static ROLL: TestPart = TestPart(PartKind::Rolling, "kernel_roll", [param("kernel_roll_k")]);
+static TWIST: TestPart = TestPart(
+    PartKind::Twisting,
+    "kernel_twist",
+    [param("kernel_twist_k")],
+);
+static GLUE: TestPart = TestPart(PartKind::Cohesion, "kernel_glue", [param("kernel_glue_c")]);
+
+const fn param(name: &'static str) -> Parameter {
+    Parameter {
+        name,
+        unit: "",
+        default: Some(0.0),
+        min: 0.0,
+        max: 1.0,
+    }
+}
+
+impl ContactPart for TestPart {
+    fn name(&self) -> &'static str {
+        self.1
+    }
+    fn kind(&self) -> PartKind {
+        self.0
+    }
+    fn description(&self) -> &'static str {
+        "a test's spring"
+    }
+    fn parameters(&self) -> &'static [Parameter] {
+        // (The statics live for the program.)
+        let p: &'static [Parameter; 1] = match self.0 {
+            PartKind::Rolling => &ROLL.2,
+            PartKind::Twisting => &TWIST.2,
+            PartKind::Cohesion => &GLUE.2,
+        };
+        p
+    }
+    fn history_len(&self) -> usize {
+        self.0.history_slot()
+    }
+    fn evaluate(&self, v: &[f64], c: &PartContext, h: &mut [f64]) -> PartOutput {
+        let w = c.angular_i - c.angular_j;
+        match self.0 {
+            PartKind::Rolling => {
+                let d = w.cross(c.normal) * c.dt;
+                for k in 0..3 {
+                    h[k] += d[k];
+                }
+                PartOutput {
+                    pull: 0.0,
+                    torque: -v[0] * DVec3::from_slice(h),
+                }
+            }
+            PartKind::Twisting => {
+                h[0] += w.dot(c.normal) * c.dt;
+                PartOutput {
+                    pull: 0.0,
+                    torque: -v[0] * h[0] * c.normal,
+                }
+            }
+            PartKind::Cohesion => PartOutput {
+                pull: v[0] * c.overlap,
+                torque: DVec3::ZERO,
+            },
+        }
+    }
 }
 
 #[test]
