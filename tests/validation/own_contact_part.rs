@@ -321,3 +321,48 @@ fn the_stability_limit_sees_a_part_of_ones_own() {
     // The mode is undamped: the limit is 2/Ω itself, to round-off.
     assert!((got / limit - 1.0).abs() < 1e-12, "{got} against {limit}");
 }
+
+/// Spheres without glue hanging under a ceiling of the material "sticky", which has it;
+/// `pair` is the line that settles their pair (or none). Returns the sphere's final overlap
+/// with the ceiling, m (negative once it has fallen away).
+fn sticky_ceiling(pair: &str) -> Result<f64, String> {
+    let text = format!(
+        r#"
+let r = new_run("sticky", #{{ dt: 1e-6, seed: 1 }});
+r.material(#{{ density: 2500.0, stiffness: 2032.23, damping: 0.02, friction: 0.5 }});
+r.material(#{{ name: "sticky", density: 2500.0, stiffness: 2032.23, damping: 0.02, friction: 0.5,
+              cohesion: "glue", glue_force: 1e-4 }});
+{pair}
+r.wall(#{{ point: [0.0, 0.0, 0.0], normal: [0.0, 0.0, -1.0], material: "sticky" }});
+r.sphere(#{{ position: [0.0, 0.0, -0.0005], velocity: [0.0, 0.0, 1e-4], diameter: 0.001 }});
+r.run_for(#{{ name: "rest", time: 0.03 }});
+r.execute();
+0.0005 - r.particles()[0].position[2].abs()
+"#
+    );
+    run("sticky", &text, None, false).map(|v| v.parse().unwrap())
+}
+
+#[test]
+fn a_pair_gives_or_drops_a_part_of_ones_own_that_its_materials_do_not_share() {
+    // The materials' cohesions differ and unlike parts have no mixed model.
+    let e = sticky_ceiling("").unwrap_err();
+    assert!(
+        e.contains("cohesion laws differ") && e.contains("r.pair"),
+        "{e}"
+    );
+    // The pair's own glue holds the sphere at δ = (f_a − m g)/k, with the pair's f_a (the
+    // damped start has decayed to round-off in 30 ms, as above).
+    let (k, f_a, mg) = (2032.23, 5e-5, mass() * 9.81);
+    let got = sticky_ceiling(
+        r#"r.pair(#{ materials: ["spheres", "sticky"], cohesion: "glue", glue_force: 5e-5 });"#,
+    )
+    .unwrap();
+    let want = (f_a - mg) / k;
+    assert!((got / want - 1.0).abs() < 1e-6, "δ {got}, balance {want}");
+    // A built-in law of the kind drops the part: nothing holds the sphere.
+    let fell =
+        sticky_ceiling(r#"r.pair(#{ materials: ["spheres", "sticky"], cohesion: "none" });"#)
+            .unwrap();
+    assert!(fell < -1e-4, "{fell}");
+}
