@@ -238,9 +238,10 @@ impl MaterialSpec {
             };
             if built_in {
                 return refuse(&format!(
-                    "the part \"{}\" is a {} law, and the built-in {0} law is not \"none\"",
-                    id.name(),
-                    part.kind().option()
+                    "the part \"{name}\" is a {kind} law, and the built-in {kind} law is not \
+                     \"none\"",
+                    name = id.name(),
+                    kind = part.kind().option()
                 ));
             }
             check_values(part, &self.own_values[..part.parameters().len()])

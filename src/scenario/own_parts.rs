@@ -1,6 +1,6 @@
 //! Parts of one's own in the script verbs `material` and `pair`: which one a map names under
 //! `rolling`, `twisting` or `cohesion`, its options, and its values read and checked at the
-//! script's line ([`contact_part`](crate::world::contact_part)). Reads the option maps and
+//! script's line ([`contact_part`]). Reads the option maps and
 //! the registry; writes nothing.
 
 use rhai::{ImmutableString, Map};

@@ -290,6 +290,25 @@ pub fn register(engine: &mut Engine) {
                 options,
                 &[&["materials"][..], &LAW[..], &PAIR_PARTS[..], &mine_keys[..]].concat(),
             )?;
+            // A part of one's own replaces the built-in law of its kind, whose options it
+            // would leave unused.
+            let replaced: &[&str] = match mine_kind {
+                Some(PartKind::Rolling) => {
+                    &["rolling_friction", "rolling_stiffness_ratio", "rolling_damping_ratio"]
+                }
+                Some(PartKind::Twisting) => &["twisting_friction"],
+                _ => &[],
+            };
+            if let (Some(id), Some(key)) = (mine, replaced.iter().find(|k| o.has(k))) {
+                return fail(
+                    "pair",
+                    format!(
+                        "`{key}` belongs to the built-in {} law, which the part \"{}\" replaces",
+                        mine_kind.map_or("?", PartKind::option),
+                        id.name()
+                    ),
+                );
+            }
             let own = match mine {
                 Some(id) => Some((id, own_parts::values_of(&o, id)?)),
                 None => None,

@@ -360,6 +360,16 @@ fn a_pair_gives_or_drops_a_part_of_ones_own_that_its_materials_do_not_share() {
     .unwrap();
     let want = (f_a - mg) / k;
     assert!((got / want - 1.0).abs() < 1e-6, "δ {got}, balance {want}");
+    // An option of the built-in law the pair's part replaces is refused at the pair's line.
+    let e = sticky_ceiling(
+        r#"r.pair(#{ materials: ["spheres", "sticky"], twisting: "torsion", twisting_friction: 0.1 });"#,
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("script.rhai:6:")
+            && e.contains("`twisting_friction` belongs to the built-in twisting law"),
+        "{e}"
+    );
     // A built-in law of the kind drops the part: nothing holds the sphere.
     let fell =
         sticky_ceiling(r#"r.pair(#{ materials: ["spheres", "sticky"], cohesion: "none" });"#)

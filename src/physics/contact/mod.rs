@@ -249,7 +249,8 @@ pub fn effective_radius(ri: f64, rj: f64) -> f64 {
 /// replace the normal and tangential parts; rolling `none` exerts no torque and keeps ξ_r = 0;
 /// rolling `epsd2` is [`rolling_resistance::epsd2_torque`]; twisting `sds` adds
 /// [`twisting_sds::twisting_torque`] (k_o = κ_k k_n(δ), γ_o = κ_γ γ_n(δ)); cohesion `sjkr` subtracts
-/// [`cohesion_sjkr::cohesive_force`] from the normal force after the caps.
+/// [`cohesion_sjkr::cohesive_force`] from the normal force after the caps; a part of one's
+/// own ([`own_part::evaluate`]) adds its torque and subtracts its pull after them too.
 ///
 /// The contact point moves with velocity v_ij = v_i − v_j + (a_i ω_i + a_j ω_j) × n relative to
 /// j; v_n = v_ij·n, v_t = v_ij − v_n n. Torques: a_i n × F_t on i, a_j n × F_t on j, plus ±M_r.
