@@ -43,8 +43,9 @@ impl ErrorKind {
 }
 
 /// The crate's error: a kind plus a message that names the particle, step, file or value at
-/// fault.
-#[derive(Debug, Clone, PartialEq)]
+/// fault. Its `Debug` form is the message with the kind after it, so that a program whose
+/// `main` returns this error (the examples) prints a sentence, not a struct.
+#[derive(Clone, PartialEq)]
 pub struct UnjamError {
     /// What went wrong.
     pub kind: ErrorKind,
@@ -73,6 +74,12 @@ impl fmt::Display for UnjamError {
     }
 }
 
+impl fmt::Debug for UnjamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} [{:?}]", self.message, self.kind)
+    }
+}
+
 impl std::error::Error for UnjamError {}
 
 impl From<std::io::Error> for UnjamError {
@@ -83,3 +90,21 @@ impl From<std::io::Error> for UnjamError {
 
 /// The crate's result type.
 pub type Result<T, E = UnjamError> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_debug_form_is_the_message_with_its_kind() {
+        // What `fn main() -> Result<(), UnjamError>` prints after "Error: ".
+        let e = UnjamError::new(
+            ErrorKind::Io,
+            "runs/x/manifest.ron: No such file or directory",
+        );
+        assert_eq!(
+            format!("{e:?}"),
+            "runs/x/manifest.ron: No such file or directory [Io]"
+        );
+    }
+}
