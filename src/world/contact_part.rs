@@ -203,7 +203,9 @@ static REGISTERING: Mutex<()> = Mutex::new(());
 
 /// The first words of the built-in options, which a part's name may not be (its parameters
 /// begin with it).
-const RESERVED: [&str; 20] = [
+const RESERVED: [&str; 22] = [
+    "clip",
+    "collision",
     "none",
     "spring",
     "linear",
@@ -493,6 +495,42 @@ mod tests {
         static B: BadName = BadName;
         let e = register(&B).unwrap_err();
         assert!(e.contains("`strength` must begin with `bad_name_`"), "{e}");
+    }
+
+    struct Named(&'static str);
+    impl ContactPart for Named {
+        fn name(&self) -> &'static str {
+            self.0
+        }
+        fn kind(&self) -> PartKind {
+            PartKind::Cohesion
+        }
+        fn description(&self) -> &'static str {
+            ""
+        }
+        fn parameters(&self) -> &'static [Parameter] {
+            &[]
+        }
+        fn evaluate(&self, _: &[f64], _: &PartContext, _: &mut [f64]) -> PartOutput {
+            PartOutput::default()
+        }
+    }
+
+    #[test]
+    fn a_name_that_a_built_in_law_or_option_begins_with_is_refused() {
+        // `clip` would own `clip_normal_force`, `spring` is a rolling law, and a name is
+        // lower-case letters, digits and '_'.
+        static CLIP: Named = Named("clip");
+        static SPRING: Named = Named("spring");
+        static BAD: Named = Named("Bad-Name");
+        for (part, why) in [
+            (&CLIP, "built-in"),
+            (&SPRING, "built-in"),
+            (&BAD, "lower-case letters"),
+        ] {
+            let e = register(part).unwrap_err();
+            assert!(e.contains(why), "{}: {e}", part.0);
+        }
     }
 
     #[test]
