@@ -87,15 +87,8 @@ fn main() -> Result<(), String> {
     std::fs::write(&path, SCRIPT).map_err(|e| format!("{}: {e}", path.display()))?;
     for wet in [false, true] {
         let env = RunEnv {
-            out_root: out.clone(),
-            threads: 1,
-            quiet: true,
-            profile: false,
-            resume: false,
-            abort_at_step: None,
-            script: "capillary".into(),
             overrides: vec![format!("wet={wet}")],
-            extensions: Default::default(),
+            ..RunEnv::new(&out, "capillary")
         };
         let result = run_script(&path, SCRIPT, Session::new(env)?).map_err(|e| e.to_string())?;
         println!(

@@ -84,15 +84,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         steps: 20_000,
     });
     let env = RunEnv {
-        out_root: out.clone(),
         threads: 2,
-        quiet: true,
-        profile: false,
-        resume: false,
-        abort_at_step: None,
-        script: "examples/custom_column.rs".into(),
-        overrides: Vec::new(),
         extensions: Extensions(vec![Arc::new(FloorColumn)]),
+        ..RunEnv::new(&out, "examples/custom_column.rs")
     };
     std::fs::create_dir_all(&out)?;
     let (manifest, _) = execute(&plan, &env, &BTreeMap::new(), &mut ())?;

@@ -74,6 +74,26 @@ pub struct RunEnv {
     pub extensions: extension::Extensions,
 }
 
+impl RunEnv {
+    /// Runs of script `script` (its path as given, for the manifest) into `out_root`, as a
+    /// program that runs scripts through the library usually wants them: one thread, quiet,
+    /// no profile, fresh (not resumed), no overrides and no extensions. Change a field with
+    /// `RunEnv { threads: 2, ..RunEnv::new(out, "s.rhai") }`.
+    pub fn new(out_root: impl Into<PathBuf>, script: impl Into<String>) -> Self {
+        Self {
+            out_root: out_root.into(),
+            threads: 1,
+            quiet: true,
+            profile: false,
+            resume: false,
+            abort_at_step: None,
+            script: script.into(),
+            overrides: Vec::new(),
+            extensions: Default::default(),
+        }
+    }
+}
+
 /// The scales of `plan`'s reduced units: the number-mean diameter of its spheres, their
 /// density, |g|.
 pub fn scales(plan: &RunSpec, mass: f64) -> Scales {

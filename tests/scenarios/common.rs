@@ -16,15 +16,9 @@ pub fn fresh_dir(name: &str) -> PathBuf {
 /// The environment for running into `out` on `threads` threads.
 pub fn env(out: &Path, threads: usize, overrides: &[&str]) -> RunEnv {
     RunEnv {
-        out_root: out.to_path_buf(),
         threads,
-        quiet: true,
-        profile: false,
-        resume: false,
-        abort_at_step: None,
-        script: "test".into(),
         overrides: overrides.iter().map(|s| s.to_string()).collect(),
-        extensions: Default::default(),
+        ..RunEnv::new(out, "test")
     }
 }
 

@@ -26,15 +26,8 @@ fn phi(ratio: f64, seed: u64) -> f64 {
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/validation/bidisperse_bed.rhai");
     let env = RunEnv {
-        out_root: out.clone(),
-        threads: 1,
-        quiet: true,
-        profile: false,
-        resume: false,
-        abort_at_step: None,
-        script: "bidisperse_bed".into(),
         overrides: vec![format!("ratio={ratio:?}"), format!("seed={seed}")],
-        extensions: Default::default(),
+        ..RunEnv::new(&out, "bidisperse_bed")
     };
     let text = std::fs::read_to_string(&path).unwrap();
     let _ = run_script(&path, &text, Session::new(env).unwrap()).unwrap_or_else(|e| panic!("{e}"));

@@ -105,15 +105,9 @@ fn run(name: &str, text: &str, abort_at_step: Option<u64>, resume: bool) -> Resu
     let path = out.join("script.rhai");
     std::fs::write(&path, text).unwrap();
     let env = RunEnv {
-        out_root: out.clone(),
-        threads: 1,
-        quiet: true,
-        profile: false,
         resume,
         abort_at_step,
-        script: name.into(),
-        overrides: Vec::new(),
-        extensions: Default::default(),
+        ..RunEnv::new(&out, name)
     };
     run_script(&path, text, Session::new(env).unwrap())
         .map(|v| v.to_string())
