@@ -55,6 +55,15 @@ impl ReducedUnits {
     }
 }
 
+/// A unit as it follows a number in a message: ` N` for `N`, nothing for a pure number.
+pub fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
 /// A number for a message: at most 10 significant digits, so that float noise
 /// (`0.060000000000000005`) reads as the value meant (`0.06`).
 pub fn fmt_number(x: f64) -> String {

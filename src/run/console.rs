@@ -187,21 +187,14 @@ pub fn print_header(spec: &RunSpec, d: &Derived, n: usize) {
             c.twisting_stiffness_ratio, c.twisting_damping_ratio, c.twisting_friction
         ),
     };
-    let law = match c.model.own.and_then(|id| id.part()) {
+    let law = match c.own_law() {
         None => law,
-        Some(part) => {
+        Some((part, values)) => {
             let values: Vec<String> = part
                 .parameters()
                 .iter()
-                .zip(c.own_values)
-                .map(|(q, v)| {
-                    let unit = if q.unit.is_empty() {
-                        String::new()
-                    } else {
-                        format!(" {}", q.unit)
-                    };
-                    format!("{} = {v}{unit}", q.name)
-                })
+                .zip(values)
+                .map(|(q, v)| format!("{} = {v}{}", q.name, crate::units::unit_suffix(q.unit)))
                 .collect();
             format!(
                 "{law}; {} {} (own part: {}), {}",

@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, UnjamError};
-use crate::world::contact_part::{MAX_PARAMETERS, PartId, PartKind, PartValues, check_values};
+use crate::world::contact_part::{MAX_PARAMETERS, PartId, PartKind, PartValues};
 use crate::world::{
     CohesionLaw, ContactModel, ContactParams, NormalLaw, RollingArm, RollingLaw, TangentialLaw,
     TwistingLaw,
@@ -244,8 +244,7 @@ impl MaterialSpec {
                     kind = part.kind().option()
                 ));
             }
-            check_values(part, &self.own_values[..part.parameters().len()])
-                .map_err(UnjamError::invalid)?;
+            // (Its values are checked with the other constants, by `ContactParams::validate`.)
         }
         if model.cohesion == CohesionLaw::Jkr && model.normal != NormalLaw::Hertz {
             return refuse(

@@ -6,6 +6,7 @@ use crate::error::{Result, UnjamError};
 use crate::run::material_spec::MaterialSpec;
 use crate::run::plan::RunSpec;
 use crate::units::fmt_number;
+use crate::world::contact_part::PartKind;
 use crate::world::{ContactParams, Materials};
 
 impl RunSpec {
@@ -179,36 +180,30 @@ impl RunSpec {
             }
             // The other parts mix as usual where they agree; where they differ, the pair
             // gives its own.
+            // Parts of one's own likewise: alike on both sides, or settled by the pair (its
+            // own part, or a built-in law of the kind of the part it drops).
+            let gives = |k: PartKind| pair.is_some_and(|q| q.gives(k));
+            let own_kind = a.model.own_kind().or(b.model.own_kind());
             let parts = [
                 (
                     "rolling",
                     a.model.rolling != b.model.rolling,
-                    pair.is_some_and(|q| q.rolling.is_some()),
+                    gives(PartKind::Rolling),
                 ),
                 (
                     "twisting",
                     a.model.twisting != b.model.twisting,
-                    pair.is_some_and(|q| q.twisting.is_some()),
+                    gives(PartKind::Twisting),
                 ),
                 (
                     "cohesion",
                     a.model.cohesion != b.model.cohesion,
-                    pair.is_some_and(|q| q.cohesion.is_some()),
+                    gives(PartKind::Cohesion),
                 ),
-            ];
-            // Parts of one's own: alike on both sides, or settled by the pair (its own part,
-            // or a built-in law of the kind of the part it drops).
-            let own_kind = a.model.own_kind().or(b.model.own_kind());
-            let own_given =
-                pair.is_some_and(|q| q.own.is_some() || own_kind.is_some_and(|k| q.gives(k)));
-            let parts = [
-                parts[0],
-                parts[1],
-                parts[2],
                 (
-                    own_kind.map_or("own", |k| k.option()),
+                    own_kind.map_or("own", PartKind::option),
                     a.model.own != b.model.own,
-                    own_given,
+                    pair.is_some_and(|q| q.own.is_some()) || own_kind.is_some_and(gives),
                 ),
             ];
             for (part, differ, given) in parts {

@@ -257,13 +257,7 @@ impl Opts {
     }
 }
 
-fn with_unit(unit: &str) -> String {
-    if unit.is_empty() {
-        String::new()
-    } else {
-        format!(" {unit}")
-    }
-}
+use crate::units::unit_suffix as with_unit;
 
 /// `[x, y, z]` of numbers.
 pub fn to_vec3(v: &Dynamic) -> Option<DVec3> {

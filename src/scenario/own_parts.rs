@@ -6,40 +6,22 @@
 use rhai::{ImmutableString, Map};
 
 use crate::scenario::options::{Opts, ScriptResult, fail};
-use crate::world::contact_model::Registry;
 use crate::world::contact_part::{
     self, MAX_PARAMETERS, PartId, PartKind, PartValues, check_values,
 };
-use crate::world::{CohesionLaw, RollingLaw, TwistingLaw};
-
-/// The kinds a part of one's own can be, with the built-in names of each (which win).
-fn built_in(kind: PartKind) -> Vec<&'static str> {
-    fn names<T>(r: Registry<T>) -> Vec<&'static str> {
-        r.iter().map(|(n, _, _)| *n).collect()
-    }
-    match kind {
-        PartKind::Rolling => names(RollingLaw::REGISTRY),
-        PartKind::Twisting => names(TwistingLaw::REGISTRY),
-        PartKind::Cohesion => names(CohesionLaw::REGISTRY),
-    }
-}
-
-const KINDS: [PartKind; 3] = [PartKind::Rolling, PartKind::Twisting, PartKind::Cohesion];
 
 /// The part of one's own that `map` (the options of `verb`) names under its kind's option,
-/// if any. A map may name at most one.
+/// if any (no part has a built-in law's name: [`contact_part::register`] refuses it). A map
+/// may name at most one.
 pub fn named_in(map: &Map, verb: &str) -> ScriptResult<Option<PartId>> {
     let mut found: Option<PartId> = None;
-    for kind in KINDS {
+    for kind in PartKind::ALL {
         let Some(name) = map
             .get(kind.option())
             .and_then(|v| v.clone().try_cast::<ImmutableString>())
         else {
             continue;
         };
-        if built_in(kind).contains(&name.as_str()) {
-            continue;
-        }
         if let Some(id) = contact_part::find_of_kind(kind, &name) {
             if let Some(first) = found {
                 return fail(
@@ -90,20 +72,16 @@ pub fn values_of(o: &Opts, id: PartId) -> ScriptResult<PartValues> {
             (Some(v), _) => v,
             (None, Some(d)) => d,
             (None, None) => {
-                let unit = if p.unit.is_empty() {
-                    String::new()
-                } else {
-                    format!(", {}", p.unit)
-                };
                 return fail(
                     verb,
                     format!(
-                        "`{}: \"{}\"` needs `{}` (in [{}, {}]{unit})",
+                        "`{}: \"{}\"` needs `{}` (in [{}, {}]{})",
                         part.kind().option(),
                         id.name(),
                         p.name,
                         p.min,
-                        p.max
+                        p.max,
+                        crate::units::unit_suffix(p.unit)
                     ),
                 );
             }

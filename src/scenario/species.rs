@@ -482,7 +482,7 @@ fn chosen_part<T: Copy>(
     match o.string(key)? {
         None => Ok(default),
         Some(name) => parse_part(registry, key, &name).map_err(|e| {
-            let own = [PartKind::Rolling, PartKind::Twisting, PartKind::Cohesion]
+            let own = PartKind::ALL
                 .into_iter()
                 .find(|k| k.option() == key)
                 .map_or(String::new(), own_parts::also_known);

@@ -409,6 +409,23 @@ mod tests {
     use super::*;
 
     #[test]
+    fn no_part_of_ones_own_can_take_a_built_in_laws_name() {
+        let names = NormalLaw::REGISTRY
+            .iter()
+            .map(|e| e.0)
+            .chain(TangentialLaw::REGISTRY.iter().map(|e| e.0))
+            .chain(RollingLaw::REGISTRY.iter().map(|e| e.0))
+            .chain(TwistingLaw::REGISTRY.iter().map(|e| e.0))
+            .chain(CohesionLaw::REGISTRY.iter().map(|e| e.0));
+        for name in names {
+            assert!(
+                crate::world::contact_part::is_reserved(name),
+                "\"{name}\" is a built-in law: add it to contact_part's RESERVED"
+            );
+        }
+    }
+
+    #[test]
     fn every_registered_name_parses_back_to_its_law() {
         for (name, law, _) in NormalLaw::REGISTRY {
             assert_eq!(parse_part(NormalLaw::REGISTRY, "normal", name), Ok(*law));

@@ -40,6 +40,9 @@ pub enum PartKind {
 }
 
 impl PartKind {
+    /// Every kind, in the order of their options.
+    pub const ALL: [PartKind; 3] = [PartKind::Rolling, PartKind::Twisting, PartKind::Cohesion];
+
     /// The script option that names a law of this kind (`rolling`, `twisting`, `cohesion`).
     pub fn option(self) -> &'static str {
         match self {
@@ -201,8 +204,10 @@ static SLOTS: [OnceLock<Entry>; CAPACITY] = [const { OnceLock::new() }; CAPACITY
 static COUNT: AtomicUsize = AtomicUsize::new(0);
 static REGISTERING: Mutex<()> = Mutex::new(());
 
-/// The first words of the built-in options, which a part's name may not be (its parameters
-/// begin with it).
+/// The names a part may not take: every built-in law's (held to the registries of
+/// [`contact_model`](crate::world::contact_model) by its test, since that module uses this
+/// one), and the first words of the built-in options (a part's parameters begin with its
+/// name).
 const RESERVED: [&str; 22] = [
     "clip",
     "collision",
@@ -227,6 +232,12 @@ const RESERVED: [&str; 22] = [
     "young",
     "poisson",
 ];
+
+/// Whether `name` is a built-in law's or the first word of a built-in option, so that no
+/// part may take it.
+pub fn is_reserved(name: &str) -> bool {
+    RESERVED.contains(&name)
+}
 
 impl PartId {
     /// The part's script name.
@@ -316,7 +327,7 @@ pub fn register(part: &'static dyn ContactPart) -> Result<PartId, String> {
     {
         return refuse("a name is 1 to 40 lower-case letters, digits or '_'".into());
     }
-    if RESERVED.contains(&name) {
+    if is_reserved(name) {
         return refuse("the name is a built-in law's or option's".into());
     }
     let params = part.parameters();
@@ -375,14 +386,10 @@ pub fn register(part: &'static dyn ContactPart) -> Result<PartId, String> {
 pub fn check_values(part: &dyn ContactPart, values: &[f64]) -> Result<(), String> {
     for (p, &v) in part.parameters().iter().zip(values) {
         if !(v.is_finite() && v >= p.min && v <= p.max) {
-            let unit = if p.unit.is_empty() {
-                String::new()
-            } else {
-                format!(" {}", p.unit)
-            };
             return Err(format!(
-                "`{}` = {v}{unit} must be finite and lie in [{}, {}] (contact part \"{}\")",
+                "`{}` = {v}{} must be finite and lie in [{}, {}] (contact part \"{}\")",
                 p.name,
+                crate::units::unit_suffix(p.unit),
                 p.min,
                 p.max,
                 part.name()

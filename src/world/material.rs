@@ -332,9 +332,8 @@ impl ContactParams {
             TwistingLaw::None => 0.0,
             TwistingLaw::Sds => self.twisting_stiffness_ratio * normal,
         };
-        let [own_rolling, own_twisting] = self.own_angular(r_eff, |part| {
-            part.stiffness(&self.own_values, normal, r_eff)
-        });
+        let [own_rolling, own_twisting] =
+            self.own_angular(r_eff, |part, values| part.stiffness(values, normal, r_eff));
         [
             normal,
             tangential,
@@ -390,8 +389,8 @@ impl ContactParams {
             TwistingLaw::None => 0.0,
             TwistingLaw::Sds => self.twisting_damping_ratio * normal,
         };
-        let [own_rolling, own_twisting] = self.own_angular(r_eff, |part| {
-            part.damping(&self.own_values, kn, normal, r_eff)
+        let [own_rolling, own_twisting] = self.own_angular(r_eff, |part, values| {
+            part.damping(values, kn, normal, r_eff)
         });
         [
             normal,

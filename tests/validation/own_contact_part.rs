@@ -164,7 +164,7 @@ fn a_glue_of_ones_own_holds_a_sphere_where_the_forces_balance() {
 #[test]
 fn a_part_of_ones_own_is_checked_at_its_line_and_named_in_the_manifest() {
     let cases = [
-        ("", "`cohesion: \"glue\"` needs `glue_force` (in [0, 1], N)"),
+        ("", "`cohesion: \"glue\"` needs `glue_force` (in [0, 1] N)"),
         (
             ", glue_force: -1.0",
             "`glue_force` = -1 N must be finite and lie in [0, 1]",

@@ -418,8 +418,8 @@ pub fn evaluate(
     // A part of one's own: a torque, a pull, or both.
     let (m_r, own_pull) = match p.model.own {
         None => (m_r, None),
-        Some(id) => {
-            let out = own_part::evaluate(id, g, p, v_contact, f_n, a, rolling, twist, dt);
+        Some(_) => {
+            let out = own_part::evaluate(g, p, v_contact, f_n, a, rolling, twist, dt);
             (m_r + out.torque, Some(out.pull))
         }
     };

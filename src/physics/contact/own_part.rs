@@ -6,16 +6,16 @@ use glam::DVec3;
 
 use super::ContactGeometry;
 use crate::world::ContactParams;
-use crate::world::contact_part::{PartContext, PartId, PartKind, PartOutput};
+use crate::world::contact_part::{PartContext, PartKind, PartOutput};
 
-/// The pair's part of one's own ([`ContactPart`](crate::world::contact_part::ContactPart)) at this contact: its context (the normal
-/// law's f_n, and its k_n and γ_n at the contact radius `a`, m), its history in the slot of
-/// its kind (the rolling spring's three numbers, the twist spring, or none), and its output.
-/// A part without its law is refused before a run starts ([`ContactParams::validate`]).
+/// The pair's part of one's own ([`ContactParams::own_law`]) at this contact: its context
+/// (the normal law's f_n, and its k_n and γ_n at the contact radius `a`, m), its history in
+/// the slot of its kind (the rolling spring's three numbers, the twist spring, or none), and
+/// its output. A part without its law is refused before a run starts
+/// ([`ContactParams::validate`]).
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
 pub fn evaluate(
-    id: PartId,
     g: &ContactGeometry,
     p: &ContactParams,
     v_contact: DVec3,
@@ -25,7 +25,7 @@ pub fn evaluate(
     twist: &mut f64,
     dt: f64,
 ) -> PartOutput {
-    let Some(part) = id.part() else {
+    let Some((part, values)) = p.own_law() else {
         return PartOutput::default();
     };
     let [k_n, ..] = p.stiffness_of_radius(a, g.effective_radius);
@@ -45,7 +45,6 @@ pub fn evaluate(
         normal_damping: gamma_n,
         dt,
     };
-    let values = &p.own_values[..part.parameters().len()];
     let len = part.history_len();
     match part.kind() {
         PartKind::Rolling => {
