@@ -31,6 +31,9 @@ pub struct Variant {
     pub hertz: bool,
     /// A time step of its own, s (`dt=S`; default the packing's).
     pub dt: Option<f64>,
+    /// The paper's linear law without its rolling spring (`rolling=none`, LAMMPS's
+    /// `gran/hooke/history`): a packing settled with it (Hertz–Mindlin has none already).
+    pub no_rolling: bool,
 }
 
 impl Default for Variant {
@@ -42,13 +45,15 @@ impl Default for Variant {
             rebuild_every_step: false,
             hertz: false,
             dt: None,
+            no_rolling: false,
         }
     }
 }
 
 impl Variant {
     /// Parses `single`, `multi`, `skin=0.2`, `kernel=scalar` (or `batched`,
-    /// `batched-baseline`, `batched-avx2`, `batched-avx512`) or combinations joined by `+`
+    /// `batched-baseline`, `batched-avx2`, `batched-avx512`), `rebuild=every|verlet`,
+    /// `law=linear|hertz`, `rolling=none|spring`, `dt=S` or combinations joined by `+`
     /// (`multi+skin=0.05`); unnamed settings keep their defaults.
     pub fn parse(text: &str) -> Result<Self> {
         let mut v = Variant::default();
@@ -72,6 +77,8 @@ impl Variant {
                 "rebuild=every" => v.rebuild_every_step = true,
                 "law=hertz" => v.hertz = true,
                 "law=linear" => v.hertz = false,
+                "rolling=none" => v.no_rolling = true,
+                "rolling=spring" => v.no_rolling = false,
                 p if p.starts_with("dt=") => {
                     let dt: f64 = p[3..].parse().map_err(|_| {
                         UnjamError::invalid(format!(
@@ -93,7 +100,8 @@ impl Variant {
                 other => {
                     return Err(UnjamError::invalid(format!(
                         "--variants: unknown variant `{other}` (use single, multi, skin=D, \
-                         kernel=K, rebuild=every|verlet, law=linear|hertz, dt=S, joined by +)"
+                         kernel=K, rebuild=every|verlet, law=linear|hertz, rolling=none|spring, dt=S, \
+                         joined by +)"
                     )));
                 }
             }
@@ -112,7 +120,11 @@ impl Variant {
         } else {
             ""
         };
-        let law = if self.hertz { "+law=hertz" } else { "" };
+        let law = match (self.hertz, self.no_rolling) {
+            (true, _) => "+law=hertz",
+            (false, true) => "+rolling=none",
+            (false, false) => "",
+        };
         let dt = self.dt.map(|d| format!("+dt={d:e}")).unwrap_or_default();
         format!(
             "{e}+skin={}+{}{rebuild}{law}{dt}",
@@ -340,8 +352,36 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         "packing ready in {:.1} s",
         t.elapsed().as_secs_f64()
     ));
-    // `law=hertz` times a packing settled with Hertz–Mindlin itself (cached beside the
-    // linear one): the linear packing is not at rest under the other law.
+    // `law=hertz` and `rolling=none` time packings settled with their own laws (cached
+    // beside the linear one): the linear packing is not at rest under another law.
+    let stem = path
+        .file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    let settle_own = |contact: ContactParams,
+                      dt: f64,
+                      name: &str,
+                      suffix: &str,
+                      progress: &mut dyn FnMut(&str)| {
+        let own = Column {
+            contact,
+            dt,
+            ..col.clone()
+        };
+        let own_path = path.with_file_name(format!("{stem}-{suffix}.bin"));
+        if !own_path.exists() {
+            progress(&format!(
+                "building the {name} packing (Δt = {dt:e} s; once, cached in {})",
+                own_path.display()
+            ));
+        }
+        let t = Instant::now();
+        drop(own.settled_cached(&own_path, &criterion)?);
+        progress(&format!(
+            "{name} packing ready in {:.1} s",
+            t.elapsed().as_secs_f64()
+        ));
+        Ok::<_, UnjamError>((own, own_path))
+    };
     let hertz = match opts.variants.iter().any(|v| v.hertz) {
         false => None,
         true => {
@@ -351,36 +391,35 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             // E = 2 (1 − ν²) E* for the one material (ν = 0.25): what another code is given.
             progress(&format!(
                 "Hertz–Mindlin constants: E* = {:.6e} Pa (E = {:.6e} Pa, ν = 0.25), G* = {:.6e} \
-                 Pa, e = {:.4}, μ_p = {}, Δt = {HERTZ_DT:e} s",
+                 Pa, e = {:.4}, μ_p = {}, Δt = {HERTZ_DT:e} s (E* matched to k at the mean \
+                 overlap)",
                 contact.contact_modulus,
                 2.0 * (1.0 - 0.0625) * contact.contact_modulus,
                 contact.contact_shear_modulus,
                 contact.restitution,
                 contact.sliding_friction
             ));
-            let hcol = Column {
+            Some(settle_own(
                 contact,
-                dt: HERTZ_DT,
-                ..col.clone()
-            };
-            let stem = path
-                .file_stem()
-                .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-            let hpath = path.with_file_name(format!("{stem}-hertz.bin"));
-            if !hpath.exists() {
-                progress(&format!(
-                    "building the Hertz–Mindlin packing (E* matched to k at the mean overlap, \
-                     Δt = {HERTZ_DT:e} s; once, cached in {})",
-                    hpath.display()
-                ));
-            }
-            let t = Instant::now();
-            drop(hcol.settled_cached(&hpath, &criterion)?);
-            progress(&format!(
-                "Hertz–Mindlin packing ready in {:.1} s",
-                t.elapsed().as_secs_f64()
-            ));
-            Some((hcol, hpath))
+                HERTZ_DT,
+                "Hertz–Mindlin",
+                "hertz",
+                progress,
+            )?)
+        }
+    };
+    let sliding = match opts.variants.iter().any(|v| v.no_rolling && !v.hertz) {
+        false => None,
+        true => {
+            let mut contact = col.contact;
+            contact.model.rolling = crate::world::RollingLaw::None;
+            Some(settle_own(
+                contact,
+                col.dt,
+                "linear law without rolling resistance",
+                "sliding",
+                progress,
+            )?)
         }
     };
     let mut out = Vec::new();
@@ -388,9 +427,14 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         let mut times = Vec::new();
         let mut best: Option<Fastest> = None;
         for _ in 0..opts.repeat {
-            let mut sim = match (&hertz, v.hertz) {
-                (Some((hcol, hpath)), true) => hcol.settled_cached(hpath, &criterion)?,
-                _ => col.settled_cached(&path, &criterion)?,
+            let own = match (v.hertz, v.no_rolling) {
+                (true, _) => hertz.as_ref(),
+                (false, true) => sliding.as_ref(),
+                (false, false) => None,
+            };
+            let mut sim = match own {
+                Some((own, own_path)) => own.settled_cached(own_path, &criterion)?,
+                None => col.settled_cached(&path, &criterion)?,
             };
             if let Some(dt) = v.dt {
                 let mut clock = sim.world_mut().resource_mut::<crate::world::SimClock>();

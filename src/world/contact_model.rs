@@ -257,6 +257,18 @@ impl ContactModel {
         own: None,
     };
 
+    /// The linear normal and tangential laws without rolling resistance (LAMMPS's
+    /// `gran/hooke/history`, LIGGGHTS's `hooke` with `tangential history` and no rolling
+    /// model).
+    pub const LINEAR_SLIDING: Self = Self {
+        normal: NormalLaw::Linear,
+        tangential: TangentialLaw::Linear,
+        rolling: RollingLaw::None,
+        cohesion: CohesionLaw::None,
+        twisting: TwistingLaw::None,
+        own: None,
+    };
+
     /// Hertz–Mindlin without rolling resistance (LIGGGHTS's `hertz` with `tangential history`
     /// and no rolling model).
     pub const HERTZ_MINDLIN: Self = Self {
@@ -268,11 +280,11 @@ impl ContactModel {
         own: None,
     };
 
-    /// Whether the batched SIMD kernel has lanes for this combination (the paper's law and
-    /// Hertz–Mindlin without rolling resistance); every other combination runs in the scalar
-    /// law, pair by pair.
+    /// Whether the batched SIMD kernel has lanes for this combination (the paper's law, the
+    /// linear law and Hertz–Mindlin without rolling resistance); every other combination runs
+    /// in the scalar law, pair by pair.
     pub fn has_lanes(&self) -> bool {
-        *self == Self::LINEAR || *self == Self::HERTZ_MINDLIN
+        *self == Self::LINEAR || *self == Self::LINEAR_SLIDING || *self == Self::HERTZ_MINDLIN
     }
 
     /// Whether the cohesion acts beyond contact (JKR's neck, the linear adhesive's range):

@@ -1,5 +1,6 @@
-//! The paper's contact law ([`evaluate_lanes`]) and Hertz–Mindlin ([`evaluate_lanes_hertz`])
-//! evaluated for [`LANES`] touching pairs at once: the same arithmetic
+//! The paper's contact law ([`evaluate_lanes`]), the linear law without rolling resistance
+//! ([`evaluate_lanes_sliding`]) and Hertz–Mindlin ([`evaluate_lanes_hertz`]) evaluated for
+//! [`LANES`] touching pairs at once: the same arithmetic
 //! as [`evaluate`](super::evaluate), operation for operation, on struct-of-arrays lanes, so that
 //! the compiler turns it into SIMD (8 f64 lanes with AVX-512, 4 with AVX2, 2 with SSE2) and the
 //! Coulomb caps become blends instead of branches.
@@ -19,7 +20,7 @@ use bevy_ecs::prelude::*;
 use crate::physics::contact::linear_spring_dashpot::NormalParams;
 use crate::physics::contact::rolling_resistance::RollingParams;
 use crate::physics::contact::tangential_spring::TangentialParams;
-use crate::world::ContactParams;
+use crate::world::{ContactModel, ContactParams};
 
 /// Pairs per batch: one AVX-512 register of f64.
 pub const LANES: usize = 8;
@@ -132,40 +133,75 @@ struct Spring {
     mu: f64,
 }
 
+/// A combination of laws the batches have lanes for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LaneModel {
+    /// The paper's law ([`ContactModel::LINEAR`]): [`evaluate_lanes`].
+    Paper,
+    /// The linear law without rolling resistance ([`ContactModel::LINEAR_SLIDING`]):
+    /// [`evaluate_lanes_sliding`].
+    LinearSliding,
+    /// Hertz–Mindlin without rolling resistance ([`ContactModel::HERTZ_MINDLIN`]):
+    /// [`evaluate_lanes_hertz`].
+    HertzMindlin,
+}
+
+impl LaneModel {
+    /// Every lane model, in the order a tie in [`LaneLaw::of_table`] is broken.
+    pub const ALL: [Self; 3] = [Self::Paper, Self::LinearSliding, Self::HertzMindlin];
+
+    /// The combination of laws these lanes evaluate.
+    pub const fn contact_model(self) -> ContactModel {
+        match self {
+            Self::Paper => ContactModel::LINEAR,
+            Self::LinearSliding => ContactModel::LINEAR_SLIDING,
+            Self::HertzMindlin => ContactModel::HERTZ_MINDLIN,
+        }
+    }
+}
+
+/// [`LaneModel::Paper`] as the kernel's const generic.
+pub(crate) const LANE_PAPER: u8 = 0;
+/// [`LaneModel::LinearSliding`] as the kernel's const generic.
+pub(crate) const LANE_SLIDING: u8 = 1;
+/// [`LaneModel::HertzMindlin`] as the kernel's const generic.
+pub(crate) const LANE_HERTZ: u8 = 2;
+
 /// Which laws the batches of a contact stage evaluate, and whether every pair has them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LaneLaw {
-    /// The batches run [`evaluate_lanes_hertz`] (Hertz–Mindlin) rather than
-    /// [`evaluate_lanes`] (the paper's law).
-    pub hertz: bool,
+    /// The lanes the batches run.
+    pub model: LaneModel,
     /// Every entry of the material table has these laws: no pair needs to be asked.
     pub uniform: bool,
 }
 
 impl LaneLaw {
-    /// The lane law of a material table: Hertz–Mindlin where every entry is, else the
-    /// paper's; uniform where every entry has it.
+    /// The lane law of a material table: the lane model that covers the most entries (the
+    /// first of [`LaneModel::ALL`] on a tie, the paper's where none has lanes); uniform
+    /// where it covers every entry. Which lanes run changes the speed only: a pair they do
+    /// not cover runs the scalar law, with the same bits.
     pub fn of_table(table: &[ContactParams]) -> Self {
-        let hertz = !table.is_empty()
-            && table
+        let covered = |m: LaneModel| {
+            table
                 .iter()
-                .all(|p| p.model == crate::world::ContactModel::HERTZ_MINDLIN);
-        let uniform = hertz
-            || table
-                .iter()
-                .all(|p| p.model == crate::world::ContactModel::LINEAR);
-        Self { hertz, uniform }
+                .filter(|p| p.model == m.contact_model())
+                .count()
+        };
+        let mut model = LaneModel::Paper;
+        for m in LaneModel::ALL {
+            if covered(m) > covered(model) {
+                model = m;
+            }
+        }
+        let uniform = covered(model) == table.len();
+        Self { model, uniform }
     }
 
     /// Whether the batches evaluate the laws of `p` (else the scalar law does).
     #[inline(always)]
     pub fn covers(self, p: &ContactParams) -> bool {
-        p.model
-            == if self.hertz {
-                crate::world::ContactModel::HERTZ_MINDLIN
-            } else {
-                crate::world::ContactModel::LINEAR
-            }
+        p.model == self.model.contact_model()
     }
 }
 
@@ -457,6 +493,22 @@ impl LaneOut {
 /// data or zeros; their results are ignored). `dt` is Δt, s.
 #[inline(always)]
 pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
+    linear_lanes::<true>(b, dt);
+}
+
+/// The linear law without rolling resistance
+/// ([`ContactModel::LINEAR_SLIDING`](crate::world::ContactModel::LINEAR_SLIDING)) on every
+/// lane of `b`: [`evaluate_lanes`] without the rolling spring, whose history the scalar law
+/// zeroes (it keeps it where the contact is clipped to zero, as the scalar law). `dt` is Δt, s.
+#[inline(always)]
+pub fn evaluate_lanes_sliding(b: &mut PairBatch, dt: f64) {
+    linear_lanes::<false>(b, dt);
+}
+
+/// The linear normal and tangential laws on every lane, with the rolling spring where
+/// `ROLLING`.
+#[inline(always)]
+fn linear_lanes<const ROLLING: bool>(b: &mut PairBatch, dt: f64) {
     for l in 0..LANES {
         let at = |a: &[Lane; 3]| [a[0][l], a[1][l], a[2][l]];
         let LaneContact {
@@ -491,19 +543,31 @@ pub fn evaluate_lanes(b: &mut PairBatch, dt: f64) {
             dt,
             false,
         );
-        // `RollingArm::arm` multiplies R_eff by 2 or 1: the same product, bit for bit.
-        let arm = q.arm[l] * b.r_eff[l];
-        let w_rel = [wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]];
-        let roll = cross(w_rel, n);
-        let v_r = [arm * roll[0], arm * roll[1], arm * roll[2]];
-        let (f_r, xi_r) = capped_spring(at(&b.rolling), n, v_r, q.rolling.at(l), f_abs, dt, false);
-        let nfr = cross(n, f_r);
         let nft = cross(n, f_t);
         let (mut torque_i, mut torque_j) = ([0.0; 3], [0.0; 3]);
-        for c in 0..3 {
-            let m_r = arm * nfr[c];
-            torque_i[c] = arm_i * nft[c] + m_r;
-            torque_j[c] = arm_j * nft[c] - m_r;
+        let mut xi_r = [0.0; 3];
+        if ROLLING {
+            // `RollingArm::arm` multiplies R_eff by 2 or 1: the same product, bit for bit.
+            let arm = q.arm[l] * b.r_eff[l];
+            let w_rel = [wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]];
+            let roll = cross(w_rel, n);
+            let v_r = [arm * roll[0], arm * roll[1], arm * roll[2]];
+            let (f_r, new_r) =
+                capped_spring(at(&b.rolling), n, v_r, q.rolling.at(l), f_abs, dt, false);
+            xi_r = new_r;
+            let nfr = cross(n, f_r);
+            for c in 0..3 {
+                let m_r = arm * nfr[c];
+                torque_i[c] = arm_i * nft[c] + m_r;
+                torque_j[c] = arm_j * nft[c] - m_r;
+            }
+        } else {
+            // Rolling `none`: the scalar law adds a zero torque (+0.0 on i, −0.0 on j) and
+            // zeroes the rolling spring.
+            for c in 0..3 {
+                torque_i[c] = arm_i * nft[c] + 0.0;
+                torque_j[c] = arm_j * nft[c] - 0.0;
+            }
         }
         let out = LaneOut {
             kept,

@@ -3,8 +3,10 @@
 //! particles through a `Sink` — the scalar reference loop, and the batched loop that
 //! evaluates [`LANES`] pairs at once with [`evaluate_lanes`], compiled for AVX2 and AVX-512F
 //! and picked at run time ([`ContactKernel`]). Both add in pair order, so they give the same
-//! sums and the same bits. The batches run the paper's law ([`evaluate_lanes`]) or, where
-//! every pair of the run is Hertz–Mindlin, [`evaluate_lanes_hertz`] ([`LaneLaw`]). A pair
+//! sums and the same bits. The batches run the lanes of the combination of laws most of the
+//! run's material pairs have ([`LaneLaw`]): the paper's law ([`evaluate_lanes`]), the linear
+//! law without rolling resistance ([`evaluate_lanes_sliding`]) or Hertz–Mindlin
+//! ([`evaluate_lanes_hertz`]). A pair
 //! whose laws the batches do not run is evaluated by the scalar law inside the batched loop, in
 //! its place in pair order (the lanes gathered before it are flushed first), so a run may mix
 //! both and still sum every particle's contacts in list order. Reads positions, velocities,
@@ -17,7 +19,8 @@
 use glam::DVec3;
 
 use crate::physics::contact::batch::{
-    LANES, LaneLaw, PairBatch, evaluate_lanes, evaluate_lanes_hertz,
+    LANE_HERTZ, LANE_PAPER, LANE_SLIDING, LANES, LaneLaw, LaneModel, PairBatch, evaluate_lanes,
+    evaluate_lanes_hertz, evaluate_lanes_sliding,
 };
 use crate::physics::contact::{ContactGeometry, ContactKernel, ContactState, Isa, evaluate};
 use crate::physics::split_at_ends;
@@ -188,13 +191,13 @@ macro_rules! run_batched_on {
         #[doc = $doc]
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $feature)]
-        fn $name<S: Sink, const HERTZ: bool>(
+        fn $name<S: Sink, const LAW: u8>(
             inputs: &PairInputs,
             first: usize,
             states: StateSlice,
             sink: &mut S,
         ) -> Deepest {
-            run_batched::<S, HERTZ>(inputs, first, states, sink)
+            run_batched::<S, LAW>(inputs, first, states, sink)
         }
     };
 }
@@ -211,7 +214,7 @@ run_batched_on!(
 /// the particles lane by lane — in pair order, as the scalar loop does, so the sums and the
 /// bits are the same.
 #[inline(always)]
-fn run_batched<S: Sink, const HERTZ: bool>(
+fn run_batched<S: Sink, const LAW: u8>(
     inputs: &PairInputs,
     first: usize,
     StateSlice {
@@ -276,7 +279,7 @@ fn run_batched<S: Sink, const HERTZ: bool>(
                 // No lanes for this pair's laws: the lanes gathered so far first, then this
                 // pair by the scalar law, so the sums keep pair order.
                 if m > 0 {
-                    flush::<S, HERTZ>(&mut lanes, m, states, sink, &mut deepest);
+                    flush::<S, LAW>(&mut lanes, m, states, sink, &mut deepest);
                     m = 0;
                 }
                 let mut scratch = 0.0;
@@ -299,13 +302,14 @@ fn run_batched<S: Sink, const HERTZ: bool>(
                 batch.wi[c][m] = wa[c];
                 batch.wj[c][m] = wb[c];
                 batch.tangential[c][m] = st.tangential[c];
+                // (The lanes without rolling keep it where the contact is clipped.)
                 batch.rolling[c][m] = st.rolling[c];
             }
             batch.dist_sq[m] = d.length_squared();
             batch.ri[m] = inputs.rad[a].0;
             batch.rj[m] = inputs.rad[b].0;
             batch.r_eff[m] = inputs.r_eff[k];
-            if HERTZ {
+            if LAW == LANE_HERTZ {
                 let (ma, mb) = (inputs.mass[a].0, inputs.mass[b].0);
                 batch.m_eff[m] = ma * mb / (ma + mb);
             }
@@ -318,13 +322,13 @@ fn run_batched<S: Sink, const HERTZ: bool>(
             lanes.rows[m] = (a, b);
             m += 1;
             if m == LANES {
-                flush::<S, HERTZ>(&mut lanes, LANES, states, sink, &mut deepest);
+                flush::<S, LAW>(&mut lanes, LANES, states, sink, &mut deepest);
                 m = 0;
             }
         }
     }
     if m > 0 {
-        flush::<S, HERTZ>(&mut lanes, m, states, sink, &mut deepest);
+        flush::<S, LAW>(&mut lanes, m, states, sink, &mut deepest);
     }
     deepest
 }
@@ -360,7 +364,7 @@ struct Lanes<'a> {
 /// Evaluates the first `m` lanes and adds their forces and torques into the particles, lane by
 /// lane (pair order); stores each pair's new history and forces.
 #[inline(always)]
-fn flush<S: Sink, const HERTZ: bool>(
+fn flush<S: Sink, const LAW: u8>(
     lanes: &mut Lanes,
     m: usize,
     states: &mut [ContactState],
@@ -368,10 +372,10 @@ fn flush<S: Sink, const HERTZ: bool>(
     deepest: &mut Deepest,
 ) {
     let batch = &mut lanes.batch;
-    if HERTZ {
-        evaluate_lanes_hertz(batch, lanes.inputs.dt);
-    } else {
-        evaluate_lanes(batch, lanes.inputs.dt);
+    match LAW {
+        LANE_HERTZ => evaluate_lanes_hertz(batch, lanes.inputs.dt),
+        LANE_SLIDING => evaluate_lanes_sliding(batch, lanes.inputs.dt),
+        _ => evaluate_lanes(batch, lanes.inputs.dt),
     }
     let at = |a: &[[f64; LANES]; 3], l: usize| DVec3::new(a[0][l], a[1][l], a[2][l]);
     for l in 0..m {
@@ -397,6 +401,16 @@ impl PairInputs<'_> {
         if self.reach {
             return self.run_scalar(first, states, sink);
         }
+        // One monomorphised loop per lane model and instruction set.
+        macro_rules! by_law {
+            ($run:ident) => {
+                match self.lane_law.model {
+                    LaneModel::Paper => $run::<S, LANE_PAPER>(self, first, states, sink),
+                    LaneModel::LinearSliding => $run::<S, LANE_SLIDING>(self, first, states, sink),
+                    LaneModel::HertzMindlin => $run::<S, LANE_HERTZ>(self, first, states, sink),
+                }
+            };
+        }
         match self.kernel {
             ContactKernel::Scalar => self.run_scalar(first, states, sink),
             #[cfg(target_arch = "x86_64")]
@@ -404,29 +418,14 @@ impl PairInputs<'_> {
                 if std::arch::is_x86_feature_detected!("avx512f") =>
             {
                 // SAFETY: the CPU has just reported AVX-512F.
-                unsafe {
-                    if self.lane_law.hertz {
-                        run_avx512::<S, true>(self, first, states, sink)
-                    } else {
-                        run_avx512::<S, false>(self, first, states, sink)
-                    }
-                }
+                unsafe { by_law!(run_avx512) }
             }
             #[cfg(target_arch = "x86_64")]
             ContactKernel::Batched(Isa::Avx2) if std::arch::is_x86_feature_detected!("avx2") => {
                 // SAFETY: the CPU has just reported AVX2.
-                unsafe {
-                    if self.lane_law.hertz {
-                        run_avx2::<S, true>(self, first, states, sink)
-                    } else {
-                        run_avx2::<S, false>(self, first, states, sink)
-                    }
-                }
+                unsafe { by_law!(run_avx2) }
             }
-            ContactKernel::Batched(_) if self.lane_law.hertz => {
-                run_batched::<S, true>(self, first, states, sink)
-            }
-            ContactKernel::Batched(_) => run_batched::<S, false>(self, first, states, sink),
+            ContactKernel::Batched(_) => by_law!(run_batched),
         }
     }
 

@@ -77,8 +77,9 @@ fn assert_lane(b: &PairBatch, l: usize, (out, t, r, frac): &Expected) {
 
 /// Fills a batch with random touching contacts — sticking and sliding, clipped and not,
 /// frictionless and frictional, both rolling arms — and checks every output bit against
-/// the scalar law.
-fn check_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
+/// the scalar law: the paper's law, or without `rolling` the linear law without rolling
+/// resistance (its springs still random, which the law zeroes or, clipped, keeps).
+fn check_against_scalar(run: impl Fn(&mut PairBatch, f64), rolling: bool) {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let dt = 1e-5;
     for round in 0..500 {
@@ -96,6 +97,9 @@ fn check_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
             let mut p = ContactParams::linear(2032.23, 0.0136)
                 .with_mercury_ratios(if l % 4 == 0 { 0.0 } else { rng.next() }, 0.05);
             p.clip_normal_force = round % 2 == 0;
+            if !rolling {
+                p.model = crate::world::ContactModel::LINEAR_SLIDING;
+            }
             p.rolling_arm = if l % 3 == 0 {
                 RollingArm::Lammps
             } else {
@@ -243,14 +247,41 @@ fn lanes_avx512(b: &mut PairBatch, dt: f64) {
 #[test]
 #[allow(unsafe_code)]
 fn lanes_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set() {
-    check_against_scalar(evaluate_lanes);
+    check_against_scalar(evaluate_lanes, true);
     #[cfg(target_arch = "x86_64")]
     for isa in Isa::available() {
         match isa {
             Isa::Baseline => {}
             // SAFETY: `Isa::available` lists only instruction sets the CPU reports.
-            Isa::Avx2 => check_against_scalar(|b, dt| unsafe { lanes_avx2(b, dt) }),
-            Isa::Avx512 => check_against_scalar(|b, dt| unsafe { lanes_avx512(b, dt) }),
+            Isa::Avx2 => check_against_scalar(|b, dt| unsafe { lanes_avx2(b, dt) }, true),
+            Isa::Avx512 => check_against_scalar(|b, dt| unsafe { lanes_avx512(b, dt) }, true),
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn sliding_avx2(b: &mut PairBatch, dt: f64) {
+    evaluate_lanes_sliding(b, dt)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn sliding_avx512(b: &mut PairBatch, dt: f64) {
+    evaluate_lanes_sliding(b, dt)
+}
+
+#[test]
+#[allow(unsafe_code)]
+fn lanes_without_rolling_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set() {
+    check_against_scalar(evaluate_lanes_sliding, false);
+    #[cfg(target_arch = "x86_64")]
+    for isa in Isa::available() {
+        match isa {
+            Isa::Baseline => {}
+            // SAFETY: `Isa::available` lists only instruction sets the CPU reports.
+            Isa::Avx2 => check_against_scalar(|b, dt| unsafe { sliding_avx2(b, dt) }, false),
+            Isa::Avx512 => check_against_scalar(|b, dt| unsafe { sliding_avx512(b, dt) }, false),
         }
     }
 }

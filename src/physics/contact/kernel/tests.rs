@@ -1,5 +1,6 @@
 //! The kernels against each other and the JKR neck through the scalar loop.
 use super::*;
+use crate::physics::contact::batch::LaneModel;
 use crate::physics::contact::batch::tests::Rng;
 use crate::world::contact_part::{ContactPart, Parameter, PartContext, PartKind, PartOutput};
 use crate::world::{
@@ -183,16 +184,24 @@ fn every_combination_gives_the_same_bits_in_the_batched_and_the_scalar_kernel() 
         "{} reaching combinations",
         reaching.len()
     );
-    // Hertz–Mindlin alone (the batches run its lanes), then every combination together
-    // (the batches run the paper's lanes, the scalar law the others).
-    let hertz: Vec<ContactParams> = (0..3)
-        .flat_map(|_| every_combination(&mut rng))
-        .filter(|p| p.model == ContactModel::HERTZ_MINDLIN)
-        .collect();
-    assert!(LaneLaw::of_table(&hertz).hertz && !LaneLaw::of_table(&mixed).uniform);
+    // Each combination with lanes alone (the batches run its lanes), then every
+    // combination together (the batches run the lanes of the most common, the scalar law
+    // the others).
+    let mut tables = Vec::new();
+    for lanes in LaneModel::ALL {
+        let alone: Vec<ContactParams> = (0..3)
+            .flat_map(|_| every_combination(&mut rng))
+            .filter(|p| p.model == lanes.contact_model())
+            .collect();
+        let law = LaneLaw::of_table(&alone);
+        assert!(law.model == lanes && law.uniform, "{lanes:?}: {law:?}");
+        tables.push(alone);
+    }
+    assert!(!LaneLaw::of_table(&mixed).uniform);
     // The laws that reach beyond contact run in the scalar loop whatever the kernel: the
     // same bits by construction, run to cover them.
-    for table in [hertz, mixed, reaching] {
+    tables.extend([mixed, reaching]);
+    for table in tables {
         same_bits_in_both_kernels(&table, &mut rng);
     }
 }
