@@ -506,10 +506,15 @@ mod tests {
     }
 
     #[test]
-    fn the_papers_combination_and_hertz_mindlin_have_lanes() {
+    fn the_papers_combination_the_linear_law_without_rolling_and_hertz_mindlin_have_lanes() {
         assert!(ContactModel::LINEAR.has_lanes());
         assert!(ContactModel::default().has_lanes());
         assert!(ContactModel::HERTZ_MINDLIN.has_lanes());
+        assert!(ContactModel::LINEAR_SLIDING.has_lanes());
+        assert_eq!(
+            ContactModel::LINEAR_SLIDING.describe(),
+            "linear/linear/none"
+        );
         let mut rolling = ContactModel::LINEAR;
         rolling.rolling = RollingLaw::Epsd2;
         assert!(!rolling.has_lanes());

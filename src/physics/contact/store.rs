@@ -16,6 +16,14 @@ use serde::{Deserialize, Serialize};
 /// The per-step state of one contact: its history springs and this step's forces — exactly
 /// one 64-byte cache line. Whether it touches is kept apart (`ContactStore::touching`), so
 /// that the contact test of a pair that does not touch never loads this line.
+///
+/// Every law keeps this one size, the rolling spring included (zero where the laws do not
+/// roll; the twist spring, rarer, has an array of its own). A store sized by the laws — a
+/// 40-byte state and the rolling springs in an array of their own, kept only where the laws
+/// roll (`benches/ablations/rolling-history-apart.patch`) — was measured side by side on the
+/// 30 000-sphere packings: 2–4 % faster for the laws without rolling resistance on one
+/// thread and no faster on two, but 2.5–5 % slower for the paper's law, whose state then
+/// spans two streams (`benches/README.md`, 2026-12-24).
 #[derive(Debug, Default, Clone, Copy, PartialEq)]
 #[repr(C, align(64))]
 pub struct ContactState {
