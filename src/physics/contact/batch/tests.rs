@@ -205,83 +205,53 @@ fn check_hertz_against_scalar(run: impl Fn(&mut PairBatch, f64)) {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn hertz_avx2(b: &mut PairBatch, dt: f64) {
-    evaluate_lanes_hertz(b, dt)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn hertz_avx512(b: &mut PairBatch, dt: f64) {
-    evaluate_lanes_hertz(b, dt)
-}
-
-#[test]
-#[allow(unsafe_code)]
-fn hertz_lanes_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set() {
-    check_hertz_against_scalar(evaluate_lanes_hertz);
-    #[cfg(target_arch = "x86_64")]
-    for isa in Isa::available() {
-        match isa {
-            Isa::Baseline => {}
-            // SAFETY: `Isa::available` lists only instruction sets the CPU reports.
-            Isa::Avx2 => check_hertz_against_scalar(|b, dt| unsafe { hertz_avx2(b, dt) }),
-            Isa::Avx512 => check_hertz_against_scalar(|b, dt| unsafe { hertz_avx512(b, dt) }),
+/// A test that `$check` holds for the lane function `$lanes` compiled for the baseline and
+/// for every instruction set the machine has (`$extra`: the check's further arguments).
+macro_rules! on_every_instruction_set {
+    ($test:ident, $lanes:ident, $check:ident $(, $extra:expr)*) => {
+        #[test]
+        #[allow(unsafe_code)]
+        fn $test() {
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx2")]
+            fn avx2(b: &mut PairBatch, dt: f64) {
+                $lanes(b, dt)
+            }
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx512f")]
+            fn avx512(b: &mut PairBatch, dt: f64) {
+                $lanes(b, dt)
+            }
+            $check($lanes $(, $extra)*);
+            #[cfg(target_arch = "x86_64")]
+            for isa in Isa::available() {
+                match isa {
+                    Isa::Baseline => {}
+                    // SAFETY: `Isa::available` lists only instruction sets the CPU reports.
+                    Isa::Avx2 => $check(|b, dt| unsafe { avx2(b, dt) } $(, $extra)*),
+                    Isa::Avx512 => $check(|b, dt| unsafe { avx512(b, dt) } $(, $extra)*),
+                }
+            }
         }
-    }
+    };
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn lanes_avx2(b: &mut PairBatch, dt: f64) {
-    evaluate_lanes(b, dt)
-}
+on_every_instruction_set!(
+    hertz_lanes_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set,
+    evaluate_lanes_hertz,
+    check_hertz_against_scalar
+);
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn lanes_avx512(b: &mut PairBatch, dt: f64) {
-    evaluate_lanes(b, dt)
-}
+on_every_instruction_set!(
+    lanes_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set,
+    evaluate_lanes,
+    check_against_scalar,
+    true
+);
 
-#[test]
-#[allow(unsafe_code)]
-fn lanes_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set() {
-    check_against_scalar(evaluate_lanes, true);
-    #[cfg(target_arch = "x86_64")]
-    for isa in Isa::available() {
-        match isa {
-            Isa::Baseline => {}
-            // SAFETY: `Isa::available` lists only instruction sets the CPU reports.
-            Isa::Avx2 => check_against_scalar(|b, dt| unsafe { lanes_avx2(b, dt) }, true),
-            Isa::Avx512 => check_against_scalar(|b, dt| unsafe { lanes_avx512(b, dt) }, true),
-        }
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn sliding_avx2(b: &mut PairBatch, dt: f64) {
-    evaluate_lanes_sliding(b, dt)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn sliding_avx512(b: &mut PairBatch, dt: f64) {
-    evaluate_lanes_sliding(b, dt)
-}
-
-#[test]
-#[allow(unsafe_code)]
-fn lanes_without_rolling_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set() {
-    check_against_scalar(evaluate_lanes_sliding, false);
-    #[cfg(target_arch = "x86_64")]
-    for isa in Isa::available() {
-        match isa {
-            Isa::Baseline => {}
-            // SAFETY: `Isa::available` lists only instruction sets the CPU reports.
-            Isa::Avx2 => check_against_scalar(|b, dt| unsafe { sliding_avx2(b, dt) }, false),
-            Isa::Avx512 => check_against_scalar(|b, dt| unsafe { sliding_avx512(b, dt) }, false),
-        }
-    }
-}
+on_every_instruction_set!(
+    lanes_without_rolling_reproduce_the_scalar_law_bit_for_bit_on_every_instruction_set,
+    evaluate_lanes_sliding,
+    check_against_scalar,
+    false
+);
