@@ -147,7 +147,8 @@ enum Command {
         mu: f64,
         /// Schedule variants to compare, comma-separated: `single` / `multi` (bevy
         /// executor), `skin=D` (Verlet skin in diameters), `kernel=K` (contact kernel:
-        /// `scalar`, `batched` = AVX2 where present, `batched-widest`, `batched-baseline`,
+        /// `scalar`, `batched` = AVX-512 on AMD processors that have it, AVX2 on others,
+        /// `batched-widest`, `batched-baseline`,
         /// `batched-avx2`, `batched-avx512`), `rebuild=every` (rebuild the neighbour list at
         /// every step, to time the rebuild as a flowing packing needs it; `rebuild=verlet` is
         /// the default), `law=hertz` (Hertz–Mindlin matched to the packing's mean overlap),

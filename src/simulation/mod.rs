@@ -438,8 +438,9 @@ impl Simulation {
     }
 
     /// How the contact stage evaluates particle pairs (the default is
-    /// [`ContactKernel::default`](crate::physics::contact::ContactKernel): batched, on AVX2
-    /// where the machine has it; every choice gives the same bits).
+    /// [`ContactKernel::default`](crate::physics::contact::ContactKernel): batched, on
+    /// AVX-512 on an AMD processor that has it, else on AVX2 where the machine has it; every
+    /// choice gives the same bits).
     pub fn contact_kernel(&self) -> crate::physics::contact::ContactKernel {
         *self
             .world

@@ -195,16 +195,31 @@ pub enum ContactKernel {
 }
 
 impl Default for ContactKernel {
-    /// Batched, on AVX2 where the machine has it. AVX-512 is not the default: on the Xeon
-    /// (Sapphire Rapids) VM of `benches/README.md` it measured 5–10 % slower than AVX2 in the
-    /// same `unjam bench` runs (wider registers, but the stage is bound by gathering the pairs'
-    /// data, not by the arithmetic).
+    /// Batched, on the instruction set that measured fastest on the machine's make: AVX-512
+    /// on an AMD processor that has it, AVX2 on any other. In the same `unjam bench` runs
+    /// (`benches/README.md`) AVX-512 was 5–10 % slower than AVX2 on a Xeon (Sapphire Rapids)
+    /// VM, and 4–5 % faster for the paper's law and 2–4 % for Hertz–Mindlin on an AMD EPYC
+    /// one. The bits are the same on every choice.
     fn default() -> Self {
         ContactKernel::Batched(match Isa::detect() {
+            Isa::Avx512 if made_by_amd() => Isa::Avx512,
             Isa::Avx512 => Isa::Avx2,
             isa => isa,
         })
     }
+}
+
+/// Whether the processor reports AMD as its maker (CPUID leaf 0: "AuthenticAMD").
+fn made_by_amd() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        // CPUID leaf 0 exists on every x86-64 processor; the vendor's first four letters
+        // are in EBX.
+        let leaf = std::arch::x86_64::__cpuid(0);
+        leaf.ebx == u32::from_le_bytes(*b"Auth")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
 }
 
 impl ContactKernel {

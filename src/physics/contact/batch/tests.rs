@@ -255,3 +255,19 @@ on_every_instruction_set!(
     check_against_scalar,
     false
 );
+
+#[test]
+fn the_maker_read_from_cpuid_is_the_one_linux_reports() {
+    // The default kernel's choice rests on it; /proc/cpuinfo names the vendor independently.
+    let Ok(info) = std::fs::read_to_string("/proc/cpuinfo") else {
+        return;
+    };
+    let Some(vendor) = info
+        .lines()
+        .find(|l| l.starts_with("vendor_id"))
+        .and_then(|l| l.split(':').nth(1))
+    else {
+        return;
+    };
+    assert_eq!(made_by_amd(), vendor.trim() == "AuthenticAMD", "{vendor}");
+}
