@@ -33,15 +33,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if args.is_empty() {
         return Err("usage: phi_profile [--slab D] RUN_DIR [RUN_DIR...]".into());
     }
-    println!("run,t_star,region,z_lo_d,z_hi_d,spheres,phi,z");
+    // Every run's manifest, cuboid and snapshot list first, so that a wrong folder is
+    // refused before anything is written.
+    let mut runs = Vec::new();
     for dir in &args {
         let dir = std::path::Path::new(dir);
         let run = load_run(dir)?;
         let c = run
             .cuboid()
             .ok_or_else(|| format!("{}: the run sampled no φ cuboid", dir.display()))?;
+        let snapshots = read_pvd(&dir.join("particles.pvd"))?;
+        runs.push((dir, run, c, snapshots));
+    }
+    println!("run,t_star,region,z_lo_d,z_hi_d,spheres,phi,z");
+    for (dir, run, c, snapshots) in runs {
         let d = run.manifest.spec.mean_diameter().unwrap_or(1e-3);
-        for (time, file) in read_pvd(&dir.join("particles.pvd"))? {
+        for (time, file) in snapshots {
             let t = time / run.tau - run.t0;
             let f = read_points_vtu(&dir.join(&file))?;
             let radius = f.array("radius")?;
