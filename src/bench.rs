@@ -609,6 +609,20 @@ mod tests {
         assert!(v.rebuild_every_step && v.skin_d == 0.05);
         assert!(v.label().ends_with("+rebuild=every"), "{}", v.label());
         assert!(!Variant::parse("single").unwrap().rebuild_every_step);
+        let v = Variant::parse("rolling=none+kernel=scalar").unwrap();
+        assert!(v.no_rolling && !v.hertz);
+        assert!(v.label().ends_with("+scalar+rolling=none"), "{}", v.label());
+        assert!(
+            !Variant::parse("rolling=none+rolling=spring")
+                .unwrap()
+                .no_rolling
+        );
+        assert!(
+            Variant::parse("rolling=epsd2")
+                .unwrap_err()
+                .to_string()
+                .contains("`rolling=epsd2`")
+        );
         assert!(
             Variant::parse("kernel=warp")
                 .unwrap_err()
