@@ -76,7 +76,8 @@ fn every_combination(rng: &mut Rng) -> Vec<ContactParams> {
         }
     }
     // A part of one's own of each kind in place of the built-in law of its kind, on the
-    // combinations that have lanes otherwise (the paper's and Hertz–Mindlin).
+    // combinations that have lanes otherwise (the paper's, the linear law without rolling and
+    // Hertz–Mindlin).
     let own: Vec<ContactParams> = out
         .iter()
         .filter(|p| p.model.own.is_none() && p.model.has_lanes())
@@ -169,6 +170,24 @@ impl ContactPart for TestPart {
                 torque: DVec3::ZERO,
             },
         }
+    }
+}
+
+#[test]
+fn the_combinations_with_lanes_are_the_lane_models() {
+    // `ContactModel::has_lanes` (world, which cannot see the kernel) and `LaneModel::ALL`
+    // (the kernel's dispatch) list the same combinations: a lane model added to one only
+    // would run the scalar law, or claim lanes that are never run.
+    let combinations = every_combination(&mut Rng(0x1234_5678_9abc_def1));
+    for p in &combinations {
+        let in_lanes = LaneModel::ALL.iter().any(|m| m.contact_model() == p.model);
+        assert_eq!(p.model.has_lanes(), in_lanes, "{}", p.model.describe());
+    }
+    for m in LaneModel::ALL {
+        assert!(
+            combinations.iter().any(|p| p.model == m.contact_model()),
+            "{m:?} is not a registered combination"
+        );
     }
 }
 
