@@ -195,6 +195,10 @@ pub struct BenchOptions {
     /// Lateral box size in diameters (the paper: 24). A wider box holds a larger N in a
     /// column as tall as the paper's: 24 √(N / 30 000) d keeps its height.
     pub width_d: f64,
+    /// Blocks per side of a tiled packing (see [`crate::simulation::tile`]); 1 settles the
+    /// whole box from its fill. Default [`tiles_for`](crate::simulation::tile::tiles_for) the
+    /// width: 1 below 48 d.
+    pub tiles: usize,
 }
 
 /// The timing of one variant.
@@ -313,13 +317,23 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         width_d: opts.width_d,
         ..column(opts.particles, opts.mu, opts.threads)
     };
-    let path = packing_file(
+    if opts.tiles == 0 || opts.tiles > 64 {
+        return Err(UnjamError::invalid(format!(
+            "--tiles {}: use 1 (settle the whole box) to 64 blocks per side",
+            opts.tiles
+        )));
+    }
+    let tiles = opts.tiles;
+    let mut path = packing_file(
         &opts.cache,
         opts.particles,
         opts.mu,
         opts.size_spread,
         opts.width_d,
     );
+    if tiles > 1 {
+        path = path.with_extension(format!("tiled{tiles}.bin"));
+    }
     std::fs::create_dir_all(&opts.cache)
         .map_err(|e| UnjamError::invalid(format!("{}: {e}", opts.cache.display())))?;
     let criterion = SettleCriterion {
@@ -336,7 +350,9 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
     let t = Instant::now();
     // While it builds: a line every 0.05 s of settling (about every 20 s of wall time).
     let mut next = 0.05;
-    drop(
+    let mut ready = if tiles > 1 {
+        col.tiled_cached(&path, &criterion, tiles, progress)?
+    } else {
         col.settled_cached_reporting(&path, &criterion, &mut |time, ratio| {
             if time >= next - 1e-9 {
                 progress(&format!(
@@ -346,12 +362,25 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
                 ));
                 next += 0.05;
             }
-        })?,
-    );
+        })?
+    };
+    let s = crate::simulation::tile::summary(&mut ready, col.diameter, col.width_d);
+    drop(ready);
     progress(&format!(
-        "packing ready in {:.1} s",
-        t.elapsed().as_secs_f64()
+        "packing ready in {:.1} s: {} spheres, φ = {:.4} inside x, y ∈ [2 d, W − 2 d], z ∈ \
+         [2 d, 25 d], Z = {:.3}",
+        t.elapsed().as_secs_f64(),
+        s.particles,
+        s.phi,
+        s.z
     ));
+    let load_main = || {
+        if tiles > 1 {
+            col.tiled_cached(&path, &criterion, tiles, &mut |_| {})
+        } else {
+            col.settled_cached(&path, &criterion)
+        }
+    };
     // `law=hertz` and `rolling=none` time packings settled with their own laws (cached
     // beside the linear one): the linear packing is not at rest under another law.
     let stem = path
@@ -385,7 +414,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
     let hertz = match opts.variants.iter().any(|v| v.hertz) {
         false => None,
         true => {
-            let linear = col.settled_cached(&path, &criterion)?;
+            let linear = load_main()?;
             let m = col.density * std::f64::consts::PI * col.diameter.powi(3) / 6.0;
             let contact = hertz_matched(&linear, 0.5 * col.diameter, m)?;
             // E = 2 (1 − ν²) E* for the one material (ν = 0.25): what another code is given.
@@ -434,7 +463,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             };
             let mut sim = match own {
                 Some((own, own_path)) => own.settled_cached(own_path, &criterion)?,
-                None => col.settled_cached(&path, &criterion)?,
+                None => load_main()?,
             };
             if let Some(dt) = v.dt {
                 let mut clock = sim.world_mut().resource_mut::<crate::world::SimClock>();

@@ -169,6 +169,11 @@ enum Command {
         /// packing.
         #[arg(long, default_value_t = 24.0, value_name = "D")]
         width: f64,
+        /// Build a wide packing from K × K periodic blocks, each settled once and laid side
+        /// by side, then settled whole (minutes for 10⁶ spheres). Default ⌊width / 24⌋; 1
+        /// settles the whole box from its fill.
+        #[arg(long, value_name = "K")]
+        tiles: Option<usize>,
         /// Folder of the cached settled packings (default: $UNJAM_CACHE, else
         /// $XDG_CACHE_HOME/unjam, else ~/.cache/unjam).
         #[arg(long, value_name = "DIR")]
@@ -236,13 +241,14 @@ fn main() -> ExitCode {
             cache,
             size_spread,
             width,
+            tiles,
         }) => bench(
             particles,
             steps,
             threads,
             mu,
             &variants,
-            (repeat, size_spread, width),
+            (repeat, size_spread, width, tiles),
             cache,
         ),
         None => run(cli),
@@ -496,7 +502,7 @@ fn bench(
     threads: Option<usize>,
     mu: f64,
     variants: &[String],
-    (repeat, size_spread, width_d): (usize, f64, f64),
+    (repeat, size_spread, width_d, tiles): (usize, f64, f64, Option<usize>),
     cache: Option<PathBuf>,
 ) -> Result<(), Failure> {
     let cache = cache.unwrap_or_else(unjam::bench::default_cache);
@@ -513,6 +519,7 @@ fn bench(
         repeat,
         size_spread,
         width_d,
+        tiles: tiles.unwrap_or_else(|| unjam::simulation::tile::tiles_for(width_d)),
     };
     let results = unjam::bench::bench(&opts, &mut |line| eprintln!("unjam bench: {line}"))?;
     print!("{}", unjam::bench::format_results(&opts, &results));

@@ -74,7 +74,14 @@ impl Column {
 
     /// Builds the box, fills it, and returns the simulation (nothing stepped yet).
     pub fn build(&self) -> Result<Simulation> {
-        let mut sim = self.build_empty()?;
+        let sim = self.build_empty()?;
+        self.fill(sim)
+    }
+
+    /// Fills `sim` with this column's spheres at random over its floor, [0, l]² × [0, h]
+    /// (every centre at least a radius inside, so a box periodic over [0, l)² has no overlap
+    /// through its seam either).
+    pub(crate) fn fill(&self, mut sim: Simulation) -> Result<Simulation> {
         let l = self.width_d * self.diameter;
         let (lo, hi) = (DVec3::ZERO, DVec3::new(l, l, self.fill_height()));
         if self.size_spread == 0.0 {
@@ -107,29 +114,47 @@ impl Column {
 
     /// Builds the box with its walls and no particles.
     pub fn build_empty(&self) -> Result<Simulation> {
+        let mut sim = Simulation::new(self.config()?)?;
+        let l = self.width_d * self.diameter;
+        for wall in Wall::open_box(l, l, 0) {
+            sim.add_wall(wall)?;
+        }
+        Ok(sim)
+    }
+
+    /// The simulation settings of this column: its step, threads, skin d/10 and one material.
+    pub(crate) fn config(&self) -> Result<SimulationConfig> {
         if !(self.fill_fraction > 0.0 && self.fill_fraction < 0.4) {
             return Err(UnjamError::invalid(format!(
                 "fill_fraction {} must lie in (0, 0.4): random addition jams near 0.38",
                 self.fill_fraction
             )));
         }
-        let l = self.width_d * self.diameter;
-        let config = SimulationConfig {
+        Ok(SimulationConfig {
             dt: self.dt,
             threads: self.threads,
             skin: 0.1 * self.diameter,
             materials: Materials::uniform("glass", self.contact),
             ..Default::default()
-        };
-        let mut sim = Simulation::new(config)?;
-        for wall in Wall::open_box(l, l, 0) {
-            sim.add_wall(wall)?;
-        }
-        Ok(sim)
+        })
     }
 }
 
 impl Column {
+    /// What a cached packing of this column is made by: its parameters as text, less the
+    /// thread count (it changes no bit). A monodisperse column is named as it was before
+    /// sizes could spread, so that its cached packings stay valid.
+    pub(crate) fn description(&self) -> String {
+        format!(
+            "{:?}",
+            Column {
+                threads: 1,
+                ..self.clone()
+            }
+        )
+        .replace(", size_spread: 0.0", "")
+    }
+
     /// The simulation cached in `packing`, on this column's thread count: the particles, the
     /// walls and the contact history as the settle left them, so that a benchmark starts
     /// from loaded springs (it steps to the same bits as the settled simulation would have).
@@ -156,17 +181,7 @@ impl Column {
         progress: &mut dyn FnMut(f64, f64),
     ) -> Result<Simulation> {
         use crate::simulation::packing::{PACKING_VERSION, Packing};
-        // The description leaves out the thread count: it changes no bit.
-        // A monodisperse column is named as it was before sizes could spread, so that its
-        // cached packings stay valid.
-        let made_by = format!(
-            "{:?}",
-            Column {
-                threads: 1,
-                ..self.clone()
-            }
-        )
-        .replace(", size_spread: 0.0", "");
+        let made_by = self.description();
         if let Ok(p) = Packing::load(path)
             && p.made_by == made_by
         {

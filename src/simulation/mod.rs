@@ -17,6 +17,7 @@ pub mod insert;
 pub mod packing;
 pub mod settle;
 pub mod state;
+pub mod tile;
 mod walls;
 
 use crate::world::{
