@@ -14,6 +14,9 @@ use crate::simulation::column::Column;
 use crate::simulation::settle::SettleCriterion;
 use crate::world::ContactParams;
 
+mod report;
+pub use report::{MemoryBudget, format_results, peak_rss, resident};
+
 /// One schedule variant: the executor, the Verlet skin and the contact kernel.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Variant {
@@ -216,6 +219,8 @@ pub struct BenchResult {
     pub stages: Vec<(&'static str, f64)>,
     /// Candidate pairs and touching pairs at the end.
     pub pairs: (usize, usize),
+    /// Where the memory was at the end of the fastest repetition.
+    pub memory: MemoryBudget,
 }
 
 impl BenchResult {
@@ -284,8 +289,14 @@ pub fn packing_file(
     cache.join(name + ".bin")
 }
 
-/// The fastest repetition: (s per step, rebuilds, stage times, (pairs, touching)).
-type Fastest = (f64, u64, Vec<(&'static str, f64)>, (usize, usize));
+/// The fastest repetition: (s per step, rebuilds, stage times, (pairs, touching), memory).
+type Fastest = (
+    f64,
+    u64,
+    Vec<(&'static str, f64)>,
+    (usize, usize),
+    MemoryBudget,
+);
 
 /// Times every variant of `opts`; `progress` gets one line per phase.
 pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<BenchResult>> {
@@ -499,16 +510,18 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
                 let store = sim
                     .world()
                     .resource::<crate::physics::contact::ContactStore>();
+                let pairs = (store.len(), store.touching_count());
                 best = Some((
                     per_step,
                     sim.rebuilds() - r0,
                     stages,
-                    (store.len(), store.touching_count()),
+                    pairs,
+                    MemoryBudget::of(&mut sim),
                 ));
             }
         }
         times.sort_by(f64::total_cmp);
-        let (_, rebuilds, stages, pairs) = best.expect("repeat ≥ 1");
+        let (_, rebuilds, stages, pairs, memory) = best.expect("repeat ≥ 1");
         let r = BenchResult {
             variant: *v,
             particles: opts.particles,
@@ -516,6 +529,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             rebuilds,
             stages,
             pairs,
+            memory,
         };
         progress(&format!(
             "{}: {:.3} ms/step, {:.2} M particle-steps/s",
@@ -526,80 +540,6 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         out.push(r);
     }
     Ok(out)
-}
-
-/// Peak resident set size of this process, bytes (Linux `VmHWM`; None elsewhere).
-pub fn peak_rss() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
-
-/// The report of [`bench()`] as text: one summary line per variant, then the per-stage table
-/// with one column per variant.
-pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
-    use std::fmt::Write as _;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "unjam bench: {} spheres{}{}, μ_p = {}, {} steps × {} repetition(s), {} thread(s)",
-        opts.particles,
-        if opts.width_d != Column::default().width_d {
-            format!(" in a {0} d × {0} d box", opts.width_d)
-        } else {
-            String::new()
-        },
-        if opts.size_spread > 0.0 {
-            format!(
-                " (diameters uniform in [{}, {}] d)",
-                1.0 - opts.size_spread,
-                1.0 + opts.size_spread
-            )
-        } else {
-            String::new()
-        },
-        opts.mu,
-        opts.steps,
-        opts.repeat,
-        opts.threads
-    );
-    for r in results {
-        let _ = writeln!(
-            s,
-            "  {:<22} {:>8.3} ms/step (median {:.3}), {:>6.2} M particle-steps/s, {:>6.1} ns/particle-step, {} rebuilds, {} pairs ({} touching)",
-            r.variant.label(),
-            r.best() * 1e3,
-            r.median() * 1e3,
-            r.particle_steps_per_s() / 1e6,
-            1e9 / r.particle_steps_per_s(),
-            r.rebuilds,
-            r.pairs.0,
-            r.pairs.1
-        );
-    }
-    let _ = write!(s, "\n  {:<20}", "stage (ms/step)");
-    for r in results {
-        let _ = write!(s, " {:>22}", r.variant.label());
-    }
-    let _ = writeln!(s);
-    for (k, (name, _)) in results[0].stages.iter().enumerate() {
-        let _ = write!(s, "  {name:<20}");
-        for r in results {
-            let total: f64 = r.stages.iter().map(|x| x.1).sum();
-            let v = r.stages[k].1;
-            let _ = write!(s, " {:>13.3} ({:>5.1} %)", v, 100.0 * v / total.max(1e-300));
-        }
-        let _ = writeln!(s);
-    }
-    if let Some(rss) = peak_rss() {
-        let _ = writeln!(
-            s,
-            "\n  peak resident memory (VmHWM): {:.1} MB",
-            rss as f64 / 1e6
-        );
-    }
-    s
 }
 
 #[cfg(test)]

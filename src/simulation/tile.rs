@@ -134,11 +134,8 @@ impl Column {
             block.particles, block.width_d, block.width_d
         ));
         let mut config = block.config()?;
-        config.periodic = PeriodicBox::new(
-            DVec3::ZERO,
-            DVec3::new(l, l, 0.0),
-            [true, true, false],
-        )?;
+        config.periodic =
+            PeriodicBox::new(DVec3::ZERO, DVec3::new(l, l, 0.0), [true, true, false])?;
         let mut sim = Simulation::new(config)?;
         sim.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0))?;
         let mut sim = block.fill(sim)?;
@@ -326,7 +323,10 @@ pub(crate) fn tile(
     } else {
         let lo = block.periodic.lo;
         let hi = DVec3::new(lo.x + w, lo.y + w, block.periodic.hi.z);
-        (block.walls.clone(), PeriodicBox::new(lo, hi, [true, true, false])?)
+        (
+            block.walls.clone(),
+            PeriodicBox::new(lo, hi, [true, true, false])?,
+        )
     };
     Ok(SimulationState {
         periodic,
@@ -387,7 +387,14 @@ mod tests {
             .pairs
             .iter()
             .filter(|(a, b, r)| {
-                let pos = |id: u32| state.particles.iter().find(|p| p.id == id).unwrap().position;
+                let pos = |id: u32| {
+                    state
+                        .particles
+                        .iter()
+                        .find(|p| p.id == id)
+                        .unwrap()
+                        .position
+                };
                 r.touching && ((pos(*a) - pos(*b)).truncate().abs().max_element() > 0.5 * l)
             })
             .count();

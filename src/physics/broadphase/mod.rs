@@ -83,6 +83,19 @@ impl NeighborList {
         }
     }
 
+    /// Heap bytes held by the Verlet reference positions and the cell grid, for the memory
+    /// budget of `unjam bench`.
+    pub fn heap_bytes(&self) -> usize {
+        fn held<T>(v: &Vec<T>) -> usize {
+            v.capacity() * std::mem::size_of::<T>()
+        }
+        held(&self.reference)
+            + held(&self.wall_reference)
+            + held(&self.cell_of)
+            + held(&self.cell_start)
+            + held(&self.cell_rows)
+    }
+
     /// Largest displacement since the last build, m (0 before the first build).
     pub fn max_displacement(&self, positions: &[Position], threads: &Threads) -> f64 {
         if self.reference.len() != positions.len() {

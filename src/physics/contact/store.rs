@@ -146,7 +146,28 @@ pub struct ContactStore {
     pub(crate) owner_pairs: Vec<u32>,
 }
 
+/// Heap bytes a vector holds (its capacity, not its length: what the allocator gave it).
+fn held<T>(v: &Vec<T>) -> usize {
+    v.capacity() * std::mem::size_of::<T>()
+}
+
 impl ContactStore {
+    /// Heap bytes held: (history and forces, the pair lists and their indices), for the
+    /// memory budget of `unjam bench`.
+    pub fn heap_bytes(&self) -> (usize, usize) {
+        let history = held(&self.state) + held(&self.twist);
+        let lists = held(&self.i)
+            + held(&self.j)
+            + held(&self.touching)
+            + held(&self.effective_radius)
+            + held(&self.ids)
+            + held(&self.blocks)
+            + held(&self.block_pairs)
+            + held(&self.owner_start)
+            + held(&self.owner_pairs);
+        (history, lists)
+    }
+
     /// Number of candidate pairs.
     pub fn len(&self) -> usize {
         self.i.len()
@@ -277,6 +298,18 @@ pub struct WallLoad {
 }
 
 impl WallContactStore {
+    /// Heap bytes held (history, loads and the pair lists), for the memory budget of
+    /// `unjam bench`.
+    pub fn heap_bytes(&self) -> usize {
+        held(&self.row_start)
+            + held(&self.row)
+            + held(&self.wall)
+            + held(&self.state)
+            + held(&self.touching)
+            + held(&self.twist)
+            + held(&self.load)
+    }
+
     /// Number of candidate particle–wall pairs.
     pub fn len(&self) -> usize {
         self.wall.len()
