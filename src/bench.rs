@@ -15,7 +15,7 @@ use crate::simulation::settle::SettleCriterion;
 use crate::world::ContactParams;
 
 mod report;
-pub use report::{MemoryBudget, format_results, peak_rss, resident};
+pub use report::{MemoryBudget, format_results, peak_rss, reset_peak, resident};
 
 /// One schedule variant: the executor, the Verlet skin and the contact kernel.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -480,6 +480,8 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
                 let mut clock = sim.world_mut().resource_mut::<crate::world::SimClock>();
                 (clock.dt, clock.history_dt) = (dt, dt);
             }
+            // The peak from here on is the run's, not the packing's load.
+            reset_peak();
             sim.set_executor(v.executor)?;
             sim.set_skin(v.skin_d * col.diameter)?;
             sim.set_contact_kernel(v.kernel);

@@ -24,6 +24,10 @@ pub struct MemoryBudget {
     pub neighbour_grid: usize,
     /// Resident set (Linux `VmRSS`), bytes.
     pub resident: Option<u64>,
+    /// Peak resident set since [`reset_peak`] was last called (Linux `VmHWM`), bytes: the
+    /// bench resets it once the packing is loaded, so this is the peak while stepping, the
+    /// neighbour-list rebuilds included.
+    pub peak: Option<u64>,
 }
 
 impl MemoryBudget {
@@ -42,6 +46,7 @@ impl MemoryBudget {
             wall_pairs: world.resource::<WallContactStore>().heap_bytes(),
             neighbour_grid: world.resource::<NeighborList>().heap_bytes(),
             resident: resident(),
+            peak: peak_rss(),
         }
     }
 
@@ -68,6 +73,12 @@ fn status_kb(key: &str) -> Option<u64> {
     let line = s.lines().find(|l| l.starts_with(key))?;
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb * 1024)
+}
+
+/// Resets the peak resident set size ([`peak_rss`]) to the resident set now (Linux ≥ 4.0:
+/// `5` written to `/proc/self/clear_refs`); false where that is not possible.
+pub fn reset_peak() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
 }
 
 /// Resident set size of this process now, bytes (Linux `VmRSS`; None elsewhere).
@@ -156,14 +167,15 @@ pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
             rss as f64 / 1e6
         );
     }
-    if let Some(rss) = peak_rss() {
+    if let Some(rss) = m.peak {
         let _ = writeln!(
             s,
             "    {:<44} {:>8.1}  ({:.1} MB)",
-            "peak resident (VmHWM; the packing's load included)",
+            "peak resident while stepping (VmHWM)",
             rss as f64 / n,
             rss as f64 / 1e6
         );
     }
+
     s
 }

@@ -185,7 +185,24 @@ pub(crate) fn rebuild(
             })
             .collect();
         new.blocks = blocks;
-        // The block grouping keeps each pair's row i, so the counts by row still hold.
+        // What the carry-over does not read goes before the new history is allocated: the
+        // rebuild's peak is the old history and lists beside the new ones.
+        drop((pi, pj));
+        let ContactStore {
+            j: old_j,
+            state: old_state,
+            touching: old_touching_flags,
+            twist: old_twist,
+            owner_start: old_owner_start,
+            owner_pairs: old_owner_pairs,
+            i: old_i,
+            effective_radius: old_radius,
+            ids: old_ids,
+            blocks: old_blocks,
+            block_pairs: old_block_pairs,
+        } = old;
+        drop((old_i, old_radius, old_ids, old_blocks, old_block_pairs));
+        let old_was_empty = old_j.is_empty();
         let mut fill = owner_start.clone();
         let mut owner_pairs = vec![0u32; total];
         for (k, &i) in new.i.iter().enumerate() {
@@ -210,16 +227,16 @@ pub(crate) fn rebuild(
                 return None;
             }
             let oi = oi as usize;
-            let range = old.owner_start[oi] as usize..old.owner_start[oi + 1] as usize;
-            old.owner_pairs[range]
+            let range = old_owner_start[oi] as usize..old_owner_start[oi + 1] as usize;
+            old_owner_pairs[range]
                 .iter()
                 .map(|&ok| ok as usize)
-                .find(|&ok| old.j[ok] == oj)
-                .filter(|&ok| old.touching[ok])
+                .find(|&ok| old_j[ok] == oj)
+                .filter(|&ok| old_touching_flags[ok])
         };
         let mut state = vec![ContactState::default(); total];
         let mut touching = vec![false; total];
-        if !old.is_empty() {
+        if !old_was_empty {
             state
                 .par_chunks_mut(ROW_CHUNK * 8)
                 .zip(touching.par_chunks_mut(ROW_CHUNK * 8))
@@ -228,7 +245,7 @@ pub(crate) fn rebuild(
                     let base = c * ROW_CHUNK * 8;
                     for (o, (st, tc)) in st.iter_mut().zip(tc.iter_mut()).enumerate() {
                         if let Some(ok) = old_touching(base + o) {
-                            (*st, *tc) = (old.state[ok], true);
+                            (*st, *tc) = (old_state[ok], true);
                         }
                     }
                 });
@@ -237,14 +254,16 @@ pub(crate) fn rebuild(
         // and the paper's rebuild keeps its one pass).
         let twist: Vec<f64> = if !twisting {
             Vec::new()
-        } else if old.twist.is_empty() {
+        } else if old_twist.is_empty() {
             vec![0.0; total]
         } else {
             (0..total)
                 .into_par_iter()
-                .map(|k| old_touching(k).map_or(0.0, |ok| old.twist[ok]))
+                .map(|k| old_touching(k).map_or(0.0, |ok| old_twist[ok]))
                 .collect()
         };
+        drop((old_state, old_twist, old_j, old_touching_flags));
+        drop((old_owner_start, old_owner_pairs));
         new.state = state;
         new.touching = touching;
         new.twist = twist;
