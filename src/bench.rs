@@ -298,6 +298,38 @@ type Fastest = (
     MemoryBudget,
 );
 
+/// The width of the column at the paper's height for `particles` spheres, in diameters:
+/// 24 √(N / 30 000), to two decimals (the widths the cached packings are named by: 75.89 for
+/// 300 000, 138.56 for 1 000 000).
+pub fn column_width(particles: usize) -> f64 {
+    (24.0 * (particles as f64 / 30_000.0).sqrt() * 100.0).round() / 100.0
+}
+
+/// The settled column of `particles` spheres at the paper's height ([`column_width`]),
+/// μ_p = 0.5, on `threads` threads: the packing `unjam bench --particles N --width W` times,
+/// tiled as it tiles it, from the [`default_cache`] (built there first if missing).
+pub fn settled_column(particles: usize, threads: usize) -> Result<crate::Simulation> {
+    let width_d = column_width(particles);
+    let tiles = crate::simulation::tile::tiles_for(width_d);
+    let col = Column {
+        width_d,
+        ..column(particles, 0.5, threads)
+    };
+    let mut path = packing_file(&default_cache(), particles, 0.5, 0.0, width_d);
+    let criterion = SettleCriterion {
+        max_time: 1.0,
+        ..Default::default()
+    };
+    std::fs::create_dir_all(default_cache())
+        .map_err(|e| UnjamError::invalid(format!("{}: {e}", default_cache().display())))?;
+    if tiles > 1 {
+        path = path.with_extension(format!("tiled{tiles}.bin"));
+        col.tiled_cached(&path, &criterion, tiles, &mut |_| {})
+    } else {
+        col.settled_cached(&path, &criterion)
+    }
+}
+
 /// Times every variant of `opts`; `progress` gets one line per phase.
 pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<BenchResult>> {
     if opts.particles == 0 || opts.steps == 0 || opts.repeat == 0 {

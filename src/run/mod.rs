@@ -228,6 +228,8 @@ impl<'a> Run<'a> {
         let (_, derived, mass) = build::build(plan, env.threads, false)?;
         let scales = scales(plan, mass);
         let mut sim = c.sim.restore(env.threads)?;
+        drop(c.sim);
+        crate::simulation::state::return_freed_memory();
         build::install(&mut sim)?;
         sim.world_mut().insert_resource(c.extraction);
         sim.world_mut().insert_resource(c.flow);

@@ -185,7 +185,7 @@ impl Column {
         if let Ok(p) = Packing::load(path)
             && p.made_by == made_by
         {
-            return self.restore(&p);
+            return self.restore_dropping(p);
         }
         let mut sim = self.build()?;
         let m = self.density * std::f64::consts::PI * self.diameter.powi(3) / 6.0;
@@ -201,7 +201,17 @@ impl Column {
             state: crate::simulation::state::SimulationState::capture(&mut sim)?,
         }
         .save(path)?;
-        self.restore(&Packing::load(path)?)
+        drop(sim);
+        self.restore_dropping(Packing::load(path)?)
+    }
+
+    /// [`restore`](Self::restore), then drops the packing and hands the memory its load
+    /// freed back to the system ([`return_freed_memory`](crate::simulation::state::return_freed_memory)).
+    pub(crate) fn restore_dropping(&self, packing: crate::simulation::packing::Packing) -> Result<Simulation> {
+        let sim = self.restore(&packing);
+        drop(packing);
+        crate::simulation::state::return_freed_memory();
+        sim
     }
 }
 

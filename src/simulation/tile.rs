@@ -122,7 +122,7 @@ impl Column {
         if let Ok(p) = Packing::load(path)
             && p.made_by == made_by
         {
-            return self.restore(&p);
+            return self.restore_dropping(p);
         }
         let block = self.block(tiles);
         let l = block.width_d * block.diameter;
@@ -180,7 +180,8 @@ impl Column {
             state: SimulationState::capture(&mut sim)?,
         }
         .save(path)?;
-        self.restore(&Packing::load(path)?)
+        drop(sim);
+        self.restore_dropping(Packing::load(path)?)
     }
 }
 
