@@ -263,7 +263,13 @@ fn run_batched<S: Sink, const LAW: u8>(
             flags[o] = touching;
             // Pass 2 reads the state lines of the touching pairs: ask for them now, a run
             // ahead (a non-touching pair asks for the run's first line again, no branch).
+            // It also reads the partner's velocity and spin, whose row lies up to a layer of
+            // cells ahead: beyond the L2 from a few 10⁵ spheres on, and asking for them here
+            // made the 10⁶-sphere step 5–16 % faster at no cost at 30 000 (benches/README.md,
+            // 2026-12-24; asking for the positions of the partners a few pairs ahead did not).
             prefetch(&states[if touching { o } else { start }]);
+            prefetch(&inputs.vel[b]);
+            prefetch(&inputs.ang[b]);
         }
         for &o in &resets[..r] {
             states[o as usize] = ContactState::default();
