@@ -15,7 +15,8 @@ fn benches(c: &mut Criterion) {
     for &n in &sizes {
         for threads in [1, 2] {
             let mut sim = unjam::bench::settled_column(n, threads).expect("settled column");
-            sim.run(200).expect("warm-up: the list rebuilt on this thread count");
+            sim.run(200)
+                .expect("warm-up: the list rebuilt on this thread count");
             let mut g = c.benchmark_group(format!("column_n{n}_t{threads}"));
             g.sample_size(10);
             g.throughput(Throughput::Elements(n as u64));

@@ -91,7 +91,7 @@ pub fn peak_rss() -> Option<u64> {
     status_kb("VmHWM:")
 }
 
-/// The report of [`bench()`] as text: one summary line per variant, then the per-stage table
+/// The report of [`bench()`](super::bench()) as text: one summary line per variant, then the per-stage table
 /// with one column per variant.
 pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
     use std::fmt::Write as _;

@@ -229,7 +229,7 @@ impl<'a> Run<'a> {
         let scales = scales(plan, mass);
         let mut sim = c.sim.restore(env.threads)?;
         drop(c.sim);
-        crate::simulation::state::return_freed_memory();
+        crate::io::memory::return_freed_memory();
         build::install(&mut sim)?;
         sim.world_mut().insert_resource(c.extraction);
         sim.world_mut().insert_resource(c.flow);

@@ -206,11 +206,14 @@ impl Column {
     }
 
     /// [`restore`](Self::restore), then drops the packing and hands the memory its load
-    /// freed back to the system ([`return_freed_memory`](crate::simulation::state::return_freed_memory)).
-    pub(crate) fn restore_dropping(&self, packing: crate::simulation::packing::Packing) -> Result<Simulation> {
+    /// freed back to the system ([`return_freed_memory`](crate::io::memory::return_freed_memory)).
+    pub(crate) fn restore_dropping(
+        &self,
+        packing: crate::simulation::packing::Packing,
+    ) -> Result<Simulation> {
         let sim = self.restore(&packing);
         drop(packing);
-        crate::simulation::state::return_freed_memory();
+        crate::io::memory::return_freed_memory();
         sim
     }
 }

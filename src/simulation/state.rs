@@ -74,21 +74,6 @@ pub struct SimulationState {
     pub rebuilds: u64,
 }
 
-/// Hands back to the system the memory that a large load freed (a checkpoint's or a
-/// packing's state, decoded, restored and then dropped), so that the resident set is what
-/// the run holds. glibc keeps freed blocks below its mmap threshold for reuse, and after
-/// the load of a 10⁶-sphere state that was about 0.9 KB a sphere held and never used again;
-/// `malloc_trim` returns them. Nothing elsewhere.
-pub fn return_freed_memory() {
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    #[allow(unsafe_code)]
-    // SAFETY: malloc_trim only releases free heap pages; it touches no live allocation and
-    // is safe to call from any thread at any time.
-    unsafe {
-        libc::malloc_trim(0);
-    }
-}
-
 impl SimulationState {
     /// The full state of `sim` now. Forces a neighbour-list rebuild at the next step
     /// (a restored simulation has to rebuild, so the uninterrupted run rebuilds at the same

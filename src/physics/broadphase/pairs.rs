@@ -323,5 +323,5 @@ pub(crate) fn rebuild(
     // The old lists were freed: below glibc's mmap threshold (which rises up to 32 MiB as
     // large blocks are freed) they would stay resident for reuse, about 0.3 KB a sphere at
     // 10⁶ spheres between rebuilds.
-    crate::simulation::state::return_freed_memory();
+    crate::io::memory::return_freed_memory();
 }
