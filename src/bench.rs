@@ -315,19 +315,53 @@ pub fn settled_column(particles: usize, threads: usize) -> Result<crate::Simulat
         width_d,
         ..column(particles, 0.5, threads)
     };
-    let mut path = packing_file(&default_cache(), particles, 0.5, 0.0, width_d);
+    let cache = default_cache();
+    std::fs::create_dir_all(&cache)
+        .map_err(|e| UnjamError::invalid(format!("{}: {e}", cache.display())))?;
+    let path = bench_packing(&cache, &col, 0.5, tiles);
     let criterion = SettleCriterion {
         max_time: 1.0,
         ..Default::default()
     };
-    std::fs::create_dir_all(default_cache())
-        .map_err(|e| UnjamError::invalid(format!("{}: {e}", default_cache().display())))?;
+    load_or_build(&col, &path, &criterion, tiles, &mut |_| {})
+}
+
+/// The cache file of the packing `unjam bench` times for `col` at μ_p = `mu`: [`packing_file`], named
+/// `….tiledK.bin` where it is tiled K × K.
+fn bench_packing(cache: &Path, col: &Column, mu: f64, tiles: usize) -> PathBuf {
+    let path = packing_file(cache, col.particles, mu, col.size_spread, col.width_d);
     if tiles > 1 {
-        path = path.with_extension(format!("tiled{tiles}.bin"));
-        col.tiled_cached(&path, &criterion, tiles, &mut |_| {})
+        path.with_extension(format!("tiled{tiles}.bin"))
     } else {
-        col.settled_cached(&path, &criterion)
+        path
     }
+}
+
+/// The packing of `col` cached at `path`, built there first if missing: tiled `tiles` ×
+/// `tiles` where `tiles` > 1, else filled and settled whole (`progress` gets a line every
+/// 0.05 s of settling, or per phase of the tiling).
+fn load_or_build(
+    col: &Column,
+    path: &Path,
+    criterion: &SettleCriterion,
+    tiles: usize,
+    progress: &mut dyn FnMut(&str),
+) -> Result<crate::Simulation> {
+    if tiles > 1 {
+        return col.tiled_cached(path, criterion, tiles, progress);
+    }
+    let t = Instant::now();
+    let mut next = 0.05;
+    col.settled_cached_reporting(path, criterion, &mut |time, ratio| {
+        if time >= next - 1e-9 {
+            progress(&format!(
+                "  settling: t = {time:.2} s, kinetic energy {ratio:.3e} × the threshold \
+                 ({:.0} s so far)",
+                t.elapsed().as_secs_f64()
+            ));
+            next += 0.05;
+        }
+    })
 }
 
 /// Times every variant of `opts`; `progress` gets one line per phase.
@@ -367,16 +401,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         )));
     }
     let tiles = opts.tiles;
-    let mut path = packing_file(
-        &opts.cache,
-        opts.particles,
-        opts.mu,
-        opts.size_spread,
-        opts.width_d,
-    );
-    if tiles > 1 {
-        path = path.with_extension(format!("tiled{tiles}.bin"));
-    }
+    let path = bench_packing(&opts.cache, &col, opts.mu, tiles);
     std::fs::create_dir_all(&opts.cache)
         .map_err(|e| UnjamError::invalid(format!("{}: {e}", opts.cache.display())))?;
     let criterion = SettleCriterion {
@@ -391,22 +416,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         ));
     }
     let t = Instant::now();
-    // While it builds: a line every 0.05 s of settling (about every 20 s of wall time).
-    let mut next = 0.05;
-    let mut ready = if tiles > 1 {
-        col.tiled_cached(&path, &criterion, tiles, progress)?
-    } else {
-        col.settled_cached_reporting(&path, &criterion, &mut |time, ratio| {
-            if time >= next - 1e-9 {
-                progress(&format!(
-                    "  settling: t = {time:.2} s, kinetic energy {ratio:.3e} × the threshold \
-                 ({:.0} s so far)",
-                    t.elapsed().as_secs_f64()
-                ));
-                next += 0.05;
-            }
-        })?
-    };
+    let mut ready = load_or_build(&col, &path, &criterion, tiles, progress)?;
     let s = crate::simulation::tile::summary(&mut ready, col.diameter, col.width_d);
     drop(ready);
     progress(&format!(
@@ -417,13 +427,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         s.phi,
         s.z
     ));
-    let load_main = || {
-        if tiles > 1 {
-            col.tiled_cached(&path, &criterion, tiles, &mut |_| {})
-        } else {
-            col.settled_cached(&path, &criterion)
-        }
-    };
+    let load_main = || load_or_build(&col, &path, &criterion, tiles, &mut |_| {});
     // `law=hertz` and `rolling=none` time packings settled with their own laws (cached
     // beside the linear one): the linear packing is not at rest under another law.
     let stem = path
