@@ -90,6 +90,18 @@ impl Column {
         }
     }
 
+    /// This column filled over a floor, periodic along x and y over [0, l)² instead of
+    /// walled: a block to tile.
+    fn filled_periodic(&self) -> Result<Simulation> {
+        let l = self.width_d * self.diameter;
+        let mut config = self.config()?;
+        config.periodic =
+            PeriodicBox::new(DVec3::ZERO, DVec3::new(l, l, 0.0), [true, true, false])?;
+        let mut sim = Simulation::new(config)?;
+        sim.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0))?;
+        self.fill(sim)
+    }
+
     /// What a tiled packing of this column is made by (the cache's key).
     fn tiled_description(&self, tiles: usize) -> String {
         format!(
@@ -133,12 +145,7 @@ impl Column {
             "settling a periodic block of {} spheres, {:.2} d × {:.2} d",
             block.particles, block.width_d, block.width_d
         ));
-        let mut config = block.config()?;
-        config.periodic =
-            PeriodicBox::new(DVec3::ZERO, DVec3::new(l, l, 0.0), [true, true, false])?;
-        let mut sim = Simulation::new(config)?;
-        sim.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0))?;
-        let mut sim = block.fill(sim)?;
+        let mut sim = block.filled_periodic()?;
         let report = settle_reporting(&mut sim, criterion, weight, &mut |_, _| {})?;
         progress(&format!(
             "  block settled in {:.3} s simulated ({})",
@@ -358,8 +365,8 @@ mod tests {
     }
 
     /// Tiling a small settled periodic block: the copies carry every spring across their
-    /// seams, nothing is left within a radius of a side wall, N is met exactly, and the result
-    /// is at rest at once (the second settle has only the walls' strips to mend).
+    /// seams (left periodic, they step as the block does), nothing is left within a radius of
+    /// a side wall, N is met exactly, and the box closed by walls settles again.
     #[test]
     fn a_tiled_block_keeps_its_springs_across_the_seams_and_settles() {
         let col = Column {
@@ -370,12 +377,7 @@ mod tests {
         };
         let block = col.block(2);
         let l = block.width_d * block.diameter;
-        let mut config = block.config().unwrap();
-        config.periodic =
-            PeriodicBox::new(DVec3::ZERO, DVec3::new(l, l, 0.0), [true, true, false]).unwrap();
-        let mut sim = Simulation::new(config).unwrap();
-        sim.add_wall(Wall::plane(DVec3::ZERO, DVec3::Z, 0)).unwrap();
-        let mut sim = block.fill(sim).unwrap();
+        let mut sim = block.filled_periodic().unwrap();
         let weight = 2500.0 * std::f64::consts::PI * 1e-9 / 6.0 * crate::units::G * 1e-3;
         let criterion = SettleCriterion {
             max_time: 1.0,
