@@ -1,6 +1,12 @@
 //! Memory hand-back: after a large load (a checkpoint's or a packing's state) or a
 //! neighbour-list rebuild frees big buffers, the allocator is asked to return the free pages
-//! to the system, so that the resident set is what the run holds. Reads and writes nothing.
+//! to the system, so that the resident set is what the run holds; and what a buffer holds,
+//! for the memory budget of `unjam bench`. Reads and writes nothing.
+
+/// Heap bytes a vector holds: its capacity, not its length (what the allocator gave it).
+pub fn held<T>(v: &Vec<T>) -> usize {
+    v.capacity() * std::mem::size_of::<T>()
+}
 
 /// Hands back to the system the memory that a large load freed (a checkpoint's or a
 /// packing's state, decoded, restored and then dropped), so that the resident set is what

@@ -150,11 +150,7 @@ impl Column {
         progress(&format!(
             "  block settled in {:.3} s simulated ({})",
             report.time,
-            if report.converged {
-                "converged"
-            } else {
-                "stopped at the time limit"
-            }
+            outcome(&report)
         ));
         let state = SimulationState::capture(&mut sim)?;
         drop(sim);
@@ -175,11 +171,7 @@ impl Column {
         progress(&format!(
             "  settled in {:.3} s simulated ({})",
             report.time,
-            if report.converged {
-                "converged"
-            } else {
-                "stopped at the time limit"
-            }
+            outcome(&report)
         ));
         Packing {
             version: PACKING_VERSION,
@@ -189,6 +181,15 @@ impl Column {
         .save(path)?;
         drop(sim);
         self.restore_dropping(Packing::load(path)?)
+    }
+}
+
+/// How a settle ended, in words for the progress lines.
+fn outcome(report: &crate::simulation::settle::SettleReport) -> &'static str {
+    if report.converged {
+        "converged"
+    } else {
+        "stopped at the time limit"
     }
 }
 
@@ -229,11 +230,12 @@ pub(crate) fn tile(
         .collect();
     // Every copy's spheres, and which of them stay: those inside the walls by a radius.
     let copy_id = |t: usize, i: usize| (t * nb + i) as u32;
+    // Where copy t lies: column t % k, row t / k of blocks.
+    let shift = |t: usize| DVec3::new((t % k) as f64 * l, (t / k) as f64 * l, 0.0);
     let mut candidates: Vec<(usize, usize)> = Vec::with_capacity(k * k * nb);
     for t in 0..k * k {
-        let shift = DVec3::new((t % k) as f64 * l, (t / k) as f64 * l, 0.0);
         for (i, p) in block.particles.iter().enumerate() {
-            let x = wrapped[i] + shift;
+            let x = wrapped[i] + shift(t);
             let r = p.radius;
             if !closed || (x.x >= r && x.x <= w - r && x.y >= r && x.y <= w - r) {
                 candidates.push((t, i));
@@ -262,10 +264,9 @@ pub(crate) fn tile(
         .iter()
         .map(|&(t, i)| {
             let p = block.particles[i];
-            let shift = DVec3::new((t % k) as f64 * l, (t / k) as f64 * l, 0.0);
             StoredParticle {
                 id: copy_id(t, i),
-                position: wrapped[i] + shift,
+                position: wrapped[i] + shift(t),
                 ..p
             }
         })

@@ -86,9 +86,7 @@ impl NeighborList {
     /// Heap bytes held by the Verlet reference positions and the cell grid, for the memory
     /// budget of `unjam bench`.
     pub fn heap_bytes(&self) -> usize {
-        fn held<T>(v: &Vec<T>) -> usize {
-            v.capacity() * std::mem::size_of::<T>()
-        }
+        use crate::io::memory::held;
         held(&self.reference)
             + held(&self.wall_reference)
             + held(&self.cell_of)

@@ -13,6 +13,8 @@ use bevy_ecs::prelude::*;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use crate::io::memory::held;
+
 /// The per-step state of one contact: its history springs and this step's forces — exactly
 /// one 64-byte cache line. Whether it touches is kept apart (`ContactStore::touching`), so
 /// that the contact test of a pair that does not touch never loads this line.
@@ -144,11 +146,6 @@ pub struct ContactStore {
     pub(crate) owner_start: Vec<u32>,
     /// See `owner_start`.
     pub(crate) owner_pairs: Vec<u32>,
-}
-
-/// Heap bytes a vector holds (its capacity, not its length: what the allocator gave it).
-fn held<T>(v: &Vec<T>) -> usize {
-    v.capacity() * std::mem::size_of::<T>()
 }
 
 impl ContactStore {
