@@ -5,4 +5,5 @@ pub mod atomic;
 pub mod compressed;
 pub mod memory;
 pub mod series;
+pub mod stl;
 pub mod vtk;

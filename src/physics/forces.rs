@@ -8,7 +8,7 @@
 //! lists; writes Force and Torque (overwritten each step: the contact stage is also the
 //! clear-forces stage), contact history and per-contact forces, and [`StepDiagnostics`].
 
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -18,21 +18,27 @@ use crate::error::{ErrorKind, UnjamError};
 use crate::physics::broadphase::{ROW_CHUNK, single_chunk};
 use crate::physics::contact::batch::LaneLaw;
 use crate::physics::contact::kernel::{Deepest, PairInputs, StateSlice, deeper};
-use crate::physics::contact::{ContactGeometry, ContactKernel, ContactState, WallLoad, evaluate};
+use crate::physics::contact::store::NO_FACET;
+use crate::physics::contact::{
+    ContactGeometry, ContactKernel, ContactState, WallLoad, evaluate, mesh_wall,
+};
 use crate::physics::params::{Boundaries, ContactLists, StepContext};
 use crate::physics::split_at_ends;
 use crate::physics::tasks::{Across, BlockTasks, Rows, TaskWork, Waiting, task_fn};
 use crate::world::{
     AngularVelocity, Force, Gravity, Mass, MaterialId, Materials, Particle, PeriodicBox, Position,
-    Radius, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall,
+    Radius, SimClock, StepDiagnostics, Threads, Torque, TriMesh, Velocity, Wall,
 };
 
 /// The particle–wall candidates of a block: the walls by index, and per particle row the
 /// range of its wall pairs (`row_start`) and each pair's wall.
 struct WallLists<'a> {
     walls: &'a [Wall],
+    /// Each wall's mesh, by index (None for the other shapes).
+    meshes: &'a [Option<Arc<TriMesh>>],
     row_start: &'a [u32],
     wall: &'a [u16],
+    facet: &'a [u32],
 }
 
 /// Evaluates the wall contacts of particle rows `rows` — the same contact law, with the wall
@@ -43,7 +49,7 @@ fn accumulate_wall_contacts(
     inputs: &PairInputs,
     lists: &WallLists,
     rows: std::ops::Range<usize>,
-    states: StateSlice,
+    mut states: StateSlice,
     loads: &mut [WallLoad],
     out: &mut Rows,
 ) -> Deepest {
@@ -62,14 +68,41 @@ fn accumulate_wall_contacts(
     let ws = lists.row_start;
     let (base, wbase) = (rows.start, ws[rows.start] as usize);
     let mut deepest: Deepest = (0.0, usize::MAX);
+    let mut hits = Vec::new();
     for r in rows {
         let o = r - base;
-        for k in ws[r] as usize..ws[r + 1] as usize {
-            let st = &mut states.state[k - wbase];
-            let touching = &mut states.touching[k - wbase];
+        let end = ws[r + 1] as usize;
+        let mut k = ws[r] as usize;
+        while k < end {
+            let wi = lists.wall[k] as usize;
+            if let (Some(mesh), true) = (&lists.meshes[wi], lists.facet[k] != NO_FACET) {
+                // The run of this sphere's pairs on this mesh.
+                let mut e = k + 1;
+                while e < end && lists.wall[e] as usize == wi {
+                    e += 1;
+                }
+                let d = accumulate_mesh_run(
+                    inputs,
+                    lists,
+                    mesh,
+                    (r, o),
+                    (k, e, wbase),
+                    &mut states,
+                    loads,
+                    out,
+                    &mut hits,
+                );
+                deepest = deeper(deepest, d);
+                k = e;
+                continue;
+            }
+            let kk = k;
+            k += 1;
+            let st = &mut states.state[kk - wbase];
+            let touching = &mut states.touching[kk - wbase];
             let mut scratch = 0.0;
-            let twist = StateSlice::twist_of(states.twist, k - wbase, &mut scratch);
-            let wall = &lists.walls[lists.wall[k] as usize];
+            let twist = StateSlice::twist_of(states.twist, kk - wbase, &mut scratch);
+            let wall = &lists.walls[lists.wall[kk] as usize];
             let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
             let reach = if inputs.reach {
                 crate::physics::contact::reach(p, rad[r].0, *touching)
@@ -85,7 +118,7 @@ fn accumulate_wall_contacts(
                     *twist = 0.0;
                     *touching = false;
                 }
-                loads[k - wbase] = WallLoad::default();
+                loads[kk - wbase] = WallLoad::default();
                 continue;
             };
             // The wall is infinitely heavy: m* = m.
@@ -97,7 +130,7 @@ fn accumulate_wall_contacts(
             let f = evaluate(&g, p, &mut st.tangential, &mut st.rolling, twist, dt);
             out.force[o].0 += f.force;
             out.torque[o].0 += f.torque_i;
-            loads[k - wbase] = WallLoad {
+            loads[kk - wbase] = WallLoad {
                 force: f.force,
                 torque: f.torque_i,
             };
@@ -106,6 +139,106 @@ fn accumulate_wall_contacts(
             *touching = true;
             deepest = deeper(deepest, (g.overlap / rad[r].0, r));
         }
+    }
+    deepest
+}
+
+/// The pairs `k0..k1` of row `r` (block row `o`) on one mesh wall: the triangles that act
+/// ([`mesh_wall::select`]), the history handed from triangle to triangle
+/// ([`mesh_wall::history_moves`]), then each acting triangle through the contact law as a
+/// wall contact. Returns the deepest overlap.
+#[allow(clippy::too_many_arguments)]
+fn accumulate_mesh_run(
+    inputs: &PairInputs,
+    lists: &WallLists,
+    mesh: &TriMesh,
+    (r, o): (usize, usize),
+    (k0, k1, wbase): (usize, usize, usize),
+    states: &mut StateSlice,
+    loads: &mut [WallLoad],
+    out: &mut Rows,
+    hits: &mut Vec<mesh_wall::MeshHit>,
+) -> Deepest {
+    let PairInputs {
+        pos,
+        vel,
+        ang,
+        rad,
+        mass,
+        mat,
+        table,
+        n_mat,
+        dt,
+        ..
+    } = *inputs;
+    let wall = &lists.walls[lists.wall[k0] as usize];
+    let p = &table[mat[r].0 as usize * n_mat + wall.material as usize];
+    let (x, radius) = (pos[r].0, rad[r].0);
+    let (l0, l1) = (k0 - wbase, k1 - wbase);
+    let reach = |k: usize| {
+        if inputs.reach {
+            crate::physics::contact::reach(p, radius, states.touching[l0 + k])
+        } else {
+            0.0
+        }
+    };
+    let facets = &lists.facet[k0..k1];
+    mesh_wall::select(wall, mesh, x, radius, facets, reach, hits);
+    for (from, to) in mesh_wall::history_moves(mesh, facets, &states.touching[l0..l1], hits) {
+        let (from, to) = (l0 + from, l0 + to);
+        states.state[to] = states.state[from];
+        states.state[from] = ContactState::default();
+        states.touching[to] = true;
+        states.touching[from] = false;
+        if !states.twist.is_empty() {
+            states.twist[to] = states.twist[from];
+            states.twist[from] = 0.0;
+        }
+    }
+    let mut deepest: Deepest = (0.0, usize::MAX);
+    for (h, l) in hits.iter().zip(l0..l1) {
+        if !h.acts {
+            if states.touching[l] {
+                states.state[l] = ContactState::default();
+                if !states.twist.is_empty() {
+                    states.twist[l] = 0.0;
+                }
+                states.touching[l] = false;
+            }
+            loads[l] = WallLoad::default();
+            continue;
+        }
+        let mut scratch = 0.0;
+        let twist = StateSlice::twist_of(states.twist, l, &mut scratch);
+        let st = &mut states.state[l];
+        let Some(g) = ContactGeometry::sphere_surface(
+            wall,
+            h.gap,
+            h.outward,
+            x,
+            radius,
+            vel[r].0,
+            ang[r].0,
+            f64::INFINITY,
+        ) else {
+            continue;
+        };
+        let g = if !p.model.needs_mass() {
+            g
+        } else {
+            g.with_mass(mass[r].0)
+        };
+        let f = evaluate(&g, p, &mut st.tangential, &mut st.rolling, twist, dt);
+        out.force[o].0 += f.force;
+        out.torque[o].0 += f.torque_i;
+        loads[l] = WallLoad {
+            force: f.force,
+            torque: f.torque_i,
+        };
+        st.normal_force = f.normal_force;
+        st.tangential_force_sq = f.tangential_force_sq;
+        states.touching[l] = true;
+        deepest = deeper(deepest, (g.overlap / radius, r));
     }
     deepest
 }
@@ -207,10 +340,16 @@ pub fn accumulate_contact_forces(
     let wstore = &mut *wall_pairs;
     let n_wall_pairs = wstore.wall.len();
     wstore.load.resize(n_wall_pairs, WallLoad::default());
+    let meshes: Vec<Option<Arc<TriMesh>>> = walls.iter().map(Wall::mesh).collect();
+    if wstore.facet.len() != n_wall_pairs {
+        wstore.facet.resize(n_wall_pairs, NO_FACET);
+    }
     let wall_lists = WallLists {
         walls,
+        meshes: &meshes,
         row_start: &wstore.row_start,
         wall: &wstore.wall,
+        facet: &wstore.facet,
     };
     let ws = wall_lists.row_start;
     let (deep_pair, deep_wall) = threads.0.install(|| {

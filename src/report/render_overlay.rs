@@ -40,7 +40,8 @@ const WALL_GREY: [u8; 3] = [90, 90, 90];
 /// drawn as a U, not as crossing lines; a plane facing the camera, normal along ±y, is not
 /// drawn); a cylinder as the same band outside its section through its axis (a vertical
 /// silo as two bands, a drum seen along its axis as a ring); a sheet with a hole as a line
-/// `width` pixels thick, broken by the hole. Removed walls are not drawn.
+/// `width` pixels thick, broken by the hole; a mesh as the line of its section by the plane
+/// y = its point's y. Removed walls are not drawn.
 pub fn draw_walls(img: &mut Image, walls: &[Wall], view: &View, width: f64) {
     let scale = img.width as f64 / (view.hi.0 - view.lo.0);
     let drawn: Vec<Drawn> = walls
@@ -53,7 +54,10 @@ pub fn draw_walls(img: &mut Image, walls: &[Wall], view: &View, width: f64) {
                     .then(|| Drawn::Plane(n.normalize(), glam::DVec2::new(w.point.x, w.point.z)))
             }
             WallShape::Cylinder { .. } => Some(Drawn::Bounding(*w)),
-            WallShape::Orifice { .. } | WallShape::Slot { .. } => Some(Drawn::Sheet(*w)),
+            // A mesh: its section by the picture's plane through the mesh's point, as a line.
+            WallShape::Orifice { .. } | WallShape::Slot { .. } | WallShape::Mesh { .. } => {
+                Some(Drawn::Sheet(*w))
+            }
         })
         .collect();
     // Signed distance of a pixel centre from a wall, pixels: negative behind it (a sheet:

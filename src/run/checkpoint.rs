@@ -20,8 +20,9 @@ use crate::run::stages::Stages;
 /// recorder's pending wall loads; 5: wall shapes, motion and servos, outflow and insertion;
 /// 6: the species' material table; 7: the contact laws of each pair and the Hertz–Mindlin
 /// constants in it; 8: the twist history; 9: the outputs as (writer, length) pairs; 10: a
-/// pair's part of one's own and its parameters).
-pub const CHECKPOINT_VERSION: u32 = 10;
+/// pair's part of one's own and its parameters; 11: mesh walls, and the triangle of each
+/// wall pair).
+pub const CHECKPOINT_VERSION: u32 = 11;
 
 /// The file name of a run's checkpoint.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";

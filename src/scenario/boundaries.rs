@@ -517,7 +517,7 @@ fn in_plane(n: DVec3) -> DVec3 {
 
 /// Reads a wall's `velocity` (m/s) and `angular_velocity` (rad/s: a number about the wall's
 /// axis, right-handed, or a vector along it).
-fn with_motion(o: &Opts, function: &str, wall: Wall) -> ScriptResult<Wall> {
+pub(crate) fn with_motion(o: &Opts, function: &str, wall: Wall) -> ScriptResult<Wall> {
     let velocity = o.vec3("velocity")?.unwrap_or(DVec3::ZERO);
     let angular_velocity = if o.is_array("angular_velocity") {
         o.vec3("angular_velocity")?.unwrap_or(DVec3::ZERO)
@@ -535,7 +535,7 @@ fn with_motion(o: &Opts, function: &str, wall: Wall) -> ScriptResult<Wall> {
 
 /// Declares `wall` in the run being built (refused if it cuts a sphere already placed);
 /// returns its index (0-based, as `o.walls[k]` and `set_wall` count).
-fn add_wall(r: &mut RunHandle, o: &Opts, mut wall: Wall) -> ScriptResult<i64> {
+pub(crate) fn add_wall(r: &mut RunHandle, o: &Opts, mut wall: Wall) -> ScriptResult<i64> {
     let function = o.function();
     r.building(function, |b| {
         wall.material = species_of(o, &b.spec, "material")?;

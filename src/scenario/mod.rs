@@ -15,6 +15,7 @@ pub mod api;
 pub mod boundaries;
 pub mod checks;
 pub mod criteria;
+pub mod mesh;
 pub mod options;
 pub mod own_parts;
 pub mod paper;
@@ -345,6 +346,7 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
     criteria::register(&mut engine);
     paper::register(&mut engine);
     results::register_read(&mut engine, base.to_path_buf());
+    mesh::register_mesh(&mut engine, base.to_path_buf());
     let ast = engine.compile(text).map_err(|e| {
         let (line, column) = place(e.1);
         ScriptError {

@@ -14,8 +14,9 @@ use crate::simulation::state::SimulationState;
 
 /// Format version, bumped when the layout changes (old caches are then rebuilt). 3: the whole
 /// simulation state, contact history included (2 held the particles and walls only); 5: a
-/// pair's part of one's own in the material table.
-pub const PACKING_VERSION: u32 = 5;
+/// pair's part of one's own in the material table; 6: mesh walls, and the triangle of each
+/// wall pair.
+pub const PACKING_VERSION: u32 = 6;
 
 /// A settled simulation's state and what made it.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -83,7 +84,7 @@ mod tests {
         std::fs::write(&path, &bytes).unwrap();
         let e = Packing::load(&path).unwrap_err();
         assert!(
-            e.message.contains("packing version 4 (expected 5)"),
+            e.message.contains("packing version 4 (expected 6)"),
             "{}",
             e.message
         );

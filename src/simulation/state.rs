@@ -66,8 +66,9 @@ pub struct SimulationState {
     pub particles: Vec<StoredParticle>,
     /// Particle pairs of the neighbour list: (id i, id j, history and forces).
     pub pairs: Vec<(u32, u32, ContactRecord)>,
-    /// Particle–wall pairs: (particle id, wall index, history and forces).
-    pub wall_pairs: Vec<(u32, u16, ContactRecord)>,
+    /// Particle–wall pairs: (particle id, wall index, triangle of a mesh wall or
+    /// [`NO_FACET`](crate::physics::contact::store::NO_FACET), history and forces).
+    pub wall_pairs: Vec<(u32, u16, u32, ContactRecord)>,
     /// Next particle id to assign.
     pub next_id: u32,
     /// Neighbour-list rebuilds so far.
@@ -124,12 +125,14 @@ impl SimulationState {
         } else {
             Vec::new()
         };
-        let wall_pairs: Vec<(u32, u16, ContactRecord)> = if store.is_built_for(row_order.len()) {
+        let wall_pairs: Vec<(u32, u16, u32, ContactRecord)> = if store.is_built_for(row_order.len())
+        {
             (0..walls_store.len())
                 .map(|k| {
                     (
                         store.row_ids()[walls_store.row(k) as usize],
                         walls_store.wall(k),
+                        walls_store.facet(k),
                         ContactRecord::new(
                             *walls_store.state(k),
                             walls_store.twist(k),
@@ -220,12 +223,12 @@ impl SimulationState {
             .iter()
             .filter_map(|&(a, b, s)| Some((row(a)?, row(b)?, s)))
             .collect();
-        let mut wall_pairs: Vec<(u32, u16, ContactRecord)> = state
+        let mut wall_pairs: Vec<(u32, u16, u32, ContactRecord)> = state
             .wall_pairs
             .iter()
-            .filter_map(|&(a, w, s)| Some((row(a)?, w, s)))
+            .filter_map(|&(a, w, f, s)| Some((row(a)?, w, f, s)))
             .collect();
-        wall_pairs.sort_by_key(|p| (p.0, p.1));
+        wall_pairs.sort_by_key(|p| (p.0, p.1, p.2));
         let ids: Vec<u32> = state.particles.iter().map(|p| p.id).collect();
         let n = ids.len();
         sim.world_mut()

@@ -313,11 +313,11 @@ pub(crate) fn tile(
     }
     let mut wall_pairs = Vec::with_capacity(k * k * block.wall_pairs.len());
     for t in 0..k * k {
-        for &(a, wall, rec) in &block.wall_pairs {
+        for &(a, wall, facet, rec) in &block.wall_pairs {
             if let Some(ia) = index(a)
                 && kept[t * nb + ia]
             {
-                wall_pairs.push((copy_id(t, ia), wall, rec));
+                wall_pairs.push((copy_id(t, ia), wall, facet, rec));
             }
         }
     }

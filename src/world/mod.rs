@@ -4,6 +4,7 @@ pub mod contact_model;
 pub mod contact_part;
 pub mod material;
 pub mod materials;
+pub mod mesh;
 pub mod particle;
 pub mod periodic;
 pub mod resources;
@@ -14,6 +15,7 @@ pub use contact_model::{
 };
 pub use material::{CollisionReport, ContactParams, RollingArm};
 pub use materials::Materials;
+pub use mesh::{Feature, MeshKey, TriMesh};
 pub use particle::{
     AngularVelocity, Force, Inertia, Mass, MaterialId, Particle, ParticleBundle, ParticleId,
     Position, Radius, Torque, Velocity,

@@ -47,6 +47,21 @@ pub enum WallShape {
         /// Spheres inside (true) or outside (false).
         inside: bool,
     },
+    /// A triangle mesh ([`TriMesh`](crate::world::mesh::TriMesh), in the registry under
+    /// `key`), two-sided, placed rigidly: a body point b is at `point` + `rotation` (b −
+    /// `origin`) in the world (at creation `point` = `origin` and `rotation` = identity, so
+    /// body and world coincide). The wall's `normal` is the axis it may spin about, through
+    /// `point`.
+    Mesh {
+        /// The mesh's key in the registry.
+        key: crate::world::mesh::MeshKey,
+        /// The body point that `point` carries, m.
+        origin: DVec3,
+        /// The body's rotation since creation.
+        rotation: DQuat,
+        /// The farthest vertex from `origin`, m: bounds how far a turn moves the surface.
+        reach: f64,
+    },
 }
 
 /// A wall: its shape, placed by `point` and the unit `normal` (a cylinder's axis), its
@@ -110,6 +125,11 @@ fn yes() -> bool {
     true
 }
 
+/// How far around a point a mesh wall's [`Wall::nearest`] searches, as a fraction of the
+/// mesh's bounding diagonal (and never less than its grid's cell): far enough for the
+/// placement and fill checks, which ask about a sphere's radius.
+pub const MESH_SEARCH: f64 = 0.05;
+
 /// Position of a wall in the order walls were added; keys particle–wall contact history.
 #[derive(Component, Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct WallIndex(pub u16);
@@ -152,6 +172,24 @@ impl Wall {
         }
     }
 
+    /// A wall of the triangle mesh `mesh` (registered here), placed as it is, at rest, that
+    /// may spin about the axis through `point` along `axis` (normalised here).
+    pub fn of_mesh(
+        mesh: crate::world::mesh::TriMesh,
+        point: DVec3,
+        axis: DVec3,
+        material: u16,
+    ) -> Self {
+        let reach = mesh.reach_from(point);
+        let key = crate::world::mesh::register(mesh);
+        Self::plane(point, axis, material).with_shape(WallShape::Mesh {
+            key,
+            origin: point,
+            rotation: DQuat::IDENTITY,
+            reach,
+        })
+    }
+
     /// The same wall with `shape`.
     pub fn with_shape(self, shape: WallShape) -> Self {
         Self { shape, ..self }
@@ -168,12 +206,56 @@ impl Wall {
     /// nearest solid point; for a cylinder the radial distance to its surface on the spheres'
     /// side (negative on the other side). A sphere of radius R touches the wall when this is
     /// below R.
+    ///
+    /// A mesh is searched only near `x` (within [`MESH_SEARCH`] of its size): beyond that the
+    /// gap returned is that search distance, a lower bound.
     #[inline]
     pub fn distance(&self, x: DVec3) -> f64 {
         match self.shape {
             WallShape::Plane => (x - self.point).dot(self.normal),
             _ => self.nearest(x).0,
         }
+    }
+
+    /// For a mesh wall: the body-frame point of the world point `x`.
+    #[inline]
+    pub fn to_body(&self, x: DVec3) -> DVec3 {
+        match self.shape {
+            WallShape::Mesh {
+                origin, rotation, ..
+            } => origin + rotation.inverse() * (x - self.point),
+            _ => x,
+        }
+    }
+
+    /// For a mesh wall: the world direction of the body-frame direction `d`.
+    #[inline]
+    pub fn to_world_direction(&self, d: DVec3) -> DVec3 {
+        match self.shape {
+            WallShape::Mesh { rotation, .. } => rotation * d,
+            _ => d,
+        }
+    }
+
+    /// A mesh wall's mesh (None for the other shapes, or a key this process never registered).
+    pub fn mesh(&self) -> Option<std::sync::Arc<crate::world::mesh::TriMesh>> {
+        match self.shape {
+            WallShape::Mesh { key, .. } => crate::world::mesh::registry(key),
+            _ => None,
+        }
+    }
+
+    /// As [`nearest`](Self::nearest), against one triangle `facet` of a mesh wall (`mesh` its
+    /// mesh): (gap, outward unit vector in the world, the feature of the nearest point).
+    #[inline]
+    pub fn facet_gap(
+        &self,
+        mesh: &crate::world::mesh::TriMesh,
+        facet: u32,
+        x: DVec3,
+    ) -> (f64, DVec3, crate::world::mesh::Feature) {
+        let (d, n, f) = mesh.gap(facet as usize, self.to_body(x));
+        (d, self.to_world_direction(n), f)
     }
 
     /// (gap, unit vector from the wall's nearest surface point towards `x`): the gap of
@@ -214,6 +296,16 @@ impl Wall {
                 };
                 edge(x - (self.point + qa * u + qb * v), n, h)
             }
+            WallShape::Mesh { .. } => {
+                let Some(mesh) = self.mesh() else {
+                    return (f64::INFINITY, n);
+                };
+                let search = (MESH_SEARCH * (mesh.hi - mesh.lo).length()).max(mesh.grid.cell);
+                match mesh.nearest_within(self.to_body(x), search) {
+                    Some((d, out)) => (d, self.to_world_direction(out)),
+                    None => (search, n),
+                }
+            }
             WallShape::Cylinder { radius, inside } => {
                 let radial = rel - rel.dot(n) * n;
                 let rho = radial.length();
@@ -246,10 +338,14 @@ impl Wall {
     /// turns by ω_w Δt about the normal (the other shapes are symmetric about their axis).
     pub fn advance(&mut self, dt: f64) {
         self.point += self.velocity * dt;
-        if let WallShape::Slot { u, .. } = &mut self.shape
-            && self.angular_velocity != DVec3::ZERO
-        {
-            *u = (DQuat::from_scaled_axis(self.angular_velocity * dt) * *u).normalize();
+        if self.angular_velocity == DVec3::ZERO {
+            return;
+        }
+        let turn = DQuat::from_scaled_axis(self.angular_velocity * dt);
+        match &mut self.shape {
+            WallShape::Slot { u, .. } => *u = (turn * *u).normalize(),
+            WallShape::Mesh { rotation, .. } => *rotation = (turn * *rotation).normalize(),
+            _ => {}
         }
     }
 
@@ -264,6 +360,12 @@ impl Wall {
                 },
                 WallShape::Slot { u: u0, .. },
             ) => (u - u0).length() * half_u.hypot(half_v),
+            (
+                WallShape::Mesh {
+                    rotation, reach, ..
+                },
+                WallShape::Mesh { rotation: r0, .. },
+            ) => rotation.angle_between(r0) * reach,
             _ => 0.0,
         };
         (self.point - earlier.point).length() + turn
@@ -314,6 +416,30 @@ impl Wall {
         };
         match self.shape {
             WallShape::Plane => Ok(()),
+            WallShape::Mesh {
+                key,
+                origin,
+                rotation,
+                reach,
+            } => {
+                if crate::world::mesh::registry(key).is_none() {
+                    return Err(format!(
+                        "the mesh {:016x} is not loaded in this process (a checkpoint's mesh \
+                         is found again from its script's `mesh` verb: the file changed, or \
+                         the script no longer loads it)",
+                        key.0
+                    ));
+                }
+                if !(origin.is_finite()
+                    && rotation.is_finite()
+                    && rotation.is_normalized()
+                    && reach.is_finite()
+                    && reach >= 0.0)
+                {
+                    return Err("the mesh's placement must be finite".to_string());
+                }
+                Ok(())
+            }
             WallShape::Orifice { radius } => positive("the hole's radius", radius),
             WallShape::Cylinder { radius, .. } => positive("the cylinder's radius", radius),
             WallShape::Slot { half_u, half_v, u } => {
@@ -347,7 +473,9 @@ impl Wall {
             let invariant = match self.shape {
                 WallShape::Plane => self.normal.dot(e).abs() < 1e-12,
                 WallShape::Cylinder { .. } => self.normal.cross(e).length() < 1e-12,
-                WallShape::Orifice { .. } | WallShape::Slot { .. } => false,
+                WallShape::Orifice { .. } | WallShape::Slot { .. } | WallShape::Mesh { .. } => {
+                    false
+                }
             };
             if !invariant {
                 return Some(format!(
@@ -387,6 +515,14 @@ impl Wall {
                 n(2.0 * half_u),
                 n(2.0 * half_v)
             ),
+            WallShape::Mesh { .. } => match self.mesh() {
+                Some(m) => format!(
+                    "the mesh {} ({} triangles) placed at {p} m",
+                    m.name,
+                    m.triangles.len()
+                ),
+                None => format!("an unloaded mesh placed at {p} m"),
+            },
             WallShape::Cylinder { radius, inside } => format!(
                 "the cylinder of radius {} m about the axis through {p} m along {a} (spheres {})",
                 n(radius),

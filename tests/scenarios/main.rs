@@ -12,6 +12,7 @@ mod extension;
 mod extraction;
 mod full_disk;
 mod kill_soak;
+mod meshes;
 mod periodic;
 mod preparation;
 mod protocol_once;

@@ -13,6 +13,7 @@ mod epsd2_incline;
 mod guards;
 mod history_survives_removal;
 mod incline_friction;
+mod mesh_walls;
 mod moving_walls;
 mod neighbor_list;
 mod oblique_impact;

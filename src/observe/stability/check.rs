@@ -285,7 +285,7 @@ pub fn sphere_inputs(
         let Some(wall) = walls.get(wall_pairs.wall(k) as usize) else {
             continue;
         };
-        let (gap, outward) = wall.nearest(p.position[r].0);
+        let (gap, outward) = wall_pairs.surface_gap(k, walls, p.position[r].0);
         let radius = p.radius[r].0;
         let overlap = radius - gap;
         let params = materials.pair(p.material[r].0, wall.material);

@@ -7,9 +7,10 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use super::{NeighborList, ROW_CHUNK};
+use crate::physics::contact::store::NO_FACET;
 use crate::physics::contact::{ContactState, ContactStore, WallContactStore};
 use crate::physics::split_at_ends;
-use crate::world::{ParticleId, Position, Radius, Threads, Wall};
+use crate::world::{ParticleId, Position, Radius, Threads, TriMesh, Wall};
 
 /// Builds the candidate pairs from the current cell list and carries history over from the
 /// old lists by particle id. `twisting`: the run's laws twist, so the twist springs are kept
@@ -284,30 +285,54 @@ pub(crate) fn rebuild(
             ..Default::default()
         };
         w.row_start.push(0);
+        // A mesh wall lists one pair per triangle within reach, in ascending triangle order.
+        let meshes: Vec<Option<std::sync::Arc<TriMesh>>> =
+            walls.iter().map(|(_, wall)| wall.mesh()).collect();
+        let mut near: Vec<u32> = Vec::new();
+        let mut scratch: Vec<u32> = Vec::new();
         for r in 0..n {
             let x = pos[r].0;
             let cut = rad[r].0 + skin;
-            for (index, wall) in walls {
-                if !(wall.active && wall.distance(x) < cut) {
+            let or = from_old[r];
+            let old_range = if or != u32::MAX {
+                old_walls.row_start[or as usize] as usize
+                    ..old_walls.row_start[or as usize + 1] as usize
+            } else {
+                0..0
+            };
+            for ((index, wall), mesh) in walls.iter().zip(&meshes) {
+                if !wall.active {
                     continue;
                 }
-                let mut history = (ContactState::default(), false, 0.0);
-                let or = from_old[r];
-                if or != u32::MAX {
-                    let or = or as usize;
-                    let range =
-                        old_walls.row_start[or] as usize..old_walls.row_start[or + 1] as usize;
-                    if let Some(ok) = range.into_iter().find(|&k| old_walls.wall[k] == *index) {
+                near.clear();
+                match mesh {
+                    Some(m) => {
+                        let xb = wall.to_body(x);
+                        let c = DVec3::splat(cut);
+                        if xb.cmpge(m.lo - c).all() && xb.cmple(m.hi + c).all() {
+                            m.for_each_within(xb, cut, &mut scratch, |t| near.push(t as u32));
+                        }
+                    }
+                    None if wall.distance(x) < cut => near.push(NO_FACET),
+                    None => {}
+                }
+                for &facet in &near {
+                    let mut history = (ContactState::default(), false, 0.0);
+                    if let Some(ok) = old_range
+                        .clone()
+                        .find(|&k| old_walls.wall[k] == *index && old_walls.facet(k) == facet)
+                    {
                         let twist = old_walls.twist.get(ok).copied().unwrap_or(0.0);
                         history = (old_walls.state[ok], old_walls.touching[ok], twist);
                     }
-                }
-                w.row.push(r as u32);
-                w.wall.push(*index);
-                w.state.push(history.0);
-                w.touching.push(history.1);
-                if twisting {
-                    w.twist.push(history.2);
+                    w.row.push(r as u32);
+                    w.wall.push(*index);
+                    w.facet.push(facet);
+                    w.state.push(history.0);
+                    w.touching.push(history.1);
+                    if twisting {
+                        w.twist.push(history.2);
+                    }
                 }
             }
             w.row_start.push(w.wall.len() as u32);

@@ -12,6 +12,7 @@ pub mod cohesion_sjkr;
 pub mod hertz;
 pub mod kernel;
 pub mod linear_spring_dashpot;
+pub mod mesh_wall;
 pub mod mindlin;
 pub mod own_part;
 pub mod rolling_resistance;
@@ -191,6 +192,24 @@ impl ContactGeometry {
         reach: f64,
     ) -> Option<Self> {
         let (dist, outward) = wall.nearest(x);
+        Self::sphere_surface(wall, dist, outward, x, r, v, w, reach)
+    }
+
+    /// As [`sphere_wall_within`](Self::sphere_wall_within), with the gap `dist` (m) and the
+    /// unit vector `outward` from the wall's nearest surface point towards the centre given
+    /// (a mesh wall's triangle supplies them).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn sphere_surface(
+        wall: &Wall,
+        dist: f64,
+        outward: DVec3,
+        x: DVec3,
+        r: f64,
+        v: DVec3,
+        w: DVec3,
+        reach: f64,
+    ) -> Option<Self> {
         if dist >= r + reach {
             return None;
         }

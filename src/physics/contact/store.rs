@@ -264,6 +264,9 @@ impl ContactStore {
     }
 }
 
+/// The facet of a wall pair whose wall is not a mesh.
+pub const NO_FACET: u32 = u32::MAX;
+
 /// Particle–wall candidate pairs (distance below R + skin), grouped by particle row, with
 /// history and this step's forces.
 #[derive(Resource, Debug, Default, Clone)]
@@ -274,6 +277,9 @@ pub struct WallContactStore {
     pub(crate) row: Vec<u32>,
     /// Wall index per pair.
     pub(crate) wall: Vec<u16>,
+    /// The triangle of a mesh wall's pair, [`NO_FACET`] for the other walls. A mesh's pairs
+    /// of one sphere follow each other in ascending triangle order.
+    pub(crate) facet: Vec<u32>,
     /// History and forces per pair.
     pub(crate) state: Vec<ContactState>,
     /// Whether each pair overlapped this step.
@@ -301,6 +307,7 @@ impl WallContactStore {
         held(&self.row_start)
             + held(&self.row)
             + held(&self.wall)
+            + held(&self.facet)
             + held(&self.state)
             + held(&self.touching)
             + held(&self.twist)
@@ -342,6 +349,30 @@ impl WallContactStore {
         self.wall[k]
     }
 
+    /// The mesh triangle of pair `k` ([`NO_FACET`] for a wall that is not a mesh).
+    pub fn facet(&self, k: usize) -> u32 {
+        self.facet.get(k).copied().unwrap_or(NO_FACET)
+    }
+
+    /// (gap, outward unit vector) of pair `k`'s sphere centred at `x` against its wall
+    /// (`walls` by index): against its triangle for a mesh wall, as
+    /// [`Wall::nearest`](crate::world::Wall::nearest) for the others.
+    pub fn surface_gap(
+        &self,
+        k: usize,
+        walls: &[crate::world::Wall],
+        x: glam::DVec3,
+    ) -> (f64, glam::DVec3) {
+        let wall = &walls[self.wall[k] as usize];
+        match (self.facet(k), wall.mesh()) {
+            (f, Some(mesh)) if f != NO_FACET => {
+                let (d, n, _) = wall.facet_gap(&mesh, f, x);
+                (d, n)
+            }
+            _ => wall.nearest(x),
+        }
+    }
+
     /// The history and forces of pair `k`.
     pub fn state(&self, k: usize) -> &ContactState {
         &self.state[k]
@@ -364,8 +395,9 @@ impl WallContactStore {
     }
 
     /// The history-only counterpart of [`ContactStore::from_history`]: `pairs` are
-    /// (particle row, wall index, record), sorted by row; `rows` is the number of particle rows.
-    pub fn from_history(rows: usize, pairs: &[(u32, u16, ContactRecord)]) -> Self {
+    /// (particle row, wall index, mesh triangle or [`NO_FACET`], record), sorted by row, then
+    /// wall, then triangle; `rows` is the number of particle rows.
+    pub fn from_history(rows: usize, pairs: &[(u32, u16, u32, ContactRecord)]) -> Self {
         let mut row_start = vec![0u32; rows + 1];
         for p in pairs {
             row_start[p.0 as usize + 1] += 1;
@@ -377,9 +409,10 @@ impl WallContactStore {
             row_start,
             row: pairs.iter().map(|p| p.0).collect(),
             wall: pairs.iter().map(|p| p.1).collect(),
-            state: pairs.iter().map(|p| p.2.state()).collect(),
-            touching: pairs.iter().map(|p| p.2.touching).collect(),
-            twist: history_twist(pairs.iter().map(|p| &p.2)),
+            facet: pairs.iter().map(|p| p.2).collect(),
+            state: pairs.iter().map(|p| p.3.state()).collect(),
+            touching: pairs.iter().map(|p| p.3.touching).collect(),
+            twist: history_twist(pairs.iter().map(|p| &p.3)),
             load: Vec::new(),
         }
     }

@@ -172,7 +172,7 @@ pub fn write_snapshot(
             let r = walls.row(c) as usize;
             let w = walls.wall(c);
             let x = shown(rows[r].1);
-            let (gap, outward) = walls_now[w as usize].nearest(x);
+            let (gap, outward) = walls.surface_gap(c, &walls_now, x);
             // δ = R − gap, so R − δ/2 = (R + gap)/2.
             let arm = 0.5 * (rows[r].5 + gap);
             let n = wpoints.len() as u32 / 3;

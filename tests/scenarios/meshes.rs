@@ -1,0 +1,132 @@
+//! The `mesh` verb: a wall from an STL file. A run on a meshed floor writes the mesh's load
+//! in `series.csv` like any wall's; every bad mesh or option is refused at its line, naming
+//! what is wrong.
+
+use glam::DVec3;
+use unjam::io::stl::write_triangles;
+
+use crate::common::*;
+
+/// The square [0, 6 mm]² in z = 0 as two triangles, in millimetres.
+fn floor_mm() -> Vec<[DVec3; 3]> {
+    let (a, b, c, d) = (
+        DVec3::ZERO,
+        DVec3::new(6.0, 0.0, 0.0),
+        DVec3::new(6.0, 6.0, 0.0),
+        DVec3::new(0.0, 6.0, 0.0),
+    );
+    vec![[a, b, c], [a, c, d]]
+}
+
+/// A script on a box whose floor is the mesh `mesh_line` (line 3) over a plane floor 1 mm
+/// below; 60 spheres poured in.
+fn script(mesh_line: &str) -> String {
+    format!(
+        r#"let r = new_run("m", #{{ dt: 1e-5, seed: 1 }});
+r.material(#{{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 }});
+{mesh_line}
+r.wall(#{{ point: [0.0, 0.0, 0.0], normal: [1.0, 0.0, 0.0] }});
+r.wall(#{{ point: [0.006, 0.0, 0.0], normal: [-1.0, 0.0, 0.0] }});
+r.wall(#{{ point: [0.0, 0.0, 0.0], normal: [0.0, 1.0, 0.0] }});
+r.wall(#{{ point: [0.0, 0.006, 0.0], normal: [0.0, -1.0, 0.0] }});
+r.wall(#{{ point: [0.0, 0.0, -0.001], normal: [0.0, 0.0, 1.0] }});
+r.fill(#{{ count: 60, diameter: 0.001, lo: [0.0, 0.0, 0.0], hi: [0.006, 0.006, 0.006] }});
+r.sample(#{{ every: 1e-3 }});
+r.run_for(#{{ time: 0.05 }});
+r.execute();
+"#
+    )
+}
+
+#[test]
+fn a_meshed_floor_carries_the_pour() {
+    let dir = fresh_dir("mesh-floor");
+    write_triangles(&dir.join("floor.stl"), &floor_mm()).unwrap();
+    let text = script(r#"r.mesh(#{ file: "floor.stl", scale: 0.001 });"#);
+    let _ = run_text(&dir, &text, &[]).unwrap();
+    let rows = read_csv(&dir.join("m").join("series.csv"));
+    let last = rows.last().unwrap();
+    let key = rows[0]
+        .keys()
+        .find(|k| k.as_str() == "wall1_fz_N")
+        .unwrap_or_else(|| {
+            panic!(
+                "no load column of the mesh (wall 1) in {:?}",
+                rows[0].keys()
+            )
+        })
+        .clone();
+    // 0.05 s after the pour starts the spheres lie on the mesh: it carries their weight
+    // (pushed down), the plane floor below it nothing.
+    let weight = 60.0 * 2500.0 * std::f64::consts::PI / 6.0 * 1e-9 * 9.81;
+    let fz = last[&key];
+    assert!(fz < -0.5 * weight, "the mesh carries {fz} N of {weight} N");
+    let below = key.replace("wall1_", "wall6_");
+    assert_eq!(last[&below], 0.0, "the plane under the mesh was reached");
+}
+
+#[test]
+fn bad_meshes_and_options_are_refused_at_their_line() {
+    let dir = fresh_dir("mesh-bad");
+    write_triangles(&dir.join("floor.stl"), &floor_mm()).unwrap();
+    let mut flat = floor_mm();
+    flat.push([
+        DVec3::ZERO,
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(3.0, 3.0, 0.0),
+    ]);
+    write_triangles(&dir.join("degenerate.stl"), &flat).unwrap();
+    std::fs::write(dir.join("empty.stl"), "").unwrap();
+    std::fs::write(
+        dir.join("notes.stl"),
+        "a text file named .stl, long enough to be taken for a binary header by a careless reader",
+    )
+    .unwrap();
+    let cases: [(&str, &str); 8] = [
+        (r#"r.mesh(#{ file: "floor.stl" });"#, "missing `scale`"),
+        (
+            r#"r.mesh(#{ file: "floor.stl", scale: 0.0 });"#,
+            "`scale` = 0 must be positive",
+        ),
+        (
+            r#"r.mesh(#{ file: "empty.stl", scale: 0.001 });"#,
+            "empty.stl is empty",
+        ),
+        (
+            r#"r.mesh(#{ file: "notes.stl", scale: 0.001 });"#,
+            "is not a binary STL file",
+        ),
+        (
+            r#"r.mesh(#{ file: "missing.stl", scale: 0.001 });"#,
+            "cannot read the STL file",
+        ),
+        (
+            r#"r.mesh(#{ file: "degenerate.stl", scale: 0.001 });"#,
+            "triangle 2 is degenerate",
+        ),
+        (
+            r#"r.mesh(#{ file: "floor.stl", scale: 0.001, size: 2 });"#,
+            "unknown option `size`",
+        ),
+        (
+            r#"r.periodic(#{ x: [0.0, 0.006] }); r.mesh(#{ file: "floor.stl", scale: 0.001 });"#,
+            "periodic axis x",
+        ),
+    ];
+    for (line, says) in cases {
+        let e = run_text(&dir, &script(line), &[]).unwrap_err();
+        assert_eq!(e.line, Some(3), "{line}: {e:?}");
+        assert!(
+            e.message.contains(says),
+            "{line}: `{}` lacks `{says}`",
+            e.message
+        );
+    }
+    // A mesh that cuts a sphere placed before it.
+    let text = script(
+        r#"r.sphere(#{ position: [0.003, 0.003, 0.0003], diameter: 0.001 }); r.mesh(#{ file: "floor.stl", scale: 0.001 });"#,
+    );
+    let e = run_text(&dir, &text, &[]).unwrap_err();
+    assert_eq!(e.line, Some(3));
+    assert!(e.message.contains("cuts"), "{}", e.message);
+}
