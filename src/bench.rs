@@ -8,133 +8,39 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::error::{Result, UnjamError};
-use crate::physics::contact::ContactKernel;
-use crate::schedule::{Executor, StepSystems};
+use crate::schedule::StepSystems;
 use crate::simulation::column::Column;
 use crate::simulation::settle::SettleCriterion;
 use crate::world::ContactParams;
 
 mod report;
+mod variant;
 pub use report::{MemoryBudget, format_results, peak_rss, reset_peak, resident};
+pub use variant::Variant;
 
-/// One schedule variant: the executor, the Verlet skin and the contact kernel.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Variant {
-    /// The bevy executor of the step schedule.
-    pub executor: Executor,
-    /// Verlet skin in diameters (the default 0.1).
-    pub skin_d: f64,
-    /// How the contact stage evaluates pairs (default: batched on the widest SIMD).
-    pub kernel: ContactKernel,
-    /// Rebuild the neighbour list at every step instead of when the Verlet skin requires it
-    /// (`rebuild=every`: times the rebuild itself, as in a flowing packing).
-    pub rebuild_every_step: bool,
-    /// Hertz–Mindlin instead of the paper's law (`law=hertz`): a packing settled with it, its
-    /// constants matched to the linear packing (see [`hertz_matched`]), at [`HERTZ_DT`].
-    pub hertz: bool,
-    /// A time step of its own, s (`dt=S`; default the packing's).
-    pub dt: Option<f64>,
-    /// The paper's linear law without its rolling spring (`rolling=none`, LAMMPS's
-    /// `gran/hooke/history`): a packing settled with it (Hertz–Mindlin has none already).
-    pub no_rolling: bool,
-}
-
-impl Default for Variant {
-    fn default() -> Self {
-        Self {
-            executor: Executor::SingleThreaded,
-            skin_d: 0.1,
-            kernel: ContactKernel::default(),
-            rebuild_every_step: false,
-            hertz: false,
-            dt: None,
-            no_rolling: false,
-        }
+/// Replaces the open box's five planes (the floor, then x = 0, x = l, y = 0, y = l, as
+/// [`Wall::open_box`](crate::world::Wall::open_box) lays them) by one mesh of the same box,
+/// 10 triangles reaching twice the packing's top; the wall contacts start again from no
+/// history (the warm-up lets them load).
+fn mesh_box(sim: &mut crate::simulation::Simulation) -> Result<()> {
+    let walls = sim.walls();
+    let (lx, ly) = (walls[2].point.x, walls[4].point.y);
+    let top = sim
+        .particles()
+        .iter()
+        .map(|p| p.position.z + p.radius)
+        .fold(0.0, f64::max);
+    let mesh = crate::world::TriMesh::open_box(lx, ly, 2.0 * top);
+    sim.update_wall(0, |w| {
+        crate::world::Wall::of_mesh(mesh, glam::DVec3::ZERO, glam::DVec3::Z, w.material)
+    })?;
+    for k in 1..5 {
+        sim.update_wall(k, |w| crate::world::Wall {
+            active: false,
+            ..*w
+        })?;
     }
-}
-
-impl Variant {
-    /// Parses `single`, `multi`, `skin=0.2`, `kernel=scalar` (or `batched`,
-    /// `batched-baseline`, `batched-avx2`, `batched-avx512`), `rebuild=every|verlet`,
-    /// `law=linear|hertz`, `rolling=none|spring`, `dt=S` or combinations joined by `+`
-    /// (`multi+skin=0.05`); unnamed settings keep their defaults.
-    pub fn parse(text: &str) -> Result<Self> {
-        let mut v = Variant::default();
-        for part in text.split('+').map(str::trim) {
-            match part {
-                "single" => v.executor = Executor::SingleThreaded,
-                "multi" => v.executor = Executor::MultiThreaded,
-                p if p.starts_with("skin=") => {
-                    let s: f64 = p[5..].parse().map_err(|_| {
-                        UnjamError::invalid(format!(
-                            "--variants: `{p}`: the skin is a number of diameters"
-                        ))
-                    })?;
-                    if !(s > 0.0 && s.is_finite() && s <= 2.0) {
-                        return Err(UnjamError::invalid(format!(
-                            "--variants: `{p}`: the skin must lie in (0, 2] diameters"
-                        )));
-                    }
-                    v.skin_d = s;
-                }
-                "rebuild=every" => v.rebuild_every_step = true,
-                "law=hertz" => v.hertz = true,
-                "law=linear" => v.hertz = false,
-                "rolling=none" => v.no_rolling = true,
-                "rolling=spring" => v.no_rolling = false,
-                p if p.starts_with("dt=") => {
-                    let dt: f64 = p[3..].parse().map_err(|_| {
-                        UnjamError::invalid(format!(
-                            "--variants: `{p}`: the step is a number of seconds"
-                        ))
-                    })?;
-                    if !(dt > 0.0 && dt.is_finite() && dt <= 1e-3) {
-                        return Err(UnjamError::invalid(format!(
-                            "--variants: `{p}`: the step must lie in (0, 1e-3] s"
-                        )));
-                    }
-                    v.dt = Some(dt);
-                }
-                "rebuild=verlet" => v.rebuild_every_step = false,
-                p if p.starts_with("kernel=") => {
-                    v.kernel = ContactKernel::parse(&p[7..])
-                        .map_err(|e| UnjamError::invalid(format!("--variants: `{p}`: {e}")))?;
-                }
-                other => {
-                    return Err(UnjamError::invalid(format!(
-                        "--variants: unknown variant `{other}` (use single, multi, skin=D, \
-                         kernel=K, rebuild=every|verlet, law=linear|hertz, rolling=none|spring, dt=S, \
-                         joined by +)"
-                    )));
-                }
-            }
-        }
-        Ok(v)
-    }
-
-    /// A label for tables.
-    pub fn label(&self) -> String {
-        let e = match self.executor {
-            Executor::SingleThreaded => "single",
-            Executor::MultiThreaded => "multi",
-        };
-        let rebuild = if self.rebuild_every_step {
-            "+rebuild=every"
-        } else {
-            ""
-        };
-        let law = match (self.hertz, self.no_rolling) {
-            (true, _) => "+law=hertz",
-            (false, true) => "+rolling=none",
-            (false, false) => "",
-        };
-        let dt = self.dt.map(|d| format!("+dt={d:e}")).unwrap_or_default();
-        format!(
-            "{e}+skin={}+{}{rebuild}{law}{dt}",
-            self.skin_d,
-            self.kernel.name()
-        )
-    }
+    Ok(())
 }
 
 /// The step of the Hertz–Mindlin packing, s: the Hertz check takes the tangent stiffness at
@@ -521,6 +427,9 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             sim.set_executor(v.executor)?;
             sim.set_skin(v.skin_d * col.diameter)?;
             sim.set_contact_kernel(v.kernel);
+            if v.mesh_walls {
+                mesh_box(&mut sim)?;
+            }
             sim.world_mut()
                 .resource_mut::<crate::physics::broadphase::NeighborList>()
                 .rebuild_every_step = v.rebuild_every_step;
@@ -596,51 +505,5 @@ mod tests {
         assert_eq!(name(spread), "packing-30000-mu0.5-spread0.2.bin");
         let wide = packing_file(c, 300_000, 0.5, 0.0, 76.0);
         assert_eq!(name(wide), "packing-300000-mu0.5-width76.bin");
-    }
-
-    #[test]
-    fn variants_parse_and_refuse_nonsense() {
-        assert_eq!(Variant::parse("single").unwrap(), Variant::default());
-        let v = Variant::parse("multi+skin=0.05").unwrap();
-        assert_eq!((v.executor, v.skin_d), (Executor::MultiThreaded, 0.05));
-        assert!(
-            Variant::parse("skin=-1")
-                .unwrap_err()
-                .to_string()
-                .contains("(0, 2]")
-        );
-        let v = Variant::parse("single+kernel=scalar").unwrap();
-        assert_eq!(v.kernel, ContactKernel::Scalar);
-        assert!(v.label().ends_with("+scalar"), "{}", v.label());
-        let v = Variant::parse("rebuild=every+skin=0.05").unwrap();
-        assert!(v.rebuild_every_step && v.skin_d == 0.05);
-        assert!(v.label().ends_with("+rebuild=every"), "{}", v.label());
-        assert!(!Variant::parse("single").unwrap().rebuild_every_step);
-        let v = Variant::parse("rolling=none+kernel=scalar").unwrap();
-        assert!(v.no_rolling && !v.hertz);
-        assert!(v.label().ends_with("+scalar+rolling=none"), "{}", v.label());
-        assert!(
-            !Variant::parse("rolling=none+rolling=spring")
-                .unwrap()
-                .no_rolling
-        );
-        assert!(
-            Variant::parse("rolling=epsd2")
-                .unwrap_err()
-                .to_string()
-                .contains("`rolling=epsd2`")
-        );
-        assert!(
-            Variant::parse("kernel=warp")
-                .unwrap_err()
-                .to_string()
-                .contains("unknown contact kernel `warp`")
-        );
-        assert!(
-            Variant::parse("fast")
-                .unwrap_err()
-                .to_string()
-                .contains("`fast`")
-        );
     }
 }

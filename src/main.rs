@@ -153,7 +153,8 @@ enum Command {
         /// every step, to time the rebuild as a flowing packing needs it; `rebuild=verlet` is
         /// the default), `law=hertz` (Hertz–Mindlin matched to the packing's mean overlap),
         /// `rolling=none` (the linear law without its rolling spring), `dt=S` (a time step
-        /// of its own, s), joined by `+`
+        /// of its own, s), `walls=mesh` (the box as one mesh of 10 triangles instead of its
+        /// five planes), joined by `+`
         /// (`single,multi,skin=0.05,multi+skin=0.2,kernel=scalar,law=hertz+dt=5e-6`).
         #[arg(long, default_value = "single", value_delimiter = ',')]
         variants: Vec<String>,

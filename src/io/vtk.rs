@@ -1,5 +1,5 @@
 //! ParaView/VTK XML files: particles as an unstructured grid of vertices (`.vtu`), the contact
-//! network as polydata lines (`.vtp`), and `.pvd` collections that index snapshots by physical
+//! network as polydata lines and mesh walls as polydata triangles (`.vtp`), and `.pvd` collections that index snapshots by physical
 //! time. Reads nothing from the world; every file is written atomically.
 //!
 //! Written by hand (appended raw binary, little-endian, 64-bit headers — the format VTK's own
@@ -111,7 +111,47 @@ pub fn write_lines_vtp(
     lines: &[[u32; 2]],
     arrays: &[Array],
 ) -> Result<()> {
+    write_cells_vtp(path, points, Cells::Lines(lines), arrays)
+}
+
+/// Writes triangles of `points` (flattened xyz), `triangles` as point-index triples, with
+/// per-triangle arrays: a mesh wall's surface.
+pub fn write_triangles_vtp(
+    path: &Path,
+    points: &[f64],
+    triangles: &[[u32; 3]],
+    arrays: &[Array],
+) -> Result<()> {
+    write_cells_vtp(path, points, Cells::Polys(triangles), arrays)
+}
+
+/// The cells of a polydata piece.
+enum Cells<'a> {
+    Lines(&'a [[u32; 2]]),
+    Polys(&'a [[u32; 3]]),
+}
+
+fn write_cells_vtp(path: &Path, points: &[f64], cells: Cells, arrays: &[Array]) -> Result<()> {
     let n = points.len() / 3;
+    let (tag, count, size, conn): (&str, usize, i64, Vec<i64>) = match cells {
+        Cells::Lines(l) => (
+            "Lines",
+            l.len(),
+            2,
+            l.iter().flat_map(|c| c.map(|i| i as i64)).collect(),
+        ),
+        Cells::Polys(t) => (
+            "Polys",
+            t.len(),
+            3,
+            t.iter().flat_map(|c| c.map(|i| i as i64)).collect(),
+        ),
+    };
+    let (lines, polys) = if tag == "Lines" {
+        (count, 0)
+    } else {
+        (0, count)
+    };
     let mut app = Appended { data: Vec::new() };
     let mut xml = String::from(
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" \
@@ -119,9 +159,8 @@ pub fn write_lines_vtp(
     );
     let _ = writeln!(
         xml,
-        "<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" \
-         NumberOfStrips=\"0\" NumberOfPolys=\"0\">",
-        lines.len()
+        "<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"0\" NumberOfLines=\"{lines}\" \
+         NumberOfStrips=\"0\" NumberOfPolys=\"{polys}\">"
     );
     xml.push_str("<CellData>\n");
     for a in arrays {
@@ -134,17 +173,15 @@ pub fn write_lines_vtp(
         xml,
         "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"appended\" offset=\"{off}\"/>"
     );
-    xml.push_str("</Points>\n<Lines>\n");
-    let conn = app.push(&i64_bytes(
-        lines.iter().flat_map(|l| [l[0] as i64, l[1] as i64]),
-    ));
-    let offs = app.push(&i64_bytes((1..=lines.len() as i64).map(|k| 2 * k)));
+    let _ = writeln!(xml, "</Points>\n<{tag}>");
+    let conn = app.push(&i64_bytes(conn.into_iter()));
+    let offs = app.push(&i64_bytes((1..=count as i64).map(|k| size * k)));
     let _ = write!(
         xml,
         "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" offset=\"{conn}\"/>\n\
          <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"{offs}\"/>\n"
     );
-    xml.push_str("</Lines>\n</Piece>\n</PolyData>\n");
+    let _ = writeln!(xml, "</{tag}>\n</Piece>\n</PolyData>");
     write_atomic(path, &finish(xml, app))
 }
 

@@ -254,6 +254,48 @@ impl TriMesh {
         ))
     }
 
+    /// The open box [0, lx] × [0, ly] × [0, h] (no lid) as 10 triangles: the floor and the
+    /// four sides, two each, welded (its vertical edges and its floor's rim are concave
+    /// corners), normals into the box.
+    pub fn open_box(lx: f64, ly: f64, h: f64) -> TriMesh {
+        let v = |x: f64, y: f64, z: f64| DVec3::new(x * lx, y * ly, z * h);
+        let quad = |a: DVec3, b: DVec3, c: DVec3, d: DVec3| [[a, b, c], [a, c, d]];
+        let mut soup = Vec::new();
+        soup.extend(quad(
+            v(0., 0., 0.),
+            v(1., 0., 0.),
+            v(1., 1., 0.),
+            v(0., 1., 0.),
+        ));
+        soup.extend(quad(
+            v(0., 0., 0.),
+            v(0., 0., 1.),
+            v(1., 0., 1.),
+            v(1., 0., 0.),
+        ));
+        soup.extend(quad(
+            v(1., 0., 0.),
+            v(1., 0., 1.),
+            v(1., 1., 1.),
+            v(1., 1., 0.),
+        ));
+        soup.extend(quad(
+            v(1., 1., 0.),
+            v(1., 1., 1.),
+            v(0., 1., 1.),
+            v(0., 1., 0.),
+        ));
+        soup.extend(quad(
+            v(0., 1., 0.),
+            v(0., 1., 1.),
+            v(0., 0., 1.),
+            v(0., 0., 0.),
+        ));
+        TriMesh::new("open box", &soup)
+            .expect("a box of positive sides is a valid mesh")
+            .0
+    }
+
     /// The key of this mesh's geometry (see [`MeshKey`]).
     pub fn key(&self) -> MeshKey {
         let mut h: u64 = 0xcbf2_9ce4_8422_2325;

@@ -228,6 +228,18 @@ impl Wall {
         }
     }
 
+    /// For a mesh wall: the world point of the body-frame point `b`, `point` + rotation (b −
+    /// origin).
+    #[inline]
+    pub fn to_world(&self, b: DVec3) -> DVec3 {
+        match self.shape {
+            WallShape::Mesh {
+                origin, rotation, ..
+            } => self.point + rotation * (b - origin),
+            _ => b,
+        }
+    }
+
     /// For a mesh wall: the world direction of the body-frame direction `d`.
     #[inline]
     pub fn to_world_direction(&self, d: DVec3) -> DVec3 {

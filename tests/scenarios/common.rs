@@ -133,6 +133,7 @@ pub fn assert_same_run(reference: &Path, run: &Path, context: &str) {
         "particles.pvd",
         "contacts.pvd",
         "wall_contacts.pvd",
+        "meshes.pvd",
     ]
     .iter()
     .map(PathBuf::from)

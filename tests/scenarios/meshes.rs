@@ -130,3 +130,43 @@ fn bad_meshes_and_options_are_refused_at_their_line() {
     assert_eq!(e.line, Some(3));
     assert!(e.message.contains("cuts"), "{}", e.message);
 }
+
+#[test]
+fn a_run_on_a_spinning_mesh_resumes_bit_identically() {
+    // The meshed floor turns at 20 rad/s under the pour (its triangles sweep under the
+    // spheres, the lists follow it); killed between two checkpoints and resumed on another
+    // thread count, the run writes the same files and ends in the same state.
+    let text = script(
+        r#"r.mesh(#{ file: "floor.stl", scale: 0.001, point: [0.003, 0.003, 0.0], angular_velocity: 20.0 });
+r.checkpoints(#{ every_steps: 700 });
+r.snapshots(#{ every: 0.01 });"#,
+    );
+    let folder = |name: &str| {
+        let dir = fresh_dir(name);
+        write_triangles(&dir.join("floor.stl"), &floor_mm()).unwrap();
+        std::fs::write(dir.join("script.rhai"), &text).unwrap();
+        dir
+    };
+    let whole = folder("mesh-spin-whole");
+    let _ = run_file(&whole.join("script.rhai"), env(&whole, 2, &[])).unwrap();
+    let cut = folder("mesh-spin-cut");
+    let mut e = env(&cut, 1, &[]);
+    e.abort_at_step = Some(3100);
+    let err = run_file(&cut.join("script.rhai"), e).unwrap_err();
+    assert!(err.message.contains("aborted"), "{err:?}");
+    let mut e = env(&cut, 2, &[]);
+    e.resume = true;
+    let _ = run_file(&cut.join("script.rhai"), e).unwrap();
+    let m = unjam::run::manifest::Manifest::load(&cut.join("m")).unwrap();
+    assert_eq!(m.resumed, 1);
+    assert_same_run(&whole.join("m"), &cut.join("m"), "a spinning mesh resumed");
+    // The snapshots hold the mesh at its pose, one file per snapshot.
+    let pvd = |f: &str| unjam::io::vtk::read_pvd(&whole.join("m").join(f)).unwrap();
+    assert_eq!(pvd("meshes.pvd").len(), pvd("particles.pvd").len());
+    let first = std::fs::read(whole.join("m/snapshots/meshes_000000.vtp")).unwrap();
+    let head = String::from_utf8_lossy(&first[..first.len().min(600)]).to_string();
+    assert!(
+        head.contains("NumberOfPolys=\"2\"") && head.contains("force_on_wall"),
+        "{head}"
+    );
+}

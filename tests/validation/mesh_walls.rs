@@ -2,7 +2,8 @@
 //! on a meshed plane sits at δ = m g / k whether it rests on a face, on an edge or on a
 //! vertex (one contact, not one per triangle); a sphere rolling across the edges of a flat
 //! mesh moves exactly as on a plane, with its normal force continuous; a column settled in a
-//! meshed box matches one settled in plane walls.
+//! meshed box matches one settled in plane walls; a mesh that rises lifts a sphere, and one
+//! that spins drags it, as a moving plane does.
 
 use glam::DVec3;
 use unjam::simulation::column::Column;
@@ -257,4 +258,77 @@ fn a_column_settled_in_a_meshed_box_matches_one_in_plane_walls() {
         (fm - fp).abs() < 0.06,
         "floor share {fm} (mesh) against {fp} (planes)"
     );
+}
+
+/// A sphere settled at `at` on a meshed floor (the 4 × 4 mesh of [−8, 8] mm², 250 damping
+/// times), friction 0.5 and no rolling resistance, then the floor's motion set by `motion`:
+/// the set-up of moving_walls.rs with a mesh for the plane.
+fn resting_on_mesh(at: DVec3, motion: impl FnOnce(&Wall) -> Wall) -> unjam::Simulation {
+    let params = ContactParams::default().with_mercury_ratios(0.5, 0.0);
+    let mut s = sim(params, 1e-5, DVec3::new(0.0, 0.0, -9.81), 1);
+    s.add_wall(Wall::of_mesh(
+        meshed_floor(8e-3, 4),
+        DVec3::ZERO,
+        DVec3::Z,
+        0,
+    ))
+    .unwrap();
+    s.add_sphere(
+        0,
+        at + DVec3::new(0.0, 0.0, RADIUS),
+        RADIUS,
+        DENSITY,
+        DVec3::ZERO,
+    )
+    .unwrap();
+    s.run(5_000).unwrap();
+    s.update_wall(0, motion).unwrap();
+    s
+}
+
+#[test]
+fn a_rising_mesh_lifts_a_resting_sphere_at_its_speed() {
+    let v = 0.01;
+    let mut s = resting_on_mesh(DVec3::new(0.3e-3, 1.1e-3, 0.0), |w| Wall {
+        velocity: DVec3::new(0.0, 0.0, v),
+        ..*w
+    });
+    // 0.05 s: the mesh rises 0.5 mm, five times the skin, so the lists are rebuilt as it
+    // travels; the bounds of moving_walls.rs (the same transient, the same round-off).
+    s.run(5_000).unwrap();
+    let p = s.particles()[0];
+    let floor = s.walls()[0].point.z;
+    assert!((floor - v * 0.05).abs() < 1e-15, "floor at {floor}");
+    let overlap = RADIUS - (p.position.z - floor);
+    let want = mass() * 9.81 / ContactParams::default().normal_stiffness;
+    assert!(
+        (overlap - want).abs() < 1e-5 * want,
+        "δ = {overlap:e}, m g/k = {want:e}"
+    );
+    assert!((p.velocity.z - v).abs() < 1e-6 * v, "v = {:?}", p.velocity);
+}
+
+#[test]
+fn a_spinning_mesh_is_a_belt_at_the_local_surface_speed() {
+    // As moving_walls.rs: 5 mm off the axis, 2 rad/s about z, the surface under the sphere
+    // moves at ω ρ = 0.01 m/s along +y while the mesh's triangles turn beneath it.
+    let (rho, w) = (5e-3, 2.0);
+    let mut s = resting_on_mesh(DVec3::new(rho, 0.0, 0.0), |f| Wall {
+        angular_velocity: DVec3::new(0.0, 0.0, w),
+        ..*f
+    });
+    s.run(500).unwrap();
+    let p = s.particles()[0];
+    let want = 2.0 / 7.0 * w * rho;
+    // The bound of moving_walls.rs: the transient after 7 damping times and the drift in ρ.
+    assert!(
+        (p.velocity.y - want).abs() < 1e-2 * want,
+        "v = {:?}",
+        p.velocity
+    );
+    assert!(p.velocity.x.abs() < 1e-2 * want, "v = {:?}", p.velocity);
+    // The mesh turned by ω t = 0.01 rad, and the sphere still sits at m g / k on it.
+    let overlap = RADIUS - p.position.z;
+    let want = mass() * 9.81 / ContactParams::default().normal_stiffness;
+    assert!((overlap - want).abs() < 1e-3 * want, "δ = {overlap:e}");
 }

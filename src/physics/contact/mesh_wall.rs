@@ -105,6 +105,10 @@ pub(crate) fn history_moves(
     hits: &[MeshHit],
 ) -> Vec<(usize, usize)> {
     let mut moves = Vec::new();
+    // Most steps nothing starts: no allocation then.
+    if !(0..facets.len()).any(|k| hits[k].acts && !touching[k]) {
+        return moves;
+    }
     let mut given = vec![false; facets.len()];
     for to in 0..facets.len() {
         if !hits[to].acts || touching[to] {

@@ -4,11 +4,12 @@
 //! lines from each sphere's centre to its contact point with the wall (the wall, the sphere's
 //! id, the normal and tangential force, and the force on the wall). Reads the particle table,
 //! the walls and the contact lists; writes `snapshots/particles_NNNNNN.vtu`,
-//! `snapshots/contacts_NNNNNN.vtp` and `snapshots/wall_contacts_NNNNNN.vtp`.
+//! `snapshots/contacts_NNNNNN.vtp`, `snapshots/wall_contacts_NNNNNN.vtp` and, with mesh walls,
+//! `snapshots/meshes_NNNNNN.vtp` (each mesh at its pose, the force on each triangle).
 //!
 //! The writer takes a snapshot when its trigger fires (`every` of `r.snapshots`), at the end
 //! of each stage (`at_stage_end`) and when a run fails, at most one per step, and rewrites the
-//! `.pvd` collections (`particles.pvd`, `contacts.pvd`, `wall_contacts.pvd`) atomically after
+//! `.pvd` collections (`particles.pvd`, `contacts.pvd`, `wall_contacts.pvd`, `meshes.pvd`) atomically after
 //! each. Its recorded length is the number of snapshots; a resumed run rebuilds the
 //! collections from the files it finds, keeping those numbered below that length.
 
@@ -18,9 +19,10 @@ use bevy_ecs::prelude::*;
 use glam::DVec3;
 
 use crate::error::{ErrorKind, Result, UnjamError};
-use crate::io::vtk::{Array, write_lines_vtp, write_points_vtu};
+use crate::io::vtk::{Array, write_lines_vtp, write_points_vtu, write_triangles_vtp};
 use crate::io::vtk::{read_pvd, write_pvd};
 use crate::observe::coordination::per_particle;
+use crate::physics::contact::store::NO_FACET;
 use crate::physics::contact::{ContactStore, WallContactStore};
 use crate::run::plan::SnapshotSpec;
 use crate::run::writers::{At, Entry, Open, Phase, Writer};
@@ -40,6 +42,8 @@ pub struct SnapshotFiles {
     pub contacts: Option<String>,
     /// `snapshots/wall_contacts_NNNNNN.vtp`, when contacts were written and the run has walls.
     pub wall_contacts: Option<String>,
+    /// `snapshots/meshes_NNNNNN.vtp`, when the run has mesh walls.
+    pub meshes: Option<String>,
 }
 
 /// Writes snapshot number `k` of `world` into `dir` (and the contact networks with
@@ -118,9 +122,11 @@ pub fn write_snapshot(
     ];
     arrays.extend(periodic_arrays);
     write_points_vtu(&dir.join(&name), &points, &arrays)?;
+    let meshes = write_meshes(dir, k, &walls_now, coordination.is_some().then_some(walls))?;
     if !(contacts && coordination.is_some()) {
         return Ok(SnapshotFiles {
             particles: name,
+            meshes,
             ..Default::default()
         });
     }
@@ -204,7 +210,65 @@ pub fn write_snapshot(
         particles: name,
         contacts: Some(cname),
         wall_contacts,
+        meshes,
     })
+}
+
+/// The mesh walls at their current pose as one VTP of triangles, `snapshots/meshes_NNNNNN.vtp`
+/// (None when the run has no mesh wall), with per triangle the wall (1-based, as the
+/// `series.csv` columns count) and the force the spheres put on it this step, N (zero when
+/// `store`, the sphere–wall lists, is not current).
+fn write_meshes(
+    dir: &Path,
+    k: u64,
+    walls_now: &[Wall],
+    store: Option<&WallContactStore>,
+) -> Result<Option<String>> {
+    let (mut points, mut tris, mut wall, mut first) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut base_of = vec![None; walls_now.len()];
+    for (w, wl) in walls_now.iter().enumerate() {
+        let Some(mesh) = wl.mesh().filter(|_| wl.active) else {
+            continue;
+        };
+        let base = points.len() as u32 / 3;
+        base_of[w] = Some(tris.len());
+        first.push(tris.len());
+        for v in &mesh.vertices {
+            points.extend(wl.to_world(*v).to_array());
+        }
+        for t in &mesh.triangles {
+            tris.push(t.map(|i| base + i));
+            wall.push(w as i32 + 1);
+        }
+    }
+    if tris.is_empty() {
+        return Ok(None);
+    }
+    let mut force = vec![0.0; 3 * tris.len()];
+    if let Some(s) = store {
+        for (c, _) in s.touching_states() {
+            let (w, f) = (s.wall(c) as usize, s.facet(c));
+            if let (Some(Some(b)), true) = (base_of.get(w), f != NO_FACET) {
+                let t = b + f as usize;
+                let on_wall = -s.load(c).force;
+                for a in 0..3 {
+                    force[3 * t + a] += on_wall[a];
+                }
+            }
+        }
+    }
+    let name = format!("snapshots/meshes_{k:06}.vtp");
+    write_triangles_vtp(
+        &dir.join(&name),
+        &points,
+        &tris,
+        &[
+            Array::I32("wall", 1, wall),
+            Array::F64("force_on_wall", 3, force),
+        ],
+    )?;
+    Ok(Some(name))
 }
 
 /// Its line in [`WRITERS`](crate::run::writers::WRITERS).
@@ -223,6 +287,7 @@ struct Snapshots {
     particles: Vec<(f64, String)>,
     contacts: Vec<(f64, String)>,
     wall_contacts: Vec<(f64, String)>,
+    meshes: Vec<(f64, String)>,
     /// Snapshots so far (the next file number).
     count: u64,
     /// Step of the last snapshot (at most one per step).
@@ -241,6 +306,7 @@ fn open(o: &Open) -> Result<Option<Box<dyn Writer>>> {
         particles: Vec::new(),
         contacts: Vec::new(),
         wall_contacts: Vec::new(),
+        meshes: Vec::new(),
         count: 0,
         last_step: None,
     };
@@ -264,6 +330,7 @@ fn open(o: &Open) -> Result<Option<Box<dyn Writer>>> {
             w.particles = kept("particles.pvd")?;
             w.contacts = kept("contacts.pvd")?;
             w.wall_contacts = kept("wall_contacts.pvd")?;
+            w.meshes = kept("meshes.pvd")?;
             if w.particles.len() as u64 != r.length {
                 return Err(UnjamError::new(
                     ErrorKind::Io,
@@ -315,6 +382,10 @@ impl Snapshots {
         if let Some(w) = files.wall_contacts {
             self.wall_contacts.push((time, w));
             write_pvd(&self.dir.join("wall_contacts.pvd"), &self.wall_contacts)?;
+        }
+        if let Some(m) = files.meshes {
+            self.meshes.push((time, m));
+            write_pvd(&self.dir.join("meshes.pvd"), &self.meshes)?;
         }
         Ok(())
     }
