@@ -273,7 +273,7 @@ pub fn accumulate_contact_forces(
     bounds: Boundaries,
     (materials, kernel): (Res<Materials>, Res<ContactKernel>),
     (clock, mut diagnostics): (Res<SimClock>, ResMut<StepDiagnostics>),
-    mut wall_cache: Local<Vec<Wall>>,
+    (mut wall_cache, mut mesh_cache): (Local<Vec<Wall>>, Local<Vec<Option<Arc<TriMesh>>>>),
     step: StepContext,
 ) {
     let ContactLists {
@@ -340,13 +340,16 @@ pub fn accumulate_contact_forces(
     let wstore = &mut *wall_pairs;
     let n_wall_pairs = wstore.wall.len();
     wstore.load.resize(n_wall_pairs, WallLoad::default());
-    let meshes: Vec<Option<Arc<TriMesh>>> = walls.iter().map(Wall::mesh).collect();
+    // Each wall's mesh (None for the other shapes), into memory kept from step to step.
+    mesh_cache.clear();
+    mesh_cache.extend(walls.iter().map(Wall::mesh));
+    let meshes: &[Option<Arc<TriMesh>>] = &mesh_cache;
     if wstore.facet.len() != n_wall_pairs {
         wstore.facet.resize(n_wall_pairs, NO_FACET);
     }
     let wall_lists = WallLists {
         walls,
-        meshes: &meshes,
+        meshes,
         row_start: &wstore.row_start,
         wall: &wstore.wall,
         facet: &wstore.facet,
