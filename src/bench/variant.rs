@@ -19,7 +19,8 @@ pub struct Variant {
     /// (`rebuild=every`: times the rebuild itself, as in a flowing packing).
     pub rebuild_every_step: bool,
     /// Hertz–Mindlin instead of the paper's law (`law=hertz`): a packing settled with it, its
-    /// constants matched to the linear packing (see [`hertz_matched`]), at [`HERTZ_DT`].
+    /// constants matched to the linear packing (see [`hertz_matched`](crate::bench::hertz_matched)), at
+    /// [`HERTZ_DT`](crate::bench::HERTZ_DT).
     pub hertz: bool,
     /// A time step of its own, s (`dt=S`; default the packing's).
     pub dt: Option<f64>,
