@@ -1,6 +1,7 @@
 //! Claim: a servo lid holds the normal load it is set to. Frictionless spheres in a
 //! frictionless box under a lid that presses with L*: at rest the lid carries L* and the
-//! floor L* + N m g (nothing else can hold a vertical force without friction).
+//! floor L* + N m g (nothing else can hold a vertical force without friction). The same
+//! holds for a lid made of a triangle mesh.
 
 use glam::DVec3;
 use unjam::world::{ContactParams, Servo, Wall};
@@ -9,6 +10,36 @@ use super::common::*;
 
 #[test]
 fn a_servo_lid_holds_its_load_and_the_floor_carries_it_with_the_weight() {
+    lid_holds_its_load(|at| Wall::plane(at, -DVec3::Z, 0));
+}
+
+#[test]
+fn a_servo_mesh_lid_holds_its_load_as_a_plane_does() {
+    // The lid as a 4 × 4 grid of squares (32 triangles) over [−w/2, 3w/2]², facing down: the
+    // servo drives it along its axis, −z, from the load of all its triangles' contacts.
+    lid_holds_its_load(|at| {
+        let w = 5.0 * 2.0 * RADIUS;
+        let p = |i: usize, j: usize| {
+            at + DVec3::new(
+                -0.5 * w + 0.5 * w * i as f64,
+                -0.5 * w + 0.5 * w * j as f64,
+                0.0,
+            )
+        };
+        let mut soup = Vec::new();
+        for i in 0..4 {
+            for j in 0..4 {
+                soup.push([p(i, j), p(i + 1, j + 1), p(i + 1, j)]);
+                soup.push([p(i, j), p(i, j + 1), p(i + 1, j + 1)]);
+            }
+        }
+        let mesh = unjam::world::TriMesh::new("lid", &soup).unwrap().0;
+        Wall::of_mesh(mesh, at, -DVec3::Z, 0)
+    });
+}
+
+/// The set-up and the claim, with the lid built by `lid` at its starting point.
+fn lid_holds_its_load(lid: impl Fn(DVec3) -> Wall) {
     let g = 9.81;
     let paper = ContactParams::default();
     let frictionless = ContactParams::linear(paper.normal_stiffness, paper.normal_damping);
@@ -39,7 +70,7 @@ fn a_servo_lid_holds_its_load_and_the_floor_carries_it_with_the_weight() {
             load: target,
             max_speed: 0.02,
         }),
-        ..Wall::plane(DVec3::new(0.0, 0.0, 2.0 * w + 0.5e-3), -DVec3::Z, 0)
+        ..lid(DVec3::new(0.0, 0.0, 2.0 * w + 0.5e-3))
     };
     s.add_wall(lid).unwrap();
     // 0.6 s: the lid comes down ≈ 8 mm in 0.4 s, then settles (L*/(v_max k_eff) ≈ 0.02 s)
