@@ -26,8 +26,9 @@ use crate::physics::params::{Boundaries, ContactLists, StepContext};
 use crate::physics::split_at_ends;
 use crate::physics::tasks::{Across, BlockTasks, Rows, TaskWork, Waiting, task_fn};
 use crate::world::{
-    AngularVelocity, Force, Gravity, Mass, MaterialId, Materials, Particle, PeriodicBox, Position,
-    Radius, SimClock, StepDiagnostics, Threads, Torque, TriMesh, Velocity, Wall,
+    AngularVelocity, ContactParams, Force, Gravity, Mass, MaterialId, Materials, Particle,
+    PeriodicBox, Position, Radius, SimClock, StepDiagnostics, Threads, Torque, TriMesh, Velocity,
+    Wall,
 };
 
 /// The particle–wall candidates of a block: the walls by index, and per particle row the
@@ -121,26 +122,62 @@ fn accumulate_wall_contacts(
                 loads[kk - wbase] = WallLoad::default();
                 continue;
             };
-            // The wall is infinitely heavy: m* = m.
-            let g = if !p.model.needs_mass() {
-                g
-            } else {
-                g.with_mass(mass[r].0)
+            let wall_contact = WallContact {
+                p,
+                mass: mass[r].0,
+                dt,
             };
-            let f = evaluate(&g, p, &mut st.tangential, &mut st.rolling, twist, dt);
-            out.force[o].0 += f.force;
-            out.torque[o].0 += f.torque_i;
-            loads[kk - wbase] = WallLoad {
-                force: f.force,
-                torque: f.torque_i,
-            };
-            st.normal_force = f.normal_force;
-            st.tangential_force_sq = f.tangential_force_sq;
+            wall_contact.act(g, st, twist, out, o, &mut loads[kk - wbase]);
             *touching = true;
             deepest = deeper(deepest, (g.overlap / rad[r].0, r));
         }
     }
     deepest
+}
+
+/// The law of one sphere's wall contacts: the pair's constants, the sphere's mass and the
+/// history step.
+struct WallContact<'a> {
+    p: &'a ContactParams,
+    mass: f64,
+    dt: f64,
+}
+
+impl WallContact<'_> {
+    /// Evaluates the touching contact `g` (the wall infinitely heavy: m* = m), adds its force
+    /// and torque to block row `o` of `out`, and records its load and this step's forces.
+    #[inline(always)]
+    fn act(
+        &self,
+        g: ContactGeometry,
+        st: &mut ContactState,
+        twist: &mut f64,
+        out: &mut Rows,
+        o: usize,
+        load: &mut WallLoad,
+    ) {
+        let g = if !self.p.model.needs_mass() {
+            g
+        } else {
+            g.with_mass(self.mass)
+        };
+        let f = evaluate(
+            &g,
+            self.p,
+            &mut st.tangential,
+            &mut st.rolling,
+            twist,
+            self.dt,
+        );
+        out.force[o].0 += f.force;
+        out.torque[o].0 += f.torque_i;
+        *load = WallLoad {
+            force: f.force,
+            torque: f.torque_i,
+        };
+        st.normal_force = f.normal_force;
+        st.tangential_force_sq = f.tangential_force_sq;
+    }
 }
 
 /// The pairs `k0..k1` of row `r` (block row `o`) on one mesh wall: the triangles that act
@@ -223,20 +260,12 @@ fn accumulate_mesh_run(
         ) else {
             continue;
         };
-        let g = if !p.model.needs_mass() {
-            g
-        } else {
-            g.with_mass(mass[r].0)
+        let wall_contact = WallContact {
+            p,
+            mass: mass[r].0,
+            dt,
         };
-        let f = evaluate(&g, p, &mut st.tangential, &mut st.rolling, twist, dt);
-        out.force[o].0 += f.force;
-        out.torque[o].0 += f.torque_i;
-        loads[l] = WallLoad {
-            force: f.force,
-            torque: f.torque_i,
-        };
-        st.normal_force = f.normal_force;
-        st.tangential_force_sq = f.tangential_force_sq;
+        wall_contact.act(g, st, twist, out, o, &mut loads[l]);
         states.touching[l] = true;
         deepest = deeper(deepest, (g.overlap / radius, r));
     }

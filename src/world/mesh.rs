@@ -255,42 +255,10 @@ impl TriMesh {
     }
 
     /// The open box [0, lx] × [0, ly] × [0, h] (no lid) as 10 triangles: the floor and the
-    /// four sides, two each, welded (its vertical edges and its floor's rim are concave
-    /// corners), normals into the box.
+    /// four sides of [`open_box_faces`], welded (its vertical edges and its floor's rim are
+    /// concave corners).
     pub fn open_box(lx: f64, ly: f64, h: f64) -> TriMesh {
-        let v = |x: f64, y: f64, z: f64| DVec3::new(x * lx, y * ly, z * h);
-        let quad = |a: DVec3, b: DVec3, c: DVec3, d: DVec3| [[a, b, c], [a, c, d]];
-        let mut soup = Vec::new();
-        soup.extend(quad(
-            v(0., 0., 0.),
-            v(1., 0., 0.),
-            v(1., 1., 0.),
-            v(0., 1., 0.),
-        ));
-        soup.extend(quad(
-            v(0., 0., 0.),
-            v(0., 0., 1.),
-            v(1., 0., 1.),
-            v(1., 0., 0.),
-        ));
-        soup.extend(quad(
-            v(1., 0., 0.),
-            v(1., 0., 1.),
-            v(1., 1., 1.),
-            v(1., 1., 0.),
-        ));
-        soup.extend(quad(
-            v(1., 1., 0.),
-            v(1., 1., 1.),
-            v(0., 1., 1.),
-            v(0., 1., 0.),
-        ));
-        soup.extend(quad(
-            v(0., 1., 0.),
-            v(0., 1., 1.),
-            v(0., 0., 1.),
-            v(0., 0., 0.),
-        ));
+        let soup: Vec<[DVec3; 3]> = open_box_faces(lx, ly, h).into_iter().flatten().collect();
         TriMesh::new("open box", &soup)
             .expect("a box of positive sides is a valid mesh")
             .0
@@ -442,6 +410,21 @@ impl TriMesh {
             })
             .sum()
     }
+}
+
+/// The five faces of the open box [0, lx] × [0, ly] × [0, h], two triangles each: the floor,
+/// then the sides y = 0, x = lx, y = ly and x = 0, each ordered so its normal points into the
+/// box.
+pub fn open_box_faces(lx: f64, ly: f64, h: f64) -> [[[DVec3; 3]; 2]; 5] {
+    let v = |x: f64, y: f64, z: f64| DVec3::new(x * lx, y * ly, z * h);
+    let quad = |a: DVec3, b: DVec3, c: DVec3, d: DVec3| [[a, b, c], [a, c, d]];
+    [
+        quad(v(0., 0., 0.), v(1., 0., 0.), v(1., 1., 0.), v(0., 1., 0.)),
+        quad(v(0., 0., 0.), v(0., 0., 1.), v(1., 0., 1.), v(1., 0., 0.)),
+        quad(v(1., 0., 0.), v(1., 0., 1.), v(1., 1., 1.), v(1., 1., 0.)),
+        quad(v(1., 1., 0.), v(1., 1., 1.), v(0., 1., 1.), v(0., 1., 0.)),
+        quad(v(0., 1., 0.), v(0., 1., 1.), v(0., 0., 1.), v(0., 0., 0.)),
+    ]
 }
 
 /// Turns triangles over, patch by patch (breadth first from each patch's lowest triangle),

@@ -155,34 +155,8 @@ fn a_sphere_rolling_across_edges_moves_as_on_a_plane() {
 /// The floor [0, l]² (2 triangles) and the four sides of height h (8 triangles, one welded
 /// mesh whose vertical edges are concave corners) of an open box.
 fn meshed_open_box(l: f64, h: f64) -> (TriMesh, TriMesh) {
-    let v = |x: f64, y: f64, z: f64| DVec3::new(x * l, y * l, z * h);
-    let quad = |a: DVec3, b: DVec3, c: DVec3, d: DVec3| [[a, b, c], [a, c, d]];
-    let floor = quad(v(0., 0., 0.), v(1., 0., 0.), v(1., 1., 0.), v(0., 1., 0.));
-    let mut sides = Vec::new();
-    sides.extend(quad(
-        v(0., 0., 0.),
-        v(0., 0., 1.),
-        v(1., 0., 1.),
-        v(1., 0., 0.),
-    ));
-    sides.extend(quad(
-        v(1., 0., 0.),
-        v(1., 0., 1.),
-        v(1., 1., 1.),
-        v(1., 1., 0.),
-    ));
-    sides.extend(quad(
-        v(1., 1., 0.),
-        v(1., 1., 1.),
-        v(0., 1., 1.),
-        v(0., 1., 0.),
-    ));
-    sides.extend(quad(
-        v(0., 1., 0.),
-        v(0., 1., 1.),
-        v(0., 0., 1.),
-        v(0., 0., 0.),
-    ));
+    let [floor, sides @ ..] = unjam::world::mesh::open_box_faces(l, l, h);
+    let sides: Vec<[DVec3; 3]> = sides.into_iter().flatten().collect();
     (
         TriMesh::new("floor", &floor).unwrap().0,
         TriMesh::new("sides", &sides).unwrap().0,
