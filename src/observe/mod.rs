@@ -8,6 +8,7 @@ pub mod columns;
 pub mod contact_forces;
 pub mod coordination;
 pub mod distributions;
+pub mod fields;
 pub mod force_chains;
 pub mod force_chains_peters;
 pub mod gini;

@@ -20,7 +20,7 @@ use crate::physics::contact::batch::LaneLaw;
 use crate::physics::contact::kernel::{Deepest, PairInputs, StateSlice, deeper};
 use crate::physics::contact::store::NO_FACET;
 use crate::physics::contact::{
-    ContactGeometry, ContactKernel, ContactState, WallLoad, evaluate, mesh_wall,
+    ContactGeometry, ContactKernel, ContactState, ForceRecording, WallLoad, evaluate, mesh_wall,
 };
 use crate::physics::params::{Boundaries, ContactLists, StepContext};
 use crate::physics::split_at_ends;
@@ -302,7 +302,11 @@ pub fn accumulate_contact_forces(
         With<Particle>,
     >,
     bounds: Boundaries,
-    (materials, kernel): (Res<Materials>, Res<ContactKernel>),
+    (materials, kernel, recording): (
+        Res<Materials>,
+        Res<ContactKernel>,
+        Option<Res<ForceRecording>>,
+    ),
     (clock, mut diagnostics): (Res<SimClock>, ResMut<StepDiagnostics>),
     (mut wall_cache, mut mesh_cache): (Local<Vec<Wall>>, Local<Vec<Option<Arc<TriMesh>>>>),
     step: StepContext,
@@ -347,6 +351,14 @@ pub fn accumulate_contact_forces(
     let dt = clock.history_dt;
 
     let store = &mut *pairs;
+    // The pair forces are kept at a step an observable asks for (the clock counts this step
+    // once it ends), and dropped at the next.
+    if recording.is_some_and(|r| r.0.fires(clock.step + 1)) {
+        store.force.clear();
+        store.force.resize(store.i.len(), DVec3::ZERO);
+    } else if !store.force.is_empty() {
+        store.force = Vec::new();
+    }
     let blocks = &store.blocks;
     let bp = &store.block_pairs;
     let nb = bp.len();
@@ -392,7 +404,7 @@ pub fn accumulate_contact_forces(
         let mut pieces: Vec<Option<StateSlice>> = StateSlice::split(
             &mut store.state,
             &mut store.touching,
-            &mut store.twist,
+            (&mut store.twist, &mut store.force),
             cuts,
         )
         .into_iter()
@@ -403,7 +415,7 @@ pub fn accumulate_contact_forces(
         let mut wall_pieces = StateSlice::split(
             &mut wstore.state,
             &mut wstore.touching,
-            &mut wstore.twist,
+            (&mut wstore.twist, &mut []),
             wall_ends.clone(),
         )
         .into_iter();

@@ -201,8 +201,16 @@ pub(crate) fn rebuild(
             ids: old_ids,
             blocks: old_blocks,
             block_pairs: old_block_pairs,
+            force: old_force,
         } = old;
-        drop((old_i, old_radius, old_ids, old_blocks, old_block_pairs));
+        drop((
+            old_i,
+            old_radius,
+            old_ids,
+            old_blocks,
+            old_block_pairs,
+            old_force,
+        ));
         let old_was_empty = old_j.is_empty();
         let mut fill = owner_start.clone();
         let mut owner_pairs = vec![0u32; total];

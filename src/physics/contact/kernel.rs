@@ -41,29 +41,41 @@ pub(crate) fn deeper(a: Deepest, b: Deepest) -> Deepest {
 }
 
 /// A run of contacts: their states, their touching flags (kept apart, see
-/// [`ContactStore::touching`]) and their twist springs (empty in a run without a twisting
-/// law).
+/// [`ContactStore::touching`]), their twist springs (empty in a run without a twisting
+/// law) and the force on i of each (empty except at a step whose forces an observable
+/// records, see [`ContactStore::force`](crate::physics::contact::ContactStore)).
 #[derive(Default)]
 pub(crate) struct StateSlice<'a> {
     pub(crate) state: &'a mut [ContactState],
     pub(crate) touching: &'a mut [bool],
     pub(crate) twist: &'a mut [f64],
+    pub(crate) force: &'a mut [DVec3],
+}
+
+/// `data` cut at `ends`, or as many empty pieces where it is empty.
+fn split_or_empty<'a, T>(
+    data: &'a mut [T],
+    ends: impl Iterator<Item = usize>,
+) -> std::vec::IntoIter<&'a mut [T]> {
+    if data.is_empty() {
+        Vec::new()
+    } else {
+        split_at_ends(data, ends)
+    }
+    .into_iter()
 }
 
 impl<'a> StateSlice<'a> {
-    /// The three arrays cut at the same `ends` (an empty `twist` stays empty in every piece).
+    /// The arrays cut at the same `ends` (an empty `twist` or `force` stays empty in every
+    /// piece).
     pub(crate) fn split(
         state: &'a mut [ContactState],
         touching: &'a mut [bool],
-        twist: &'a mut [f64],
+        (twist, force): (&'a mut [f64], &'a mut [DVec3]),
         ends: impl Iterator<Item = usize> + Clone,
     ) -> Vec<Self> {
-        let mut twists = if twist.is_empty() {
-            Vec::new()
-        } else {
-            split_at_ends(twist, ends.clone())
-        }
-        .into_iter();
+        let mut twists = split_or_empty(twist, ends.clone());
+        let mut forces = split_or_empty(force, ends.clone());
         split_at_ends(state, ends.clone())
             .into_iter()
             .zip(split_at_ends(touching, ends))
@@ -71,8 +83,18 @@ impl<'a> StateSlice<'a> {
                 state,
                 touching,
                 twist: twists.next().unwrap_or_default(),
+                force: forces.next().unwrap_or_default(),
             })
             .collect()
+    }
+
+    /// Records `f`, the force on i of contact `o` of this run, where this step's forces are
+    /// recorded (a no-op otherwise).
+    #[inline(always)]
+    pub(crate) fn record(force: &mut [DVec3], o: usize, f: DVec3) {
+        if let Some(x) = force.get_mut(o) {
+            *x = f;
+        }
     }
 
     /// The twist spring of contact `o` of this run, or a scratch value where the run keeps
@@ -221,6 +243,7 @@ fn run_batched<S: Sink, const LAW: u8>(
         state: states,
         touching: flags,
         twist,
+        force: recorded,
     }: StateSlice,
     sink: &mut S,
 ) -> Deepest {
@@ -285,7 +308,7 @@ fn run_batched<S: Sink, const LAW: u8>(
                 // No lanes for this pair's laws: the lanes gathered so far first, then this
                 // pair by the scalar law, so the sums keep pair order.
                 if m > 0 {
-                    flush::<S, LAW>(&mut lanes, m, states, sink, &mut deepest);
+                    flush::<S, LAW>(&mut lanes, m, (states, recorded), sink, &mut deepest);
                     m = 0;
                 }
                 let mut scratch = 0.0;
@@ -293,6 +316,7 @@ fn run_batched<S: Sink, const LAW: u8>(
                 if let Some((out, fraction)) = inputs.scalar_pair(k, a, b, &mut states[o], tw, true)
                 {
                     sink.add(a, b, out.force, (out.torque_i, out.torque_j));
+                    StateSlice::record(recorded, o, out.force);
                     deepest = deeper(deepest, (fraction, k));
                 }
                 continue;
@@ -328,13 +352,13 @@ fn run_batched<S: Sink, const LAW: u8>(
             lanes.rows[m] = (a, b);
             m += 1;
             if m == LANES {
-                flush::<S, LAW>(&mut lanes, LANES, states, sink, &mut deepest);
+                flush::<S, LAW>(&mut lanes, LANES, (states, recorded), sink, &mut deepest);
                 m = 0;
             }
         }
     }
     if m > 0 {
-        flush::<S, LAW>(&mut lanes, m, states, sink, &mut deepest);
+        flush::<S, LAW>(&mut lanes, m, (states, recorded), sink, &mut deepest);
     }
     deepest
 }
@@ -373,7 +397,7 @@ struct Lanes<'a> {
 fn flush<S: Sink, const LAW: u8>(
     lanes: &mut Lanes,
     m: usize,
-    states: &mut [ContactState],
+    (states, recorded): (&mut [ContactState], &mut [DVec3]),
     sink: &mut S,
     deepest: &mut Deepest,
 ) {
@@ -387,8 +411,9 @@ fn flush<S: Sink, const LAW: u8>(
     for l in 0..m {
         let (a, b) = lanes.rows[l];
         let torques = (at(&batch.torque_i, l), at(&batch.torque_j, l));
-        sink.add(a, b, at(&batch.force, l), torques);
         let o = lanes.slot[l];
+        sink.add(a, b, at(&batch.force, l), torques);
+        StateSlice::record(recorded, o, at(&batch.force, l));
         let st = &mut states[o];
         st.tangential = at(&batch.tangential, l);
         st.rolling = at(&batch.rolling, l);
@@ -443,6 +468,7 @@ impl PairInputs<'_> {
             state,
             touching,
             twist,
+            force: recorded,
         } = states;
         let pieces = state.iter_mut().zip(touching.iter_mut());
         for (o, (st, touching)) in pieces.enumerate() {
@@ -459,6 +485,7 @@ impl PairInputs<'_> {
                 continue;
             };
             sink.add(a, b, out.force, (out.torque_i, out.torque_j));
+            StateSlice::record(recorded, o, out.force);
             *touching = true;
             deepest = deeper(deepest, (fraction, k));
         }

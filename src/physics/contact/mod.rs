@@ -6,6 +6,7 @@
 //! particle–wall contacts go through the same [`evaluate`].
 
 pub mod batch;
+pub mod branches;
 pub mod cohesion_jkr;
 pub mod cohesion_linear_adhesive;
 pub mod cohesion_sjkr;
@@ -37,7 +38,8 @@ use crate::world::{
 
 pub use batch::{ContactKernel, Isa};
 pub use store::{
-    BLOCK_ROWS, ContactRecord, ContactState, ContactStore, WallContactStore, WallLoad,
+    BLOCK_ROWS, ContactRecord, ContactState, ContactStore, ForceRecording, WallContactStore,
+    WallLoad,
 };
 
 /// Geometry and kinematics of one touching pair (i, j), or of particle i and a wall.

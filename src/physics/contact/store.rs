@@ -146,13 +146,23 @@ pub struct ContactStore {
     pub(crate) owner_start: Vec<u32>,
     /// See `owner_start`.
     pub(crate) owner_pairs: Vec<u32>,
+    /// The force on i of each pair at a step whose forces are recorded ([`ForceRecording`]),
+    /// N (zero for a pair that does not touch); empty at every other step.
+    pub(crate) force: Vec<DVec3>,
 }
+
+/// The steps after which the contact stage records the force vector of every particle pair
+/// ([`ContactStore::force`]), for an observable that needs more than the magnitudes the
+/// history keeps (the coarse-grained contact stress). A step the trigger fires at (the count
+/// after it) records; no other step pays for it. Recording changes no result.
+#[derive(Resource, Debug, Default, Clone, Copy, PartialEq)]
+pub struct ForceRecording(pub crate::trigger::Periodic);
 
 impl ContactStore {
     /// Heap bytes held: (history and forces, the pair lists and their indices), for the
     /// memory budget of `unjam bench`.
     pub fn heap_bytes(&self) -> (usize, usize) {
-        let history = held(&self.state) + held(&self.twist);
+        let history = held(&self.state) + held(&self.twist) + held(&self.force);
         let lists = held(&self.i)
             + held(&self.j)
             + held(&self.touching)

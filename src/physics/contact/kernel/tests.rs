@@ -298,14 +298,27 @@ fn same_bits_in_both_kernels(table: &[ContactParams], rng: &mut Rng) {
         let mut touching = vec![true; st.len()];
         let mut twist = twists.clone();
         let mut sink = Record::default();
+        let mut recorded = vec![DVec3::NAN; st.len()];
         let deepest = inputs.run(
             0,
             StateSlice {
                 state: &mut st,
                 touching: &mut touching,
                 twist: &mut twist,
+                force: &mut recorded,
             },
             &mut sink,
+        );
+        // The recorded force of each touching pair is the one its rows received (pairs are
+        // (2k, 2k + 1), so a row pair names its pair), and the others were not written.
+        for (a, _, bits) in &sink.0 {
+            let f = recorded[a / 2];
+            assert_eq!([f.x.to_bits(), f.y.to_bits(), f.z.to_bits()], bits[..3]);
+        }
+        assert_eq!(
+            recorded.iter().filter(|f| !f.is_nan()).count(),
+            sink.0.len(),
+            "{kernel:?}: forces recorded for pairs that do not touch"
         );
         let twist: Vec<u64> = twist.iter().map(|t| t.to_bits()).collect();
         let bits: Vec<[u64; 8]> = st
@@ -385,6 +398,7 @@ fn a_jkr_pair_holds_through_its_neck_while_parting_and_not_while_approaching() {
             state: &mut state,
             touching: &mut touching,
             twist: &mut [],
+            force: &mut [],
         };
         let _ = inputs.run(0, slice, &mut sink);
         // The force on sphere 0 along x, towards sphere 1: > 0 pulls them together.

@@ -1,0 +1,641 @@
+//! Coarse-grained continuum fields (Goldhirsch, *Granular Matter* 12, 239, 2010; Weinhart,
+//! Thornton, Luding & Bokhove, *Granular Matter* 14, 289, 2012): density, solid fraction,
+//! momentum and velocity, and the kinetic and contact stress tensors, on a grid, from the
+//! particles and the contacts of one step, and their averages over a time window.
+//!
+//! With a kernel φ of per-axis width w ([`kernel`]), at a grid point r:
+//!
+//! - density ρ(r) = Σ_i m_i φ(r − x_i), kg/m³; solid fraction ν(r) = Σ_i V_i φ(r − x_i);
+//! - momentum j(r) = Σ_i m_i v_i φ(r − x_i), kg/(m² s); velocity V = j / ρ, m/s;
+//! - kinetic stress σᵏ = Σ_i m_i (v_i − V)(v_i − V) φ = Σ_i m_i v_i v_i φ − ρ V V, Pa;
+//! - contact stress σᶜ_αβ(r) = Σ_c f_α (x_i − x_j)_β ∫₀¹ φ(r − x_i − s (x_j − x_i)) ds, Pa,
+//!   over the touching pairs (f the force on i) and, with the contact point c for x_j, the
+//!   sphere–wall contacts ([`Branch`]).
+//!
+//! Stresses are compression positive (the granular convention: σ_zz at rest is the weight
+//! above). Over a window the sums are averaged sample by sample and V, σᵏ are formed from the
+//! averages, so the kinetic stress holds the fluctuations about the window's mean flow.
+//!
+//! An axis with one cell is averaged over the grid's extent [lo, hi] along it (the kernel is
+//! uniform there, 1/L): a profile along z is `cells: [1, 1, n]`, the box average is
+//! `[1, 1, 1]`. The other (resolved) axes carry the kernel, normalised in their number d.
+//! The line integral is exact in one dimension (a difference of the kernel's cumulative) and
+//! by Gauss–Legendre quadrature along the segment in two and three.
+//!
+//! Pure functions over plain data: reads positions, velocities, masses, volumes and
+//! branches; writes the caller's arrays.
+
+pub mod kernel;
+
+use glam::DVec3;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+pub use crate::physics::contact::branches::Branch;
+use crate::world::PeriodicBox;
+pub use kernel::{Kernel, Shape};
+
+/// Values accumulated per grid point: mass, volume, momentum (3), momentum flux m v v (6:
+/// xx, yy, zz, xy, xz, yz) and the contact stress (9, row-major αβ).
+pub const COMPONENTS: usize = 20;
+const MASS: usize = 0;
+const MOMENTUM: usize = 2;
+const FLUX: usize = 5;
+const CONTACT: usize = 11;
+
+/// The symmetric pairs (α, β) of the six stored components of a symmetric tensor.
+pub const SYMMETRIC: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+
+/// A fields output of a run: where, how smooth, how often.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FieldsSpec {
+    /// Its name (rows of `fields.csv` and the grid files carry it).
+    pub name: String,
+    /// The kernel's shape.
+    pub kernel: Shape,
+    /// Per-axis standard deviation of the kernel, m.
+    pub width: f64,
+    /// Lower corner of the grid, m.
+    pub lo: DVec3,
+    /// Upper corner, m.
+    pub hi: DVec3,
+    /// Cells along x, y, z (1: averaged over that axis).
+    pub cells: [usize; 3],
+    /// Steps between samples.
+    pub every_steps: u64,
+    /// Steps per averaging window (a multiple of `every_steps`).
+    pub window_steps: u64,
+}
+
+/// Most grid points one fields output may have.
+pub const MAX_POINTS: usize = 1 << 22;
+
+impl FieldsSpec {
+    /// Which axes the kernel resolves (more than one cell).
+    pub fn resolved(&self) -> [bool; 3] {
+        self.cells.map(|n| n > 1)
+    }
+
+    /// Resolved dimensions d.
+    pub fn dims(&self) -> usize {
+        self.resolved().iter().filter(|&&r| r).count()
+    }
+
+    /// Grid points.
+    pub fn points(&self) -> usize {
+        self.cells.iter().product()
+    }
+
+    /// Cell edges, m.
+    pub fn spacing(&self) -> DVec3 {
+        let n = DVec3::new(
+            self.cells[0] as f64,
+            self.cells[1] as f64,
+            self.cells[2] as f64,
+        );
+        (self.hi - self.lo) / n
+    }
+
+    /// The grid point of index `p` (x fastest): the cell centre.
+    pub fn point(&self, p: usize) -> DVec3 {
+        let [nx, ny, _] = self.cells;
+        let idx = [p % nx, (p / nx) % ny, p / (nx * ny)];
+        let h = self.spacing();
+        DVec3::new(
+            self.lo.x + (idx[0] as f64 + 0.5) * h.x,
+            self.lo.y + (idx[1] as f64 + 0.5) * h.y,
+            self.lo.z + (idx[2] as f64 + 0.5) * h.z,
+        )
+    }
+
+    /// The kernel.
+    pub fn kernel(&self) -> Kernel {
+        Kernel::new(self.kernel, self.width, self.dims())
+    }
+
+    /// Refuses a spec that cannot be computed, naming the value at fault: an empty or
+    /// non-finite region, a grid with no cell, too many points, a width that is not
+    /// positive, below the largest sphere radius `r_max` (m, where known: the kernel must
+    /// smooth over a particle), or whose kernel reaches beyond the grid along a resolved
+    /// axis or past half a periodic box; a region out of the periodic box along a periodic
+    /// axis; a window that is not a whole number of samples.
+    pub fn check(&self, periodic: Option<&PeriodicBox>, r_max: Option<f64>) -> Result<(), String> {
+        let axis = ["x", "y", "z"];
+        if !(self.lo.is_finite() && self.hi.is_finite()) || self.hi.cmple(self.lo).any() {
+            return Err(format!(
+                "the region from {:?} to {:?} m is empty or not finite (need hi > lo on every axis)",
+                self.lo.to_array(),
+                self.hi.to_array()
+            ));
+        }
+        if let Some(k) = self.cells.iter().position(|&n| n == 0) {
+            return Err(format!(
+                "`cells` = {:?} has no cell along {}: give at least 1 (1 averages over that axis)",
+                self.cells, axis[k]
+            ));
+        }
+        if self
+            .cells
+            .iter()
+            .try_fold(1usize, |a, &n| a.checked_mul(n))
+            .is_none_or(|p| p > MAX_POINTS)
+        {
+            return Err(format!(
+                "`cells` = {:?} is more than {MAX_POINTS} grid points",
+                self.cells
+            ));
+        }
+        if !(self.width.is_finite() && self.width > 0.0) {
+            return Err(format!("`width` = {} m must be positive", self.width));
+        }
+        if let Some(r) = r_max
+            && self.width < r * (1.0 - 1e-12)
+        {
+            return Err(format!(
+                "`width` = {} m is below the largest sphere radius {r} m: the fields would \
+                 resolve single spheres, not a continuum (use at least the radius)",
+                self.width
+            ));
+        }
+        let k = self.kernel();
+        let extent = self.hi - self.lo;
+        for a in 0..3 {
+            if self.cells[a] > 1 && k.cutoff() > extent[a] {
+                return Err(format!(
+                    "`width` = {} m: the kernel reaches {} m, beyond the grid's {} m along {}",
+                    self.width,
+                    k.cutoff(),
+                    extent[a],
+                    axis[a]
+                ));
+            }
+        }
+        if let Some(p) = periodic {
+            for a in 0..3 {
+                if !p.axes[a] {
+                    continue;
+                }
+                let tol = 1e-12 * p.length()[a];
+                if self.lo[a] < p.lo[a] - tol || self.hi[a] > p.hi[a] + tol {
+                    return Err(format!(
+                        "the region from {} to {} m along {} reaches out of the periodic box \
+                         [{}, {}] m",
+                        self.lo[a], self.hi[a], axis[a], p.lo[a], p.hi[a]
+                    ));
+                }
+                if self.cells[a] > 1 && 2.0 * k.cutoff() >= p.length()[a] {
+                    return Err(format!(
+                        "`width` = {} m: the kernel reaches {} m, more than half the periodic \
+                         box's {} m along {}",
+                        self.width,
+                        k.cutoff(),
+                        p.length()[a],
+                        axis[a]
+                    ));
+                }
+            }
+        }
+        if self.every_steps == 0 || self.window_steps == 0 {
+            return Err("`every` and `window` must be at least one step".into());
+        }
+        if !self.window_steps.is_multiple_of(self.every_steps) {
+            return Err(format!(
+                "`window` = {} steps is not a whole number of samples of {} steps",
+                self.window_steps, self.every_steps
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What one step gives the fields: the particles (positions as the contact stage saw them,
+/// velocities, masses, volumes) and the contacts.
+pub struct Sources<'a> {
+    /// Centres, m (unwrapped).
+    pub pos: &'a [DVec3],
+    /// Velocities, m/s.
+    pub vel: &'a [DVec3],
+    /// Masses, kg.
+    pub mass: &'a [f64],
+    /// Volumes, m³.
+    pub volume: &'a [f64],
+    /// The touching contacts.
+    pub branches: &'a [Branch],
+}
+
+/// Gauss–Legendre nodes and weights on [−1, 1] for 2, 4 and 8 points (Abramowitz & Stegun,
+/// table 25.4).
+const GL2: [(f64, f64); 2] = [
+    (-0.577_350_269_189_625_8, 1.0),
+    (0.577_350_269_189_625_8, 1.0),
+];
+const GL4: [(f64, f64); 4] = [
+    (-0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+    (-0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+    (0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+    (0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+];
+const GL8: [(f64, f64); 8] = [
+    (-0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+    (-0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (-0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
+    (-0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
+    (0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+];
+
+/// The grid as the deposit loops see it.
+struct Layout {
+    kernel: Kernel,
+    lo: DVec3,
+    h: DVec3,
+    n: [usize; 3],
+    resolved: [bool; 3],
+    /// The period along each axis (0 where open).
+    period: DVec3,
+    box_lo: DVec3,
+    /// Averaged axes that need no clip: periodic ones the grid spans whole.
+    spans: [bool; 3],
+    lo_avg: DVec3,
+    hi_avg: DVec3,
+    /// 1 / Π L over the averaged axes, 1/m^(3−d).
+    inv_avg: f64,
+}
+
+impl Layout {
+    fn new(spec: &FieldsSpec, periodic: Option<&PeriodicBox>) -> Self {
+        let resolved = spec.resolved();
+        let mut period = DVec3::ZERO;
+        let mut box_lo = DVec3::ZERO;
+        let mut spans = [false; 3];
+        let mut inv_avg = 1.0;
+        for a in 0..3 {
+            if let Some(p) = periodic.filter(|p| p.axes[a]) {
+                period[a] = p.length()[a];
+                box_lo[a] = p.lo[a];
+                let tol = 1e-9 * period[a];
+                spans[a] = !resolved[a]
+                    && (spec.lo[a] - p.lo[a]).abs() <= tol
+                    && (spec.hi[a] - p.hi[a]).abs() <= tol;
+            }
+            if !resolved[a] {
+                inv_avg /= spec.hi[a] - spec.lo[a];
+            }
+        }
+        Self {
+            kernel: spec.kernel(),
+            lo: spec.lo,
+            h: spec.spacing(),
+            n: spec.cells,
+            resolved,
+            period,
+            box_lo,
+            spans,
+            lo_avg: spec.lo,
+            hi_avg: spec.hi,
+            inv_avg,
+        }
+    }
+
+    /// `x` wrapped into the periodic box along its periodic axes.
+    fn wrap(&self, x: DVec3) -> DVec3 {
+        let mut x = x;
+        for a in 0..3 {
+            let l = self.period[a];
+            if l > 0.0 {
+                x[a] = self.box_lo[a] + (x[a] - self.box_lo[a]).rem_euclid(l);
+            }
+        }
+        x
+    }
+
+    /// The grid indices along resolved axis `a` within `reach` (m) of the interval
+    /// [x0, x1], each with its offset g − x0 (to x0's nearest image on a periodic axis).
+    fn near(&self, a: usize, (x0, x1): (f64, f64), reach: f64, out: &mut Vec<(usize, f64)>) {
+        out.clear();
+        if !self.resolved[a] {
+            out.push((0, 0.0));
+            return;
+        }
+        let l = self.period[a];
+        let shifts: &[f64] = if l > 0.0 { &[-1.0, 0.0, 1.0] } else { &[0.0] };
+        let (lo, hi) = (x0.min(x1), x0.max(x1));
+        for &s in shifts {
+            let (a0, a1) = (lo + s * l, hi + s * l);
+            let first = ((a0 - reach - self.lo[a]) / self.h[a] - 0.5)
+                .ceil()
+                .max(0.0);
+            let last = ((a1 + reach - self.lo[a]) / self.h[a] - 0.5).floor();
+            if last < first || first >= self.n[a] as f64 {
+                continue;
+            }
+            let last = (last as usize).min(self.n[a] - 1);
+            for i in first as usize..=last {
+                let g = self.lo[a] + (i as f64 + 0.5) * self.h[a];
+                out.push((i, g - (x0 + s * l)));
+            }
+        }
+    }
+
+    /// Adds `scale` φ(r − x) `vals` at every grid point r within the kernel of `x` (over the
+    /// resolved axes only), into components `offset..` of `acc`.
+    fn deposit(
+        &self,
+        x: DVec3,
+        scale: f64,
+        (offset, vals): (usize, &[f64]),
+        acc: &mut [f64],
+        scratch: &mut [Vec<(usize, f64)>; 3],
+    ) {
+        let c = self.kernel.cutoff();
+        for a in 0..3 {
+            self.near(a, (x[a], x[a]), c, &mut scratch[a]);
+        }
+        let [nx, ny, _] = self.n;
+        for &(iz, dz) in &scratch[2] {
+            for &(iy, dy) in &scratch[1] {
+                for &(ix, dx) in &scratch[0] {
+                    let phi = self.kernel.value(dx * dx + dy * dy + dz * dz);
+                    if phi == 0.0 {
+                        continue;
+                    }
+                    let base = ((iz * ny + iy) * nx + ix) * COMPONENTS + offset;
+                    let w = scale * phi;
+                    for (m, v) in vals.iter().enumerate() {
+                        acc[base + m] += w * v;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The averaged axes' weight of a point: 1/Π L inside the grid's extent, 0 outside.
+    fn averaged_weight(&self, x: DVec3) -> f64 {
+        for a in 0..3 {
+            if self.resolved[a] || self.spans[a] {
+                continue;
+            }
+            if x[a] < self.lo_avg[a] || x[a] >= self.hi_avg[a] {
+                return 0.0;
+            }
+        }
+        self.inv_avg
+    }
+
+    /// The part [s0, s1] of the segment x + s b, s ∈ [0, 1], inside the grid's extent along
+    /// the averaged axes (None: outside).
+    fn clip(&self, x: DVec3, b: DVec3) -> Option<(f64, f64)> {
+        let (mut s0, mut s1) = (0.0f64, 1.0f64);
+        for a in 0..3 {
+            if self.resolved[a] || self.spans[a] {
+                continue;
+            }
+            let (lo, hi) = (self.lo_avg[a], self.hi_avg[a]);
+            if b[a].abs() < 1e-300 {
+                if x[a] < lo || x[a] >= hi {
+                    return None;
+                }
+                continue;
+            }
+            let (t0, t1) = ((lo - x[a]) / b[a], (hi - x[a]) / b[a]);
+            s0 = s0.max(t0.min(t1));
+            s1 = s1.min(t0.max(t1));
+        }
+        (s1 > s0).then_some((s0, s1))
+    }
+
+    fn particle(
+        &self,
+        x: DVec3,
+        v: DVec3,
+        m: f64,
+        vol: f64,
+        acc: &mut [f64],
+        s: &mut [Vec<(usize, f64)>; 3],
+    ) {
+        let x = self.wrap(x);
+        let w = self.averaged_weight(x);
+        if w == 0.0 {
+            return;
+        }
+        let vals = [
+            m,
+            vol,
+            m * v.x,
+            m * v.y,
+            m * v.z,
+            m * v.x * v.x,
+            m * v.y * v.y,
+            m * v.z * v.z,
+            m * v.x * v.y,
+            m * v.x * v.z,
+            m * v.y * v.z,
+        ];
+        self.deposit(x, w, (MASS, &vals), acc, s);
+    }
+
+    fn branch(&self, br: &Branch, acc: &mut [f64], s: &mut [Vec<(usize, f64)>; 3]) {
+        let x = self.wrap(br.start);
+        let b = br.vector;
+        let Some((s0, s1)) = self.clip(x, b) else {
+            return;
+        };
+        let mut t = [0.0; 9];
+        for al in 0..3 {
+            for be in 0..3 {
+                t[3 * al + be] = -br.force[al] * b[be];
+            }
+        }
+        let w = self.kernel.width;
+        match self.kernel.dims {
+            0 => {
+                for (m, v) in t.iter().enumerate() {
+                    acc[CONTACT + m] += self.inv_avg * (s1 - s0) * v;
+                }
+            }
+            1 => {
+                let a = (0..3).find(|&a| self.resolved[a]).unwrap_or(2);
+                let (e0, e1) = (x[a] + s0 * b[a], x[a] + s1 * b[a]);
+                self.near(a, (e0, e1), self.kernel.cutoff(), &mut s[0]);
+                let ba = b[a];
+                let short = (ba * (s1 - s0)).abs() < 1e-4 * w;
+                let stride = [1, self.n[0], self.n[0] * self.n[1]][a];
+                for &(i, d0) in &s[0] {
+                    // d0 = g − e0; the offset of g from the segment's start x is d0 + s0 b.
+                    let d = d0 + s0 * ba;
+                    let integral = if short {
+                        let u = d - 0.5 * (s0 + s1) * ba;
+                        (s1 - s0) * self.kernel.value(u * u)
+                    } else {
+                        (self.kernel.cumulative(d - s0 * ba) - self.kernel.cumulative(d - s1 * ba))
+                            / ba
+                    };
+                    if integral == 0.0 {
+                        continue;
+                    }
+                    let base = i * stride * COMPONENTS + CONTACT;
+                    let scale = self.inv_avg * integral;
+                    for (m, v) in t.iter().enumerate() {
+                        acc[base + m] += scale * v;
+                    }
+                }
+            }
+            _ => {
+                let mut res = b;
+                for a in 0..3 {
+                    if !self.resolved[a] {
+                        res[a] = 0.0;
+                    }
+                }
+                let len = res.length() * (s1 - s0);
+                let nodes: &[(f64, f64)] = if len <= 0.5 * w {
+                    &GL2
+                } else if len <= 2.0 * w {
+                    &GL4
+                } else {
+                    &GL8
+                };
+                let (mid, half) = (0.5 * (s0 + s1), 0.5 * (s1 - s0));
+                for &(xi, wq) in nodes {
+                    let p = x + (mid + half * xi) * b;
+                    self.deposit(p, self.inv_avg * half * wq, (CONTACT, &t), acc, s);
+                }
+            }
+        }
+    }
+}
+
+/// The fields of one step on the grid of `spec`: `COMPONENTS` sums per point (x fastest).
+/// The sources are cut into a number of pieces fixed by the grid's size (never by the thread
+/// count), each summed into its own grid, and the grids are added in piece order: the same
+/// bits on any number of threads.
+pub fn sample(spec: &FieldsSpec, periodic: Option<&PeriodicBox>, src: &Sources) -> Vec<f64> {
+    let layout = Layout::new(spec, periodic);
+    let len = spec.points() * COMPONENTS;
+    // At most 16 pieces, and at most 64 MiB of piece grids.
+    let pieces = ((64usize << 20) / (8 * len).max(1)).clamp(1, 16);
+    let np = src.pos.len();
+    let nb = src.branches.len();
+    let grids: Vec<Vec<f64>> = (0..pieces)
+        .into_par_iter()
+        .map(|k| {
+            let mut acc = vec![0.0; len];
+            let mut s: [Vec<(usize, f64)>; 3] = Default::default();
+            for i in np * k / pieces..np * (k + 1) / pieces {
+                layout.particle(
+                    src.pos[i],
+                    src.vel[i],
+                    src.mass[i],
+                    src.volume[i],
+                    &mut acc,
+                    &mut s,
+                );
+            }
+            for c in nb * k / pieces..nb * (k + 1) / pieces {
+                layout.branch(&src.branches[c], &mut acc, &mut s);
+            }
+            acc
+        })
+        .collect();
+    let mut out = vec![0.0; len];
+    for g in &grids {
+        for (o, v) in out.iter_mut().zip(g) {
+            *o += v;
+        }
+    }
+    out
+}
+
+/// The running sums of one averaging window.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Window {
+    /// Samples added.
+    pub samples: u64,
+    /// Their sums, `COMPONENTS` per point.
+    pub sum: Vec<f64>,
+}
+
+impl Window {
+    /// Adds one step's fields.
+    pub fn add(&mut self, frame: &[f64]) {
+        if self.sum.len() != frame.len() {
+            self.sum = vec![0.0; frame.len()];
+        }
+        for (s, f) in self.sum.iter_mut().zip(frame) {
+            *s += f;
+        }
+        self.samples += 1;
+    }
+
+    /// The window's fields at each point (empty before any sample).
+    pub fn fields(&self) -> Vec<FieldPoint> {
+        if self.samples == 0 {
+            return Vec::new();
+        }
+        let inv = 1.0 / self.samples as f64;
+        self.sum
+            .chunks_exact(COMPONENTS)
+            .map(|c| FieldPoint::of(c, inv))
+            .collect()
+    }
+}
+
+/// The fields at one grid point.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FieldPoint {
+    /// ρ, kg/m³.
+    pub density: f64,
+    /// ν, the solid fraction.
+    pub volume_fraction: f64,
+    /// j, kg/(m² s).
+    pub momentum: DVec3,
+    /// V = j / ρ, m/s (zero where ρ = 0).
+    pub velocity: DVec3,
+    /// σᵏ (xx, yy, zz, xy, xz, yz), Pa.
+    pub kinetic: [f64; 6],
+    /// σᶜ_αβ, row-major, Pa.
+    pub contact: [f64; 9],
+}
+
+impl FieldPoint {
+    fn of(c: &[f64], inv: f64) -> Self {
+        let rho = c[MASS] * inv;
+        let j = DVec3::new(c[MOMENTUM], c[MOMENTUM + 1], c[MOMENTUM + 2]) * inv;
+        let v = if rho > 0.0 { j / rho } else { DVec3::ZERO };
+        let mut kinetic = [0.0; 6];
+        for (m, &(a, b)) in SYMMETRIC.iter().enumerate() {
+            kinetic[m] = c[FLUX + m] * inv - j[a] * v[b];
+        }
+        let mut contact = [0.0; 9];
+        for (m, x) in contact.iter_mut().enumerate() {
+            *x = c[CONTACT + m] * inv;
+        }
+        Self {
+            density: rho,
+            volume_fraction: c[1] * inv,
+            momentum: j,
+            velocity: v,
+            kinetic,
+            contact,
+        }
+    }
+
+    /// σ_αβ = σᵏ_αβ + σᶜ_αβ, Pa.
+    pub fn stress(&self, a: usize, b: usize) -> f64 {
+        let k = SYMMETRIC
+            .iter()
+            .position(|&p| p == (a.min(b), a.max(b)))
+            .map_or(0.0, |m| self.kinetic[m]);
+        k + self.contact[3 * a + b]
+    }
+
+    /// The pressure p = tr σ / 3, Pa.
+    pub fn pressure(&self) -> f64 {
+        (0..3).map(|a| self.stress(a, a)).sum::<f64>() / 3.0
+    }
+}
+
+#[cfg(test)]
+mod tests;
