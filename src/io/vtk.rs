@@ -1,5 +1,6 @@
 //! ParaView/VTK XML files: particles as an unstructured grid of vertices (`.vtu`), the contact
-//! network as polydata lines and mesh walls as polydata triangles (`.vtp`), and `.pvd` collections that index snapshots by physical
+//! network as polydata lines and mesh walls as polydata triangles (`.vtp`), coarse-grained
+//! fields as image data (`.vti`), and `.pvd` collections that index snapshots by physical
 //! time. Reads nothing from the world; every file is written atomically.
 //!
 //! Written by hand (appended raw binary, little-endian, 64-bit headers — the format VTK's own
@@ -182,6 +183,41 @@ fn write_cells_vtp(path: &Path, points: &[f64], cells: Cells, arrays: &[Array]) 
          <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"{offs}\"/>\n"
     );
     let _ = writeln!(xml, "</{tag}>\n</Piece>\n</PolyData>");
+    write_atomic(path, &finish(xml, app))
+}
+
+/// Writes a regular grid (`.vti`, VTK ImageData): `dims` points per axis from `origin` (m)
+/// at `spacing` (m), with per-point `arrays` in x-fastest order: coarse-grained fields for
+/// ParaView's slices and contours.
+pub fn write_image_vti(
+    path: &Path,
+    origin: [f64; 3],
+    spacing: [f64; 3],
+    dims: [usize; 3],
+    arrays: &[Array],
+) -> Result<()> {
+    let mut app = Appended { data: Vec::new() };
+    let extent = format!(
+        "0 {} 0 {} 0 {}",
+        dims[0].saturating_sub(1),
+        dims[1].saturating_sub(1),
+        dims[2].saturating_sub(1)
+    );
+    let mut xml = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" \
+         byte_order=\"LittleEndian\" header_type=\"UInt64\">\n",
+    );
+    let _ = writeln!(
+        xml,
+        "<ImageData WholeExtent=\"{extent}\" Origin=\"{:e} {:e} {:e}\" Spacing=\"{:e} {:e} {:e}\">",
+        origin[0], origin[1], origin[2], spacing[0], spacing[1], spacing[2]
+    );
+    let _ = writeln!(xml, "<Piece Extent=\"{extent}\">\n<PointData>");
+    for a in arrays {
+        let off = app.push(&a.bytes());
+        xml.push_str(&a.header(off));
+    }
+    xml.push_str("</PointData>\n<CellData>\n</CellData>\n</Piece>\n</ImageData>\n");
     write_atomic(path, &finish(xml, app))
 }
 

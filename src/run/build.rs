@@ -50,7 +50,22 @@ pub fn build(
         periodic: spec.periodic.unwrap_or_default(),
     };
     spec.check_periodic_cells()?;
+    spec.check_fields()?;
+    spec.check_field_stages()?;
     let mut sim = Simulation::new(config)?;
+    // The fields' contact stress needs each pair's force vector at the steps they sample.
+    let every = spec
+        .fields
+        .iter()
+        .map(|f| f.every_steps)
+        .reduce(gcd)
+        .unwrap_or(0);
+    if every > 0 {
+        sim.world_mut()
+            .insert_resource(crate::physics::contact::ForceRecording(
+                crate::trigger::Periodic::every(every),
+            ));
+    }
     for w in &spec.walls {
         sim.add_wall(Wall {
             material: if w.material == 0 {
@@ -270,4 +285,10 @@ pub fn check_memory(particles: usize) -> Result<()> {
         )));
     }
     Ok(())
+}
+
+/// The greatest common divisor (the steps at which every one of several triggers fires lie
+/// on its grid).
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 { a } else { gcd(b, a % b) }
 }

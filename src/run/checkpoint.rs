@@ -21,8 +21,9 @@ use crate::run::stages::Stages;
 /// 6: the species' material table; 7: the contact laws of each pair and the Hertz–Mindlin
 /// constants in it; 8: the twist history; 9: the outputs as (writer, length) pairs; 10: a
 /// pair's part of one's own and its parameters; 11: mesh walls, and the triangle of each
-/// wall pair; 12: a mesh wall's periodic wrap).
-pub const CHECKPOINT_VERSION: u32 = 12;
+/// wall pair; 12: a mesh wall's periodic wrap; 13: the writers' pending state, the fields'
+/// open windows).
+pub const CHECKPOINT_VERSION: u32 = 13;
 
 /// The file name of a run's checkpoint.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";

@@ -27,9 +27,10 @@ pub use crate::run::writers::removals::REMOVAL_COLUMNS;
 pub use crate::run::writers::series::series_header;
 
 /// How far each writer's file had been written and made durable at a checkpoint: (writer
-/// name, length) in the order of [`WRITERS`], for the writers the plan opened.
+/// name, length) in the order of [`WRITERS`], for the writers the plan opened; then what
+/// a writer holds between writes, by name (the open averaging windows of the fields).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct OutputState(pub Vec<(String, u64)>);
+pub struct OutputState(pub Vec<(String, u64)>, pub Vec<(String, Vec<u8>)>);
 
 /// The open writers of a run.
 pub struct Outputs {
@@ -52,6 +53,7 @@ impl Outputs {
                 scales,
                 extensions,
                 resume: None,
+                pending: &[],
             };
             writers.extend((e.open)(&o)?);
         }
@@ -71,6 +73,10 @@ impl Outputs {
         for e in WRITERS {
             // A writer the plan does not open has no length; one it opens must have one.
             let length = at.0.iter().find(|(n, _)| n == e.name).map(|&(_, l)| l);
+            let pending =
+                at.1.iter()
+                    .find(|(n, _)| n == e.name)
+                    .map(|(_, p)| p.as_slice());
             let o = Open {
                 dir,
                 plan,
@@ -81,6 +87,7 @@ impl Outputs {
                     time,
                     length: length.unwrap_or(0),
                 }),
+                pending: pending.unwrap_or_default(),
             };
             if let Some(w) = (e.open)(&o)? {
                 if length.is_none() {
@@ -189,9 +196,13 @@ impl Outputs {
     /// Makes every file durable and returns how far each goes, for a checkpoint.
     pub fn sync(&mut self) -> Result<OutputState> {
         let mut lengths = Vec::new();
+        let mut pending = Vec::new();
         for w in &mut self.writers {
             lengths.push((w.name().to_string(), w.sync()?));
+            if let Some(p) = w.pending()? {
+                pending.push((w.name().to_string(), p));
+            }
         }
-        Ok(OutputState(lengths))
+        Ok(OutputState(lengths, pending))
     }
 }

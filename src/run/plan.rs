@@ -330,6 +330,9 @@ pub struct RunSpec {
     pub sample: Option<SampleSpec>,
     /// Snapshots.
     pub snapshots: Option<SnapshotSpec>,
+    /// Coarse-grained fields, in the order declared.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fields: Vec<crate::observe::fields::FieldsSpec>,
     /// Steps between checkpoints.
     pub checkpoint_every_steps: u64,
     /// Seed of the random choices of the protocol (extraction).
@@ -362,6 +365,7 @@ impl RunSpec {
             spheres: Vec::new(),
             sample: None,
             snapshots: None,
+            fields: Vec::new(),
             checkpoint_every_steps: 10_000,
             seed: 1,
             stages: Vec::new(),
@@ -414,6 +418,35 @@ impl RunSpec {
             .chain(insertions().map(|(b, k)| k as f64 * b.count as f64 * b.diameter))
             .sum::<f64>();
         Some(sum / n)
+    }
+
+    /// Refuses a fields output that the plan's spheres and periodic box make impossible (a
+    /// kernel narrower than the largest sphere, a grid out of the box), naming it.
+    pub fn check_fields(&self) -> Result<()> {
+        let r_max = self.max_diameter().map(|d| 0.5 * d);
+        let periodic = self.periodic.filter(crate::world::PeriodicBox::is_periodic);
+        for f in &self.fields {
+            f.check(periodic.as_ref(), r_max)
+                .map_err(|e| UnjamError::invalid(format!("fields \"{}\": {e}", f.name)))?;
+        }
+        Ok(())
+    }
+
+    /// Refuses a fields output whose `stages` name a stage the plan does not have (checked
+    /// once every stage is declared: when the run executes).
+    pub fn check_field_stages(&self) -> Result<()> {
+        let names: Vec<&str> = self.stages.iter().map(StageSpec::name).collect();
+        for f in &self.fields {
+            if let Some(s) = f.stages.iter().find(|s| !names.contains(&s.as_str())) {
+                return Err(UnjamError::invalid(format!(
+                    "fields \"{}\": `stages` names \"{s}\", which is no stage of this run \
+                     (its stages: {})",
+                    f.name,
+                    names.join(", ")
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// Refuses a periodic box shorter than three neighbour cells, 3 (d_max + skin), along

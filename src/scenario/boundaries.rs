@@ -72,6 +72,9 @@ pub fn register(engine: &mut Engine) {
                 b.spec
                     .check_periodic_cells()
                     .map_err(|e| format!("periodic: {}", e.message))?;
+                b.spec
+                    .check_fields()
+                    .map_err(|e| format!("periodic: {}", e.message))?;
                 Ok(())
             })
         },
@@ -530,6 +533,9 @@ pub fn register(engine: &mut Engine) {
                     batch,
                     velocity,
                 });
+                b.spec
+                    .check_fields()
+                    .map_err(|e| format!("insert: {}", e.message))?;
                 Ok(())
             })
         },

@@ -10,6 +10,7 @@ mod curved_walls;
 mod determinism;
 mod energy_balance;
 mod epsd2_incline;
+mod fields;
 mod guards;
 mod history_survives_removal;
 mod incline_friction;

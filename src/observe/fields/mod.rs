@@ -35,16 +35,17 @@ pub use crate::physics::contact::branches::Branch;
 use crate::world::PeriodicBox;
 pub use kernel::{Kernel, Shape};
 
-/// Values accumulated per grid point: mass, volume, momentum (3), momentum flux m v v (6:
-/// xx, yy, zz, xy, xz, yz) and the contact stress (9, row-major αβ).
+/// Values accumulated per grid point: mass, volume, momentum (3), momentum flux m v v (6, in
+/// the order of [`SYMMETRIC`]) and the contact stress (9, row-major αβ).
 pub const COMPONENTS: usize = 20;
 const MASS: usize = 0;
 const MOMENTUM: usize = 2;
 const FLUX: usize = 5;
 const CONTACT: usize = 11;
 
-/// The symmetric pairs (α, β) of the six stored components of a symmetric tensor.
-pub const SYMMETRIC: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+/// The pairs (α, β) of the six stored components of a symmetric tensor: xx, yy, zz, xy, yz,
+/// xz (ParaView's order for a six-component tensor).
+pub const SYMMETRIC: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)];
 
 /// A fields output of a run: where, how smooth, how often.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -65,6 +66,9 @@ pub struct FieldsSpec {
     pub every_steps: u64,
     /// Steps per averaging window (a multiple of `every_steps`).
     pub window_steps: u64,
+    /// The stages it samples in, by name (empty: every stage).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stages: Vec<String>,
 }
 
 /// Most grid points one fields output may have.
@@ -430,8 +434,8 @@ impl Layout {
             m * v.y * v.y,
             m * v.z * v.z,
             m * v.x * v.y,
-            m * v.x * v.z,
             m * v.y * v.z,
+            m * v.x * v.z,
         ];
         self.deposit(x, w, (MASS, &vals), acc, s);
     }
@@ -593,7 +597,7 @@ pub struct FieldPoint {
     pub momentum: DVec3,
     /// V = j / ρ, m/s (zero where ρ = 0).
     pub velocity: DVec3,
-    /// σᵏ (xx, yy, zz, xy, xz, yz), Pa.
+    /// σᵏ (xx, yy, zz, xy, yz, xz), Pa.
     pub kinetic: [f64; 6],
     /// σᶜ_αβ, row-major, Pa.
     pub contact: [f64; 9],

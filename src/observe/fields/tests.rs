@@ -25,6 +25,7 @@ fn spec(kernel: Shape, width: f64, lo: DVec3, hi: DVec3, cells: [usize; 3]) -> F
         cells,
         every_steps: 1,
         window_steps: 1,
+        stages: Vec::new(),
     }
 }
 

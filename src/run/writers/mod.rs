@@ -1,6 +1,6 @@
 //! The writers of a run folder, one type and one file each, behind [`Writer`]: `series.csv`
-//! ([`series`]), `distributions.csv` ([`distributions`]), `removals.csv` ([`removals`]) and
-//! the ParaView snapshots ([`snapshots`]). [`WRITERS`] lists them, one line each; a run opens
+//! ([`series`]), `distributions.csv` ([`distributions`]), `removals.csv` ([`removals`]), the
+//! ParaView snapshots ([`snapshots`]) and the coarse-grained fields ([`fields`]). [`WRITERS`] lists them, one line each; a run opens
 //! those its plan asks for, in that order, and records at each checkpoint how far each one's
 //! file is durable, under its name, so that a resumed run continues every file without a row
 //! twice.
@@ -15,6 +15,7 @@
 //! Reads nothing and writes nothing by itself.
 
 pub mod distributions;
+pub mod fields;
 pub mod removals;
 pub mod series;
 pub mod snapshots;
@@ -47,6 +48,9 @@ pub struct Open<'a> {
     /// For a resumed run: where it restarts, and how far this writer's file had been made
     /// durable at the checkpoint (`None` for a new run).
     pub resume: Option<Resume>,
+    /// For a resumed run: what the writer held between writes at the checkpoint
+    /// ([`Writer::pending`]; empty for a new run or a writer that holds nothing).
+    pub pending: &'a [u8],
 }
 
 /// Where a resumed run restarts, for one writer.
@@ -129,6 +133,11 @@ pub trait Writer {
     }
     /// Makes its file durable and returns how far it goes, for a checkpoint.
     fn sync(&mut self) -> Result<u64>;
+    /// What it holds between writes that a resumed run needs to write the same files (an
+    /// open averaging window), encoded, for a checkpoint (default: nothing).
+    fn pending(&self) -> Result<Option<Vec<u8>>> {
+        Ok(None)
+    }
 }
 
 /// How an [`Entry`] opens its writer.
@@ -149,6 +158,7 @@ pub const WRITERS: &[Entry] = &[
     distributions::ENTRY,
     removals::ENTRY,
     snapshots::ENTRY,
+    fields::ENTRY,
 ];
 
 /// A CSV writer's log: created with `header` for a new run, or reopened cut back to the

@@ -126,6 +126,7 @@ pub(super) fn register_placement(engine: &mut Engine) {
             };
             b.spec.fills.push(FillSpec { count, diameter, lo, hi, seed, sizes, species });
             b.spec.check_periodic_cells().map_err(|e| format!("fill: {}", e.message))?;
+            b.spec.check_fields().map_err(|e| format!("fill: {}", e.message))?;
             Ok(())
         })
     });
@@ -175,6 +176,9 @@ pub(super) fn register_placement(engine: &mut Engine) {
                 b.spec.spheres.push(s);
                 b.spec
                     .check_periodic_cells()
+                    .map_err(|e| format!("sphere: {}", e.message))?;
+                b.spec
+                    .check_fields()
                     .map_err(|e| format!("sphere: {}", e.message))?;
                 Ok(())
             })
