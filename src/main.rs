@@ -109,9 +109,13 @@ enum Command {
         /// Run folders, or folders of them (as for `report`).
         #[arg(required = true, value_name = "RUN_DIR")]
         runs: Vec<PathBuf>,
-        /// The x column (a series.csv header).
-        #[arg(long, value_name = "COLUMN")]
-        x: String,
+        /// The x column (a series.csv header; with --fields, a fields.csv header, by default
+        /// the grid's coordinate).
+        #[arg(long, value_name = "COLUMN", required_unless_present = "fields")]
+        x: Option<String>,
+        /// Plot the profiles of this `fields` output (fields.csv), one curve per window.
+        #[arg(long, value_name = "NAME")]
+        fields: Option<String>,
         /// The y column(s); repeat or separate by commas for several.
         #[arg(long, value_name = "COLUMN", required = true, value_delimiter = ',')]
         y: Vec<String>,
@@ -208,6 +212,7 @@ fn main() -> ExitCode {
         Some(Command::Plot {
             runs,
             x,
+            fields,
             y,
             log,
             log_x,
@@ -215,13 +220,13 @@ fn main() -> ExitCode {
             out,
         }) => {
             let what = unjam::report::series_plot::SeriesPlot {
-                x,
+                x: x.unwrap_or_default(),
                 y,
                 log_y: log,
                 log_x,
                 points,
             };
-            plot(&runs, &what, out)
+            plot(&runs, &what, fields.as_deref(), out)
         }
         Some(Command::Render {
             run,
@@ -399,18 +404,25 @@ fn studies(root: PathBuf, doc: PathBuf, figures: PathBuf) -> Result<(), Failure>
 fn plot(
     runs: &[PathBuf],
     what: &unjam::report::series_plot::SeriesPlot,
+    fields: Option<&str>,
     out: Option<PathBuf>,
 ) -> Result<(), Failure> {
-    use unjam::report::series_plot::{default_stem, plot_series};
+    use unjam::report::{field_plot, series_plot};
     let stem = out
         .map(|o| o.with_extension(""))
-        .unwrap_or_else(|| default_stem(runs, what));
+        .unwrap_or_else(|| match fields {
+            Some(name) => field_plot::default_stem(runs, name, what),
+            None => series_plot::default_stem(runs, what),
+        });
     // The figures' folder is made, as a run makes its own.
     if let Some(parent) = stem.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent)
             .map_err(|e| format!("--out: cannot make the folder {}: {e}", parent.display()))?;
     }
-    let files = plot_series(runs, what, &stem)?;
+    let files = match fields {
+        Some(name) => field_plot::plot_fields(runs, name, what, &stem)?,
+        None => series_plot::plot_series(runs, what, &stem)?,
+    };
     let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
     eprintln!("unjam plot: {}", names.join(", "));
     Ok(())

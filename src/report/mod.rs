@@ -5,6 +5,7 @@
 //! the paper's, and `report.csv` with the same numbers as the same strings.
 
 pub mod analysis;
+pub mod field_plot;
 pub mod figures;
 pub mod fit;
 pub mod image;

@@ -28,7 +28,7 @@ pub struct SeriesPlot {
 }
 
 /// Ten distinguishable colours (the "tab10" palette), for runs and columns in turn.
-const PALETTE: [(u8, u8, u8); 10] = [
+pub const PALETTE: [(u8, u8, u8); 10] = [
     (31, 119, 180),
     (255, 127, 14),
     (44, 160, 44),

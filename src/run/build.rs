@@ -53,19 +53,7 @@ pub fn build(
     spec.check_fields()?;
     spec.check_field_stages()?;
     let mut sim = Simulation::new(config)?;
-    // The fields' contact stress needs each pair's force vector at the steps they sample.
-    let every = spec
-        .fields
-        .iter()
-        .map(|f| f.every_steps)
-        .reduce(gcd)
-        .unwrap_or(0);
-    if every > 0 {
-        sim.world_mut()
-            .insert_resource(crate::physics::contact::ForceRecording(
-                crate::trigger::Periodic::every(every),
-            ));
-    }
+    record_forces(spec, &mut sim);
     for w in &spec.walls {
         sim.add_wall(Wall {
             material: if w.material == 0 {
@@ -285,6 +273,23 @@ pub fn check_memory(particles: usize) -> Result<()> {
         )));
     }
     Ok(())
+}
+
+/// Asks the contact stage for each pair's force vector at the steps the plan's fields
+/// sample (their contact stress needs it); a plan without fields records none.
+pub fn record_forces(spec: &RunSpec, sim: &mut Simulation) {
+    let every = spec
+        .fields
+        .iter()
+        .map(|f| f.every_steps)
+        .reduce(gcd)
+        .unwrap_or(0);
+    if every > 0 {
+        sim.world_mut()
+            .insert_resource(crate::physics::contact::ForceRecording(
+                crate::trigger::Periodic::every(every),
+            ));
+    }
 }
 
 /// The greatest common divisor (the steps at which every one of several triggers fires lie

@@ -231,6 +231,7 @@ impl<'a> Run<'a> {
         drop(c.sim);
         crate::io::memory::return_freed_memory();
         build::install(&mut sim)?;
+        build::record_forces(plan, &mut sim);
         sim.world_mut().insert_resource(c.extraction);
         sim.world_mut().insert_resource(c.flow);
         sim.world_mut().insert_resource(c.buffer);

@@ -121,7 +121,8 @@ pub fn killed_tiny_quick(cwd: &Path) -> PathBuf {
 }
 
 /// Asserts that run folder `run` holds what `reference` holds: the same final state hash and
-/// byte-identical CSV files, snapshot collections and snapshots; `context` names the case.
+/// byte-identical CSV files, snapshot and field collections, snapshots and field grids;
+/// `context` names the case.
 pub fn assert_same_run(reference: &Path, run: &Path, context: &str) {
     let a = unjam::run::manifest::Manifest::load(reference).unwrap();
     let b = unjam::run::manifest::Manifest::load(run).unwrap();
@@ -134,17 +135,26 @@ pub fn assert_same_run(reference: &Path, run: &Path, context: &str) {
         "contacts.pvd",
         "wall_contacts.pvd",
         "meshes.pvd",
+        "fields.csv",
     ]
     .iter()
     .map(PathBuf::from)
     .filter(|f| reference.join(f).exists())
     .collect();
-    if let Ok(rd) = std::fs::read_dir(reference.join("snapshots")) {
-        let mut snaps: Vec<PathBuf> = rd
-            .map(|e| Path::new("snapshots").join(e.unwrap().file_name()))
-            .collect();
-        snaps.sort();
-        files.extend(snaps);
+    for e in std::fs::read_dir(reference).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().to_string();
+        if name.starts_with("fields_") && name.ends_with(".pvd") {
+            files.push(PathBuf::from(name));
+        }
+    }
+    for folder in ["snapshots", "fields"] {
+        if let Ok(rd) = std::fs::read_dir(reference.join(folder)) {
+            let mut snaps: Vec<PathBuf> = rd
+                .map(|e| Path::new(folder).join(e.unwrap().file_name()))
+                .collect();
+            snaps.sort();
+            files.extend(snaps);
+        }
     }
     assert!(files.len() > 4, "the reference wrote its files");
     for f in files {

@@ -10,6 +10,7 @@ mod contact_laws;
 mod examples;
 mod extension;
 mod extraction;
+mod fields;
 mod full_disk;
 mod kill_soak;
 mod meshes;

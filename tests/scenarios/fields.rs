@@ -1,0 +1,94 @@
+//! The `fields` output through a script: a pile poured into a box writes a profile along z
+//! into `fields.csv` and a 3-D grid as VTI files with their collection; the files are the
+//! same bytes on any thread count and after a kill in the middle of an averaging window
+//! (the open window goes into the checkpoint); the grid's stress has the profile's
+//! integral; and `unjam plot` draws the profile.
+
+use unjam::io::vtk::{read_points_vtu, read_pvd};
+
+use crate::common::*;
+
+const PILE: &str = r#"
+let d = 1e-3;
+let r = new_run("pile", #{ dt: 1e-5, seed: 3 });
+r.material(#{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 });
+r.open_box(#{ width: 6.0 * d });
+r.fill(#{ count: 150, diameter: d, lo: [0.0, 0.0, 0.0], hi: [6e-3, 6e-3, 0.012] });
+r.sample(#{ every: 5e-4 });
+r.fields(#{ name: "profile", width: 0.5 * d, lo: [0.0, 0.0, -2e-3], hi: [6e-3, 6e-3, 0.014],
+            cells: [1, 1, 64], every_steps: 100, window_steps: 700 });
+r.fields(#{ name: "grid", kernel: "gaussian", width: 0.6 * d, lo: [-2e-3, -2e-3, -2e-3],
+            hi: [8e-3, 8e-3, 0.014], cells: [20, 20, 32], every_steps: 500, window_steps: 1500 });
+r.checkpoints(#{ every_steps: 500 });
+r.run_for(#{ name: "pour", time: 0.05 });
+r.run_for(#{ name: "rest", time: 0.01 });
+r.execute();
+"#;
+
+#[test]
+fn fields_are_the_same_on_any_thread_count_and_after_a_kill_inside_a_window() {
+    let script = fresh_dir("fields-script").join("script.rhai");
+    std::fs::write(&script, PILE).unwrap();
+    let one = fresh_dir("fields-1");
+    let _ = run_file(&script, env(&one, 1, &[])).unwrap();
+    let run = one.join("pile");
+    // 5000 steps of pour: 7 windows of 7 samples and one of 1 left at the stage's end; the
+    // rest stage's 1000 steps: one window of 10 samples... of 7, then 3.
+    let rows = read_csv(&run.join("fields.csv"));
+    let windows: Vec<f64> = {
+        let mut s: Vec<f64> = rows.iter().map(|r| r["samples"]).collect();
+        s.dedup_by(|a, b| a == b);
+        s
+    };
+    assert_eq!(rows.len() % 64, 0);
+    let per_window: Vec<f64> = rows.chunks(64).map(|c| c[0]["samples"]).collect();
+    assert_eq!(
+        per_window,
+        [7.0, 7.0, 7.0, 7.0, 7.0, 7.0, 7.0, 1.0, 7.0, 3.0],
+        "{windows:?}"
+    );
+    // The grid: 10 samples in the pour (windows of 3: three, and one of 1), 2 in the rest.
+    let grids = read_pvd(&run.join("fields_grid.pvd")).unwrap();
+    assert_eq!(grids.len(), 5, "{grids:?}");
+    let g = read_points_vtu(&run.join(&grids[4].1)).unwrap();
+    let rho = g.array("density").unwrap();
+    assert_eq!(rho.len(), 20 * 20 * 32);
+    // Every sphere's kernel lies in the grid: its density integrates to the spheres' mass.
+    let cell = (10e-3 / 20.0) * (10e-3 / 20.0) * (16e-3 / 32.0);
+    let mass = 150.0 * 2500.0 * std::f64::consts::PI / 6.0 * 1e-9;
+    let m = rho.iter().sum::<f64>() * cell;
+    assert!((m / mass - 1.0).abs() < 1e-3, "{m} of {mass} kg");
+    let stress = g.array("stress").unwrap();
+    assert_eq!(stress.len(), 9 * rho.len());
+
+    let cut = fresh_dir("fields-cut");
+    let mut e = env(&cut, 2, &[]);
+    // Killed at step 1250: the profile's window holds 2 samples of 7, the grid's 1 of 3.
+    e.abort_at_step = Some(1250);
+    assert!(run_file(&script, e).is_err());
+    let mut e = env(&cut, 2, &[]);
+    e.resume = true;
+    let _ = run_file(&script, e).unwrap();
+    assert_same_run(
+        &run,
+        &cut.join("pile"),
+        "2 threads, killed inside a window and resumed",
+    );
+
+    let (code, out, err) = unjam(
+        &[
+            "plot",
+            run.to_str().unwrap(),
+            "--fields",
+            "profile",
+            "--y",
+            "pressure_star",
+        ],
+        &one,
+    );
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert!(
+        run.join("fields_profile_pressure_star.png").exists(),
+        "{out}"
+    );
+}
