@@ -80,6 +80,16 @@ fn build_column(p, mu, seed) {
     });
     r.snapshots(#{ every: p.snapshot_every, contacts: true });
     r.checkpoints(#{ every: p.checkpoint_every });
+    // Optionally the coarse-grained fields down the column (p.fields_every > 0: its sample
+    // interval, s): a profile along z from below the floor to above the settled column, Lucy's
+    // kernel of width R, cells of d/4 (w/2), averaged over windows of 50 samples. fields.csv then
+    // holds σ_zz, σ_xx, φ and the velocity at each height (`unjam plot RUN --fields column`).
+    if p.fields_every > 0.0 {
+        let top = 1.2 * p.particles * 0.5236 * d * d * d / (0.55 * w * w) + 4.0 * d;
+        let cells = ((top + 2.0 * d) / (0.25 * d)).round().to_int();
+        r.fields(#{ name: "column", width: 0.5 * d, lo: [0.0, 0.0, -2.0 * d], hi: [w, w, top],
+                    cells: [1, 1, cells], every: p.fields_every, window: 50.0 * p.fields_every });
+    }
 
     // Preparation (protocol §2: an explicit, scripted choice): pour with p.prep_friction and
     // p.prep_rolling_friction until at rest; then the study's μ_p and μ_r, and rest again.
@@ -199,6 +209,7 @@ fn paper_defaults() {
         extract_of_height: "initial",
         extract_time: 4.0,
         sample_every: 1e-3,
+        fields_every: 0.0,
         phi_top_d: 25.0,
         snapshot_every: 0.5,
         checkpoint_every: 0.1,

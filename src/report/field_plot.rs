@@ -16,8 +16,12 @@ use crate::report::series_plot::{PALETTE, SeriesPlot};
 /// Most windows drawn per run.
 const MAX_WINDOWS: usize = 10;
 
-/// The windows of output `name` in one `fields.csv`: (time s, rows by column).
-fn windows(file: &Path, name: &str) -> Result<(Vec<String>, Vec<(f64, Vec<Vec<f64>>)>)> {
+/// One window of a fields output: its time (s) and its points' rows (every column as a
+/// number; the name column NaN).
+type Window = (f64, Vec<Vec<f64>>);
+
+/// The header of one `fields.csv` and the windows of output `name` in it.
+fn windows(file: &Path, name: &str) -> Result<(Vec<String>, Vec<Window>)> {
     let bad = |e: String| UnjamError::invalid(format!("{}: {e}", file.display()));
     let mut r = csv::Reader::from_path(file).map_err(|e| bad(e.to_string()))?;
     let header: Vec<String> = r
@@ -31,7 +35,7 @@ fn windows(file: &Path, name: &str) -> Result<(Vec<String>, Vec<(f64, Vec<Vec<f6
         .position(|h| h == "name")
         .ok_or_else(|| bad("no `name` column".into()))?;
     let mut names: Vec<String> = Vec::new();
-    let mut out: Vec<(f64, Vec<Vec<f64>>)> = Vec::new();
+    let mut out: Vec<Window> = Vec::new();
     let mut last_time = String::new();
     for rec in r.records() {
         let rec = rec.map_err(|e| bad(e.to_string()))?;

@@ -150,8 +150,9 @@ impl Kernel {
                 (std(u / self.sigma) - tail) / (1.0 - 2.0 * tail)
             }
             Shape::Lucy => {
+                // (5/4)(t − 2t³ + 2t⁴ − 3t⁵/5), by Horner.
                 let t = (u / c).abs();
-                let half = 1.25 * (t - 2.0 * t.powi(3) + 2.0 * t.powi(4) - 0.6 * t.powi(5));
+                let half = 1.25 * t * (1.0 + t * t * (-2.0 + t * (2.0 - 0.6 * t)));
                 0.5 + half.copysign(u)
             }
         }

@@ -53,10 +53,10 @@ pub(crate) struct StateSlice<'a> {
 }
 
 /// `data` cut at `ends`, or as many empty pieces where it is empty.
-fn split_or_empty<'a, T>(
-    data: &'a mut [T],
+fn split_or_empty<T>(
+    data: &mut [T],
     ends: impl Iterator<Item = usize>,
-) -> std::vec::IntoIter<&'a mut [T]> {
+) -> std::vec::IntoIter<&mut [T]> {
     if data.is_empty() {
         Vec::new()
     } else {

@@ -152,7 +152,7 @@ pub struct ContactStore {
 }
 
 /// The steps after which the contact stage records the force vector of every particle pair
-/// ([`ContactStore::force`]), for an observable that needs more than the magnitudes the
+/// (the store's `force`), for an observable that needs more than the magnitudes the
 /// history keeps (the coarse-grained contact stress). A step the trigger fires at (the count
 /// after it) records; no other step pays for it. Recording changes no result.
 #[derive(Resource, Debug, Default, Clone, Copy, PartialEq)]

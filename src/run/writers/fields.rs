@@ -199,6 +199,24 @@ impl Frame {
     }
 }
 
+/// The fields of `spec` at the state of `world` now (one sample, `COMPONENTS` sums per
+/// point), as the writer takes them: the contact stage must have recorded this step's pair
+/// forces ([`ForceRecording`](crate::physics::contact::ForceRecording)). For benches and
+/// Rust users who sample on their own schedule.
+pub fn sample_world(world: &mut World, spec: &FieldsSpec) -> Result<Vec<f64>> {
+    let step = world.resource::<crate::world::SimClock>().step;
+    let frame = Frame::of(world, step)?;
+    let src = Sources {
+        pos: &frame.pos,
+        vel: &frame.vel,
+        mass: &frame.mass,
+        volume: &frame.volume,
+        branches: &frame.branches,
+    };
+    let threads = world.resource::<crate::world::Threads>().0.clone();
+    Ok(threads.install(|| sample(spec, frame.periodic.as_ref(), &src)))
+}
+
 impl Fields {
     fn emit(&mut self, k: usize, time: f64) -> Result<()> {
         let spec = &self.specs[k];
