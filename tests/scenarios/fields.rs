@@ -1,8 +1,9 @@
 //! The `fields` output through a script: a pile poured into a box writes a profile along z
 //! into `fields.csv` and a 3-D grid as VTI files with their collection; the files are the
 //! same bytes on any thread count and after a kill in the middle of an averaging window
-//! (the open window goes into the checkpoint); the grid's stress has the profile's
-//! integral; and `unjam plot` draws the profile.
+//! (the open window goes into the checkpoint); the grid's density integrates to the
+//! spheres' mass; recording the contact forces for them changes no result; and `unjam plot` draws
+//! the profile.
 
 use unjam::io::vtk::{read_points_vtu, read_pvd};
 
@@ -33,7 +34,7 @@ fn fields_are_the_same_on_any_thread_count_and_after_a_kill_inside_a_window() {
     let _ = run_file(&script, env(&one, 1, &[])).unwrap();
     let run = one.join("pile");
     // 5000 steps of pour: 7 windows of 7 samples and one of 1 left at the stage's end; the
-    // rest stage's 1000 steps: one window of 10 samples... of 7, then 3.
+    // rest stage's 1000 steps: a window of 7, then the 3 left at its end.
     let rows = read_csv(&run.join("fields.csv"));
     let windows: Vec<f64> = {
         let mut s: Vec<f64> = rows.iter().map(|r| r["samples"]).collect();
@@ -73,6 +74,26 @@ fn fields_are_the_same_on_any_thread_count_and_after_a_kill_inside_a_window() {
         &run,
         &cut.join("pile"),
         "2 threads, killed inside a window and resumed",
+    );
+
+    // Sampling changes nothing: the same pile without its fields ends in the same state.
+    let plain: String = PILE
+        .lines()
+        .filter(|l| {
+            !l.contains("r.fields(")
+                && !l.trim_start().starts_with("cells:")
+                && !l.trim_start().starts_with("hi:")
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(!plain.contains("fields"), "{plain}");
+    let bare = fresh_dir("fields-none");
+    let _ = run_text(&bare, &plain, &[]).unwrap();
+    let a = unjam::run::manifest::Manifest::load(&run).unwrap();
+    let b = unjam::run::manifest::Manifest::load(&bare.join("pile")).unwrap();
+    assert_eq!(
+        a.state_hash, b.state_hash,
+        "the fields changed the trajectory"
     );
 
     let (code, out, err) = unjam(
