@@ -152,6 +152,18 @@ struct Frame {
 }
 
 impl Frame {
+    /// The fields of `spec` from this frame, on `threads`.
+    fn sample(&self, spec: &FieldsSpec, threads: &rayon::ThreadPool) -> Vec<f64> {
+        let src = Sources {
+            pos: &self.pos,
+            vel: &self.vel,
+            mass: &self.mass,
+            volume: &self.volume,
+            branches: &self.branches,
+        };
+        threads.install(|| sample(spec, self.periodic.as_ref(), &src))
+    }
+
     fn of(world: &mut World, step: u64) -> Result<Self> {
         let mut q =
             world.query_filtered::<(&Position, &Velocity, &Mass, &Radius), With<Particle>>();
@@ -206,15 +218,8 @@ impl Frame {
 pub fn sample_world(world: &mut World, spec: &FieldsSpec) -> Result<Vec<f64>> {
     let step = world.resource::<crate::world::SimClock>().step;
     let frame = Frame::of(world, step)?;
-    let src = Sources {
-        pos: &frame.pos,
-        vel: &frame.vel,
-        mass: &frame.mass,
-        volume: &frame.volume,
-        branches: &frame.branches,
-    };
     let threads = world.resource::<crate::world::Threads>().0.clone();
-    Ok(threads.install(|| sample(spec, frame.periodic.as_ref(), &src)))
+    Ok(frame.sample(spec, &threads))
 }
 
 impl Fields {
@@ -318,14 +323,7 @@ impl Writer for Fields {
         let threads = at.sim.world().resource::<crate::world::Threads>().0.clone();
         for (k, due) in due.into_iter().enumerate() {
             if let (true, Some(frame)) = (due, &frame) {
-                let src = Sources {
-                    pos: &frame.pos,
-                    vel: &frame.vel,
-                    mass: &frame.mass,
-                    volume: &frame.volume,
-                    branches: &frame.branches,
-                };
-                let f = threads.install(|| sample(&self.specs[k], frame.periodic.as_ref(), &src));
+                let f = frame.sample(&self.specs[k], &threads);
                 self.pending.windows[k].add(&f);
             }
             // A window is full after window / every samples.
