@@ -113,3 +113,66 @@ fn fields_are_the_same_on_any_thread_count_and_after_a_kill_inside_a_window() {
         "{out}"
     );
 }
+
+#[test]
+fn a_mesh_floor_enters_the_contact_stress_as_a_plane_does() {
+    // A pile at rest on a floor in a box periodic in x and y, the floor a 72-triangle mesh
+    // or the plane z = 0. At rest the box-averaged contact stress satisfies the virial
+    // theorem, V σᶜ_zz = g Σ m z, only if the floor's contacts enter with their force and
+    // their branch to the contact point (half the total is theirs: the pile is four layers
+    // deep; without their branch the ratio is 0.74). Bar 2 %: the pile's residual motion
+    // after 0.3 s (measured 1e-5 on the mesh, 1e-4 on the plane).
+    let dir = fresh_dir("fields-mesh");
+    let cells: Vec<[glam::DVec3; 3]> = (0..36)
+        .flat_map(|k| {
+            let (i, j) = ((k % 6) as f64, (k / 6) as f64);
+            let p = |a: f64, b: f64| glam::DVec3::new(i + a, j + b, 0.0);
+            [
+                [p(0., 0.), p(1., 0.), p(1., 1.)],
+                [p(0., 0.), p(1., 1.), p(0., 1.)],
+            ]
+        })
+        .collect();
+    unjam::io::stl::write_triangles(&dir.join("floor.stl"), &cells).unwrap();
+    let run = |name: &str, floor: &str| {
+        let text = format!(
+            r#"let r = new_run("{name}", #{{ dt: 1e-5, seed: 2 }});
+r.material(#{{ density: 2500.0, stiffness: 2032.23, damping: 0.0136, friction: 0.5 }});
+r.periodic(#{{ x: [0.0, 0.006], y: [0.0, 0.006] }});
+{floor}
+r.fill(#{{ count: 150, diameter: 0.001, lo: [0.0, 0.0, 0.0], hi: [0.006, 0.006, 0.012] }});
+r.fields(#{{ name: "box", width: 0.0005, lo: [0.0, 0.0, -0.001], hi: [0.006, 0.006, 0.014],
+            cells: [1, 1, 1], every: 1e-3, window: 0.01, stages: ["rest"] }});
+r.run_for(#{{ name: "settle", time: 0.3 }});
+r.run_for(#{{ name: "rest", time: 0.01 }});
+r.execute();
+r.particles()
+"#
+        );
+        let parts = run_text(&dir, &text, &[]).unwrap().cast::<rhai::Array>();
+        let mass = 2500.0 * std::f64::consts::PI / 6.0 * 1e-9;
+        let moment: f64 = parts
+            .iter()
+            .map(|p| {
+                let m = p.clone_cast::<rhai::Map>();
+                mass * unjam::scenario::options::to_vec3(&m["position"]).unwrap().z
+            })
+            .sum();
+        let rows = read_csv(&dir.join(name).join("fields.csv"));
+        let volume = 36e-6 * 15e-3;
+        (rows[0]["contact_zz"] * volume, 9.81 * moment)
+    };
+    for (name, floor) in [
+        ("mesh", r#"r.mesh(#{ file: "floor.stl", scale: 0.001 });"#),
+        (
+            "plane",
+            r#"r.wall(#{ point: [0.0, 0.0, 0.0], normal: [0.0, 0.0, 1.0] });"#,
+        ),
+    ] {
+        let (virial, weight_moment) = run(name, floor);
+        assert!(
+            (virial / weight_moment - 1.0).abs() < 0.02,
+            "{name}: V σ_zz = {virial} against g Σ m z = {weight_moment}"
+        );
+    }
+}
