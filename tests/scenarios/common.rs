@@ -182,3 +182,19 @@ pub fn tiny_quick(snapshot_every: &'static str) -> [&'static str; 8] {
         "sample_every=5e-4",
     ]
 }
+
+/// A 6 mm × 6 mm floor at z = 0 in millimetres, as 6 × 6 cells of 1 mm with two triangles
+/// each (72 triangles): a sphere crossing it meets many triangles, and one crossing the face
+/// of a 6 mm periodic box passes to triangles with no vertex in common.
+pub fn floor_cells_mm() -> Vec<[glam::DVec3; 3]> {
+    (0..36)
+        .flat_map(|k| {
+            let (i, j) = ((k % 6) as f64, (k / 6) as f64);
+            let p = |a: f64, b: f64| glam::DVec3::new(i + a, j + b, 0.0);
+            [
+                [p(0., 0.), p(1., 0.), p(1., 1.)],
+                [p(0., 0.), p(1., 1.), p(0., 1.)],
+            ]
+        })
+        .collect()
+}

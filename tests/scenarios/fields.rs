@@ -123,17 +123,7 @@ fn a_mesh_floor_enters_the_contact_stress_as_a_plane_does() {
     // deep; without their branch the ratio is 0.74). Bar 2 %: the pile's residual motion
     // after 0.3 s (measured 1e-5 on the mesh, 1e-4 on the plane).
     let dir = fresh_dir("fields-mesh");
-    let cells: Vec<[glam::DVec3; 3]> = (0..36)
-        .flat_map(|k| {
-            let (i, j) = ((k % 6) as f64, (k / 6) as f64);
-            let p = |a: f64, b: f64| glam::DVec3::new(i + a, j + b, 0.0);
-            [
-                [p(0., 0.), p(1., 0.), p(1., 1.)],
-                [p(0., 0.), p(1., 1.), p(0., 1.)],
-            ]
-        })
-        .collect();
-    unjam::io::stl::write_triangles(&dir.join("floor.stl"), &cells).unwrap();
+    unjam::io::stl::write_triangles(&dir.join("floor.stl"), &floor_cells_mm()).unwrap();
     let run = |name: &str, floor: &str| {
         let text = format!(
             r#"let r = new_run("{name}", #{{ dt: 1e-5, seed: 2 }});

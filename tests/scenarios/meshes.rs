@@ -251,17 +251,7 @@ fn a_sphere_rolls_across_the_periodic_face_on_a_mesh_as_on_a_plane() {
     let dir = fresh_dir("mesh-periodic");
     // The floor as 6 × 6 cells of 1 mm, two triangles each: crossing the face at x = 6 mm
     // the sphere passes to triangles with no vertex in common, found through the images.
-    let cells: Vec<[DVec3; 3]> = (0..36)
-        .flat_map(|k| {
-            let (i, j) = ((k % 6) as f64, (k / 6) as f64);
-            let p = |a: f64, b: f64| DVec3::new(i + a, j + b, 0.0);
-            [
-                [p(0., 0.), p(1., 0.), p(1., 1.)],
-                [p(0., 0.), p(1., 1.), p(0., 1.)],
-            ]
-        })
-        .collect();
-    write_triangles(&dir.join("floor.stl"), &cells).unwrap();
+    write_triangles(&dir.join("floor.stl"), &floor_cells_mm()).unwrap();
     let run = |name: &str, floor: &str| {
         let text = format!(
             r#"let r = new_run("{name}", #{{ dt: 1e-5, seed: 1 }});
