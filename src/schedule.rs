@@ -24,6 +24,7 @@ use crate::physics::forces::{accumulate_contact_forces, apply_gravity};
 use crate::physics::integrate::{
     advance_clock, check_finite_state, kick, kick_and_drift, move_walls, steer_servo_walls,
 };
+use crate::physics::lees_edwards::{measure_shear_stress, slide_images};
 
 /// The fixed-Δt step, run by [`Simulation::step`](crate::Simulation::step) in a loop (not
 /// bevy's frame-time `Update`).
@@ -40,7 +41,8 @@ pub struct PrimeSchedule;
 pub enum StepSystems {
     /// Slot: actions that change the state on a trigger (insert, extract, stop checks).
     Protocol,
-    /// v += F/m Δt/2, ω += T/I Δt/2, x += v Δt; moving walls drift.
+    /// v += F/m Δt/2, ω += T/I Δt/2, x += v Δt; moving walls drift; a shearing box's
+    /// images slide.
     KickDrift,
     /// Neighbour search: Verlet-list check and cell-list rebuild with history transfer.
     Broadphase,
@@ -49,7 +51,8 @@ pub enum StepSystems {
     Contacts,
     /// Body forces: gravity.
     BodyForces,
-    /// v += F/m Δt/2, ω += T/I Δt/2, then the clock advances.
+    /// v += F/m Δt/2, ω += T/I Δt/2; servo walls steer, a shearing box measures its stress;
+    /// then the clock advances.
     Kick,
     /// Finite-state and overlap guards.
     Check,
@@ -176,11 +179,13 @@ pub fn build_step_schedule() -> Schedule {
         schedule.add_systems(stamp_stage_end(index).in_set(end));
     }
     schedule.add_systems((
-        (kick_and_drift, move_walls).chain().in_set(KickDrift),
+        (kick_and_drift, move_walls, slide_images)
+            .chain()
+            .in_set(KickDrift),
         update_neighbor_list.in_set(Broadphase),
         accumulate_contact_forces.in_set(Contacts),
         apply_gravity.in_set(BodyForces),
-        (kick, steer_servo_walls, advance_clock)
+        (kick, steer_servo_walls, measure_shear_stress, advance_clock)
             .chain()
             .in_set(Kick),
         check_finite_state.in_set(Check),

@@ -16,6 +16,7 @@ pub mod kinetic_energy;
 pub mod packing_fraction;
 pub mod region;
 pub mod sample;
+pub mod shear;
 pub mod species;
 pub mod stability;
 pub mod wall_loads;

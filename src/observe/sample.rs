@@ -103,6 +103,9 @@ pub struct Sample {
     /// costlier observables; None on the others and in rows written before it was recorded.
     #[serde(default)]
     pub stability: Option<StabilityCheck>,
+    /// A shearing box's rate, extent and stress (None in a box that does not shear).
+    #[serde(default)]
+    pub shear: Option<crate::observe::shear::ShearSample>,
 }
 
 /// The force-chain criterion of the chain observables.
@@ -236,6 +239,7 @@ pub fn measure(
         chain_gini: chains.intensity_gini,
         max_speed: vmax_sq.sqrt(),
         stability: None,
+        shear: crate::observe::shear::ShearSample::of(periodic, r),
     };
     (sample, dist)
 }

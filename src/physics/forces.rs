@@ -353,7 +353,9 @@ pub fn accumulate_contact_forces(
     let store = &mut *pairs;
     // The pair forces are kept at a step an observable asks for (the clock counts this step
     // once it ends), and dropped at the next.
-    if recording.is_some_and(|r| r.0.fires(clock.step + 1)) {
+    // A shearing box measures its stress from them at every step.
+    let shears = periodic.is_some_and(|p| p.shear.is_some());
+    if shears || recording.is_some_and(|r| r.0.fires(clock.step + 1)) {
         store.force.clear();
         store.force.resize(store.i.len(), DVec3::ZERO);
     } else if !store.force.is_empty() {

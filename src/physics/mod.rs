@@ -1,5 +1,6 @@
 //! The physics stages of a step: neighbour search ([`broadphase`]), contact laws and storage
-//! ([`contact`]), force accumulation ([`forces`]) and integration ([`integrate`]).
+//! ([`contact`]), force accumulation ([`forces`]), integration ([`integrate`]) and the
+//! sliding images of a shearing box ([`lees_edwards`]).
 //!
 //! Nothing here imports `scenario` or `io`. The order of these systems is set in
 //! [`schedule`](crate::schedule) only.
@@ -8,6 +9,7 @@ pub mod broadphase;
 pub mod contact;
 pub mod forces;
 pub mod integrate;
+pub mod lees_edwards;
 pub mod params;
 pub mod tasks;
 

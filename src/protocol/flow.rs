@@ -119,28 +119,36 @@ pub fn event_seed(seed: u64, stage: usize, event: u64) -> u64 {
 }
 
 /// `spheres` wrapped into the periodic box, with their images across each periodic face that
-/// they lie within `reach` of (edges and corners included).
+/// they lie within `reach` of (edges and corners included). In a shearing box the images
+/// across the gradient's faces are displaced by ±δ along the flow (and wrapped along it), and
+/// the gradient axis goes first, so that those images get their own images across the flow's
+/// faces.
 pub fn periodic_images(p: &PeriodicBox, spheres: &[(DVec3, f64)], reach: f64) -> Vec<(DVec3, f64)> {
     let l = p.length();
+    let mut order: Vec<usize> = (0..3).filter(|&k| p.axes[k]).collect();
+    if let Some(s) = &p.shear {
+        order.sort_by_key(|&k| k != s.gradient);
+    }
     let mut out = Vec::with_capacity(spheres.len());
     for &(x, r) in spheres {
-        let x = p.wrap(x);
-        let mut copies = vec![x];
-        for k in 0..3 {
-            if !p.axes[k] {
-                continue;
-            }
-            let shift = if x[k] - p.lo[k] < reach {
-                l[k]
-            } else if p.hi[k] - x[k] < reach {
-                -l[k]
-            } else {
-                continue;
-            };
+        let mut copies = vec![p.wrap(x)];
+        for &k in &order {
             let n = copies.len();
             for c in 0..n {
-                let mut y = copies[c];
-                y[k] += shift;
+                let y = copies[c];
+                let sign = if y[k] - p.lo[k] < reach {
+                    1.0
+                } else if p.hi[k] - y[k] < reach {
+                    -1.0
+                } else {
+                    continue;
+                };
+                let mut y = y;
+                y[k] += sign * l[k];
+                if let Some(s) = p.shear.filter(|s| s.gradient == k) {
+                    let f = s.flow;
+                    y[f] = p.lo[f] + (y[f] + sign * s.offset - p.lo[f]).rem_euclid(l[f]);
+                }
                 copies.push(y);
             }
         }

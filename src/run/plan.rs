@@ -269,6 +269,31 @@ pub enum StageSpec {
         /// The change.
         change: WallChange,
     },
+    /// Change a shearing box's rate or pressure control, instantly.
+    SetShear {
+        /// Stage name.
+        name: String,
+        /// The new rate γ̇, 1/s (None: unchanged).
+        rate: Option<f64>,
+        /// The new pressure control.
+        servo: ServoChange,
+    },
+}
+
+/// What a `set_shear` stage does to a shearing box's pressure control.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum ServoChange {
+    /// Leave it as it is.
+    Keep,
+    /// Hold σ_gg at `pressure` (Pa), moving L_g at up to `max_speed` (m/s).
+    Hold {
+        /// P, Pa.
+        pressure: f64,
+        /// v_max, m/s.
+        max_speed: f64,
+    },
+    /// Fix the extent where it is.
+    Off,
 }
 
 impl StageSpec {
@@ -280,6 +305,7 @@ impl StageSpec {
             | StageSpec::Extract { name, .. }
             | StageSpec::SetContact { name, .. }
             | StageSpec::SetWall { name, .. }
+            | StageSpec::SetShear { name, .. }
             | StageSpec::Insert { name, .. } => name,
         }
     }
@@ -291,7 +317,9 @@ impl StageSpec {
             | StageSpec::Extract { steps, .. }
             | StageSpec::Insert { steps, .. } => *steps,
             StageSpec::Until { max_steps, .. } => *max_steps,
-            StageSpec::SetContact { .. } | StageSpec::SetWall { .. } => 0,
+            StageSpec::SetContact { .. }
+            | StageSpec::SetWall { .. }
+            | StageSpec::SetShear { .. } => 0,
         }
     }
 }
@@ -447,6 +475,11 @@ impl RunSpec {
             }
         }
         Ok(())
+    }
+
+    /// Whether the run's periodic box shears (Lees–Edwards).
+    pub fn shears(&self) -> bool {
+        self.periodic.is_some_and(|p| p.shear.is_some())
     }
 
     /// Refuses a periodic box shorter than three neighbour cells, 3 (d_max + skin), along

@@ -16,7 +16,7 @@ use crate::physics::contact::WallLoad;
 use crate::protocol::extract::{Extraction, FollowTop};
 use crate::protocol::flow::event_seed;
 use crate::run::manifest::StageReport;
-use crate::run::plan::{Below, FillSpec, OnTimeout, RunSpec, StageSpec};
+use crate::run::plan::{Below, FillSpec, OnTimeout, RunSpec, ServoChange, StageSpec};
 use crate::simulation::Simulation;
 use crate::simulation::insert::insert_batch;
 use crate::trigger::Periodic;
@@ -229,7 +229,9 @@ impl Stages {
             StageSpec::Run { steps, .. } | StageSpec::Extract { steps, .. } => {
                 (elapsed >= *steps).then_some(None)
             }
-            StageSpec::SetContact { .. } | StageSpec::SetWall { .. } => Some(None),
+            StageSpec::SetContact { .. }
+            | StageSpec::SetWall { .. }
+            | StageSpec::SetShear { .. } => Some(None),
             StageSpec::Insert {
                 every_steps,
                 steps,
@@ -382,6 +384,20 @@ impl Stages {
                 for p in change.velocity_fn.iter().chain(&change.angular_velocity_fn) {
                     drive(sim, criteria, *wall, name, p)?;
                 }
+            }
+            StageSpec::SetShear { rate, servo, .. } => {
+                let now = sim.shear().ok_or_else(|| {
+                    UnjamError::invalid("set_shear: the run's box does not shear")
+                })?;
+                let servo = match servo {
+                    ServoChange::Keep => now.servo.map(|s| (s.pressure, s.max_speed)),
+                    ServoChange::Hold {
+                        pressure,
+                        max_speed,
+                    } => Some((*pressure, *max_speed)),
+                    ServoChange::Off => None,
+                };
+                sim.set_shear(rate.unwrap_or(now.rate), servo)?;
             }
             StageSpec::Run { .. } | StageSpec::Until { .. } | StageSpec::Insert { .. } => {}
         }

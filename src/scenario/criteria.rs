@@ -3,8 +3,8 @@
 //! script value `o` whose fields are the names of
 //! [`observe::columns`](crate::observe::columns) (`o.kinetic_energy`, `o.n_k`, …, and
 //! `o.previous`, the same at the previous check of the stage or `()` at the first, and
-//! `o.walls[k].fz` and the like, the load on wall k, and `o.species.NAME.z_cm` and the like,
-//! one species' observables). Reading
+//! `o.walls[k].fz` and the like, the load on wall k, `o.species.NAME.z_cm` and the like,
+//! one species' observables, and `o.shear.friction` and the like, a shearing box's). Reading
 //! a name that is not there is an error that lists the names that are — a misspelt name never
 //! reads as `()`. Reads the observables; writes nothing.
 
@@ -67,6 +67,17 @@ impl ObservableMap {
             species.insert(name.as_str().into(), Dynamic::from_map(m));
         }
         values.insert("species", Dynamic::from_map(species));
+        // `o.shear`: a shearing box's observables (shear_rate, shear_offset, box_extent,
+        // normal_stress, shear_stress, friction, inertial_number, solid_fraction; SI), or
+        // `()` in a box that does not shear.
+        let shear = o.sample.shear.map_or(Dynamic::UNIT, |s| {
+            let mut m = rhai::Map::new();
+            for (k, v) in s.values(o.scales) {
+                m.insert(k.into(), v.into());
+            }
+            Dynamic::from_map(m)
+        });
+        values.insert("shear", shear);
         Self {
             values,
             previous: None,
@@ -83,7 +94,7 @@ impl ObservableMap {
         self.values.get(key).cloned().ok_or_else(|| {
             EvalAltResult::ErrorRuntime(
                 format!(
-                    "the observables have no `{key}`; a criterion can read: previous, walls, species, {}",
+                    "the observables have no `{key}`; a criterion can read: previous, walls, species, shear, {}",
                     criterion_keys().join(", ")
                 )
                 .into(),

@@ -20,6 +20,7 @@ pub mod options;
 pub mod own_parts;
 pub mod paper;
 pub mod results;
+pub mod shear;
 pub mod sizes;
 pub mod species;
 
@@ -342,6 +343,7 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
     api::register(&mut engine, session.clone());
     results::register(&mut engine, session.clone());
     boundaries::register(&mut engine);
+    shear::register(&mut engine);
     species::register(&mut engine);
     criteria::register(&mut engine);
     paper::register(&mut engine);

@@ -16,6 +16,7 @@ pub mod column;
 pub mod insert;
 pub mod packing;
 pub mod settle;
+mod shear;
 pub mod state;
 pub mod tile;
 mod walls;

@@ -20,6 +20,6 @@ pub use particle::{
     AngularVelocity, Force, Inertia, Mass, MaterialId, Particle, ParticleBundle, ParticleId,
     Position, Radius, Torque, Velocity,
 };
-pub use periodic::PeriodicBox;
+pub use periodic::{PeriodicBox, PressureServo, Shear};
 pub use resources::{Fault, FiniteScan, Gravity, Guards, SimClock, StepDiagnostics, Threads};
 pub use wall::{Servo, Wall, WallIndex, WallShape, walls_by_index};

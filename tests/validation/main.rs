@@ -14,6 +14,7 @@ mod fields;
 mod guards;
 mod history_survives_removal;
 mod incline_friction;
+mod lees_edwards;
 mod mesh_walls;
 mod moving_walls;
 mod neighbor_list;

@@ -134,6 +134,16 @@ impl FieldsSpec {
                 ));
             }
         }
+        if let Some(s) = periodic.and_then(|p| p.shear) {
+            if self.cells[s.flow] > 1 {
+                return Err(format!(
+                    "`cells` = {:?}: in a shearing box the grid must average over the flow \
+                     axis {} (one cell along it), since the images across the gradient's \
+                     wrap are displaced along it",
+                    self.cells, axis[s.flow]
+                ));
+            }
+        }
         if let Some(p) = periodic {
             for (a, name) in axis.iter().enumerate() {
                 if !p.axes[a] {

@@ -199,6 +199,9 @@ impl NeighborList {
     #[inline]
     pub(super) fn for_each_forward_run(&self, p: usize, x: DVec3, mut f: impl FnMut(&[u32])) {
         let g = &self.grid;
+        if let Some(shear) = g.periodic.and_then(|b| b.shear) {
+            return self.for_each_forward_run_sheared(p, x, shear, f);
+        }
         let c = g.coords(x);
         let wraps = g.periodic.map_or([false; 3], |b| b.axes);
         let [dx, dy, _] = g.dims;
@@ -256,6 +259,81 @@ impl NeighborList {
             };
             for &y in &ys[..m] {
                 around_x(row_of(nz, y), &mut f);
+            }
+        }
+    }
+
+    /// [`for_each_forward_run`](Self::for_each_forward_run) in a shearing box (Lees–Edwards):
+    /// the images across the gradient axis's wrap are displaced along the flow by δ, by no
+    /// whole number of cells, so the half stencil leaves out every cell across that wrap,
+    /// and a row in the last layer of cells along the gradient meets instead the whole flow
+    /// row of cells of the first layer, for each of the three neighbouring rows along the
+    /// third axis. Each pair across the wrap is so met once, from its upper sphere, whatever
+    /// δ is; each other pair as by the plain stencil. Cell by cell (a run per cell, or per
+    /// flow row where the flow axis is x), for every orientation of the two axes.
+    fn for_each_forward_run_sheared(
+        &self,
+        p: usize,
+        x: DVec3,
+        shear: crate::world::Shear,
+        mut f: impl FnMut(&[u32]),
+    ) {
+        let g = &self.grid;
+        let c = g.coords(x);
+        let wraps = g.periodic.map_or([false; 3], |b| b.axes);
+        let dims = g.dims;
+        let (runs, start) = (&self.cell_rows, &self.cell_start);
+        let cell = |cc: [usize; 3]| {
+            let i = g.index(cc);
+            &runs[start[i] as usize..start[i + 1] as usize]
+        };
+        // A neighbour's coordinate along axis k, wrapping where periodic except across the
+        // gradient's wrap.
+        let step = |k: usize, o: i64| -> Option<usize> {
+            let n = c[k] as i64 + o;
+            if (0..dims[k] as i64).contains(&n) {
+                Some(n as usize)
+            } else if wraps[k] && k != shear.gradient {
+                Some(n.rem_euclid(dims[k] as i64) as usize)
+            } else {
+                None
+            }
+        };
+        f(&runs[p + 1..start[g.index(c) + 1] as usize]);
+        for oz in -1..=1i64 {
+            for oy in -1..=1i64 {
+                for ox in -1..=1i64 {
+                    // The forward half: (oz, oy, ox) after (0, 0, 0) in (z, y, x) order.
+                    if (oz, oy, ox) <= (0, 0, 0) {
+                        continue;
+                    }
+                    let (Some(nx), Some(ny), Some(nz)) = (step(0, ox), step(1, oy), step(2, oz))
+                    else {
+                        continue;
+                    };
+                    f(cell([nx, ny, nz]));
+                }
+            }
+        }
+        let (gr, fl) = (shear.gradient, shear.flow);
+        if c[gr] + 1 != dims[gr] {
+            return;
+        }
+        let t = 3 - gr - fl;
+        for ot in -1..=1i64 {
+            let Some(nt) = step(t, ot) else { continue };
+            let mut cc = [0; 3];
+            cc[gr] = 0;
+            cc[t] = nt;
+            if fl == 0 {
+                // The flow row is contiguous in storage.
+                let first = g.index(cc);
+                f(&runs[start[first] as usize..start[first + dims[0]] as usize]);
+            } else {
+                for k in 0..dims[fl] {
+                    cc[fl] = k;
+                    f(cell(cc));
+                }
             }
         }
     }

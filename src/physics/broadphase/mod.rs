@@ -4,7 +4,9 @@
 //!
 //! The list is rebuilt only when the largest displacement since the last build exceeds half
 //! the skin (then no pair can have closed the gap R_i + R_j + skin without being listed), or
-//! when particles were added or removed. This file holds the Verlet bookkeeping and the
+//! when particles were added or removed. In a shearing box the images across the gradient's
+//! wrap also move by the change of the offset δ and of the extent L_g, so there the bound is
+//! 2 max |Δx| + |Δδ| + |ΔL_g| ≤ skin. This file holds the Verlet bookkeeping and the
 //! system; `cells.rs` the grid and its half stencil, `pairs.rs` the pair lists and the
 //! history carry-over.
 
@@ -56,6 +58,9 @@ pub struct NeighborList {
     /// The walls (by index) as they were at the last build: a moving wall's surface must
     /// not travel more than half the skin between builds.
     wall_reference: Vec<Wall>,
+    /// A shearing box's image offset δ and gradient extent L_g at the last build (the pairs
+    /// across the gradient's wrap move apart by their changes as well).
+    shear_reference: Option<(f64, f64)>,
     rows: usize,
     cell_of: Vec<u32>,
     cell_start: Vec<u32>,
@@ -75,6 +80,7 @@ impl NeighborList {
             sort_particles: true,
             reference: Vec::new(),
             wall_reference: Vec::new(),
+            shear_reference: None,
             rows: 0,
             cell_of: Vec::new(),
             cell_start: Vec::new(),
@@ -126,6 +132,26 @@ impl NeighborList {
             })
         });
         moved || count != self.wall_reference.len()
+    }
+
+    /// How far a shearing box's images have moved relative to the box since the last build,
+    /// m: |Δδ| + |ΔL_g| (0 without shear; infinite when the box began to shear since).
+    fn shear_travel(&self, periodic: Option<&PeriodicBox>) -> f64 {
+        let now = periodic.and_then(|p| Self::shear_of(p));
+        match (now, self.shear_reference) {
+            (None, None) => 0.0,
+            (Some((d, l)), Some((d0, l0))) => {
+                let lf = periodic.map_or(0.0, |p| p.shear.map_or(0.0, |s| p.length()[s.flow]));
+                let dd = d - d0;
+                (dd - lf * (dd / lf).round()).abs() + (l - l0).abs()
+            }
+            _ => f64::INFINITY,
+        }
+    }
+
+    /// (δ, L_g) of a shearing box.
+    fn shear_of(p: &PeriodicBox) -> Option<(f64, f64)> {
+        p.shear.map(|s| (s.offset, p.length()[s.gradient]))
     }
 }
 
@@ -226,7 +252,8 @@ pub fn update_neighbor_list(
         && !list.force_rebuild
         && !list.rebuild_every_step
         && !list.walls_moved(walls.iter())
-        && list.max_displacement(c.0.bypass_change_detection(), &threads) <= 0.5 * list.skin
+        && list.max_displacement(c.0.bypass_change_detection(), &threads)
+            <= 0.5 * (list.skin - list.shear_travel(periodic.as_ref()))
     {
         return;
     }
@@ -253,6 +280,7 @@ pub fn update_neighbor_list(
         fault.0 = Some(e);
         return;
     }
+    list.shear_reference = periodic.as_ref().and_then(NeighborList::shear_of);
     if list.sort_particles {
         let order = std::mem::take(&mut list.cell_rows);
         let o = &order;

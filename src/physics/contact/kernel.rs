@@ -166,13 +166,14 @@ impl PairInputs<'_> {
         } else {
             0.0
         };
+        let (d, image_velocity) = self.nearest(a, b);
         let g = ContactGeometry::separated_within(
-            self.separation(a, b),
+            d,
             ra,
             rb,
             self.r_eff[k],
             self.vel[a].0,
-            self.vel[b].0,
+            self.vel[b].0 + image_velocity,
             self.ang[a].0,
             self.ang[b].0,
             reach,
@@ -196,6 +197,18 @@ impl PairInputs<'_> {
         match &self.periodic {
             None => d,
             Some(p) => p.minimum_image(d),
+        }
+    }
+
+    /// The separation x_b − x_a of rows a and b to b's nearest image, and what to add to b's
+    /// velocity to get that image's (zero but in a shearing box, see
+    /// [`PeriodicBox::nearest_image`]).
+    #[inline(always)]
+    fn nearest(&self, a: usize, b: usize) -> (DVec3, DVec3) {
+        let d = self.pos[b].0 - self.pos[a].0;
+        match &self.periodic {
+            None => (d, DVec3::ZERO),
+            Some(p) => p.nearest_image(d),
         }
     }
 }
@@ -321,10 +334,10 @@ fn run_batched<S: Sink, const LAW: u8>(
                 }
                 continue;
             }
-            let d = inputs.separation(a, b);
+            let (d, image_velocity) = inputs.nearest(a, b);
             let st = &states[o];
             let batch = &mut lanes.batch;
-            let v = inputs.vel[a].0 - inputs.vel[b].0;
+            let v = inputs.vel[a].0 - (inputs.vel[b].0 + image_velocity);
             let (wa, wb) = (inputs.ang[a].0, inputs.ang[b].0);
             for c in 0..3 {
                 batch.d[c][m] = d[c];

@@ -19,7 +19,7 @@ use crate::io::series::CsvLog;
 use crate::io::vtk::{Array, read_pvd, write_image_vti, write_pvd};
 use crate::observe::columns::Scales;
 use crate::observe::fields::{FieldPoint, FieldsSpec, SYMMETRIC, Sources, Window, sample};
-use crate::physics::contact::branches::contact_branches;
+use crate::physics::contact::branches::{Branch, contact_branches};
 use crate::physics::contact::{ContactStore, WallContactStore};
 use crate::run::writers::{At, Entry, Open, Writer, open_csv, sync_csv};
 use crate::world::{
@@ -197,9 +197,29 @@ impl Frame {
                 )
             })?
         };
+        // In a shearing box each sphere and branch start is taken to its image in the box,
+        // with that image's velocity (the grid's own wrap knows no sliding rows).
+        let (pos, vel, branches) = match periodic.filter(|p| p.shear.is_some()) {
+            None => (
+                pos.iter().map(|p| p.0).collect(),
+                rows.iter().map(|r| r.1.0).collect(),
+                branches,
+            ),
+            Some(p) => (
+                pos.iter().map(|x| p.wrap(x.0)).collect(),
+                rows.iter().map(|r| p.wrap_velocity(r.0.0, r.1.0)).collect(),
+                branches
+                    .into_iter()
+                    .map(|b| Branch {
+                        start: p.wrap(b.start),
+                        ..b
+                    })
+                    .collect(),
+            ),
+        };
         Ok(Self {
-            pos: pos.iter().map(|p| p.0).collect(),
-            vel: rows.iter().map(|r| r.1.0).collect(),
+            pos,
+            vel,
             mass: rows.iter().map(|r| r.2.0).collect(),
             volume: rad
                 .iter()

@@ -1,12 +1,13 @@
 //! `series.csv`: one row per sample, in the columns of
-//! [`observe::columns`](crate::observe::columns), then six per wall (its load), the species'
-//! columns and the extensions' columns. Reads the rows the recorder took (and, before the
+//! [`observe::columns`](crate::observe::columns), then six per wall (its load), a shearing
+//! box's ([`observe::shear`](crate::observe::shear)), the species' columns and the
+//! extensions' columns. Reads the rows the recorder took (and, before the
 //! first step, samples the initial state itself); appends rows.
 
 use crate::error::Result;
 use crate::io::series::CsvLog;
 use crate::observe::columns::{self, Observables, Scales};
-use crate::observe::{species, wall_loads};
+use crate::observe::{shear, species, wall_loads};
 use crate::physics::contact::WallLoad;
 use crate::run::extension::Extensions;
 use crate::run::plan::RunSpec;
@@ -26,6 +27,7 @@ pub fn series_header(plan: &RunSpec, extensions: &Extensions) -> Vec<String> {
         .into_iter()
         .map(str::to_string)
         .chain(wall_loads::columns(plan.walls.len()))
+        .chain(shear::columns(plan.shears()))
         .chain(species::columns(&plan.measured_species_names()))
         .chain(extensions.columns())
         .collect()
@@ -88,6 +90,11 @@ impl Writer for Series {
             };
             let mut row = columns::row(&o);
             row.extend(wall_loads::values(load));
+            row.extend(shear::row(
+                sample.shear.as_ref(),
+                plan.shears(),
+                &self.scales,
+            ));
             row.extend(species::values(species));
             row.extend(self.extensions.values(at.sim.world()));
             self.log.write_row(&row)?;

@@ -12,8 +12,17 @@ impl Wall {
     /// not depend on where along a periodic axis a sphere is, or its images would differ. A
     /// plane must be parallel to every periodic axis, a cylinder along the only one; a mesh
     /// must be a prism along each: every triangle parallel to the axis, its extent along it
-    /// the period exactly (to 10⁻⁹ of it), and no motion along it.
+    /// the period exactly (to 10⁻⁹ of it), and no motion along it. No wall stands in a
+    /// shearing box.
     pub fn periodic_conflict(&self, p: &PeriodicBox) -> Option<String> {
+        if let Some(s) = &p.shear {
+            let (f, g) = s.axis_names();
+            return Some(format!(
+                "{} cannot stand in a shearing box (flow {f}, gradient {g}): its images would \
+                 have to slide with the rows of images",
+                self.describe()
+            ));
+        }
         for (k, name) in ["x", "y", "z"].iter().enumerate() {
             if !p.axes[k] {
                 continue;

@@ -1,0 +1,134 @@
+//! Claim: in a shearing box the Verlet list holds exactly the pairs closer than
+//! R_i + R_j + skin at their nearest image through the sliding rows (checked against all N²
+//! pairs, with the offset δ at every fraction of a cell), and between builds it still holds
+//! every touching pair, for the three orientations of flow and gradient that the cell order
+//! treats differently (flow along x, the contiguous axis; gradient along x; neither).
+
+use std::collections::BTreeSet;
+
+use glam::DVec3;
+use unjam::physics::contact::ContactStore;
+use unjam::world::{ContactParams, Materials, PeriodicBox};
+
+fn listed(s: &unjam::Simulation) -> BTreeSet<(u32, u32)> {
+    let c = s.world().resource::<ContactStore>();
+    (0..c.len()).map(|k| c.key(k)).collect()
+}
+
+/// Every pair closer than R_i + R_j + `skin` at its nearest image in the box as it is now.
+fn truth(s: &mut unjam::Simulation, skin: f64) -> BTreeSet<(u32, u32)> {
+    let periodic = *s.world().resource::<PeriodicBox>();
+    let p = s.particles();
+    let mut out = BTreeSet::new();
+    for (i, a) in p.iter().enumerate() {
+        for b in &p[i + 1..] {
+            let cut = a.radius + b.radius + skin;
+            if periodic
+                .minimum_image(b.position - a.position)
+                .length_squared()
+                < cut * cut
+            {
+                out.insert((a.id.min(b.id), a.id.max(b.id)));
+            }
+        }
+    }
+    out
+}
+
+/// 150 spheres of 0.5–1.5 mm moving at random in a 6 × 7 × 8 mm box, shearing along `flow`
+/// up `gradient` at 60 /s (the rows slide by 0.4–0.5 mm a millisecond, several cells over
+/// the run).
+fn sheared_gas(flow: usize, gradient: usize) -> (unjam::Simulation, f64) {
+    let hi = DVec3::new(6e-3, 7e-3, 8e-3);
+    let periodic = PeriodicBox::new(DVec3::ZERO, hi, [true; 3])
+        .unwrap()
+        .sheared(flow, gradient, 60.0)
+        .unwrap();
+    let skin = 0.1e-3;
+    let mut s = unjam::Simulation::new(unjam::SimulationConfig {
+        dt: 5e-6,
+        gravity: DVec3::ZERO,
+        skin,
+        threads: 2,
+        materials: Materials::uniform("glass", ContactParams::default()),
+        periodic,
+        ..Default::default()
+    })
+    .unwrap();
+    let mut seed = 23u64;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut placed: Vec<(DVec3, f64)> = Vec::new();
+    while placed.len() < 150 {
+        let r = (0.5 + next()) * 0.5e-3;
+        let x = DVec3::new(next(), next(), next()) * hi;
+        if placed
+            .iter()
+            .all(|(y, q)| periodic.minimum_image(x - *y).length() > 0.98 * (r + q))
+        {
+            placed.push((x, r));
+            let v = (DVec3::new(next(), next(), next()) - 0.5) * 0.4;
+            s.add_sphere(0, x, r, 2500.0, v).unwrap();
+        }
+    }
+    (s, skin)
+}
+
+fn check(flow: usize, gradient: usize) {
+    let (mut s, skin) = sheared_gas(flow, gradient);
+    let mut across = 0;
+    let mut offsets = Vec::new();
+    for _ in 0..6 {
+        s.rebuild_neighbor_list().unwrap();
+        let want = truth(&mut s, skin);
+        assert_eq!(listed(&s), want, "flow {flow}, gradient {gradient}");
+        let p = *s.world().resource::<PeriodicBox>();
+        offsets.push(p.shear.unwrap().offset);
+        let at: std::collections::BTreeMap<u32, DVec3> =
+            s.particles().iter().map(|q| (q.id, q.position)).collect();
+        // Pairs that see each other through the gradient's wrap.
+        across += want
+            .iter()
+            .filter(|(a, b)| {
+                let d = at[b] - at[a];
+                (d[gradient] - p.minimum_image(d)[gradient]).abs() > 1e-9
+            })
+            .count();
+        // Between builds the list keeps every touching pair, step by step.
+        for _ in 0..40 {
+            s.run(10).unwrap();
+            let touching = truth(&mut s, 0.0);
+            assert!(
+                touching.is_subset(&listed(&s)),
+                "flow {flow}, gradient {gradient}: a touching pair is not listed"
+            );
+        }
+    }
+    assert!(
+        across > 10,
+        "only {across} listed pairs across the gradient's wrap"
+    );
+    // The offset went through fractions of a cell (cells ≥ 2.1 mm here), not whole cells.
+    let spread = offsets.iter().fold(0.0f64, |m, o| m.max(*o))
+        - offsets.iter().fold(1.0f64, |m, o| m.min(*o));
+    assert!(spread > 1e-3, "the offset moved by only {spread} m");
+}
+
+#[test]
+fn flow_along_x_gradient_along_z() {
+    check(0, 2);
+}
+
+#[test]
+fn flow_along_y_gradient_along_x() {
+    check(1, 0);
+}
+
+#[test]
+fn flow_along_z_gradient_along_y() {
+    check(2, 1);
+}
