@@ -72,16 +72,43 @@ pub fn slide_images(
     periodic.hi[g] = c + 0.5 * (l + dl);
 }
 
-/// The stress a shearing box measures: (σ_gg, τ = −σ_fg), Pa, from the recorded pair forces
-/// of the step, the positions, velocities and masses (rows in the order the contact lists
-/// index), and the box (see the module docs). Sums in fixed chunks, added in chunk order, so
-/// the bits are the same on any thread count.
+/// The stress of a shearing box, Pa: its contact and kinetic parts of σ_gg and of
+/// τ = −σ_fg (compression positive; see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BoxStress {
+    /// The contacts' σ_gg.
+    pub contact_normal: f64,
+    /// The contacts' τ.
+    pub contact_shear: f64,
+    /// The velocity fluctuations' σ_gg.
+    pub kinetic_normal: f64,
+    /// The velocity fluctuations' τ.
+    pub kinetic_shear: f64,
+}
+
+impl BoxStress {
+    /// σ_gg, contacts and fluctuations.
+    pub fn normal(&self) -> f64 {
+        self.contact_normal + self.kinetic_normal
+    }
+
+    /// τ, contacts and fluctuations.
+    pub fn shear(&self) -> f64 {
+        self.contact_shear + self.kinetic_shear
+    }
+}
+
+/// The stress a shearing box measures, from the recorded pair forces of the step (the
+/// contact part is zero where they were not recorded), the positions, velocities and masses
+/// (rows in the order the contact lists index), and the box (see the module docs); None
+/// unless the box shears. Sums in fixed chunks, added in chunk order, so the bits are the
+/// same on any thread count.
 pub fn box_stress(
     p: &PeriodicBox,
     pairs: &ContactStore,
     (pos, vel, mass): (&[Position], &[Velocity], &[Mass]),
     threads: &rayon::ThreadPool,
-) -> Option<(f64, f64)> {
+) -> Option<BoxStress> {
     let shear = p.shear?;
     let (g, f) = (shear.gradient, shear.flow);
     let volume = p.length().x * p.length().y * p.length().z;
@@ -147,7 +174,12 @@ pub fn box_stress(
     let kin_gg = k[2] - k[0] * mean_g * mean_g;
     // Σ m v'_f (v_g − mean) = Σ m v'_f v_g − mean Σ m v'_f.
     let kin_fg = k[3] - mean_g * k[4];
-    Some(((sg + kin_gg) / volume, -(sf + kin_fg) / volume))
+    Some(BoxStress {
+        contact_normal: sg / volume,
+        contact_shear: -sf / volume,
+        kinetic_normal: kin_gg / volume,
+        kinetic_shear: -kin_fg / volume,
+    })
 }
 
 /// System (after the second half-kick): measures a shearing box's stress ([`box_stress`])
@@ -169,9 +201,10 @@ pub fn measure_shear_stress(
     let Some((x, v, m)) = chunks.next() else {
         return;
     };
-    let Some((normal, shear)) = box_stress(&periodic, &pairs, (x, v, m), &threads.0) else {
+    let Some(stress) = box_stress(&periodic, &pairs, (x, v, m), &threads.0) else {
         return;
     };
+    let (normal, shear) = (stress.normal(), stress.shear());
     let Some(s) = periodic.shear.as_mut() else {
         return;
     };

@@ -19,6 +19,7 @@ mod preparation;
 mod protocol_once;
 mod report;
 mod resume;
+mod shear;
 mod shipped;
 mod silo;
 mod sizes;

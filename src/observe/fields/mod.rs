@@ -103,6 +103,9 @@ struct Layout {
     hi_avg: DVec3,
     /// 1 / Π L over the averaged axes, 1/m^(3−d).
     inv_avg: f64,
+    /// In a shearing box whose gradient axis the grid resolves: (gradient, flow, U). A
+    /// sphere's images one period up and down then carry its momentum ± m U along the flow.
+    slide: Option<(usize, usize, f64)>,
 }
 
 impl Layout {
@@ -125,7 +128,12 @@ impl Layout {
                 inv_avg /= spec.hi[a] - spec.lo[a];
             }
         }
+        let slide = periodic
+            .and_then(|p| p.shear.map(|sh| (sh, p.row_velocity()[sh.flow])))
+            .filter(|(sh, _)| resolved[sh.gradient])
+            .map(|(sh, u)| (sh.gradient, sh.flow, u));
         Self {
+            slide,
             kernel: spec.kernel(),
             lo: spec.lo,
             h: spec.spacing(),
@@ -155,13 +163,30 @@ impl Layout {
     /// The grid indices along resolved axis `a` within `reach` (m) of the interval
     /// [x0, x1], each with its offset g − x0 (to x0's nearest image on a periodic axis).
     fn near(&self, a: usize, (x0, x1): (f64, f64), reach: f64, out: &mut Vec<(usize, f64)>) {
+        self.near_images(a, (x0, x1), reach, out, true);
+    }
+
+    /// [`near`](Self::near), over the nearest images of the interval along a periodic axis
+    /// (`images`) or over the interval itself only.
+    fn near_images(
+        &self,
+        a: usize,
+        (x0, x1): (f64, f64),
+        reach: f64,
+        out: &mut Vec<(usize, f64)>,
+        images: bool,
+    ) {
         out.clear();
         if !self.resolved[a] {
             out.push((0, 0.0));
             return;
         }
         let l = self.period[a];
-        let shifts: &[f64] = if l > 0.0 { &[-1.0, 0.0, 1.0] } else { &[0.0] };
+        let shifts: &[f64] = if l > 0.0 && images {
+            &[-1.0, 0.0, 1.0]
+        } else {
+            &[0.0]
+        };
         let (lo, hi) = (x0.min(x1), x0.max(x1));
         for &s in shifts {
             let (a0, a1) = (lo + s * l, hi + s * l);
@@ -191,8 +216,11 @@ impl Layout {
         scratch: &mut [Vec<(usize, f64)>; 3],
     ) {
         let c = self.kernel.cutoff();
+        // A shearing box's sphere is deposited image by image along the gradient (see
+        // `particle`).
+        let own = self.slide.map(|s| s.0);
         for a in 0..3 {
-            self.near(a, (x[a], x[a]), c, &mut scratch[a]);
+            self.near_images(a, (x[a], x[a]), c, &mut scratch[a], own != Some(a));
         }
         let [nx, ny, _] = self.n;
         for &(iz, dz) in &scratch[2] {
@@ -262,20 +290,35 @@ impl Layout {
         if w == 0.0 {
             return;
         }
-        let vals = [
-            m,
-            vol,
-            m * v.x,
-            m * v.y,
-            m * v.z,
-            m * v.x * v.x,
-            m * v.y * v.y,
-            m * v.z * v.z,
-            m * v.x * v.y,
-            m * v.y * v.z,
-            m * v.x * v.z,
-        ];
-        self.deposit(x, w, (MASS, &vals), acc, s);
+        let vals = |v: DVec3| {
+            [
+                m,
+                vol,
+                m * v.x,
+                m * v.y,
+                m * v.z,
+                m * v.x * v.x,
+                m * v.y * v.y,
+                m * v.z * v.z,
+                m * v.x * v.y,
+                m * v.y * v.z,
+                m * v.x * v.z,
+            ]
+        };
+        match self.slide {
+            None => self.deposit(x, w, (MASS, &vals(v)), acc, s),
+            Some((g, f, u)) => {
+                // The images k = −1, 0, 1 periods up the gradient move k U faster along the
+                // flow (the grid averages over the flow, so their offset along it does not
+                // matter).
+                for k in [-1.0, 0.0, 1.0] {
+                    let mut y = x;
+                    y[g] += k * self.period[g];
+                    let vk = v + DVec3::AXES[f] * (k * u);
+                    self.deposit(y, w, (MASS, &vals(vk)), acc, s);
+                }
+            }
+        }
     }
 
     fn branch(&self, br: &Branch, acc: &mut [f64], s: &mut [Vec<(usize, f64)>; 3]) {

@@ -134,7 +134,17 @@ impl FieldsSpec {
                 ));
             }
         }
-        if let Some(s) = periodic.and_then(|p| p.shear) {
+        if let Some((p, s)) = periodic.and_then(|p| p.shear.map(|s| (p, s))) {
+            let tol = 1e-9 * p.length()[s.flow];
+            if (self.lo[s.flow] - p.lo[s.flow]).abs() > tol
+                || (self.hi[s.flow] - p.hi[s.flow]).abs() > tol
+            {
+                return Err(format!(
+                    "the region from {} to {} m along {} must span the shearing box's flow \
+                     axis, [{}, {}] m",
+                    self.lo[s.flow], self.hi[s.flow], axis[s.flow], p.lo[s.flow], p.hi[s.flow]
+                ));
+            }
             if self.cells[s.flow] > 1 {
                 return Err(format!(
                     "`cells` = {:?}: in a shearing box the grid must average over the flow \
