@@ -137,7 +137,7 @@ impl NeighborList {
     /// How far a shearing box's images have moved relative to the box since the last build,
     /// m: |Δδ| + |ΔL_g| (0 without shear; infinite when the box began to shear since).
     fn shear_travel(&self, periodic: Option<&PeriodicBox>) -> f64 {
-        let now = periodic.and_then(|p| Self::shear_of(p));
+        let now = periodic.and_then(Self::shear_of);
         match (now, self.shear_reference) {
             (None, None) => 0.0,
             (Some((d, l)), Some((d0, l0))) => {
