@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::observe::columns::Scales;
+use crate::units::ReducedUnits;
 use crate::world::{PeriodicBox, Radius};
 
 /// One row's shear observables (SI).
@@ -58,9 +58,8 @@ impl ShearSample {
 
     /// I = |γ̇| d / √(σ_gg / ρ_s), with d and ρ_s of the run's reduced units (NaN while
     /// σ_gg ≤ 0).
-    pub fn inertial_number(&self, scales: &Scales) -> f64 {
+    pub fn inertial_number(&self, u: &ReducedUnits) -> f64 {
         if self.normal_stress > 0.0 {
-            let u = scales.units;
             self.rate.abs() * u.diameter / (self.normal_stress / u.density).sqrt()
         } else {
             f64::NAN
@@ -68,7 +67,7 @@ impl ShearSample {
     }
 
     /// The named values (the columns without their unit suffix, and the criterion keys).
-    pub fn values(&self, scales: &Scales) -> [(&'static str, f64); 8] {
+    pub fn values(&self, units: &ReducedUnits) -> [(&'static str, f64); 8] {
         [
             ("shear_rate", self.rate),
             ("shear_offset", self.offset),
@@ -76,7 +75,7 @@ impl ShearSample {
             ("normal_stress", self.normal_stress),
             ("shear_stress", self.shear_stress),
             ("friction", self.friction()),
-            ("inertial_number", self.inertial_number(scales)),
+            ("inertial_number", self.inertial_number(units)),
             ("solid_fraction", self.solid_fraction),
         ]
     }
@@ -105,10 +104,10 @@ pub fn columns(shears: bool) -> Vec<String> {
 
 /// The values of [`columns`] for a row's sample (NaN where a row has none: the initial
 /// state's, before any stress was measured).
-pub fn row(s: Option<&ShearSample>, shears: bool, scales: &Scales) -> Vec<f64> {
+pub fn row(s: Option<&ShearSample>, shears: bool, units: &ReducedUnits) -> Vec<f64> {
     match (shears, s) {
         (false, _) => Vec::new(),
-        (true, Some(s)) => s.values(scales).iter().map(|v| v.1).collect(),
+        (true, Some(s)) => s.values(units).iter().map(|v| v.1).collect(),
         (true, None) => vec![f64::NAN; COLUMNS.len()],
     }
 }
@@ -116,7 +115,6 @@ pub fn row(s: Option<&ShearSample>, shears: bool, scales: &Scales) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::units::ReducedUnits;
     use glam::DVec3;
 
     #[test]
@@ -133,12 +131,8 @@ mod tests {
         let r = vec![Radius(0.5e-3); 1000];
         let s = ShearSample::of(Some(&p), &r).unwrap();
         assert!((s.friction() - 0.35).abs() < 1e-15);
-        let scales = Scales {
-            units: ReducedUnits::PAPER,
-            mass: 1.0,
-        };
         // I = 20 · 1e-3 / √(100 / 2500) = 0.1.
-        assert!((s.inertial_number(&scales) - 0.1).abs() < 1e-12);
+        assert!((s.inertial_number(&ReducedUnits::PAPER) - 0.1).abs() < 1e-12);
         // 1000 spheres of d = 1 mm in a 1 cm box: φ = 1000 π/6 · 1e-9 / 1e-6 = π/6.
         assert!((s.solid_fraction - std::f64::consts::PI / 6.0).abs() < 1e-12);
         assert!(ShearSample::of(None, &r).is_none());

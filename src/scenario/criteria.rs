@@ -72,7 +72,7 @@ impl ObservableMap {
         // `()` in a box that does not shear.
         let shear = o.sample.shear.map_or(Dynamic::UNIT, |s| {
             let mut m = rhai::Map::new();
-            for (k, v) in s.values(o.scales) {
+            for (k, v) in s.values(&o.scales.units) {
                 m.insert(k.into(), v.into());
             }
             Dynamic::from_map(m)

@@ -93,7 +93,7 @@ impl Writer for Series {
             row.extend(shear::row(
                 sample.shear.as_ref(),
                 plan.shears(),
-                &self.scales,
+                &self.scales.units,
             ));
             row.extend(species::values(species));
             row.extend(self.extensions.values(at.sim.world()));
