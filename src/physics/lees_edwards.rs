@@ -114,6 +114,9 @@ pub fn box_stress(
     let volume = p.length().x * p.length().y * p.length().z;
     let recorded = pairs.force.len() == pairs.len() && pairs.is_built_for(pos.len());
     let c = 0.5 * (p.lo[g] + p.hi[g]);
+    let lg = p.length()[g];
+    let inv_lg = 1.0 / lg;
+    let row_u = shear.rate * lg;
     let (contact, kinetic) = threads.install(|| {
         let contact: Vec<(f64, f64)> = if recorded {
             (0..pairs.len().div_ceil(CHUNK))
@@ -125,11 +128,13 @@ pub fn box_stress(
                             continue;
                         }
                         let (i, j) = (pairs.i[k] as usize, pairs.j[k] as usize);
-                        // The branch x_i − x_j = −(x_j − x_i).
-                        let b = -p.minimum_image(pos[j].0 - pos[i].0);
+                        // The branch's gradient component, (x_i − x_j)_g at the nearest image
+                        // (the flow's offset does not enter it).
+                        let d = pos[i].0[g] - pos[j].0[g];
+                        let bg = d - lg * (d * inv_lg).round();
                         let force = pairs.force[k];
-                        s.0 += force[g] * b[g];
-                        s.1 += force[f] * b[g];
+                        s.0 += force[g] * bg;
+                        s.1 += force[f] * bg;
                     }
                     s
                 })
@@ -145,9 +150,12 @@ pub fn box_stress(
             .map(|((x, v), m)| {
                 let mut s = [0.0; 5];
                 for ((x, v), m) in x.iter().zip(v).zip(m) {
-                    let w = p.wrap(x.0);
-                    let u = p.wrap_velocity(x.0, v.0);
-                    let vf = u[f] - shear.rate * (w[g] - c);
+                    // The row n of the sphere, its image's height and velocity along the
+                    // flow (as `wrap` and `wrap_velocity`, without the other axes' wraps).
+                    let n = ((x.0[g] - p.lo[g]) * inv_lg).floor();
+                    let wg = x.0[g] - n * lg;
+                    let u = v.0;
+                    let vf = u[f] - n * row_u - shear.rate * (wg - c);
                     s[0] += m.0;
                     s[1] += m.0 * u[g];
                     s[2] += m.0 * u[g] * u[g];
