@@ -97,3 +97,29 @@ fn the_three_studies_run_tiny_and_their_analysis_regenerates_the_page() {
         "{fits}"
     );
 }
+
+#[test]
+fn the_mu_i_study_runs_tiny_and_measures_a_friction_in_the_dense_range() {
+    // One point, μ_p = 0.5 at I = 0.1, 300 spheres, a strain of 1 to reach the criterion's
+    // first check and 0.5 measured: about 8 s.
+    let out = fresh_dir("mu-i-study");
+    let sets = [
+        "preset=quick",
+        "inertial=[0.1]",
+        "min_strain=1.0",
+        "measure_strain=0.5",
+        "height_tolerance=0.05",
+    ];
+    let _ = run_file(&scenario("studies/mu_i.rhai"), env(&out, 2, &sets)).unwrap();
+    let rows = read_csv(&out.join("mu0.5-I0.1-seed1/series.csv"));
+    let measured: Vec<_> = rows.iter().filter(|r| r["stage"] == 1.0).collect();
+    assert!(measured.len() >= 20);
+    let mean = |k: &str| measured.iter().map(|r| r[k]).sum::<f64>() / measured.len() as f64;
+    // A dense flow at I ≈ 0.1: μ between the quasi-static 0.3 and the 0.6 of fast flows of
+    // frictional spheres, φ between random loose and close packing, and I as set within the
+    // servo's hold on σ_zz (I ∝ σ^(-1/2)).
+    let (mu, phi, i) = (mean("friction_mu"), mean("solid_fraction_box"), mean("inertial_number"));
+    assert!((0.3..0.6).contains(&mu), "μ = {mu}");
+    assert!((0.53..0.64).contains(&phi), "φ = {phi}");
+    assert!((i / 0.1 - 1.0).abs() < 0.15, "I = {i}");
+}
