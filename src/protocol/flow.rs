@@ -156,3 +156,35 @@ pub fn periodic_images(p: &PeriodicBox, spheres: &[(DVec3, f64)], reach: f64) ->
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_shearing_box_images_a_sphere_across_the_gradient_with_the_offset() {
+        // A box of 10 × 10 × 10 (units arbitrary), shearing along x up z, offset 3: a sphere
+        // at the bottom near x = hi has an image one row up at x + 3, wrapped to near x = 2,
+        // and that image's own image across the x faces is not needed (it is far from them);
+        // the sphere's image across the x faces sits at x − 10.
+        let mut p = PeriodicBox::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3])
+            .unwrap()
+            .sheared(0, 2, 1.0)
+            .unwrap();
+        p.shear.as_mut().unwrap().offset = 3.0;
+        let out = periodic_images(&p, &[(DVec3::new(9.5, 5.0, 0.5), 0.5)], 1.0);
+        let has = |x: DVec3| out.iter().any(|(y, _)| (*y - x).length() < 1e-12);
+        assert_eq!(out.len(), 3, "{out:?}");
+        assert!(has(DVec3::new(9.5, 5.0, 0.5)));
+        assert!(has(DVec3::new(2.5, 5.0, 10.5)), "{out:?}");
+        assert!(has(DVec3::new(-0.5, 5.0, 0.5)), "{out:?}");
+        // Without the shear the image across z keeps x.
+        let plain = PeriodicBox::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3]).unwrap();
+        let out = periodic_images(&plain, &[(DVec3::new(9.5, 5.0, 0.5), 0.5)], 1.0);
+        assert_eq!(out.len(), 4);
+        assert!(
+            out.iter()
+                .any(|(y, _)| (*y - DVec3::new(9.5, 5.0, 10.5)).length() < 1e-12)
+        );
+    }
+}

@@ -116,6 +116,7 @@ impl Simulation {
             return Err(UnjamError::invalid("at least one material is needed"));
         }
         config.materials.validate()?;
+        config.periodic.check_shear()?;
         let mut world = World::new();
         world.insert_resource(SimClock::new(config.dt));
         world.insert_resource(Gravity(config.gravity));

@@ -167,6 +167,46 @@ impl PeriodicBox {
         })
     }
 
+    /// Refuses a shear that [`sheared`](Self::sheared) and a pressure control would refuse
+    /// (for a box built by hand): the axes periodic and different, the rate, offset and
+    /// stresses finite, a pressure and a largest speed that are positive numbers.
+    pub fn check_shear(&self) -> Result<()> {
+        let Some(s) = self.shear else {
+            return Ok(());
+        };
+        Self {
+            shear: None,
+            ..*self
+        }
+        .sheared(s.flow, s.gradient, s.rate)?;
+        let l = self.length();
+        if !(s.offset.is_finite() && s.offset >= 0.0 && s.offset < l[s.flow]) {
+            return Err(UnjamError::invalid(format!(
+                "shear: offset {} m must lie in [0, {}) m, the box's length along the flow",
+                s.offset, l[s.flow]
+            )));
+        }
+        if let Some(servo) = s.servo {
+            for (name, v, unit) in [
+                ("pressure", servo.pressure, "Pa"),
+                ("max_speed", servo.max_speed, "m/s"),
+            ] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(UnjamError::invalid(format!(
+                        "shear: `{name}` = {v} {unit} must be a positive number"
+                    )));
+                }
+            }
+            if !servo.speed.is_finite() {
+                return Err(UnjamError::invalid(format!(
+                    "shear: servo speed {} m/s is not finite",
+                    servo.speed
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// The velocity of the images one period up the gradient axis relative to the box,
     /// U = γ̇ L_g along the flow axis, m/s (zero without shear).
     #[inline]
@@ -324,5 +364,49 @@ mod tests {
         assert_eq!(b.image(x), [2, -1, 0]);
         assert!((b.wrap(x) - DVec3::new(0.25, 1.5, 7.0)).length() < 1e-15);
         assert!(PeriodicBox::new(DVec3::ZERO, DVec3::ZERO, [true, false, false]).is_err());
+    }
+
+    #[test]
+    fn a_shearing_box_displaces_and_speeds_up_its_rows() {
+        let mut b = PeriodicBox::new(DVec3::ZERO, DVec3::new(1.0, 2.0, 4.0), [true; 3])
+            .unwrap()
+            .sheared(0, 2, 0.5)
+            .unwrap();
+        // U = γ̇ L_z = 2; after 0.1 s the offset is 0.2.
+        assert!((b.advance_offset(0.1) - 0.2).abs() < 1e-15);
+        let delta = b.shear.unwrap().offset;
+        assert!((delta - 0.2).abs() < 1e-15);
+        // A point one row up, at x: its image in the box is at x − δ, and it moves U slower.
+        let x = DVec3::new(0.5, 1.0, 5.0);
+        let w = b.wrap(x);
+        assert!((w - DVec3::new(0.3, 1.0, 1.0)).length() < 1e-12, "{w}");
+        assert_eq!(b.shear_row(x), 1.0);
+        let v = b.wrap_velocity(x, DVec3::new(3.0, 0.0, 0.0));
+        assert!((v - DVec3::new(1.0, 0.0, 0.0)).length() < 1e-15);
+        assert_eq!(b.image(x), [0, 0, 1]);
+        // From a sphere at the top to one at the bottom: the nearest image is one row up,
+        // shifted by +δ, moving +U.
+        let (d, dv) = b.nearest_image(DVec3::new(0.1, 0.0, -3.9));
+        assert!(
+            (d - DVec3::new(0.1 + 0.2, 0.0, 0.1)).length() < 1e-12,
+            "{d}"
+        );
+        assert!((dv - DVec3::new(2.0, 0.0, 0.0)).length() < 1e-15);
+        // The offset stays in [0, L_f).
+        b.advance_offset(0.5);
+        assert!((b.shear.unwrap().offset - 0.2).abs() < 1e-12);
+        assert!(b.check_shear().is_ok());
+        let bad = PeriodicBox {
+            shear: Some(Shear {
+                servo: Some(PressureServo {
+                    pressure: -1.0,
+                    max_speed: 1.0,
+                    speed: 0.0,
+                }),
+                ..b.shear.unwrap()
+            }),
+            ..b
+        };
+        assert!(bad.check_shear().is_err());
     }
 }

@@ -118,7 +118,11 @@ fn the_mu_i_study_runs_tiny_and_measures_a_friction_in_the_dense_range() {
     // A dense flow at I ≈ 0.1: μ between the quasi-static 0.3 and the 0.6 of fast flows of
     // frictional spheres, φ between random loose and close packing, and I as set within the
     // servo's hold on σ_zz (I ∝ σ^(-1/2)).
-    let (mu, phi, i) = (mean("friction_mu"), mean("solid_fraction_box"), mean("inertial_number"));
+    let (mu, phi, i) = (
+        mean("friction_mu"),
+        mean("solid_fraction_box"),
+        mean("inertial_number"),
+    );
     assert!((0.3..0.6).contains(&mu), "μ = {mu}");
     assert!((0.53..0.64).contains(&phi), "φ = {phi}");
     assert!((i / 0.1 - 1.0).abs() < 0.15, "I = {i}");
