@@ -1,7 +1,7 @@
 //! Shared set-ups for the validation tests.
 
 use glam::DVec3;
-use unjam::world::{ContactParams, Materials};
+use unjam::world::{ContactParams, Materials, PeriodicBox};
 use unjam::{Simulation, SimulationConfig};
 
 /// The paper's sphere: d = 1 mm, ρ = 2500 kg/m³.
@@ -44,4 +44,58 @@ pub fn sphere_on_floor(params: ContactParams, dt: f64, g: DVec3, z0: f64) -> Sim
     )
     .unwrap();
     s
+}
+
+/// A simulation of spheres of `ContactParams::default()` in the periodic box `periodic`, with
+/// no gravity, step `dt`, `threads` threads and a skin of 0.1 mm.
+pub fn gas(periodic: PeriodicBox, dt: f64, threads: usize) -> Simulation {
+    Simulation::new(SimulationConfig {
+        dt,
+        gravity: DVec3::ZERO,
+        skin: 0.1e-3,
+        threads,
+        materials: Materials::uniform("glass", ContactParams::default()),
+        periodic,
+        ..Default::default()
+    })
+    .expect("valid configuration")
+}
+
+/// Uniform numbers in [0, 1) from a seed: a 64-bit linear congruential generator with Knuth's
+/// MMIX constants, its top 53 bits (reproducible placements, no dependency).
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// The next number.
+    pub fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// `n` spheres at random in `periodic` (from its lower corner to `hi`), of radius `radius(u)`
+/// for a uniform u, no two closer than `gap` (R_i + R_j) at their nearest image.
+pub fn random_spheres(
+    periodic: &PeriodicBox,
+    hi: DVec3,
+    n: usize,
+    rng: &mut Lcg,
+    radius: impl Fn(f64) -> f64,
+    gap: f64,
+) -> Vec<(DVec3, f64)> {
+    let mut placed: Vec<(DVec3, f64)> = Vec::new();
+    while placed.len() < n {
+        let r = radius(rng.next());
+        let x = periodic.lo + DVec3::new(rng.next(), rng.next(), rng.next()) * (hi - periodic.lo);
+        if placed
+            .iter()
+            .all(|(y, q)| periodic.minimum_image(x - *y).length() > gap * (r + q))
+        {
+            placed.push((x, r));
+        }
+    }
+    placed
 }

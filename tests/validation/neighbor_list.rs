@@ -132,38 +132,22 @@ fn verlet_list_equals_brute_force_in_a_periodic_box() {
     // Sizes uniform in [0.5, 1.5] mm in a 6 × 7 × 8 mm box periodic in x and y (z open, no
     // walls, no gravity), moving at random so that spheres cross the faces; the brute force
     // takes every pair at its nearest image. Three cells along x is the least the box allows.
-    use unjam::world::{ContactParams, Materials, PeriodicBox};
+    use unjam::world::PeriodicBox;
     let lo = DVec3::ZERO;
     let hi = DVec3::new(6e-3, 7e-3, 8e-3);
     let periodic = PeriodicBox::new(lo, hi, [true, true, false]).unwrap();
     let skin = 0.1e-3;
-    let mut s = unjam::Simulation::new(unjam::SimulationConfig {
-        dt: 5e-6,
-        gravity: DVec3::ZERO,
-        skin,
-        threads: 2,
-        materials: Materials::uniform("glass", ContactParams::default()),
-        periodic,
-        ..Default::default()
-    })
-    .unwrap();
-    let mut seed = 17u64;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let mut placed: Vec<(DVec3, f64)> = Vec::new();
-    while placed.len() < 120 {
-        let r = (0.5 + next()) * 0.5e-3;
-        let x = DVec3::new(next(), next(), next()) * hi;
+    let mut s = crate::common::gas(periodic, 5e-6, 2);
+    let mut rng = crate::common::Lcg(17);
+    while s.particle_count() < 120 {
+        let placed = s.particles();
+        let r = (0.5 + rng.next()) * 0.5e-3;
+        let x = DVec3::new(rng.next(), rng.next(), rng.next()) * hi;
         if placed
             .iter()
-            .all(|(y, q)| periodic.minimum_image(x - *y).length() > 0.98 * (r + q))
+            .all(|q| periodic.minimum_image(x - q.position).length() > 0.98 * (r + q.radius))
         {
-            placed.push((x, r));
-            let v = (DVec3::new(next(), next(), next()) - 0.5) * 0.4;
+            let v = (DVec3::new(rng.next(), rng.next(), rng.next()) - 0.5) * 0.4;
             s.add_sphere(0, x, r, 2500.0, v).unwrap();
         }
     }

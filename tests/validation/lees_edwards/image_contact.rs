@@ -8,22 +8,13 @@
 
 use glam::DVec3;
 use unjam::physics::contact::ContactKernel;
-use unjam::world::{ContactParams, Materials, PeriodicBox};
+use unjam::world::PeriodicBox;
 
 const L: f64 = 6e-3;
 const RATE: f64 = 60.0;
 
 fn world(periodic: PeriodicBox, kernel: ContactKernel) -> unjam::Simulation {
-    let mut s = unjam::Simulation::new(unjam::SimulationConfig {
-        dt: 5e-6,
-        gravity: DVec3::ZERO,
-        skin: 0.1e-3,
-        threads: 1,
-        materials: Materials::uniform("glass", ContactParams::default()),
-        periodic,
-        ..Default::default()
-    })
-    .unwrap();
+    let mut s = crate::common::gas(periodic, 5e-6, 1);
     s.world_mut().insert_resource(kernel);
     s
 }

@@ -8,7 +8,9 @@ use std::collections::BTreeSet;
 
 use glam::DVec3;
 use unjam::physics::contact::ContactStore;
-use unjam::world::{ContactParams, Materials, PeriodicBox};
+use unjam::world::PeriodicBox;
+
+use crate::common::{Lcg, gas, random_spheres};
 
 fn listed(s: &unjam::Simulation) -> BTreeSet<(u32, u32)> {
     let c = s.world().resource::<ContactStore>();
@@ -44,38 +46,13 @@ fn sheared_gas(flow: usize, gradient: usize) -> (unjam::Simulation, f64) {
         .unwrap()
         .sheared(flow, gradient, 60.0)
         .unwrap();
-    let skin = 0.1e-3;
-    let mut s = unjam::Simulation::new(unjam::SimulationConfig {
-        dt: 5e-6,
-        gravity: DVec3::ZERO,
-        skin,
-        threads: 2,
-        materials: Materials::uniform("glass", ContactParams::default()),
-        periodic,
-        ..Default::default()
-    })
-    .unwrap();
-    let mut seed = 23u64;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let mut placed: Vec<(DVec3, f64)> = Vec::new();
-    while placed.len() < 150 {
-        let r = (0.5 + next()) * 0.5e-3;
-        let x = DVec3::new(next(), next(), next()) * hi;
-        if placed
-            .iter()
-            .all(|(y, q)| periodic.minimum_image(x - *y).length() > 0.98 * (r + q))
-        {
-            placed.push((x, r));
-            let v = (DVec3::new(next(), next(), next()) - 0.5) * 0.4;
-            s.add_sphere(0, x, r, 2500.0, v).unwrap();
-        }
+    let mut s = gas(periodic, 5e-6, 2);
+    let mut rng = Lcg(23);
+    for (x, r) in random_spheres(&periodic, hi, 150, &mut rng, |u| (0.5 + u) * 0.5e-3, 0.98) {
+        let v = (DVec3::new(rng.next(), rng.next(), rng.next()) - 0.5) * 0.4;
+        s.add_sphere(0, x, r, 2500.0, v).unwrap();
     }
-    (s, skin)
+    (s, 0.1e-3)
 }
 
 fn check(flow: usize, gradient: usize) {

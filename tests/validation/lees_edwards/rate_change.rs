@@ -3,7 +3,7 @@
 //! rows above and below take the new rows' speed, n U' instead of n U.
 
 use glam::DVec3;
-use unjam::world::{ContactParams, Materials, PeriodicBox};
+use unjam::world::PeriodicBox;
 
 #[test]
 fn a_new_rate_changes_no_velocity_in_the_box() {
@@ -12,16 +12,7 @@ fn a_new_rate_changes_no_velocity_in_the_box() {
         .unwrap()
         .sheared(1, 2, 200.0)
         .unwrap();
-    let mut s = unjam::Simulation::new(unjam::SimulationConfig {
-        dt: 5e-6,
-        gravity: DVec3::ZERO,
-        skin: 0.1e-3,
-        threads: 1,
-        materials: Materials::uniform("glass", ContactParams::default()),
-        periodic,
-        ..Default::default()
-    })
-    .unwrap();
+    let mut s = crate::common::gas(periodic, 5e-6, 1);
     // Ten spheres on a slanted line, fast along z, so that some cross the gradient's faces.
     for k in 0..10 {
         let x = DVec3::new(0.45e-3 * k as f64, 2.5e-3, (k as f64 + 0.5) * 0.5e-3);

@@ -13,10 +13,9 @@ use glam::DVec3;
 use unjam::observe::fields::{FieldPoint, FieldsSpec, Shape, Window};
 use unjam::physics::contact::ContactStore;
 use unjam::physics::lees_edwards::{BoxStress, box_stress};
-use unjam::world::{
-    ContactParams, Mass, Materials, Particle, PeriodicBox, Position, PressureServo, Threads,
-    Velocity,
-};
+use unjam::world::{Mass, Particle, PeriodicBox, Position, PressureServo, Threads, Velocity};
+
+use crate::common::{Lcg, gas, random_spheres};
 
 pub const RATE: f64 = 20.0;
 pub const PRESSURE: f64 = 100.0;
@@ -75,35 +74,15 @@ fn simulate() -> Steady {
         max_speed: 0.05,
         speed: 0.0,
     });
-    let params = ContactParams::default();
-    let mut s = unjam::Simulation::new(unjam::SimulationConfig {
-        dt: 1e-5,
-        gravity: DVec3::ZERO,
-        skin: 0.1e-3,
-        threads: 2,
-        materials: Materials::uniform("glass", params),
-        periodic,
-        ..Default::default()
-    })
-    .unwrap();
-    let mut seed = 41u64;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let mut placed: Vec<(DVec3, f64)> = Vec::new();
-    while placed.len() < n {
-        let r = (0.9 + 0.2 * next()) * 0.5e-3;
-        let x = DVec3::new(next(), next(), next()) * l;
-        if placed
-            .iter()
-            .all(|(y, q)| periodic.minimum_image(x - *y).length() > r + q)
-        {
-            placed.push((x, r));
-        }
-    }
+    let mut s = gas(periodic, 1e-5, 2);
+    let placed = random_spheres(
+        &periodic,
+        DVec3::splat(l),
+        n,
+        &mut Lcg(41),
+        |u| (0.9 + 0.2 * u) * 0.5e-3,
+        1.0,
+    );
     s.spawn_sized_spheres(0, 2500.0, placed.iter().map(|&(x, r)| (x, DVec3::ZERO, r)))
         .unwrap();
     s.run(30_000).unwrap();
