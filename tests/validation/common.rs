@@ -99,3 +99,32 @@ pub fn random_spheres(
     }
     placed
 }
+
+/// The pairs the contact lists hold, by (smaller id, larger id).
+pub fn listed(s: &Simulation) -> std::collections::BTreeSet<(u32, u32)> {
+    let c = s
+        .world()
+        .resource::<unjam::physics::contact::ContactStore>();
+    (0..c.len()).map(|k| c.key(k)).collect()
+}
+
+/// Every pair closer than R_i + R_j + `skin` at its nearest image in the simulation's box as
+/// it is now (all N² pairs).
+pub fn pairs_within(s: &mut Simulation, skin: f64) -> std::collections::BTreeSet<(u32, u32)> {
+    let periodic = *s.world().resource::<PeriodicBox>();
+    let p = s.particles();
+    let mut out = std::collections::BTreeSet::new();
+    for (i, a) in p.iter().enumerate() {
+        for b in &p[i + 1..] {
+            let cut = a.radius + b.radius + skin;
+            if periodic
+                .minimum_image(b.position - a.position)
+                .length_squared()
+                < cut * cut
+            {
+                out.insert((a.id.min(b.id), a.id.max(b.id)));
+            }
+        }
+    }
+    out
+}

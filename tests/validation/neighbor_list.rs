@@ -151,23 +151,7 @@ fn verlet_list_equals_brute_force_in_a_periodic_box() {
             s.add_sphere(0, x, r, 2500.0, v).unwrap();
         }
     }
-    let truth = |s: &mut unjam::Simulation| {
-        let p = s.particles();
-        let mut out = BTreeSet::new();
-        for (i, a) in p.iter().enumerate() {
-            for b in &p[i + 1..] {
-                let cut = a.radius + b.radius + skin;
-                if periodic
-                    .minimum_image(a.position - b.position)
-                    .length_squared()
-                    < cut * cut
-                {
-                    out.insert((a.id.min(b.id), a.id.max(b.id)));
-                }
-            }
-        }
-        out
-    };
+    let truth = |s: &mut unjam::Simulation| crate::common::pairs_within(s, skin);
     let mut across = 0;
     for _ in 0..4 {
         s.rebuild_neighbor_list().unwrap();

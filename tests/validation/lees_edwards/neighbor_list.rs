@@ -4,38 +4,10 @@
 //! every touching pair, for the three orientations of flow and gradient that the cell order
 //! treats differently (flow along x, the contiguous axis; gradient along x; neither).
 
-use std::collections::BTreeSet;
-
 use glam::DVec3;
-use unjam::physics::contact::ContactStore;
 use unjam::world::PeriodicBox;
 
-use crate::common::{Lcg, gas, random_spheres};
-
-fn listed(s: &unjam::Simulation) -> BTreeSet<(u32, u32)> {
-    let c = s.world().resource::<ContactStore>();
-    (0..c.len()).map(|k| c.key(k)).collect()
-}
-
-/// Every pair closer than R_i + R_j + `skin` at its nearest image in the box as it is now.
-fn truth(s: &mut unjam::Simulation, skin: f64) -> BTreeSet<(u32, u32)> {
-    let periodic = *s.world().resource::<PeriodicBox>();
-    let p = s.particles();
-    let mut out = BTreeSet::new();
-    for (i, a) in p.iter().enumerate() {
-        for b in &p[i + 1..] {
-            let cut = a.radius + b.radius + skin;
-            if periodic
-                .minimum_image(b.position - a.position)
-                .length_squared()
-                < cut * cut
-            {
-                out.insert((a.id.min(b.id), a.id.max(b.id)));
-            }
-        }
-    }
-    out
-}
+use crate::common::{Lcg, gas, listed, pairs_within as truth, random_spheres};
 
 /// 150 spheres of 0.5–1.5 mm moving at random in a 6 × 7 × 8 mm box, shearing along `flow`
 /// up `gradient` at 60 /s (the rows slide by 0.4–0.5 mm a millisecond, several cells over
