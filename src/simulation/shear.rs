@@ -30,33 +30,20 @@ impl Simulation {
         let Some(mut s) = p.shear else {
             return Err(not_sheared());
         };
-        if !rate.is_finite() {
-            return Err(UnjamError::invalid(format!(
-                "shear: rate = {rate} 1/s is not a finite number"
-            )));
-        }
-        s.servo = match servo {
-            None => None,
-            Some((pressure, max_speed)) => {
-                for (name, v, unit) in [
-                    ("pressure", pressure, "Pa"),
-                    ("max_speed", max_speed, "m/s"),
-                ] {
-                    if !(v.is_finite() && v > 0.0) {
-                        return Err(UnjamError::invalid(format!(
-                            "shear: `{name}` = {v} {unit} must be a positive number"
-                        )));
-                    }
-                }
-                Some(PressureServo {
-                    pressure,
-                    max_speed,
-                    speed: s.servo.map_or(0.0, |o| o.speed),
-                })
-            }
-        };
-        let kick = DVec3::AXES[s.flow] * ((rate - s.rate) * p.length()[s.gradient]);
+        let old_rate = s.rate;
         s.rate = rate;
+        s.servo = servo.map(|(pressure, max_speed)| PressureServo {
+            pressure,
+            max_speed,
+            speed: s.servo.map_or(0.0, |o| o.speed),
+        });
+        // The same checks as a box built by hand (rate, pressure, speed).
+        PeriodicBox {
+            shear: Some(s),
+            ..p
+        }
+        .check_shear()?;
+        let kick = DVec3::AXES[s.flow] * ((rate - old_rate) * p.length()[s.gradient]);
         let before = p;
         if kick != DVec3::ZERO {
             let mut q = self
