@@ -1,6 +1,7 @@
 //! Claim: the Verlet list holds exactly the pairs closer than R_i + R_j + skin (checked against
 //! all N² pairs), after the first build, after motion, and after particles are removed and
-//! added, at a size ratio of 3, in a periodic box (at the nearest image) and without the
+//! added, at a size ratio of 3, in a periodic box (at the nearest image), in a wide flat bed
+//! and a periodic box whose cells the grid stores in another axis order, and without the
 //! cell-order sort; and it is rebuilt only when needed.
 
 use std::collections::BTreeSet;
@@ -102,6 +103,29 @@ fn verlet_list_equals_brute_force_at_a_size_ratio_of_three() {
 }
 
 #[test]
+fn verlet_list_equals_brute_force_in_a_wide_flat_bed() {
+    // 1500 spheres in a box 24 d wide settle into a bed a few diameters deep: the grid has
+    // the fewest cells along z and stores it fastest (x, y slowest), where the column above
+    // keeps x fastest and z slowest. The half stencil must meet every pair in either order.
+    let column = Column {
+        particles: 1500,
+        width_d: 24.0,
+        threads: 2,
+        seed: 5,
+        ..Default::default()
+    };
+    let skin = 0.1 * column.diameter;
+    let mut s = column.build().unwrap();
+    s.rebuild_neighbor_list().unwrap();
+    assert_eq!(listed(&s), brute_force(&mut s, skin));
+    s.run(6000).unwrap();
+    s.rebuild_neighbor_list().unwrap();
+    let truth = brute_force(&mut s, skin);
+    assert!(truth.len() > 2000, "pairs to find: {}", truth.len());
+    assert_eq!(listed(&s), truth);
+}
+
+#[test]
 fn list_is_rebuilt_only_when_particles_moved_half_the_skin() {
     let column = Column {
         particles: 500,
@@ -132,10 +156,21 @@ fn verlet_list_equals_brute_force_in_a_periodic_box() {
     // Sizes uniform in [0.5, 1.5] mm in a 6 × 7 × 8 mm box periodic in x and y (z open, no
     // walls, no gravity), moving at random so that spheres cross the faces; the brute force
     // takes every pair at its nearest image. Three cells along x is the least the box allows.
+    periodic_gas(DVec3::new(6e-3, 7e-3, 8e-3), [true, true, false]);
+}
+
+#[test]
+fn verlet_list_equals_brute_force_in_a_periodic_box_in_another_axis_order() {
+    // The same in an 8 × 6 × 7 mm box periodic in y and z: three cells along y, fewer along z
+    // than x, so the grid stores y fastest and x slowest, and the wraps fall on other storage
+    // axes.
+    periodic_gas(DVec3::new(8e-3, 6e-3, 7e-3), [false, true, true]);
+}
+
+fn periodic_gas(hi: DVec3, axes: [bool; 3]) {
     use unjam::world::PeriodicBox;
     let lo = DVec3::ZERO;
-    let hi = DVec3::new(6e-3, 7e-3, 8e-3);
-    let periodic = PeriodicBox::new(lo, hi, [true, true, false]).unwrap();
+    let periodic = PeriodicBox::new(lo, hi, axes).unwrap();
     let skin = 0.1e-3;
     let mut s = crate::common::gas(periodic, 5e-6, 2);
     let mut rng = crate::common::Lcg(17);

@@ -18,12 +18,21 @@ use crate::world::{PeriodicBox, Position, Radius};
 pub(super) struct Grid {
     pub(super) origin: DVec3,
     pub(super) inv_cell: DVec3,
+    /// Cells along each storage axis (fastest first): `dims[s]` along world axis `axes[s]`.
     pub(super) dims: [usize; 3],
+    /// The world axis of each storage axis, fastest first: the axes sorted by their number of
+    /// cells, fewest first (ties in x, y, z order), so that the slowest axis is the one with
+    /// the most cells and a layer of cells along it — what the half stencil reaches ahead of
+    /// a row — is the thinnest the box allows. In the paper's column (taller than wide) that
+    /// is x, y, z as before; in a wide bed the long horizontal axis is the slowest, and a
+    /// layer a third of a z-layer (see [`Grid::storage_axes`]).
+    pub(super) axes: [usize; 3],
     /// The periodic box, whose axes wrap (positions are binned wrapped into it).
     pub(super) periodic: Option<PeriodicBox>,
 }
 
 impl Grid {
+    /// The cell of `x`, in storage axes.
     #[inline]
     fn coords(&self, x: DVec3) -> [usize; 3] {
         let x = match &self.periodic {
@@ -31,11 +40,36 @@ impl Grid {
             Some(p) => p.wrap(x),
         };
         let c = (x - self.origin) * self.inv_cell;
+        let [a, b, d] = self.axes;
         [
-            (c.x as usize).min(self.dims[0] - 1),
-            (c.y as usize).min(self.dims[1] - 1),
-            (c.z as usize).min(self.dims[2] - 1),
+            (c[a] as usize).min(self.dims[0] - 1),
+            (c[b] as usize).min(self.dims[1] - 1),
+            (c[d] as usize).min(self.dims[2] - 1),
         ]
+    }
+
+    /// The storage order of a grid of `dims` cells along x, y and z: the world axes sorted by
+    /// their cells, fewest first, ties in axis order. The cost this order takes back: in a
+    /// box W wide and H tall the pair loop reads partners up to a layer of cells ahead of
+    /// the row it sweeps, W² / c² cells when z is slowest and W H / c² when the long
+    /// horizontal axis is, so a bed 139 d wide and 48 d tall (10⁶ spheres) keeps a working
+    /// set 2.9 times smaller in cache (benches/README.md, 2026-12-25).
+    pub(super) fn storage_axes(dims: [usize; 3]) -> [usize; 3] {
+        let mut axes = [0, 1, 2];
+        axes.sort_by_key(|&k| (dims[k], k));
+        axes
+    }
+
+    /// Whether each storage axis wraps.
+    #[inline]
+    fn wraps(&self) -> [bool; 3] {
+        let w = self.periodic.map_or([false; 3], |b| b.axes);
+        self.axes.map(|k| w[k])
+    }
+
+    /// The storage axis of world axis `k`.
+    fn storage_of(&self, k: usize) -> usize {
+        self.axes.iter().position(|&a| a == k).unwrap_or(k)
     }
 
     #[inline]
@@ -64,6 +98,7 @@ impl NeighborList {
                 origin: DVec3::ZERO,
                 inv_cell: DVec3::ONE,
                 dims: [1, 1, 1],
+                axes: [0, 1, 2],
                 periodic: None,
             };
             self.cell_start = vec![0, 0];
@@ -138,10 +173,12 @@ impl NeighborList {
                 }
             }
         }
+        let axes = Grid::storage_axes(dims);
         self.grid = Grid {
             origin,
             inv_cell,
-            dims,
+            dims: axes.map(|k| dims[k]),
+            axes,
             periodic,
         };
         let grid = self.grid;
@@ -190,9 +227,10 @@ impl NeighborList {
     }
 
     /// Calls `f(run)` for each run of rows that may pair with the row in slot `p` of
-    /// `cell_rows` (row r, at `x`) and comes after it in the half stencil: the rest of r's cell
-    /// and the next cell along x, the three cells along x of the next y-row, and the nine of the
-    /// next z-layer. Each unordered pair of rows in neighbouring cells is thus met once, from
+    /// `cell_rows` (row r, at `x`) and comes after it in the half stencil. In the grid's
+    /// storage axes ([`Grid::axes`], called x, y and z here, fastest to slowest): the rest of
+    /// r's cell and the next cell along x, the three cells along x of the next y-row, and the
+    /// nine of the next z-layer. Each unordered pair of rows in neighbouring cells is thus met once, from
     /// the row that comes first in (z, y, x) cell order, or slot order within a cell. Along a
     /// periodic axis the neighbours wrap (it has at least three cells, so no pair is met twice);
     /// at its ends a run of cells along x comes as two runs.
@@ -203,7 +241,7 @@ impl NeighborList {
             return self.for_each_forward_run_sheared(p, x, shear, f);
         }
         let c = g.coords(x);
-        let wraps = g.periodic.map_or([false; 3], |b| b.axes);
+        let wraps = g.wraps();
         let [dx, dy, _] = g.dims;
         let runs = &self.cell_rows;
         let start = &self.cell_start;
@@ -270,7 +308,8 @@ impl NeighborList {
     /// row of cells of the first layer, for each of the three neighbouring rows along the
     /// third axis. Each pair across the wrap is so met once, from its upper sphere, whatever
     /// δ is; each other pair as by the plain stencil. Cell by cell (a run per cell, or per
-    /// flow row where the flow axis is x), for every orientation of the two axes.
+    /// flow row where the flow axis is the fastest storage axis), for every orientation of the
+    /// two axes.
     fn for_each_forward_run_sheared(
         &self,
         p: usize,
@@ -280,7 +319,7 @@ impl NeighborList {
     ) {
         let g = &self.grid;
         let c = g.coords(x);
-        let wraps = g.periodic.map_or([false; 3], |b| b.axes);
+        let wraps = g.wraps();
         let dims = g.dims;
         let (runs, start) = (&self.cell_rows, &self.cell_start);
         let cell = |cc: [usize; 3]| {
@@ -293,7 +332,7 @@ impl NeighborList {
             let n = c[k] as i64 + o;
             if (0..dims[k] as i64).contains(&n) {
                 Some(n as usize)
-            } else if wraps[k] && k != shear.gradient {
+            } else if wraps[k] && k != g.storage_of(shear.gradient) {
                 Some(n.rem_euclid(dims[k] as i64) as usize)
             } else {
                 None
@@ -315,7 +354,7 @@ impl NeighborList {
                 }
             }
         }
-        let (gr, fl) = (shear.gradient, shear.flow);
+        let (gr, fl) = (g.storage_of(shear.gradient), g.storage_of(shear.flow));
         if c[gr] + 1 != dims[gr] {
             return;
         }

@@ -2,18 +2,19 @@
 //! R_i + R_j + skin at their nearest image through the sliding rows (checked against all N²
 //! pairs, with the offset δ at every fraction of a cell), and between builds it still holds
 //! every touching pair, for the three orientations of flow and gradient that the cell order
-//! treats differently (flow along x, the contiguous axis; gradient along x; neither).
+//! treats differently (flow along x, the contiguous axis; gradient along x; neither), in a
+//! box whose cells run x fastest and in one whose cells run z fastest (the grid stores the
+//! axis with the fewest cells fastest).
 
 use glam::DVec3;
 use unjam::world::PeriodicBox;
 
 use crate::common::{Lcg, gas, listed, pairs_within as truth, random_spheres};
 
-/// 150 spheres of 0.5–1.5 mm moving at random in a 6 × 7 × 8 mm box, shearing along `flow`
-/// up `gradient` at 60 /s (the rows slide by 0.4–0.5 mm a millisecond, several cells over
-/// the run).
-fn sheared_gas(flow: usize, gradient: usize) -> (unjam::Simulation, f64) {
-    let hi = DVec3::new(6e-3, 7e-3, 8e-3);
+/// 150 spheres of 0.5–1.5 mm moving at random in a box of `hi` (6 × 7 × 8 mm or 8 × 7 × 6
+/// mm), shearing along `flow` up `gradient` at 60 /s (the rows slide by 0.4–0.5 mm a
+/// millisecond, several cells over the run).
+fn sheared_gas(flow: usize, gradient: usize, hi: DVec3) -> (unjam::Simulation, f64) {
     let periodic = PeriodicBox::new(DVec3::ZERO, hi, [true; 3])
         .unwrap()
         .sheared(flow, gradient, 60.0)
@@ -28,13 +29,22 @@ fn sheared_gas(flow: usize, gradient: usize) -> (unjam::Simulation, f64) {
 }
 
 fn check(flow: usize, gradient: usize) {
-    let (mut s, skin) = sheared_gas(flow, gradient);
+    check_in(flow, gradient, DVec3::new(6e-3, 7e-3, 8e-3));
+    check_in(flow, gradient, DVec3::new(8e-3, 7e-3, 6e-3));
+}
+
+fn check_in(flow: usize, gradient: usize, hi: DVec3) {
+    let (mut s, skin) = sheared_gas(flow, gradient, hi);
     let mut across = 0;
     let mut offsets = Vec::new();
     for _ in 0..6 {
         s.rebuild_neighbor_list().unwrap();
         let want = truth(&mut s, skin);
-        assert_eq!(listed(&s), want, "flow {flow}, gradient {gradient}");
+        assert_eq!(
+            listed(&s),
+            want,
+            "flow {flow}, gradient {gradient}, box {hi}"
+        );
         let p = *s.world().resource::<PeriodicBox>();
         offsets.push(p.shear.unwrap().offset);
         let at: std::collections::BTreeMap<u32, DVec3> =
@@ -53,7 +63,7 @@ fn check(flow: usize, gradient: usize) {
             let touching = truth(&mut s, 0.0);
             assert!(
                 touching.is_subset(&listed(&s)),
-                "flow {flow}, gradient {gradient}: a touching pair is not listed"
+                "flow {flow}, gradient {gradient}, box {hi}: a touching pair is not listed"
             );
         }
     }
