@@ -404,11 +404,13 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             )?)
         }
     };
-    let mut out = Vec::new();
-    for v in &opts.variants {
-        let mut times = Vec::new();
-        let mut best: Option<Fastest> = None;
-        for _ in 0..opts.repeat {
+    // Rounds of every variant once, so that the machine's drift falls on all alike.
+    let nv = opts.variants.len();
+    let mut all_times: Vec<Vec<f64>> = vec![Vec::new(); nv];
+    let mut all_best: Vec<Option<Fastest>> = (0..nv).map(|_| None).collect();
+    for _ in 0..opts.repeat {
+        for (vi, v) in opts.variants.iter().enumerate() {
+            let (times, best) = (&mut all_times[vi], &mut all_best[vi]);
             let own = match (v.hertz, v.no_rolling) {
                 (true, _) => hertz.as_ref(),
                 (false, true) => sliding.as_ref(),
@@ -430,9 +432,14 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             if v.mesh_walls {
                 mesh_box(&mut sim)?;
             }
-            sim.world_mut()
-                .resource_mut::<crate::physics::broadphase::NeighborList>()
-                .rebuild_every_step = v.rebuild_every_step;
+            {
+                let mut list = sim
+                    .world_mut()
+                    .resource_mut::<crate::physics::broadphase::NeighborList>();
+                list.rebuild_every_step = v.rebuild_every_step;
+                list.cell_order = v.cell_order;
+                list.force_rebuild = true;
+            }
             // Warm-up: the list is rebuilt with this skin (the springs come loaded from the
             // cache, as the settle left them).
             sim.run(200)?;
@@ -458,7 +465,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
                     .world()
                     .resource::<crate::physics::contact::ContactStore>();
                 let pairs = (store.len(), store.touching_count());
-                best = Some((
+                *best = Some((
                     per_step,
                     sim.rebuilds() - r0,
                     stages,
@@ -467,6 +474,9 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
                 ));
             }
         }
+    }
+    let mut out = Vec::new();
+    for ((v, mut times), best) in opts.variants.iter().zip(all_times).zip(all_best) {
         times.sort_by(f64::total_cmp);
         let (_, rebuilds, stages, pairs, memory) = best.expect("repeat ≥ 1");
         let r = BenchResult {

@@ -160,11 +160,14 @@ enum Command {
         /// the default), `law=hertz` (Hertz–Mindlin matched to the packing's mean overlap),
         /// `rolling=none` (the linear law without its rolling spring), `dt=S` (a time step
         /// of its own, s), `walls=mesh` (the box as one mesh of 10 triangles instead of its
-        /// five planes), joined by `+`
+        /// five planes), `cells=xyz` (the cell grid stored x fastest and z slowest, instead
+        /// of the axis with the fewest cells fastest), joined by `+`
         /// (`single,multi,skin=0.05,multi+skin=0.2,kernel=scalar,law=hertz+dt=5e-6`).
         #[arg(long, default_value = "single", value_delimiter = ',')]
         variants: Vec<String>,
-        /// Timed repetitions per variant (the fastest and the median are reported).
+        /// Timed repetitions per variant (the fastest and the median are reported), taken in
+        /// rounds: every variant once, then every variant again, so that a drift of the
+        /// machine's speed falls on all of them alike.
         #[arg(long, default_value_t = 1)]
         repeat: usize,
         /// Size spread s: diameters uniform in [(1 − s) d, (1 + s) d] (0: the paper's one

@@ -49,13 +49,10 @@ pub enum StepSystems {
     /// Contact detection and contact forces (particle–particle and particle–wall); also
     /// clears the previous step's forces.
     Contacts,
-    /// Slot: body forces of the user's own, added after the contact forces and before the
-    /// weight. Gravity itself is added by the kick in the step (in the same operation and
-    /// order as a stage of its own would, see [`kick`]), and by [`apply_gravity`] here in
-    /// the priming pass.
+    /// Body forces: gravity.
     BodyForces,
-    /// F += m g, v += F/m Δt/2, ω += T/I Δt/2; servo walls steer, a shearing box measures
-    /// its stress; then the clock advances.
+    /// v += F/m Δt/2, ω += T/I Δt/2; servo walls steer, a shearing box measures its stress;
+    /// then the clock advances.
     Kick,
     /// Finite-state and overlap guards.
     Check,
@@ -83,7 +80,7 @@ impl StepSystems {
             StepSystems::KickDrift => "kick+drift",
             StepSystems::Broadphase => "neighbour search",
             StepSystems::Contacts => "contact forces",
-            StepSystems::BodyForces => "body forces",
+            StepSystems::BodyForces => "gravity",
             StepSystems::Kick => "kick",
             StepSystems::Check => "finite-state check",
             StepSystems::Observe => "observables",
@@ -187,6 +184,7 @@ pub fn build_step_schedule() -> Schedule {
             .in_set(KickDrift),
         update_neighbor_list.in_set(Broadphase),
         accumulate_contact_forces.in_set(Contacts),
+        apply_gravity.in_set(BodyForces),
         (kick, steer_servo_walls, measure_shear_stress, advance_clock)
             .chain()
             .in_set(Kick),

@@ -3,6 +3,7 @@
 //! writes nothing: a parsed description that the bench applies to its packing.
 
 use crate::error::{Result, UnjamError};
+use crate::physics::broadphase::CellOrder;
 use crate::physics::contact::ContactKernel;
 use crate::schedule::Executor;
 
@@ -30,6 +31,9 @@ pub struct Variant {
     /// The box's five planes replaced by one open-box mesh of 10 triangles (`walls=mesh`),
     /// to time a mesh wall against the planes on the same packing.
     pub mesh_walls: bool,
+    /// The cell grid's storage order (`cells=auto`, the default: the fewest cells fastest;
+    /// `cells=xyz`: x fastest and z slowest, the order before 2026-12-25).
+    pub cell_order: CellOrder,
 }
 
 impl Default for Variant {
@@ -43,6 +47,7 @@ impl Default for Variant {
             dt: None,
             no_rolling: false,
             mesh_walls: false,
+            cell_order: CellOrder::default(),
         }
     }
 }
@@ -50,7 +55,8 @@ impl Default for Variant {
 impl Variant {
     /// Parses `single`, `multi`, `skin=0.2`, `kernel=scalar` (or `batched`,
     /// `batched-baseline`, `batched-avx2`, `batched-avx512`), `rebuild=every|verlet`,
-    /// `law=linear|hertz`, `rolling=none|spring`, `dt=S`, `walls=planes|mesh` or combinations
+    /// `law=linear|hertz`, `rolling=none|spring`, `dt=S`, `walls=planes|mesh`, `cells=auto|xyz`
+    /// or combinations
     /// joined by `+`
     /// (`multi+skin=0.05`); unnamed settings keep their defaults.
     pub fn parse(text: &str) -> Result<Self> {
@@ -79,6 +85,8 @@ impl Variant {
                 "rolling=spring" => v.no_rolling = false,
                 "walls=mesh" => v.mesh_walls = true,
                 "walls=planes" => v.mesh_walls = false,
+                "cells=auto" => v.cell_order = CellOrder::FewestFastest,
+                "cells=xyz" => v.cell_order = CellOrder::XyzAlways,
                 p if p.starts_with("dt=") => {
                     let dt: f64 = p[3..].parse().map_err(|_| {
                         UnjamError::invalid(format!(
@@ -101,7 +109,7 @@ impl Variant {
                     return Err(UnjamError::invalid(format!(
                         "--variants: unknown variant `{other}` (use single, multi, skin=D, \
                          kernel=K, rebuild=every|verlet, law=linear|hertz, rolling=none|spring, dt=S, \
-                         walls=planes|mesh, joined by +)"
+                         walls=planes|mesh, cells=auto|xyz, joined by +)"
                     )));
                 }
             }
@@ -127,8 +135,12 @@ impl Variant {
         };
         let dt = self.dt.map(|d| format!("+dt={d:e}")).unwrap_or_default();
         let walls = if self.mesh_walls { "+walls=mesh" } else { "" };
+        let cells = match self.cell_order {
+            CellOrder::FewestFastest => "",
+            CellOrder::XyzAlways => "+cells=xyz",
+        };
         format!(
-            "{e}+skin={}+{}{rebuild}{law}{dt}{walls}",
+            "{e}+skin={}+{}{rebuild}{law}{dt}{walls}{cells}",
             self.skin_d,
             self.kernel.name()
         )
@@ -157,6 +169,19 @@ mod tests {
         assert!(v.rebuild_every_step && v.skin_d == 0.05);
         assert!(v.label().ends_with("+rebuild=every"), "{}", v.label());
         assert!(!Variant::parse("single").unwrap().rebuild_every_step);
+        let v = Variant::parse("single+cells=xyz").unwrap();
+        assert_eq!(v.cell_order, CellOrder::XyzAlways);
+        assert!(v.label().ends_with("+cells=xyz"), "{}", v.label());
+        assert_eq!(
+            Variant::parse("cells=xyz+cells=auto").unwrap().cell_order,
+            CellOrder::FewestFastest
+        );
+        assert!(
+            Variant::parse("cells=zyx")
+                .unwrap_err()
+                .to_string()
+                .contains("cells=auto|xyz")
+        );
         let v = Variant::parse("rolling=none+kernel=scalar").unwrap();
         assert!(v.no_rolling && !v.hertz);
         assert!(v.label().ends_with("+scalar+rolling=none"), "{}", v.label());

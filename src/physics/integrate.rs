@@ -16,8 +16,8 @@ use crate::error::{ErrorKind, UnjamError};
 use crate::physics::broadphase::ROW_CHUNK;
 use crate::physics::contact::WallContactStore;
 use crate::world::{
-    AngularVelocity, Fault, FiniteScan, Fixed, Force, Gravity, Guards, Inertia, Mass, Particle,
-    ParticleId, Position, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall, WallIndex,
+    AngularVelocity, Fault, FiniteScan, Fixed, Force, Guards, Inertia, Mass, Particle, ParticleId,
+    Position, SimClock, StepDiagnostics, Threads, Torque, Velocity, Wall, WallIndex,
 };
 
 const CHUNK: usize = ROW_CHUNK * 4;
@@ -108,25 +108,10 @@ fn first_non_finite(x: &[Position], v: &[Velocity], w: &[AngularVelocity]) -> Op
     (0..x.len()).find(|&k| !(x[k].0.is_finite() && v[k].0.is_finite() && w[k].0.is_finite()))
 }
 
-/// F += m g for one chunk of particles: the weight, added after the contact forces (the same
-/// operation, in the same order, as [`apply_gravity`](crate::physics::forces::apply_gravity)
-/// in the priming pass, so F and every bit after it are as when gravity ran as a stage of
-/// its own).
-#[inline]
-fn add_weight(f: &mut [Force], m: &[Mass], g: glam::DVec3) {
-    for (f, m) in f.iter_mut().zip(m) {
-        f.0 += m.0 * g;
-    }
-}
-
-/// System: the weight and the second half-kick of velocity Verlet: F += m g (protocol §1: g =
-/// 9.81 m/s² along −z, or the scenario's [`Gravity`]), then v += F/m Δt/2, ω += T/I Δt/2.
-/// Adding the weight here rather than in a pass of its own saves a sweep of F and m each
-/// step (1–3 % of a step, more where the particles outgrow the cache; benches/README.md,
-/// 2026-12-25); F keeps the weight for the next step's first half-kick and for the
-/// observables. It also scans the state it leaves for non-finite values, chunk by chunk
-/// while the chunk is in cache, and records the outcome in [`StepDiagnostics::finite_scan`]
-/// for [`check_finite_state`] (saving that guard a pass over x, v and ω every step).
+/// System: second half-kick of velocity Verlet. It also scans the state it leaves for
+/// non-finite values, chunk by chunk while the chunk is in cache, and records the outcome in
+/// [`StepDiagnostics::finite_scan`] for [`check_finite_state`] (saving that guard a pass over
+/// x, v and ω every step).
 #[allow(clippy::type_complexity)]
 pub fn kick(
     mut particles: Query<
@@ -134,7 +119,7 @@ pub fn kick(
             &Position,
             &mut Velocity,
             &mut AngularVelocity,
-            &mut Force,
+            &Force,
             &Torque,
             &Mass,
             &Inertia,
@@ -142,26 +127,24 @@ pub fn kick(
         ),
         With<Particle>,
     >,
-    (clock, gravity): (Res<SimClock>, Res<Gravity>),
+    clock: Res<SimClock>,
     threads: Res<Threads>,
     mut diagnostics: ResMut<StepDiagnostics>,
 ) {
     let half = 0.5 * clock.dt;
-    let g = gravity.0;
     let Ok(iter) = particles.contiguous_iter_mut() else {
         return;
     };
     let mut scan = FiniteScan::AllFinite;
     let mut offset = 0;
-    for (x, mut v, mut w, mut f, t, m, i, fixed) in iter {
+    for (x, mut v, mut w, f, t, m, i, fixed) in iter {
         let (v, w) = (v.bypass_change_detection(), w.bypass_change_detection());
-        let f = f.bypass_change_detection();
         let bad = threads.0.install(|| {
             (
                 x.par_chunks(CHUNK),
                 v.par_chunks_mut(CHUNK),
                 w.par_chunks_mut(CHUNK),
-                f.par_chunks_mut(CHUNK),
+                f.par_chunks(CHUNK),
                 t.par_chunks(CHUNK),
                 m.par_chunks(CHUNK),
                 i.par_chunks(CHUNK),
@@ -170,8 +153,6 @@ pub fn kick(
                 .into_par_iter()
                 .enumerate()
                 .filter_map(|(c, (x, v, w, f, t, m, i, fixed))| {
-                    add_weight(f, m, g);
-                    let f = &*f;
                     half_kick(v, w, &Loads { f, t, m, i, fixed }, half);
                     first_non_finite(x, v, w).map(|k| c * CHUNK + k)
                 })

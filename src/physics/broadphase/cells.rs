@@ -7,7 +7,7 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::{MIN_BLOCK_ROWS, NeighborList, ROW_CHUNK};
+use super::{CellOrder, MIN_BLOCK_ROWS, NeighborList, ROW_CHUNK};
 use crate::error::UnjamError;
 use crate::physics::contact::BLOCK_ROWS;
 use crate::world::{PeriodicBox, Position, Radius};
@@ -53,7 +53,8 @@ impl Grid {
     /// box W wide and H tall the pair loop reads partners up to a layer of cells ahead of
     /// the row it sweeps, W² / c² cells when z is slowest and W H / c² when the long
     /// horizontal axis is, so a bed 139 d wide and 48 d tall (10⁶ spheres) keeps a working
-    /// set 2.9 times smaller in cache (benches/README.md, 2026-12-25).
+    /// set 2.9 times smaller in cache, and its step ran 9–12 % faster on one and on two
+    /// threads (benches/README.md, 2026-12-25).
     pub(super) fn storage_axes(dims: [usize; 3]) -> [usize; 3] {
         let mut axes = [0, 1, 2];
         axes.sort_by_key(|&k| (dims[k], k));
@@ -173,7 +174,10 @@ impl NeighborList {
                 }
             }
         }
-        let axes = Grid::storage_axes(dims);
+        let axes = match self.cell_order {
+            CellOrder::FewestFastest => Grid::storage_axes(dims),
+            CellOrder::XyzAlways => [0, 1, 2],
+        };
         self.grid = Grid {
             origin,
             inv_cell,
@@ -375,5 +379,21 @@ impl NeighborList {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Grid;
+
+    #[test]
+    fn storage_axes_put_the_fewest_cells_fastest_and_keep_ties_in_axis_order() {
+        // The paper's column: 22 × 22 × 44 cells keeps x, y, z.
+        assert_eq!(Grid::storage_axes([22, 22, 44]), [0, 1, 2]);
+        // The 10⁶-sphere bed: 126 × 126 × 43 cells stores z fastest, x, then y slowest.
+        assert_eq!(Grid::storage_axes([126, 126, 43]), [2, 0, 1]);
+        // A cube keeps x, y, z; a long x row is slowest.
+        assert_eq!(Grid::storage_axes([5, 5, 5]), [0, 1, 2]);
+        assert_eq!(Grid::storage_axes([40, 3, 9]), [1, 2, 0]);
     }
 }

@@ -34,6 +34,18 @@ pub const MIN_BLOCK_ROWS: usize = 256;
 /// any thread count.
 pub const ROW_CHUNK: usize = 1024;
 
+/// The order in which the cell grid stores its axes, fastest first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CellOrder {
+    /// The axis with the fewest cells fastest and the one with the most slowest (ties in x,
+    /// y, z order): the thinnest layers of cells the box allows (see `cells.rs`).
+    #[default]
+    FewestFastest,
+    /// x fastest, z slowest, whatever the box (the order before 2026-12-25; `unjam bench
+    /// --variants cells=xyz` times it against the default).
+    XyzAlways,
+}
+
 /// Verlet-list bookkeeping and the cell-list scratch buffers.
 #[derive(Resource, Debug, Clone)]
 pub struct NeighborList {
@@ -54,6 +66,9 @@ pub struct NeighborList {
     /// Permute particles into cell order at each rebuild (default: on; off only to measure
     /// what the ordering buys).
     pub sort_particles: bool,
+    /// The order of the cells' axes in storage (default: the fewest cells fastest; the
+    /// other only to measure what that order buys).
+    pub cell_order: CellOrder,
     reference: Vec<DVec3>,
     /// The walls (by index) as they were at the last build: a moving wall's surface must
     /// not travel more than half the skin between builds.
@@ -78,6 +93,7 @@ impl NeighborList {
             force_rebuild: true,
             rebuild_every_step: false,
             sort_particles: true,
+            cell_order: CellOrder::default(),
             reference: Vec::new(),
             wall_reference: Vec::new(),
             shear_reference: None,
