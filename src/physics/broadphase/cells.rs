@@ -53,7 +53,7 @@ impl Grid {
     /// box W wide and H tall the pair loop reads partners up to a layer of cells ahead of
     /// the row it sweeps, W² / c² cells when z is slowest and W H / c² when the long
     /// horizontal axis is, so a bed 139 d wide and 48 d tall (10⁶ spheres) keeps a working
-    /// set 2.9 times smaller in cache, and its step ran 9–12 % faster on one and on two
+    /// set 2.9 times smaller in cache, and its step ran 3–12 % faster on one and on two
     /// threads (benches/README.md, 2026-12-25).
     pub(super) fn storage_axes(dims: [usize; 3]) -> [usize; 3] {
         let mut axes = [0, 1, 2];
