@@ -24,8 +24,8 @@ pub(super) struct Grid {
     /// cells, fewest first (ties in x, y, z order), so that the slowest axis is the one with
     /// the most cells and a layer of cells along it — what the half stencil reaches ahead of
     /// a row — is the thinnest the box allows. In the paper's column (taller than wide) that
-    /// is x, y, z as before; in a wide bed the long horizontal axis is the slowest, and a
-    /// layer a third of a z-layer (see [`Grid::storage_axes`]).
+    /// is x, y, z as before; in a wide bed a long horizontal axis is the slowest, and in the
+    /// 10⁶-sphere bed a layer holds a third of a z-layer (see [`Grid::storage_axes`]).
     pub(super) axes: [usize; 3],
     /// The periodic box, whose axes wrap (positions are binned wrapped into it).
     pub(super) periodic: Option<PeriodicBox>,
@@ -234,10 +234,10 @@ impl NeighborList {
     /// `cell_rows` (row r, at `x`) and comes after it in the half stencil. In the grid's
     /// storage axes ([`Grid::axes`], called x, y and z here, fastest to slowest): the rest of
     /// r's cell and the next cell along x, the three cells along x of the next y-row, and the
-    /// nine of the next z-layer. Each unordered pair of rows in neighbouring cells is thus met once, from
-    /// the row that comes first in (z, y, x) cell order, or slot order within a cell. Along a
-    /// periodic axis the neighbours wrap (it has at least three cells, so no pair is met twice);
-    /// at its ends a run of cells along x comes as two runs.
+    /// nine of the next z-layer. Each unordered pair of rows in neighbouring cells is thus met
+    /// once, from the row that comes first in (z, y, x) cell order, or slot order within a
+    /// cell. Along a periodic axis the neighbours wrap (it has at least three cells, so no
+    /// pair is met twice); at its ends a run of cells along x comes as two runs.
     #[inline]
     pub(super) fn for_each_forward_run(&self, p: usize, x: DVec3, mut f: impl FnMut(&[u32])) {
         let g = &self.grid;
