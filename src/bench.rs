@@ -437,8 +437,8 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
                     .world_mut()
                     .resource_mut::<crate::physics::broadphase::NeighborList>();
                 list.rebuild_every_step = v.rebuild_every_step;
+                // (`set_skin` above has already asked for the rebuild that applies it.)
                 list.cell_order = v.cell_order;
-                list.force_rebuild = true;
             }
             // Warm-up: the list is rebuilt with this skin (the springs come loaded from the
             // cache, as the settle left them).

@@ -325,6 +325,8 @@ impl NeighborList {
         let c = g.coords(x);
         let wraps = g.wraps();
         let dims = g.dims;
+        // The gradient and flow axes, in storage axes.
+        let (gr, fl) = (g.storage_of(shear.gradient), g.storage_of(shear.flow));
         let (runs, start) = (&self.cell_rows, &self.cell_start);
         let cell = |cc: [usize; 3]| {
             let i = g.index(cc);
@@ -336,7 +338,7 @@ impl NeighborList {
             let n = c[k] as i64 + o;
             if (0..dims[k] as i64).contains(&n) {
                 Some(n as usize)
-            } else if wraps[k] && k != g.storage_of(shear.gradient) {
+            } else if wraps[k] && k != gr {
                 Some(n.rem_euclid(dims[k] as i64) as usize)
             } else {
                 None
@@ -358,7 +360,6 @@ impl NeighborList {
                 }
             }
         }
-        let (gr, fl) = (g.storage_of(shear.gradient), g.storage_of(shear.flow));
         if c[gr] + 1 != dims[gr] {
             return;
         }
