@@ -29,3 +29,4 @@ mod species_pairs;
 mod static_overlap;
 mod twisting_sds;
 mod wall_loads;
+mod windows;

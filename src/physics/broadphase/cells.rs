@@ -7,7 +7,7 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::{CellOrder, MIN_BLOCK_ROWS, NeighborList, ROW_CHUNK};
+use super::{CellOrder, GridFrame, MIN_BLOCK_ROWS, NeighborList, ROW_CHUNK};
 use crate::error::UnjamError;
 use crate::physics::contact::BLOCK_ROWS;
 use crate::world::{PeriodicBox, Position, Radius};
@@ -131,9 +131,23 @@ impl NeighborList {
                 },
                 |a, b| (a.0.min(b.0), a.1.max(b.1), a.2.max(b.2)),
             );
+        let local = GridFrame {
+            lo,
+            hi,
+            r_max,
+            particles: n,
+        };
+        // A window is binned in its whole system's grid.
+        self.frame = self.window.map_or(local, |w| w.frame);
+        let GridFrame {
+            lo,
+            hi,
+            r_max,
+            particles,
+        } = self.frame;
         let mut cell = 2.0 * r_max + self.skin + self.reach;
         let extent = (hi - lo).max(DVec3::splat(cell));
-        let max_cells = (MAX_CELLS_PER_PARTICLE * n).max(64);
+        let max_cells = (MAX_CELLS_PER_PARTICLE * particles).max(64);
         let axes = periodic.map_or([false; 3], |p| p.axes);
         let dims_for = |cell: f64| {
             let mut d = (extent / cell).floor() + DVec3::ONE;
@@ -216,6 +230,9 @@ impl NeighborList {
     /// than `BLOCK_ROWS / 2` rows: 300 000 spheres in 76 d × 76 d) does not send most of its
     /// pairs to the serial far phase. A function of the state only, never of the thread count.
     pub(super) fn block_rows(&self) -> usize {
+        if let Some(w) = &self.window {
+            return w.block_rows;
+        }
         let [nx, ny, nz] = self.grid.dims;
         let layer = nx * ny;
         let fullest = (0..nz)

@@ -9,6 +9,10 @@
 //! 2 max |Δx| + |Δδ| + |ΔL_g| ≤ skin. This file holds the Verlet bookkeeping and the
 //! system; `cells.rs` the grid and its half stencil, `pairs.rs` the pair lists and the
 //! history carry-over.
+//!
+//! A list may be built as a [`Window`] of a larger system's rows: over that system's grid and
+//! blocks, so that a domain of a decomposed run sums its own rows' contacts as the whole
+//! system does (docs/scaling.md).
 
 mod cells;
 mod pairs;
@@ -46,6 +50,37 @@ pub enum CellOrder {
     XyzAlways,
 }
 
+/// What the cell grid is built from: the bounding box of the particles' centres, the
+/// largest radius and the particle count (which bounds the number of cells).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GridFrame {
+    /// Lowest corner of the centres' bounding box, m.
+    pub lo: DVec3,
+    /// Highest corner, m.
+    pub hi: DVec3,
+    /// Largest radius, m.
+    pub r_max: f64,
+    /// Particles in the system.
+    pub particles: usize,
+}
+
+/// A window of a larger system's rows: the list is built as that system's would be, over
+/// its grid and its blocks, for the rows it holds. A domain of a decomposed run holds a
+/// contiguous run of the system's rows (its own and its ghosts, in the system's row
+/// order); built with the system's frame and block size and its first row's place, every
+/// pair among its rows is listed in the system's order and falls in the system's block,
+/// so each row whose partners are all held sums its contacts in the same order, and so to
+/// the same bits, as in the whole system (docs/scaling.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    /// The system's grid frame.
+    pub frame: GridFrame,
+    /// The system's row of this list's row 0.
+    pub first_row: usize,
+    /// The system's rows per block of the contact stage.
+    pub block_rows: usize,
+}
+
 /// Verlet-list bookkeeping and the cell-list scratch buffers.
 #[derive(Resource, Debug, Clone)]
 pub struct NeighborList {
@@ -69,6 +104,12 @@ pub struct NeighborList {
     /// The order of the cells' axes in storage (default: the fewest cells fastest; the
     /// other only to measure what that order buys).
     pub cell_order: CellOrder,
+    /// Build as a window of a larger system's rows (None: the rows are the whole system).
+    pub window: Option<Window>,
+    /// The frame of the last build.
+    frame: GridFrame,
+    /// The rows per block of the last build.
+    block_rows: usize,
     reference: Vec<DVec3>,
     /// The walls (by index) as they were at the last build: a moving wall's surface must
     /// not travel more than half the skin between builds.
@@ -94,6 +135,9 @@ impl NeighborList {
             rebuild_every_step: false,
             sort_particles: true,
             cell_order: CellOrder::default(),
+            window: None,
+            frame: GridFrame::default(),
+            block_rows: 0,
             reference: Vec::new(),
             wall_reference: Vec::new(),
             shear_reference: None,
@@ -114,6 +158,16 @@ impl NeighborList {
             + held(&self.cell_of)
             + held(&self.cell_start)
             + held(&self.cell_rows)
+    }
+
+    /// The grid frame of the last build (what a window of this system is built with).
+    pub fn frame(&self) -> GridFrame {
+        self.frame
+    }
+
+    /// The contact stage's rows per block at the last build.
+    pub fn rows_per_block(&self) -> usize {
+        self.block_rows
     }
 
     /// Largest displacement since the last build, m (0 before the first build).
@@ -278,7 +332,10 @@ pub fn update_neighbor_list(
     // contact may (the reach grows with R*, which is at most the largest radius).
     list.reach = match &materials {
         Some(m) if m.table().iter().any(|p| p.model.reaches()) => {
-            let r_max = c.5.iter().map(|r| r.0).fold(0.0, f64::max);
+            let r_max = list.window.map_or_else(
+                || c.5.iter().map(|r| r.0).fold(0.0, f64::max),
+                |w| w.frame.r_max,
+            );
             m.table()
                 .iter()
                 .map(|p| crate::physics::contact::reach(p, r_max, true))

@@ -126,11 +126,33 @@ pub(crate) fn rebuild(
 
         // Blocks of rows, and each block's pairs ordered inner, to previous, to next, far.
         let rows_per_block = cells.block_rows();
-        let blocks: Vec<u32> = (0..n.div_ceil(rows_per_block).max(1))
-            .map(|b| (b * rows_per_block).min(n) as u32)
-            .chain(std::iter::once(n as u32))
-            .collect();
-        let block_of = |r: u32| r as usize / rows_per_block;
+        // In a window of a larger system the blocks are that system's, cut at its multiples
+        // of `rows_per_block` from the window's first row; an empty block goes first where
+        // the first block's index is odd, so that every block keeps the parity, and so the
+        // place in the contact stage's order of tasks, it has in the system.
+        let (first, blocks) = match cells.window {
+            None => (
+                0,
+                (0..n.div_ceil(rows_per_block).max(1))
+                    .map(|b| (b * rows_per_block).min(n) as u32)
+                    .chain(std::iter::once(n as u32))
+                    .collect::<Vec<u32>>(),
+            ),
+            Some(w) => {
+                let first_block = w.first_row / rows_per_block;
+                let pad = first_block % 2;
+                let last_block = (w.first_row + n.max(1) - 1) / rows_per_block;
+                let starts = (first_block..=last_block)
+                    .map(|b| (b * rows_per_block).saturating_sub(w.first_row).min(n) as u32);
+                let blocks = std::iter::repeat_n(0, pad)
+                    .chain(starts)
+                    .chain(std::iter::once(n as u32))
+                    .collect();
+                (first_block - pad, blocks)
+            }
+        };
+        let first_row = cells.window.map_or(0, |w| w.first_row);
+        let block_of = |r: u32| (first_row + r as usize) / rows_per_block - first;
         let mut new = ContactStore {
             i: Vec::with_capacity(total),
             j: Vec::with_capacity(total),
@@ -186,6 +208,7 @@ pub(crate) fn rebuild(
             })
             .collect();
         new.blocks = blocks;
+        list.block_rows = rows_per_block;
         // What the carry-over does not read goes before the new history is allocated: the
         // rebuild's peak is the old history and lists beside the new ones.
         drop((pi, pj));
