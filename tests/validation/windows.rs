@@ -1,11 +1,12 @@
 //! Claim: a contiguous window of a system's rows — one domain's own rows, whole blocks of the
-//! contact stage, and some layers of ghosts on either side — built with the system's grid
+//! contact stage, and the ghosts within the stencil's reach on either side — built with the system's grid
 //! frame and block size, gives each of its own rows the system's forces, torques and motion
 //! bit for bit, step after step, when its ghosts get their owners' state after each step and
 //! the domains are made anew at each of the system's rebuilds (as a migration would). This is
 //! what lets a run decomposed into slabs of whole blocks keep the single process's bits on
 //! any number of ranks (docs/scaling.md). The test fails when a window keeps its own grid
-//! frame, counts its blocks from its own first row, or lets a block's parity change.
+//! frame, counts its blocks from its own first row, lets a block's parity change, or holds a
+//! row of cells fewer than its halo.
 
 use bevy_ecs::prelude::*;
 use glam::DVec3;
@@ -62,10 +63,10 @@ fn bits(r: &Row) -> (u32, [[u64; 3]; 5]) {
 type Domain = (Simulation, std::ops::Range<usize>, std::ops::Range<usize>);
 
 /// Three domains of whole blocks of the system whose rows are now `reference`, each with
-/// three quarters of a block of ghosts on either side (at least two layers of cells: more
-/// than the stencil reaches), restored from `start`, the state before the system's last
-/// step, and stepped once, as the system was. The first domain's ghosts start at an odd
-/// block, and none of the ghost runs starts at a block's first row.
+/// the ghosts of its halo (`NeighborList::halo`: the rows within the stencil's reach, about
+/// a layer of cells on either side), restored from `start`, the state before the system's
+/// last step, and stepped once, as the system was. The second domain's ghosts start in an
+/// odd block, and no ghost run starts at a block's first row.
 fn decompose(
     start: &SimulationState,
     full: &Simulation,
@@ -83,13 +84,20 @@ fn decompose(
     );
     let first = 2 * nb.div_ceil(6);
     let cuts = [0, first, first + 3, nb].map(|b| (b * rpb).min(n));
-    let ghosts = 3 * rpb / 4;
+    let list = full.world().resource::<NeighborList>();
     let domains = cuts
         .windows(2)
         .enumerate()
         .map(|(k, c)| {
             let own = c[0]..c[1];
-            let held = own.start.saturating_sub(ghosts)..(own.end + ghosts).min(n);
+            let held = list
+                .halo(own.clone())
+                .expect("a column without a periodic axis");
+            // The halo is the stencil's reach: a layer of cells and a little more.
+            assert!(
+                held.start + rpb / 2 >= own.start && held.end <= own.end + rpb / 2,
+                "halo {held:?} of {own:?}: more than half a block ({rpb} rows) of ghosts"
+            );
             let ids: std::collections::HashSet<u32> =
                 reference[held.clone()].iter().map(|r| r.0).collect();
             let mut part = start.clone();

@@ -247,6 +247,37 @@ impl NeighborList {
             .max(2 * fullest)
     }
 
+    /// The rows that a domain owning rows `own` of this list must hold: `own` and, on
+    /// either side, every row in a cell within reach of the half stencil from one of its
+    /// cells, in storage order: a layer of cells, a row of them and one cell more, or two
+    /// layers where a fast axis wraps. The rest of those rows are its ghosts. None where the
+    /// rows are not sorted into cell order, or where the slowest axis wraps or the box
+    /// shears: a domain's partners are then not one contiguous run of rows.
+    pub fn halo(&self, own: std::ops::Range<usize>) -> Option<std::ops::Range<usize>> {
+        let g = &self.grid;
+        let wraps = g.wraps();
+        let sheared = g.periodic.is_some_and(|p| p.shear.is_some());
+        if !self.sort_particles || wraps[2] || sheared || own.end > self.cell_rows.len() {
+            return None;
+        }
+        if own.is_empty() {
+            return Some(own);
+        }
+        let [dx, dy, _] = g.dims;
+        let reach = if wraps[0] || wraps[1] {
+            2 * dx * dy
+        } else {
+            dx * dy + dx + 1
+        };
+        let start = &self.cell_start;
+        let cell_of = |r: usize| start.partition_point(|&s| s as usize <= r) - 1;
+        let (low, high) = (cell_of(own.start), cell_of(own.end - 1));
+        let last = start.len() - 2;
+        Some(
+            start[low.saturating_sub(reach)] as usize..start[(high + reach).min(last) + 1] as usize,
+        )
+    }
+
     /// Calls `f(run)` for each run of rows that may pair with the row in slot `p` of
     /// `cell_rows` (row r, at `x`) and comes after it in the half stencil. In the grid's
     /// storage axes ([`Grid::axes`], called x, y and z here, fastest to slowest): the rest of
