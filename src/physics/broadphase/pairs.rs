@@ -126,32 +126,23 @@ pub(crate) fn rebuild(
 
         // Blocks of rows, and each block's pairs ordered inner, to previous, to next, far.
         let rows_per_block = cells.block_rows();
-        // In a window of a larger system the blocks are that system's, cut at its multiples
-        // of `rows_per_block` from the window's first row; an empty block goes first where
-        // the first block's index is odd, so that every block keeps the parity, and so the
-        // place in the contact stage's order of tasks, it has in the system.
-        let (first, blocks) = match cells.window {
-            None => (
-                0,
-                (0..n.div_ceil(rows_per_block).max(1))
-                    .map(|b| (b * rows_per_block).min(n) as u32)
-                    .chain(std::iter::once(n as u32))
-                    .collect::<Vec<u32>>(),
-            ),
-            Some(w) => {
-                let first_block = w.first_row / rows_per_block;
-                let pad = first_block % 2;
-                let last_block = (w.first_row + n.max(1) - 1) / rows_per_block;
-                let starts = (first_block..=last_block)
-                    .map(|b| (b * rows_per_block).saturating_sub(w.first_row).min(n) as u32);
-                let blocks = std::iter::repeat_n(0, pad)
-                    .chain(starts)
-                    .chain(std::iter::once(n as u32))
-                    .collect();
-                (first_block - pad, blocks)
-            }
-        };
+        // The blocks are cut at multiples of `rows_per_block` counted from the system's row
+        // of row 0 (0 but in a window of a larger system, whose blocks are that system's);
+        // an empty block goes first where the first block's index is odd, so that every
+        // block keeps the parity, and so the place in the contact stage's order of tasks,
+        // it has in the system.
         let first_row = cells.window.map_or(0, |w| w.first_row);
+        let first_block = first_row / rows_per_block;
+        let pad = first_block % 2;
+        let last_block = (first_row + n.max(1) - 1) / rows_per_block;
+        let blocks: Vec<u32> = std::iter::repeat_n(0, pad)
+            .chain(
+                (first_block..=last_block)
+                    .map(|b| (b * rows_per_block).saturating_sub(first_row).min(n) as u32),
+            )
+            .chain(std::iter::once(n as u32))
+            .collect();
+        let first = first_block - pad;
         let block_of = |r: u32| (first_row + r as usize) / rows_per_block - first;
         let mut new = ContactStore {
             i: Vec::with_capacity(total),
