@@ -77,6 +77,7 @@ pub mod io;
 pub mod observe;
 pub mod physics;
 pub mod protocol;
+pub mod ranks;
 pub mod report;
 pub mod run;
 pub mod scenario;

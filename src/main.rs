@@ -266,10 +266,7 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(f) => {
-            eprintln!("error: {}", f.message);
-            ExitCode::from(f.code)
-        }
+        Err(f) => fail(f),
     }
 }
 
@@ -546,6 +543,8 @@ fn bench(
 
 fn run(cli: Cli) -> Result<(), Failure> {
     let threads = thread_count(cli.threads)?;
+    let ranks = unjam::scenario::launch::start_ranks()?;
+    let follower = ranks.as_ref().is_some_and(|r| r.rank() > 0);
     let abort_at_step = std::env::var("UNJAM_ABORT_AT_STEP")
         .ok()
         .and_then(|s| s.parse().ok());
@@ -582,23 +581,44 @@ fn run(cli: Cli) -> Result<(), Failure> {
         if let Some(seed) = cli.seed {
             overrides.push(format!("seed={seed}"));
         }
-        let root = choose_out_root(&script, cli.out.as_deref())?;
-        start_out_root(&root, &script, &text, &overrides)?;
+        // Rank 0 makes the output folder; the others make theirs below.
+        let root = if follower {
+            PathBuf::new()
+        } else {
+            let root = choose_out_root(&script, cli.out.as_deref())?;
+            start_out_root(&root, &script, &text, &overrides)?;
+            root
+        };
         (root, script, text, overrides, false)
     };
-    if !cli.quiet {
+    let root = match &ranks {
+        Some(r) => unjam::scenario::launch::rank_root(r, &root, resume, |p| {
+            start_out_root(p, &script, &text, &overrides)
+        })?,
+        None => root,
+    };
+    let quiet = cli.quiet || follower;
+    if !quiet {
         eprintln!("unjam: {} → {}", script.display(), root.display());
     }
     let env = RunEnv {
         out_root: root,
         threads,
-        quiet: cli.quiet,
+        quiet,
         profile: cli.profile,
         resume,
         abort_at_step,
         script: script.display().to_string(),
         overrides: overrides.clone(),
-        extensions: Default::default(),
+        extensions: unjam::run::extension::Extensions(
+            ranks
+                .clone()
+                .map(|r| {
+                    std::sync::Arc::new(r) as std::sync::Arc<dyn unjam::run::extension::Extension>
+                })
+                .into_iter()
+                .collect(),
+        ),
     };
     let out_root = env.out_root.clone();
     let result = Session::new(env)
@@ -609,10 +629,20 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 .map(|_| ())
                 .map_err(Failure::from)
         });
-    if result.is_err() && !resume {
+    if follower {
+        let _ = std::fs::remove_dir_all(&out_root);
+    } else if result.is_err() && !resume {
         remove_if_no_runs(&out_root);
     }
     result
+}
+
+/// Ends a failed command (on one rank of several, the whole job: see
+/// `scenario::launch::end_ranks`).
+fn fail(f: Failure) -> ExitCode {
+    unjam::scenario::launch::end_ranks(&f.message, f.code);
+    eprintln!("error: {}", f.message);
+    ExitCode::from(f.code)
 }
 
 /// A fresh output folder that holds no run yet (the script failed before its first run) is

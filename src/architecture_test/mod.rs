@@ -23,7 +23,7 @@ const LAYERS: &[&[&str]] = &[
     &["simulation", "schedule", "bench"],
     &["protocol", "observe"],
     &["physics"],
-    &["world", "io", "trigger", "units", "error"],
+    &["world", "io", "trigger", "units", "error", "ranks"],
 ];
 
 /// The layer of a module: its rank in [`LAYERS`] (0 at the top), by its first segment.

@@ -23,8 +23,10 @@ use crate::physics::contact::{
     ContactGeometry, ContactKernel, ContactState, ForceRecording, WallLoad, evaluate, mesh_wall,
 };
 use crate::physics::params::{Boundaries, ContactLists, StepContext};
+use crate::physics::share::{own_blocks, share_contact_stage, share_pairs};
 use crate::physics::split_at_ends;
 use crate::physics::tasks::{Across, BlockTasks, Rows, TaskWork, Waiting, task_fn};
+use crate::ranks::{Ranks, rank_rows};
 use crate::world::{
     AngularVelocity, ContactParams, Fixed, Force, Gravity, Mass, MaterialId, Materials, Particle,
     PeriodicBox, Position, Radius, SimClock, StepDiagnostics, Threads, Torque, TriMesh, Velocity,
@@ -308,7 +310,11 @@ pub fn accumulate_contact_forces(
         Res<ContactKernel>,
         Option<Res<ForceRecording>>,
     ),
-    (clock, mut diagnostics): (Res<SimClock>, ResMut<StepDiagnostics>),
+    (clock, mut diagnostics, mut ranks): (
+        Res<SimClock>,
+        ResMut<StepDiagnostics>,
+        Option<ResMut<Ranks>>,
+    ),
     (mut wall_cache, mut mesh_cache): (Local<Vec<Wall>>, Local<Vec<Option<Arc<TriMesh>>>>),
     step: StepContext,
 ) {
@@ -362,6 +368,21 @@ pub fn accumulate_contact_forces(
     } else if !store.force.is_empty() {
         store.force = Vec::new();
     }
+    // A decomposed run: this rank's run of blocks (`ranks`), and every rank's cut.
+    let split = ranks.as_deref().filter(|r| r.size() > 1).map(|r| {
+        let cuts = own_blocks(store, &wall_pairs, r.size());
+        let mine = cuts[r.rank()]..cuts[r.rank() + 1];
+        (cuts, mine)
+    });
+    // Whether task b runs (its pairs between b and b + 1) and whether its wall contacts
+    // and inner pairs do: on a rank, only what reaches its own blocks' rows.
+    let runs = |b: usize| match &split {
+        None => (true, true),
+        Some((_, m)) => (
+            !m.is_empty() && b + 1 >= m.start && b < m.end,
+            m.contains(&b),
+        ),
+    };
     let blocks = &store.blocks;
     let bp = &store.block_pairs;
     let nb = bp.len();
@@ -467,17 +488,22 @@ pub fn accumulate_contact_forces(
                     rows.torque.iter_mut().for_each(|x| x.0 = DVec3::ZERO);
                 }
             }
-            let base = low.base;
-            let deep_wall = accumulate_wall_contacts(
-                &inputs,
-                &wall_lists,
-                base..lo(b + 1),
-                wstate,
-                wall_load,
-                &mut low,
-            );
-            let mut d = inputs.run(bp[b][0] as usize, inner, &mut low);
-            if let Some(high) = high.as_mut() {
+            let (cross, own) = runs(b);
+            let none = (0.0, usize::MAX);
+            let (deep_wall, mut d) = if own {
+                let deep_wall = accumulate_wall_contacts(
+                    &inputs,
+                    &wall_lists,
+                    low.base..lo(b + 1),
+                    wstate,
+                    wall_load,
+                    &mut low,
+                );
+                (deep_wall, inputs.run(bp[b][0] as usize, inner, &mut low))
+            } else {
+                (none, none)
+            };
+            if let (true, Some(high)) = (cross, high.as_mut()) {
                 let (to_next, from_next) = (bp[b][2] as usize, bp[b + 1][1] as usize);
                 d = deeper(d, inputs.run(to_next, next, &mut Across(&mut low, high)));
                 d = deeper(d, inputs.run(from_next, prev, &mut Across(high, &mut low)));
@@ -526,8 +552,8 @@ pub fn accumulate_contact_forces(
 
         // Pairs between blocks that are not neighbours (rare), serially.
         let mut all = Rows {
-            force,
-            torque,
+            force: &mut *force,
+            torque: &mut *torque,
             base: 0,
         };
         for (b, states) in far.into_iter().enumerate() {
@@ -535,6 +561,20 @@ pub fn accumulate_contact_forces(
         }
         (deep_pair, deep_wall)
     });
+    // Every rank's rows and wall contacts, to every rank.
+    let (deep_pair, deep_wall) = match (&split, ranks.as_deref_mut()) {
+        (Some((cuts, _)), Some(r)) => {
+            r.pairs_stale = true;
+            let rows = rank_rows(&store.blocks, cuts);
+            let deepest = (deep_pair, deep_wall);
+            let d = share_contact_stage(r, &rows, (force, torque), wstore, deepest);
+            if shears {
+                share_pairs(r, store, wstore);
+            }
+            d
+        }
+        _ => (deep_pair, deep_wall),
+    };
     *diagnostics = StepDiagnostics::default();
     if deep_pair.1 != usize::MAX {
         diagnostics.max_overlap_fraction = deep_pair.0;

@@ -11,6 +11,7 @@ pub mod forces;
 pub mod integrate;
 pub mod lees_edwards;
 pub mod params;
+pub mod share;
 pub mod tasks;
 
 /// Splits `data` into consecutive pieces at `ends` (each the end index of one piece).

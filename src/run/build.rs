@@ -246,7 +246,14 @@ pub fn install(sim: &mut Simulation) -> Result<()> {
         StepSystems::Protocol,
         (delete_outflow, extract_particles).chain(),
     )?;
-    sim.add_systems(StepSystems::Observe, record_samples)
+    sim.add_systems(
+        StepSystems::Observe,
+        (
+            crate::physics::share::share_pairs_for_samples,
+            record_samples,
+        )
+            .chain(),
+    )
 }
 
 /// Memory a particle costs at most, bytes: its components, its share of the contact lists

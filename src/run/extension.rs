@@ -74,3 +74,13 @@ impl Extensions {
         out
     }
 }
+
+/// The ranks of a decomposed run, as an extension: installed into every run the
+/// session builds or restores, so that its contact stage is split over them.
+impl Extension for crate::ranks::Ranks {
+    fn install(&self, sim: &mut Simulation) -> Result<()> {
+        sim.world_mut()
+            .insert_resource(crate::ranks::Ranks::new(self.transport.clone()));
+        Ok(())
+    }
+}

@@ -161,6 +161,9 @@ impl Outputs {
         data: &StepData,
     ) -> Result<()> {
         let step = sim.steps();
+        if (self.writers.iter()).any(|w| w.phase() == phase && w.trigger().fires(step)) {
+            sim.share_contacts();
+        }
         let mut at = At {
             sim,
             plan,
@@ -178,6 +181,7 @@ impl Outputs {
 
     /// A stage has just ended (a snapshot, if the plan asks for one at each stage's end).
     pub fn stage_ended(&mut self, sim: &mut Simulation) -> Result<()> {
+        sim.share_contacts();
         for w in &mut self.writers {
             w.stage_ended(sim)?;
         }

@@ -119,6 +119,7 @@ pub fn sample_now_with_species(
     sim: &mut Simulation,
     plan: &RunSpec,
 ) -> (Sample, Vec<SpeciesSample>) {
+    sim.share_contacts();
     let g = sim.gravity().length();
     let cuboid = plan.sample.and_then(|s| s.cuboid);
     let kinds = plan.measured_species();

@@ -15,6 +15,7 @@ pub mod api;
 pub mod boundaries;
 pub mod checks;
 pub mod criteria;
+pub mod launch;
 pub mod mesh;
 pub mod options;
 pub mod own_parts;

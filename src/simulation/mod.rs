@@ -161,6 +161,25 @@ impl Simulation {
         Ok(())
     }
 
+    /// In a decomposed run ([`Ranks`](crate::ranks::Ranks)), brings the contact history of
+    /// the other ranks' blocks here, so that what reads the contact lists between steps sees
+    /// them whole; a no-op in one process and where they are already up to date. Collective:
+    /// every rank calls it at the same point (the run layer does, before each reader).
+    pub fn share_contacts(&mut self) {
+        let world = &mut self.world;
+        if world
+            .get_resource::<crate::ranks::Ranks>()
+            .is_some_and(|r| r.pairs_stale)
+        {
+            world.resource_scope(|world, mut ranks: Mut<crate::ranks::Ranks>| {
+                world.resource_scope(|world, mut pairs: Mut<ContactStore>| {
+                    let walls = world.resource::<WallContactStore>();
+                    crate::physics::share::share_pairs(&mut ranks, &mut pairs, walls);
+                });
+            });
+        }
+    }
+
     /// The world, read-only.
     pub fn world(&self) -> &World {
         &self.world
@@ -407,6 +426,7 @@ impl Simulation {
     /// [`observe::stability`](crate::observe::stability)): each sphere's 6 × 6 block of its
     /// contacts' springs and dashpots at this Δt.
     pub fn whole_sphere_stability(&mut self) -> crate::observe::stability::StabilityCheck {
+        self.share_contacts();
         crate::observe::stability::check_world(&mut self.world)
     }
 

@@ -82,6 +82,7 @@ impl SimulationState {
     /// (a restored simulation has to rebuild, so the uninterrupted run rebuilds at the same
     /// step: both then continue bit-identically).
     pub fn capture(sim: &mut Simulation) -> Result<Self> {
+        sim.share_contacts();
         let world = sim.world_mut();
         let mut q = world.query_filtered::<(
             &ParticleId,

@@ -22,6 +22,7 @@ mod neighbor_list;
 mod oblique_impact;
 mod own_contact_part;
 mod periodic_box;
+mod ranks;
 mod schedule_order;
 mod servo_wall;
 mod silo_meshes;

@@ -277,6 +277,7 @@ pub fn update_neighbor_list(
     bounds: Boundaries,
     step: StepContext,
     materials: Option<Res<crate::world::Materials>>,
+    ranks: Option<ResMut<crate::ranks::Ranks>>,
 ) {
     let ContactLists {
         mut pairs,
@@ -327,6 +328,10 @@ pub fn update_neighbor_list(
             <= 0.5 * (list.skin - list.shear_travel(periodic.as_ref()))
     {
         return;
+    }
+    // A decomposed run carries every pair's history over: from the ranks that ran it.
+    if let Some(mut ranks) = ranks {
+        crate::physics::share::share_pairs(&mut ranks, &mut pairs, &wall_pairs);
     }
     // A cohesion that acts beyond contact: the cut-off reaches as far as the largest sphere's
     // contact may (the reach grows with R*, which is at most the largest radius).
