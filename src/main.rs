@@ -266,7 +266,10 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(f) => fail(f),
+        Err(f) => {
+            eprintln!("error: {}", f.message);
+            ExitCode::from(f.code)
+        }
     }
 }
 
@@ -634,15 +637,11 @@ fn run(cli: Cli) -> Result<(), Failure> {
     } else if result.is_err() && !resume {
         remove_if_no_runs(&out_root);
     }
+    if let (Err(f), Some(_)) = (&result, &ranks) {
+        // While this rank still holds MPI (its last handle finalises it).
+        unjam::scenario::launch::end_ranks(&f.message, f.code);
+    }
     result
-}
-
-/// Ends a failed command (on one rank of several, the whole job: see
-/// `scenario::launch::end_ranks`).
-fn fail(f: Failure) -> ExitCode {
-    unjam::scenario::launch::end_ranks(&f.message, f.code);
-    eprintln!("error: {}", f.message);
-    ExitCode::from(f.code)
 }
 
 /// A fresh output folder that holds no run yet (the script failed before its first run) is

@@ -88,7 +88,7 @@ pub fn start_ranks() -> Result<Option<Ranks>, String> {
         if MpiRanks::launched() {
             let m = MpiRanks::start().ok_or("MPI did not start with serialised threading")?;
             if m.size() > 1 {
-                MPI.set(m.clone()).ok();
+                MPI.set(std::sync::Arc::downgrade(&m)).ok();
                 return Ok(Some(Ranks::new(m)));
             }
         }
@@ -96,17 +96,19 @@ pub fn start_ranks() -> Result<Option<Ranks>, String> {
     Ok(None)
 }
 
-/// This process's MPI ranks, for ending the whole job after an error.
+/// This process's MPI ranks, for ending the whole job after an error. A weak handle: MPI is
+/// finalised when the run's last handle goes, as a clean end needs.
 #[cfg(feature = "mpi")]
-static MPI: std::sync::OnceLock<std::sync::Arc<crate::ranks::mpi::MpiRanks>> =
+static MPI: std::sync::OnceLock<std::sync::Weak<crate::ranks::mpi::MpiRanks>> =
     std::sync::OnceLock::new();
 
 /// After an error on one rank of several: rank 0 says why (`message`) and ends every rank
 /// with exit status `code` (the others would wait for it forever); another rank first gives
-/// rank 0 a moment to say it, then says it itself. Returns in a run of one process.
+/// rank 0 a moment to say it, then says it itself. Returns in a run of one process, and
+/// once the run's ranks are gone (call it while they are held).
 pub fn end_ranks(message: &str, code: u8) {
     #[cfg(feature = "mpi")]
-    if let Some(m) = MPI.get() {
+    if let Some(m) = MPI.get().and_then(std::sync::Weak::upgrade) {
         if m.rank() > 0 {
             std::thread::sleep(std::time::Duration::from_secs(3));
             eprintln!("error (rank {}): {message}", m.rank());
