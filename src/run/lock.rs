@@ -20,9 +20,19 @@ fn host() -> String {
         .unwrap_or_else(|_| "unknown host".into())
 }
 
-/// Whether process `pid` runs on this machine.
+/// Whether process `pid` runs on this machine. A zombie (ended, not yet reaped: what a
+/// killed MPI rank's partner becomes in a container whose first process reaps nothing) does
+/// not: its state, the field after the command's closing parenthesis in `/proc/<pid>/stat`,
+/// is `Z` (or `X`, dead).
 fn alive(pid: u32) -> bool {
-    Path::new("/proc").join(pid.to_string()).exists()
+    let Ok(stat) = std::fs::read_to_string(Path::new("/proc").join(pid.to_string()).join("stat"))
+    else {
+        return false;
+    };
+    let state = stat
+        .rfind(')')
+        .and_then(|i| stat[i + 1..].split_whitespace().next());
+    !matches!(state, Some("Z" | "X"))
 }
 
 impl RunLock {
@@ -109,5 +119,23 @@ mod tests {
         std::fs::write(root.join(".b.lock"), format!("4294967295 {}", host())).unwrap();
         let _taken = RunLock::take(&root, "b").unwrap();
         let _ = std::fs::remove_dir_all(&root);
+    }
+
+    #[test]
+    fn a_zombie_holds_no_lock() {
+        // A child that has ended but is not reaped yet: /proc still lists it.
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        let pid = child.id();
+        let mut gone = false;
+        for _ in 0..500 {
+            if !alive(pid) {
+                gone = true;
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        assert!(gone, "process {pid} still counts as running after it ended");
+        assert!(alive(std::process::id()), "this process counts as gone");
+        child.wait().unwrap();
     }
 }
