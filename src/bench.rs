@@ -108,6 +108,11 @@ pub struct BenchOptions {
     /// whole box from its fill. Default [`tiles_for`](crate::simulation::tile::tiles_for) the
     /// width: 1 below 48 d.
     pub tiles: usize,
+    /// The ranks this process is one of, when the bench runs over several (`mpirun -np N
+    /// unjam bench …`): each timed system is split over them as a scenario's is. The packings
+    /// must be cached already (built by one process), so that no rank waits on another's
+    /// settle.
+    pub ranks: Option<crate::ranks::Ranks>,
 }
 
 /// The timing of one variant.
@@ -314,6 +319,17 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
         max_time: 1.0,
         ..Default::default()
     };
+    // Under ranks, every rank loads the cached packings; none builds one.
+    let need_cached = |p: &Path| match &opts.ranks {
+        Some(r) if !p.exists() => Err(UnjamError::invalid(format!(
+            "{}: not cached; over {} ranks the bench only loads packings: build it first with \
+             one process (the same `unjam bench` command without mpirun)",
+            p.display(),
+            r.size()
+        ))),
+        _ => Ok(()),
+    };
+    need_cached(&path)?;
     if !path.exists() {
         progress(&format!(
             "building the settled packing of {} spheres (once; cached in {})",
@@ -350,6 +366,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             ..col.clone()
         };
         let own_path = path.with_file_name(format!("{stem}-{suffix}.bin"));
+        need_cached(&own_path)?;
         if !own_path.exists() {
             progress(&format!(
                 "building the {name} packing (Δt = {dt:e} s; once, cached in {})",
@@ -424,6 +441,10 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
                 let mut clock = sim.world_mut().resource_mut::<crate::world::SimClock>();
                 (clock.dt, clock.history_dt) = (dt, dt);
             }
+            if let Some(r) = &opts.ranks {
+                sim.world_mut()
+                    .insert_resource(crate::ranks::Ranks::new(r.transport.clone()));
+            }
             // The peak from here on is the run's, not the packing's load.
             reset_peak();
             sim.set_executor(v.executor)?;
@@ -445,9 +466,15 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             sim.run(200)?;
             sim.reset_profile();
             let r0 = sim.rebuilds();
+            if let Some(r) = &opts.ranks {
+                // Every rank starts the clock together.
+                r.transport.barrier();
+            }
             let t = Instant::now();
             sim.run(opts.steps)?;
             let per_step = t.elapsed().as_secs_f64() / opts.steps as f64;
+            // The pair history other ranks hold, for the pair counts below.
+            sim.share_contacts();
             times.push(per_step);
             if best.as_ref().is_none_or(|b| per_step < b.0) {
                 let p = sim.profile();

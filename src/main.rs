@@ -524,6 +524,8 @@ fn bench(
     cache: Option<PathBuf>,
 ) -> Result<(), Failure> {
     let cache = cache.unwrap_or_else(unjam::bench::default_cache);
+    let ranks = unjam::scenario::launch::start_ranks()?;
+    let lead = ranks.as_ref().is_none_or(|r| r.rank() == 0);
     let opts = unjam::bench::BenchOptions {
         particles,
         steps,
@@ -538,9 +540,24 @@ fn bench(
         size_spread,
         width_d,
         tiles: tiles.unwrap_or_else(|| unjam::simulation::tile::tiles_for(width_d)),
+        ranks: ranks.clone(),
     };
-    let results = unjam::bench::bench(&opts, &mut |line| eprintln!("unjam bench: {line}"))?;
-    print!("{}", unjam::bench::format_results(&opts, &results));
+    // Over ranks, rank 0 speaks for all.
+    let results = unjam::bench::bench(&opts, &mut |line| {
+        if lead {
+            eprintln!("unjam bench: {line}")
+        }
+    });
+    match results {
+        Ok(results) if lead => print!("{}", unjam::bench::format_results(&opts, &results)),
+        Ok(_) => {}
+        Err(e) if ranks.is_some() => {
+            let f = Failure::from(e);
+            unjam::scenario::launch::end_ranks(&f.message, f.code);
+            return Err(f);
+        }
+        Err(e) => return Err(e.into()),
+    }
     Ok(())
 }
 

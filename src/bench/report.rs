@@ -98,7 +98,7 @@ pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "unjam bench: {} spheres{}{}, μ_p = {}, {} steps × {} repetition(s), {} thread(s)",
+        "unjam bench: {} spheres{}{}, μ_p = {}, {} steps × {} repetition(s), {}{} thread(s)",
         opts.particles,
         if opts.width_d != Column::default().width_d {
             format!(" in a {0} d × {0} d box", opts.width_d)
@@ -117,6 +117,9 @@ pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
         opts.mu,
         opts.steps,
         opts.repeat,
+        opts.ranks
+            .as_ref()
+            .map_or_else(String::new, |r| format!("{} ranks × ", r.size())),
         opts.threads
     );
     for r in results {
