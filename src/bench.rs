@@ -132,6 +132,9 @@ pub struct BenchResult {
     pub pairs: (usize, usize),
     /// Where the memory was at the end of the fastest repetition.
     pub memory: MemoryBudget,
+    /// Over ranks: the contact stage's work of the busiest rank over the mean, averaged over
+    /// the warm-up and timed steps of the fastest repetition (see [`crate::ranks::Balance`]).
+    pub imbalance: Option<f64>,
 }
 
 impl BenchResult {
@@ -207,6 +210,7 @@ type Fastest = (
     Vec<(&'static str, f64)>,
     (usize, usize),
     MemoryBudget,
+    Option<f64>,
 );
 
 /// The width of the column at the paper's height for `particles` spheres, in diameters:
@@ -498,6 +502,9 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
                     stages,
                     pairs,
                     MemoryBudget::of(&mut sim),
+                    sim.world()
+                        .get_resource::<crate::ranks::Ranks>()
+                        .map(|r| r.balance.mean()),
                 ));
             }
         }
@@ -505,7 +512,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
     let mut out = Vec::new();
     for ((v, mut times), best) in opts.variants.iter().zip(all_times).zip(all_best) {
         times.sort_by(f64::total_cmp);
-        let (_, rebuilds, stages, pairs, memory) = best.expect("repeat ≥ 1");
+        let (_, rebuilds, stages, pairs, memory, imbalance) = best.expect("repeat ≥ 1");
         let r = BenchResult {
             variant: *v,
             particles: opts.particles,
@@ -514,6 +521,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             stages,
             pairs,
             memory,
+            imbalance,
         };
         progress(&format!(
             "{}: {:.3} ms/step, {:.2} M particle-steps/s",

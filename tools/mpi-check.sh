@@ -54,6 +54,12 @@ for ranks_threads in "1 1" "2 1" "3 1" "4 1" "2 2"; do
     set -- $ranks_threads
     "${mpi[@]}" "$1" "$bin" "$scenario" --out "$work/r$1t$2" --quiet --threads "$2"
     same_bits "$work/one" "$work/r$1t$2"
+    # The manifest names the ranks and how evenly the contact stage's work fell on them.
+    if [ "$1" -gt 1 ]; then
+        m=$work/r$1t$2/$run/manifest.ron
+        grep -q "ranks: $1," "$m" && grep -q "imbalance_mean" "$m" || fail "$m: no rank report"
+        echo "mpi-check: $1 ranks: the busiest rank's contact work over the mean, $(grep -o 'imbalance_mean: [0-9.]*' "$m")"
+    fi
 done
 
 # Killed on 2 ranks (every rank stops at the same step, after the checkpoint at 0.12 s),

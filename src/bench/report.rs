@@ -135,6 +135,13 @@ pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
             r.pairs.0,
             r.pairs.1
         );
+        if let Some(b) = r.imbalance {
+            let _ = writeln!(
+                s,
+                "  {:<22} the busiest rank has {b:.3} × the mean contact-stage work",
+                ""
+            );
+        }
     }
     let _ = write!(s, "\n  {:<20}", "stage (ms/step)");
     for r in results {

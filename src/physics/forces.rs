@@ -23,10 +23,10 @@ use crate::physics::contact::{
     ContactGeometry, ContactKernel, ContactState, ForceRecording, WallLoad, evaluate, mesh_wall,
 };
 use crate::physics::params::{Boundaries, ContactLists, StepContext};
-use crate::physics::share::{own_blocks, share_contact_stage, share_pairs};
+use crate::physics::share::{block_costs, share_contact_stage, share_pairs};
 use crate::physics::split_at_ends;
 use crate::physics::tasks::{Across, BlockTasks, Rows, TaskWork, Waiting, task_fn};
-use crate::ranks::{Ranks, rank_rows};
+use crate::ranks::{Ranks, cut_blocks, imbalance, rank_rows};
 use crate::world::{
     AngularVelocity, ContactParams, Fixed, Force, Gravity, Mass, MaterialId, Materials, Particle,
     PeriodicBox, Position, Radius, SimClock, StepDiagnostics, Threads, Torque, TriMesh, Velocity,
@@ -369,8 +369,10 @@ pub fn accumulate_contact_forces(
         store.force = Vec::new();
     }
     // A decomposed run: this rank's run of blocks (`ranks`), and every rank's cut.
-    let split = ranks.as_deref().filter(|r| r.size() > 1).map(|r| {
-        let cuts = own_blocks(store, &wall_pairs, r.size());
+    let split = ranks.as_deref_mut().filter(|r| r.size() > 1).map(|r| {
+        let costs = block_costs(store, &wall_pairs);
+        let cuts = cut_blocks(&costs, r.size());
+        r.balance.record(imbalance(&costs, &cuts));
         let mine = cuts[r.rank()]..cuts[r.rank() + 1];
         (cuts, mine)
     });

@@ -1,6 +1,6 @@
 //! What the ranks of a decomposed run hand each other after the contact stage (see
 //! [`ranks`](crate::ranks)): each rank ran the tasks of its own run of blocks
-//! ([`own_blocks`]); every rank then gets every rank's rows of force and torque, their wall
+//! ([`own_blocks`], by [`block_costs`]); every rank then gets every rank's rows of force and torque, their wall
 //! contacts (history, flags, loads) and the deepest overlap at once ([`share_contact_stage`]),
 //! and the pair history of the other ranks' blocks when something reads it
 //! ([`share_pairs`]: a rebuild of the lists, an observable, a checkpoint).
@@ -25,9 +25,14 @@ pub(crate) fn own_blocks(
     walls: &WallContactStore,
     size: usize,
 ) -> Vec<usize> {
+    cut_blocks(&block_costs(store, walls), size)
+}
+
+/// The work of each block of the lists: its pairs, its rows and its rows' wall pairs.
+pub(crate) fn block_costs(store: &ContactStore, walls: &WallContactStore) -> Vec<u64> {
     let b = &store.blocks;
     let ws = &walls.row_start;
-    let costs: Vec<u64> = store
+    store
         .block_pairs
         .iter()
         .enumerate()
@@ -36,8 +41,7 @@ pub(crate) fn own_blocks(
             let wall = ws.get(r1).zip(ws.get(r0)).map_or(0, |(e, s)| e - s);
             u64::from(p[4] - p[0]) + (r1 - r0) as u64 + u64::from(wall)
         })
-        .collect();
-    cut_blocks(&costs, size)
+        .collect()
 }
 
 /// Every rank's part `parts[k]` of `data` (consecutive parts), `W` numbers an item, into

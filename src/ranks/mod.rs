@@ -50,6 +50,39 @@ pub struct Ranks {
     /// Whether the pair history of the tasks other ranks ran is out of date here: set by the
     /// contact stage, cleared by [`share_pairs`](crate::physics::share::share_pairs).
     pub pairs_stale: bool,
+    /// How evenly the contact stage's work was cut, over the steps so far.
+    pub balance: Balance,
+}
+
+/// How evenly the contact stage's work falls on the ranks: at each step, the work of the
+/// rank with the most (its blocks' pairs, rows and wall pairs) over the mean, 1 where the cut
+/// is even; its mean and its largest value over the steps of this session.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Balance {
+    /// Steps counted.
+    pub steps: u64,
+    /// Sum of the steps' ratios (the mean is this over `steps`).
+    pub sum: f64,
+    /// The largest ratio of one step.
+    pub worst: f64,
+}
+
+impl Balance {
+    /// Counts one step whose largest rank had `ratio` times the mean work.
+    pub fn record(&mut self, ratio: f64) {
+        self.steps += 1;
+        self.sum += ratio;
+        self.worst = self.worst.max(ratio);
+    }
+
+    /// The mean ratio (1 before any step).
+    pub fn mean(&self) -> f64 {
+        if self.steps == 0 {
+            1.0
+        } else {
+            self.sum / self.steps as f64
+        }
+    }
 }
 
 impl Ranks {
@@ -58,6 +91,7 @@ impl Ranks {
         Self {
             transport,
             pairs_stale: false,
+            balance: Balance::default(),
         }
     }
 
@@ -107,6 +141,22 @@ pub fn cut_blocks(costs: &[u64], ranks: usize) -> Vec<usize> {
     cuts
 }
 
+/// The work of the rank with the most over the mean, for blocks of work `costs` cut at
+/// `cuts` ([`cut_blocks`]); 1 where there is no work.
+pub fn imbalance(costs: &[u64], cuts: &[usize]) -> f64 {
+    let total: u64 = costs.iter().sum();
+    let most = cuts
+        .windows(2)
+        .map(|c| costs[c[0]..c[1]].iter().sum::<u64>())
+        .max()
+        .unwrap_or(0);
+    if total == 0 {
+        1.0
+    } else {
+        most as f64 * (cuts.len() - 1) as f64 / total as f64
+    }
+}
+
 /// The rows `blocks[cuts[k]]..blocks[cuts[k + 1]]` of each rank k, where `blocks` holds each
 /// block's first row and then the row count.
 pub fn rank_rows(blocks: &[u32], cuts: &[usize]) -> Vec<Range<usize>> {
@@ -135,6 +185,16 @@ mod tests {
                 assert!(cuts.windows(2).all(|c| c[0] <= c[1]), "{cuts:?}");
             }
         }
+    }
+
+    #[test]
+    fn the_imbalance_is_the_largest_share_over_the_mean() {
+        // 15 equal blocks over 2 ranks: 8 against a mean of 7.5.
+        let costs = [1; 15];
+        let cuts = cut_blocks(&costs, 2);
+        assert_eq!(imbalance(&costs, &cuts), 8.0 / 7.5);
+        assert_eq!(imbalance(&costs, &cut_blocks(&costs, 3)), 1.0);
+        assert_eq!(imbalance(&[0, 0], &[0, 1, 2]), 1.0);
     }
 
     #[test]

@@ -166,6 +166,22 @@ pub struct Manifest {
     pub profile: Vec<(String, f64)>,
     /// Files of the run, relative to its folder.
     pub files: Vec<String>,
+    /// A run over several ranks: how many, and how evenly the contact stage's work fell on
+    /// them (this session). Absent in a run of one process.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ranks: Option<RankReport>,
+}
+
+/// The ranks of a decomposed run, in its manifest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RankReport {
+    /// Ranks (processes).
+    pub ranks: usize,
+    /// The work of the contact stage's busiest rank over the mean, averaged over the steps
+    /// of this session (1: an even cut; the cut is one of whole blocks, made anew each step).
+    pub imbalance_mean: f64,
+    /// Its largest value at one step.
+    pub imbalance_worst: f64,
 }
 
 impl Manifest {

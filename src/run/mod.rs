@@ -39,7 +39,7 @@ use crate::observe::sample::SampleBuffer;
 use crate::protocol::extract::Extraction;
 use crate::run::checkpoint::{CHECKPOINT_FILE, CHECKPOINT_VERSION, Checkpoint, RunClock};
 use crate::run::console::{Console, print_header, print_summary};
-use crate::run::manifest::{Derived, Manifest, Status, code_version, now};
+use crate::run::manifest::{Derived, Manifest, RankReport, Status, code_version, now};
 use crate::run::outputs::Outputs;
 use crate::run::plan::RunSpec;
 use crate::run::stages::Stages;
@@ -286,6 +286,7 @@ impl<'a> Run<'a> {
             state_hash: None,
             profile: Vec::new(),
             files: Vec::new(),
+            ranks: None,
         };
         let console = Console::new(plan, env.quiet, sim.steps());
         Self {
@@ -380,6 +381,15 @@ impl<'a> Run<'a> {
         m.contact_now = *self.sim.materials().spheres();
         m.materials_now = (self.sim.materials().len() > 1).then(|| self.sim.materials().clone());
         m.updated = now();
+        m.ranks = self
+            .sim
+            .world()
+            .get_resource::<crate::ranks::Ranks>()
+            .map(|r| RankReport {
+                ranks: r.size(),
+                imbalance_mean: r.balance.mean(),
+                imbalance_worst: r.balance.worst,
+            });
     }
 
     /// Records how the run ended; returns its error, if it failed.
