@@ -5,6 +5,7 @@
 //! Reads the cache folder; writes the packing there when it is missing.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 use crate::error::{Result, UnjamError};
@@ -133,8 +134,9 @@ pub struct BenchResult {
     /// Where the memory was at the end of the fastest repetition.
     pub memory: MemoryBudget,
     /// Over ranks: the contact stage's work of the busiest rank over the mean, averaged over
-    /// the warm-up and timed steps of the fastest repetition (see [`crate::ranks::Balance`]).
-    pub imbalance: Option<f64>,
+    /// the warm-up and timed steps of the fastest repetition (see [`crate::ranks::Balance`]),
+    /// and the bytes rank 0 received from the others per timed step.
+    pub ranks: Option<(f64, f64)>,
 }
 
 impl BenchResult {
@@ -210,7 +212,7 @@ type Fastest = (
     Vec<(&'static str, f64)>,
     (usize, usize),
     MemoryBudget,
-    Option<f64>,
+    Option<(f64, f64)>,
 );
 
 /// The width of the column at the paper's height for `particles` spheres, in diameters:
@@ -445,10 +447,13 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
                 let mut clock = sim.world_mut().resource_mut::<crate::world::SimClock>();
                 (clock.dt, clock.history_dt) = (dt, dt);
             }
-            if let Some(r) = &opts.ranks {
+            // Over ranks, through a transport that counts the bytes this rank receives.
+            let counted = opts.ranks.as_ref().map(|r| {
+                let c = Arc::new(crate::ranks::Counted::new(r.transport.clone()));
                 sim.world_mut()
-                    .insert_resource(crate::ranks::Ranks::new(r.transport.clone()));
-            }
+                    .insert_resource(crate::ranks::Ranks::new(c.clone()));
+                c
+            });
             // The peak from here on is the run's, not the packing's load.
             reset_peak();
             sim.set_executor(v.executor)?;
@@ -470,13 +475,17 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             sim.run(200)?;
             sim.reset_profile();
             let r0 = sim.rebuilds();
-            if let Some(r) = &opts.ranks {
+            if let Some(c) = &counted {
                 // Every rank starts the clock together.
-                r.transport.barrier();
+                crate::ranks::Transport::barrier(c.as_ref());
             }
+            let bytes0 = counted.as_ref().map_or(0, |c| c.received());
             let t = Instant::now();
             sim.run(opts.steps)?;
             let per_step = t.elapsed().as_secs_f64() / opts.steps as f64;
+            let received = counted
+                .as_ref()
+                .map(|c| (c.received() - bytes0) as f64 / opts.steps as f64);
             // The pair history other ranks hold, for the pair counts below.
             sim.share_contacts();
             times.push(per_step);
@@ -504,7 +513,8 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
                     MemoryBudget::of(&mut sim),
                     sim.world()
                         .get_resource::<crate::ranks::Ranks>()
-                        .map(|r| r.balance.mean()),
+                        .map(|r| r.balance.mean())
+                        .zip(received),
                 ));
             }
         }
@@ -512,7 +522,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
     let mut out = Vec::new();
     for ((v, mut times), best) in opts.variants.iter().zip(all_times).zip(all_best) {
         times.sort_by(f64::total_cmp);
-        let (_, rebuilds, stages, pairs, memory, imbalance) = best.expect("repeat ≥ 1");
+        let (_, rebuilds, stages, pairs, memory, ranks) = best.expect("repeat ≥ 1");
         let r = BenchResult {
             variant: *v,
             particles: opts.particles,
@@ -521,7 +531,7 @@ pub fn bench(opts: &BenchOptions, progress: &mut dyn FnMut(&str)) -> Result<Vec<
             stages,
             pairs,
             memory,
-            imbalance,
+            ranks,
         };
         progress(&format!(
             "{}: {:.3} ms/step, {:.2} M particle-steps/s",

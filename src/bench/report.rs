@@ -135,11 +135,14 @@ pub fn format_results(opts: &BenchOptions, results: &[BenchResult]) -> String {
             r.pairs.0,
             r.pairs.1
         );
-        if let Some(b) = r.imbalance {
+        if let Some((b, bytes)) = r.ranks {
             let _ = writeln!(
                 s,
-                "  {:<22} the busiest rank has {b:.3} × the mean contact-stage work",
-                ""
+                "  {:<22} the busiest rank has {b:.3} × the mean contact-stage work; rank 0 \
+                 receives {:.2} MB a step ({:.1} B a sphere)",
+                "",
+                bytes / 1e6,
+                bytes / r.particles.max(1) as f64
             );
         }
     }

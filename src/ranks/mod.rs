@@ -42,6 +42,60 @@ pub trait Transport: Send + Sync {
     fn barrier(&self);
 }
 
+/// A [`Transport`] that counts what its rank receives from the others (the bench's measure
+/// of the traffic a step costs).
+pub struct Counted {
+    inner: Arc<dyn Transport>,
+    received: std::sync::atomic::AtomicU64,
+}
+
+impl Counted {
+    /// Counts what passes through `inner`.
+    pub fn new(inner: Arc<dyn Transport>) -> Self {
+        Self {
+            inner,
+            received: 0.into(),
+        }
+    }
+
+    /// Bytes this rank has received from other ranks so far.
+    pub fn received(&self) -> u64 {
+        self.received.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    fn count(&self, counts: &[usize], width: usize) {
+        let others = counts.iter().sum::<usize>() - counts[self.inner.rank()];
+        self.received.fetch_add(
+            (others * width) as u64,
+            std::sync::atomic::Ordering::Relaxed,
+        );
+    }
+}
+
+impl Transport for Counted {
+    fn rank(&self) -> usize {
+        self.inner.rank()
+    }
+
+    fn size(&self) -> usize {
+        self.inner.size()
+    }
+
+    fn all_gather_f64(&self, mine: &[f64], counts: &[usize], out: &mut [f64]) {
+        self.count(counts, 8);
+        self.inner.all_gather_f64(mine, counts, out);
+    }
+
+    fn all_gather_u8(&self, mine: &[u8], counts: &[usize], out: &mut [u8]) {
+        self.count(counts, 1);
+        self.inner.all_gather_u8(mine, counts, out);
+    }
+
+    fn barrier(&self) {
+        self.inner.barrier();
+    }
+}
+
 /// The ranks of a decomposed run (a resource; absent in a run of one process).
 #[derive(Resource, Clone)]
 pub struct Ranks {

@@ -102,6 +102,16 @@ pub fn start_ranks() -> Result<Option<Ranks>, String> {
 static MPI: std::sync::OnceLock<std::sync::Weak<crate::ranks::mpi::MpiRanks>> =
     std::sync::OnceLock::new();
 
+/// Whether this process is an MPI rank above 0 of a decomposed run: its script's own
+/// `print` and `debug` output is left to rank 0, which runs the same script.
+pub fn follower() -> bool {
+    #[cfg(feature = "mpi")]
+    if let Some(m) = MPI.get().and_then(std::sync::Weak::upgrade) {
+        return m.rank() > 0;
+    }
+    false
+}
+
 /// After an error on one rank of several: rank 0 says why (`message`) and ends every rank
 /// with exit status `code` (the others would wait for it forever); another rank first gives
 /// rank 0 a moment to say it, then says it itself. Returns in a run of one process, and

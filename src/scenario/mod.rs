@@ -338,9 +338,18 @@ pub fn run_script(path: &Path, text: &str, session: Session) -> Result<Dynamic, 
         base,
     ));
     let prefix = file.clone();
-    // The script's own output is printed even with --quiet.
-    engine.on_print(|s| println!("{s}"));
-    engine.on_debug(move |s, _, pos| eprintln!("{prefix}:{pos}: {s}"));
+    // The script's own output is printed even with --quiet (by rank 0 alone over MPI).
+    let speak = !launch::follower();
+    engine.on_print(move |s| {
+        if speak {
+            println!("{s}")
+        }
+    });
+    engine.on_debug(move |s, _, pos| {
+        if speak {
+            eprintln!("{prefix}:{pos}: {s}")
+        }
+    });
     api::register(&mut engine, session.clone());
     results::register(&mut engine, session.clone());
     boundaries::register(&mut engine);

@@ -276,8 +276,10 @@ pub fn update_neighbor_list(
     >,
     bounds: Boundaries,
     step: StepContext,
-    materials: Option<Res<crate::world::Materials>>,
-    ranks: Option<ResMut<crate::ranks::Ranks>>,
+    (materials, ranks): (
+        Option<Res<crate::world::Materials>>,
+        Option<ResMut<crate::ranks::Ranks>>,
+    ),
 ) {
     let ContactLists {
         mut pairs,
