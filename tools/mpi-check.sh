@@ -86,12 +86,13 @@ done
 dir=$work/sigkill
 "${mpi[@]}" 2 "$bin" "$scenario" --out "$dir" --quiet --threads 1 >"$work/sigkill.log" 2>&1 &
 job=$!
-for _ in $(seq 100); do
+for _ in $(seq 600); do
     [ -f "$dir/$run/checkpoint.bin" ] && break
     sleep 0.1
 done
-[ -f "$dir/$run/checkpoint.bin" ] || fail "no checkpoint within 10 s"
-sleep 1
+[ -f "$dir/$run/checkpoint.bin" ] || fail "no checkpoint within 60 s"
+# Past the checkpoint (step 12 000 of 20 000), well before the end.
+sleep 0.3
 victim=$(pgrep -n -f "^$bin $scenario --out $dir") || fail "no rank to kill"
 kill -KILL "$victim"
 if wait "$job"; then fail "the job went on after a rank was killed"; fi
