@@ -503,6 +503,22 @@ pub fn record_samples(
     }
 }
 
+/// System (`Observe` slot, before the recorder): the pair history from every rank at a step
+/// whose row the recorder takes.
+pub fn share_pairs_for_samples(
+    ranks: Option<ResMut<crate::ranks::Ranks>>,
+    mut pairs: ResMut<crate::physics::contact::ContactStore>,
+    walls: Res<crate::physics::contact::WallContactStore>,
+    clock: Res<crate::world::SimClock>,
+    buffer: Option<Res<SampleBuffer>>,
+) {
+    if let (Some(mut ranks), Some(buffer)) = (ranks, buffer)
+        && buffer.rows_at.fires(clock.step)
+    {
+        crate::physics::share::share_pairs(&mut ranks, pairs.bypass_change_detection(), &walls);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,8 +10,6 @@
 
 use std::ops::Range;
 
-use bevy_ecs::prelude::*;
-
 use crate::physics::contact::kernel::{Deepest, deeper};
 use crate::physics::contact::{ContactState, ContactStore, WallContactStore, WallLoad};
 use crate::ranks::{Ranks, Transport, cut_blocks};
@@ -210,21 +208,5 @@ pub fn share_pairs(ranks: &mut Ranks, store: &mut ContactStore, walls: &WallCont
             |v| v.to_array(),
             |v, x| *v = glam::DVec3::from_slice(x),
         );
-    }
-}
-
-/// System (`Observe` slot, before the recorder): the pair history from every rank at a step
-/// whose row the recorder takes.
-pub fn share_pairs_for_samples(
-    ranks: Option<ResMut<Ranks>>,
-    mut pairs: ResMut<ContactStore>,
-    walls: Res<WallContactStore>,
-    clock: Res<crate::world::SimClock>,
-    buffer: Option<Res<crate::observe::sample::SampleBuffer>>,
-) {
-    if let (Some(mut ranks), Some(buffer)) = (ranks, buffer)
-        && buffer.rows_at.fires(clock.step)
-    {
-        share_pairs(&mut ranks, pairs.bypass_change_detection(), &walls);
     }
 }

@@ -249,7 +249,7 @@ pub fn install(sim: &mut Simulation) -> Result<()> {
     sim.add_systems(
         StepSystems::Observe,
         (
-            crate::physics::share::share_pairs_for_samples,
+            crate::observe::sample::share_pairs_for_samples,
             record_samples,
         )
             .chain(),

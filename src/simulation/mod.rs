@@ -161,10 +161,8 @@ impl Simulation {
         Ok(())
     }
 
-    /// In a decomposed run ([`Ranks`](crate::ranks::Ranks)), brings the contact history of
-    /// the other ranks' blocks here, so that what reads the contact lists between steps sees
-    /// them whole; a no-op in one process and where they are already up to date. Collective:
-    /// every rank calls it at the same point (the run layer does, before each reader).
+    /// Over [`Ranks`](crate::ranks::Ranks), brings the other ranks' contact history here for
+    /// what reads the lists between steps (a no-op where it is current). Collective.
     pub fn share_contacts(&mut self) {
         let world = &mut self.world;
         if world
